@@ -1,1 +1,8 @@
-//! placeholder
+//! Readers and writers for the file formats molecular and particle scientists use.
+//!
+//! Every reader takes bytes (already decompressed) plus the path for messages, and returns
+//! plain `ferromol-data` values or an [`IoError`] naming the file and the line or byte offset.
+
+pub mod error;
+
+pub use error::{IoError, Location, Result};
