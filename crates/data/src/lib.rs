@@ -2,6 +2,7 @@
 //!
 //! Plain data, no graph and no I/O: readers live in `ferromol-io`, the module graph in `ferromol-core`.
 
+pub mod element;
 pub mod structure;
 
 pub use structure::*;
