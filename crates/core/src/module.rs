@@ -100,8 +100,11 @@ pub(crate) type ErasedHandler = Box<
 >;
 
 /// The typed function answering intent `I` on a module of type `M`.
-pub type HandlerFn<M, I> =
-    fn(&mut M, &Context<'_>, <I as Intent>::Request) -> Result<<I as Intent>::Response, ModuleError>;
+pub type HandlerFn<M, I> = fn(
+    &mut M,
+    &Context<'_>,
+    <I as Intent>::Request,
+) -> Result<<I as Intent>::Response, ModuleError>;
 
 pub(crate) struct Handler {
     pub(crate) intent: TypeId,
@@ -487,10 +490,7 @@ pub struct CalleeBuilder<'b, M, C> {
 
 impl<M: ModuleType, C: CallType> CalleeBuilder<'_, M, C> {
     /// Answers intent `I` of this slot's call type with `handler`.
-    pub fn on<I: Intent<Call = C>>(
-        self,
-        handler: HandlerFn<M, I>,
-    ) -> Self {
+    pub fn on<I: Intent<Call = C>>(self, handler: HandlerFn<M, I>) -> Self {
         assert!(
             C::INTENTS.contains(&I::NAME),
             "{}: intent `{}` is not part of {}",

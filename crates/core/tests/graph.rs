@@ -1,9 +1,7 @@
 //! The module graph: registry, connections, validation, laziness, frames, parallelism.
 
-mod common;
-
-use common::*;
 use ferromol_core::*;
+use ferromol_testkit::*;
 use std::time::Duration;
 
 fn get(g: &Graph, slot: &str, frame: u32) -> Versioned<i64> {

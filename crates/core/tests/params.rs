@@ -1,12 +1,10 @@
 //! Parameters: every kind's string form round-trips; bad values name the parameter and the form.
 
-mod common;
-
 use ferromol_core::*;
 
 #[test]
 fn every_kind_round_trips_through_its_string_form() {
-    let mut g = Graph::new(common::registry());
+    let mut g = Graph::new(ferromol_testkit::registry());
     let id = g.create_module("Everything", "e").unwrap();
     let sets = [
         ("flag", "false"),
@@ -51,7 +49,7 @@ fn every_kind_round_trips_through_its_string_form() {
 
 #[test]
 fn bad_values_name_the_parameter_and_the_accepted_form() {
-    let mut g = Graph::new(common::registry());
+    let mut g = Graph::new(ferromol_testkit::registry());
     g.create_module("Everything", "e").unwrap();
     let cases = [
         ("flag", "maybe", "true or false"),
@@ -85,7 +83,7 @@ fn bad_values_name_the_parameter_and_the_accepted_form() {
 
 #[test]
 fn change_detection_and_defaults() {
-    let mut g = Graph::new(common::registry());
+    let mut g = Graph::new(ferromol_testkit::registry());
     let id = g.create_module("Everything", "e").unwrap();
     assert!(g.params(id).iter().all(|(_, _, is_default)| *is_default));
     assert!(

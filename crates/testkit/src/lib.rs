@@ -1,5 +1,4 @@
-//! Test-only modules: a counting source, a transform, a pair sink, barrier sources, a slow module.
-#![allow(dead_code)]
+//! Test-only modules for graph tests, never registered in the product: a counting source, a transform, a pair sink, barrier sources, a slow module.
 
 use ferromol_core::*;
 use std::collections::HashMap;
@@ -96,7 +95,7 @@ impl Counter {
 pub struct Scale {
     input: CallerSlot<IntCall>,
     factor: Param<i64>,
-    label: Param<String>,
+    _label: Param<String>,
     memo: Memo<i64>,
 }
 impl Module for Scale {}
@@ -110,7 +109,7 @@ impl ModuleType for Scale {
             input,
             factor: b.int("factor", "multiplier", 2, -100, 100),
             // Only affects presentation: changing it must not recompute.
-            label: b.string("label", "a label", "x"),
+            _label: b.string("label", "a label", "x"),
             memo: Memo::default(),
         }
     }
