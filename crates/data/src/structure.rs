@@ -233,3 +233,287 @@ pub fn bounds_of(points: &[[f32; 3]]) -> Option<([f32; 3], [f32; 3])> {
     }
     Some((lo, hi))
 }
+
+impl Structure {
+    /// Atom index range of model `m` (empty when out of range).
+    pub fn model_atoms(&self, m: usize) -> Range<u32> {
+        let Some(chains) = self.models.chains.get(m) else {
+            return 0..0;
+        };
+        if chains.is_empty() {
+            return 0..0;
+        }
+        let first = self.chains.residues[chains.start as usize].start;
+        let last = self.chains.residues[chains.end as usize - 1].end;
+        if first >= last {
+            return 0..0;
+        }
+        self.residues.atoms[first as usize].start..self.residues.atoms[last as usize - 1].end
+    }
+
+    /// Residue index range of model `m` (empty when out of range).
+    pub fn model_residues(&self, m: usize) -> Range<u32> {
+        match self.models.chains.get(m) {
+            Some(c) if !c.is_empty() => {
+                self.chains.residues[c.start as usize].start
+                    ..self.chains.residues[c.end as usize - 1].end
+            }
+            _ => 0..0,
+        }
+    }
+
+    /// Distinct author chain ids of model `m`, in order of first appearance.
+    ///
+    /// Chains are contiguous segments (a PDB chain's ligands after `TER` form their own segment),
+    /// so this is the figure gemmi and the PDB call "chains".
+    pub fn author_chain_names(&self, m: usize) -> Vec<&str> {
+        let mut out: Vec<&str> = Vec::new();
+        if let Some(r) = self.models.chains.get(m) {
+            for c in r.start..r.end {
+                let name = self.chains.author[c as usize].as_str();
+                if !out.contains(&name) {
+                    out.push(name);
+                }
+            }
+        }
+        out
+    }
+
+    /// Chain index of atom `i`.
+    pub fn atom_chain(&self, i: usize) -> u32 {
+        self.residues.chain[self.atoms.residue[i] as usize]
+    }
+
+    /// Sorts bonds, puts the smaller index first and removes duplicates and self-bonds.
+    pub fn normalize_bonds(&mut self) {
+        for b in &mut self.bonds {
+            if b.a > b.b {
+                std::mem::swap(&mut b.a, &mut b.b);
+            }
+        }
+        self.bonds.retain(|b| b.a != b.b);
+        self.bonds.sort_by_key(|b| (b.a, b.b));
+        self.bonds.dedup_by(|x, y| {
+            if x.a == y.a && x.b == y.b {
+                // Keep a known order over an unknown one.
+                if y.order == BondOrder::Unknown {
+                    y.order = x.order;
+                }
+                true
+            } else {
+                false
+            }
+        });
+    }
+
+    /// Marks the residues between each range's first and last residue (inclusive, same chain).
+    pub fn apply_secondary(&mut self, ranges: &[SecondaryRange]) {
+        if ranges.is_empty() {
+            return;
+        }
+        let mut index: std::collections::HashMap<(&str, i32, char), Vec<u32>> =
+            std::collections::HashMap::new();
+        let by_label = ranges[0].by_label;
+        for r in 0..self.residue_count() {
+            let c = self.residues.chain[r] as usize;
+            let name = if by_label {
+                self.chains.label[c].as_str()
+            } else {
+                self.chains.author[c].as_str()
+            };
+            index
+                .entry((
+                    name,
+                    self.residues.seq_id[r],
+                    self.residues.insertion_code[r],
+                ))
+                .or_default()
+                .push(r as u32);
+        }
+        let mut marks: Vec<(u32, u32, SecondaryStructure)> = Vec::new();
+        for range in ranges {
+            let Some(begins) = index.get(&(range.chain.as_str(), range.begin.0, range.begin.1))
+            else {
+                continue;
+            };
+            let Some(ends) = index.get(&(range.chain.as_str(), range.end.0, range.end.1)) else {
+                continue;
+            };
+            for &b in begins {
+                let chain = self.residues.chain[b as usize];
+                if let Some(&e) = ends
+                    .iter()
+                    .find(|&&e| e >= b && self.residues.chain[e as usize] == chain)
+                {
+                    marks.push((b, e, range.kind));
+                }
+            }
+        }
+        for (b, e, kind) in marks {
+            for r in b..=e {
+                self.residues.secondary[r as usize] = kind;
+            }
+        }
+    }
+}
+
+/// A secondary-structure element as files record it: first and last residue of one chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SecondaryRange {
+    /// Chain name (label asym id when `by_label`, author chain id otherwise).
+    pub chain: String,
+    /// Whether `chain` is a label asym id rather than an author chain id.
+    pub by_label: bool,
+    /// First residue: author sequence number and insertion code.
+    pub begin: (i32, char),
+    /// Last residue: author sequence number and insertion code.
+    pub end: (i32, char),
+    /// Class assigned to the residues.
+    pub kind: SecondaryStructure,
+}
+
+/// One atom handed to [`StructureBuilder::add_atom`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewAtom<'a> {
+    /// Atom name.
+    pub name: &'a str,
+    /// Element.
+    pub element: Element,
+    /// Position in Å.
+    pub position: [f32; 3],
+    /// Alternate location (' ' when none).
+    pub alt_loc: char,
+    /// Occupancy.
+    pub occupancy: f32,
+    /// B-factor.
+    pub b_factor: f32,
+    /// Formal charge.
+    pub formal_charge: i8,
+    /// Serial number as in the file.
+    pub serial: i64,
+}
+
+/// Builds a [`Structure`] in file order: models, chains, residues and atoms are appended and
+/// their index ranges kept consistent, so readers need not track them.
+#[derive(Debug, Default)]
+pub struct StructureBuilder {
+    s: Structure,
+}
+
+impl StructureBuilder {
+    /// An empty builder.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// An empty builder with room reserved for `atoms` atoms.
+    pub fn with_capacity(atoms: usize) -> Self {
+        let mut b = Self::default();
+        let a = &mut b.s.atoms;
+        a.position.reserve(atoms);
+        a.element.reserve(atoms);
+        a.name.reserve(atoms);
+        a.alt_loc.reserve(atoms);
+        a.occupancy.reserve(atoms);
+        a.b_factor.reserve(atoms);
+        a.formal_charge.reserve(atoms);
+        a.serial.reserve(atoms);
+        a.residue.reserve(atoms);
+        b
+    }
+
+    /// The structure being built, for the parts outside the hierarchy (title, cell, bonds…).
+    pub fn structure_mut(&mut self) -> &mut Structure {
+        &mut self.s
+    }
+
+    /// The structure being built, read-only.
+    pub fn structure(&self) -> &Structure {
+        &self.s
+    }
+
+    /// Starts a new model.
+    pub fn begin_model(&mut self, number: i32) {
+        let c = self.s.chains.label.len() as u32;
+        self.s.models.number.push(number);
+        self.s.models.chains.push(c..c);
+    }
+
+    /// Starts a new chain in the current model (starting model 1 if there is none).
+    pub fn begin_chain(&mut self, label: &str, author: &str, segment: &str, entity: Option<u32>) {
+        if self.s.models.number.is_empty() {
+            self.begin_model(1);
+        }
+        let r = self.s.residues.name.len() as u32;
+        let ch = &mut self.s.chains;
+        ch.label.push(label.to_string());
+        ch.author.push(author.to_string());
+        ch.segment.push(segment.to_string());
+        ch.entity.push(entity);
+        ch.residues.push(r..r);
+        ch.model.push(self.s.models.number.len() as u32 - 1);
+        let n = ch.label.len() as u32;
+        if let Some(m) = self.s.models.chains.last_mut() {
+            m.end = n;
+        }
+    }
+
+    /// Starts a new residue in the current chain (starting an unnamed chain if there is none).
+    pub fn begin_residue(&mut self, name: &str, seq_id: i32, insertion_code: char, hetero: bool) {
+        if self.s.chains.label.is_empty()
+            || self.s.models.chains.last().is_none_or(|m| m.is_empty())
+        {
+            self.begin_chain("", "", "", None);
+        }
+        let a = self.s.atoms.position.len() as u32;
+        let res = &mut self.s.residues;
+        res.name.push(name.to_string());
+        res.seq_id.push(seq_id);
+        res.insertion_code.push(insertion_code);
+        res.hetero.push(hetero);
+        res.secondary.push(SecondaryStructure::Coil);
+        res.atoms.push(a..a);
+        let chain = self.s.chains.label.len() as u32 - 1;
+        res.chain.push(chain);
+        let n = res.name.len() as u32;
+        self.s.chains.residues[chain as usize].end = n;
+    }
+
+    /// Whether the current model has a chain to which residues can be appended.
+    pub fn has_chain(&self) -> bool {
+        self.s.models.chains.last().is_some_and(|m| !m.is_empty())
+    }
+
+    /// Appends an atom to the current residue (starting an `UNK` residue if there is none).
+    pub fn add_atom(&mut self, atom: NewAtom<'_>) {
+        if self.s.residues.name.is_empty()
+            || self.s.chains.residues.last().is_none_or(|r| r.is_empty())
+            || !self.has_chain()
+        {
+            self.begin_residue("UNK", 0, ' ', false);
+        }
+        let a = &mut self.s.atoms;
+        a.position.push(atom.position);
+        a.element.push(atom.element);
+        a.name.push(atom.name.to_string());
+        a.alt_loc.push(atom.alt_loc);
+        a.occupancy.push(atom.occupancy);
+        a.b_factor.push(atom.b_factor);
+        a.formal_charge.push(atom.formal_charge);
+        a.serial.push(atom.serial);
+        let r = self.s.residues.name.len() as u32 - 1;
+        a.residue.push(r);
+        let n = a.position.len() as u32;
+        self.s.residues.atoms[r as usize].end = n;
+    }
+
+    /// Number of atoms added so far.
+    pub fn atom_count(&self) -> usize {
+        self.s.atoms.position.len()
+    }
+
+    /// The finished structure.
+    pub fn finish(self) -> Structure {
+        self.s
+    }
+}

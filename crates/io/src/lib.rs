@@ -6,3 +6,6 @@
 pub mod error;
 
 pub use error::{IoError, Location, Result};
+pub mod cif;
+pub mod compress;
+pub mod pdb;

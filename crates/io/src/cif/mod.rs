@@ -1,0 +1,3 @@
+//! CIF formats: text CIF/mmCIF and BinaryCIF.
+
+pub(crate) mod num;

@@ -1,0 +1,8 @@
+//! PDB format: reader and writer.
+
+pub mod hy36;
+mod read;
+mod write;
+
+pub use read::read;
+pub use write::{write, write_to};
