@@ -1,3 +1,13 @@
-//! CIF formats: text CIF/mmCIF and BinaryCIF.
+//! CIF formats: text CIF/mmCIF and BinaryCIF, sharing one category/column model.
 
+pub mod assembly;
+pub mod doc;
+pub mod lexer;
+pub mod mmcif;
 pub(crate) mod num;
+pub mod write;
+
+pub use doc::{Block, Category, Column, ColumnData, Document};
+pub use lexer::parse;
+pub use mmcif::{block_to_structure, read_mmcif};
+pub use write::write_mmcif;

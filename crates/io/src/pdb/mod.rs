@@ -4,5 +4,5 @@ pub mod hy36;
 mod read;
 mod write;
 
-pub use read::read;
+pub use read::{guess_element, read};
 pub use write::{write, write_to};

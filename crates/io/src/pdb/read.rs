@@ -343,7 +343,7 @@ fn parse_charge(f: &[u8]) -> i8 {
 /// PDB names right-align one-letter elements in column 14 (` CA ` is a carbon) and start
 /// two-letter ones in column 13 (`FE  `); single-atom HETATM residues named like their atom are
 /// ions (`CA` in `CA` is calcium). Otherwise the first letter decides, as MDAnalysis guesses it.
-pub(crate) fn guess_element(raw: &[u8], res_name: &str, hetero: bool) -> Element {
+pub fn guess_element(raw: &[u8], res_name: &str, hetero: bool) -> Element {
     let name = trim(raw);
     let letters: Vec<u8> = name
         .iter()
