@@ -3,6 +3,8 @@
 //! Plain data, no graph and no I/O: readers live in `ferromol-io`, the module graph in `ferromol-core`.
 
 pub mod element;
+pub mod residue;
+pub mod select;
 pub mod structure;
 
 pub use structure::*;

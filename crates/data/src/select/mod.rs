@@ -1,0 +1,1 @@
+//! Atom selection language (VMD / MDAnalysis style).
