@@ -118,16 +118,15 @@ impl<'a> Context<'a> {
     fn new(s: &'a Structure, opts: BondOptions) -> Context<'a> {
         let atoms = &s.atoms;
         let n = s.atom_count();
-        let mut radius = Vec::with_capacity(n);
-        let mut hydrogen = Vec::with_capacity(n);
-        for i in 0..n {
-            let e = effective_element(
-                atoms.element.get(i).copied().unwrap_or_default(),
-                atoms.name.get(i).map(String::as_str).unwrap_or(""),
-            );
-            radius.push(e.covalent_radius());
-            hydrogen.push(e == Element::H);
-        }
+        let (radius, hydrogen): (Vec<f32>, Vec<bool>) = (0..n)
+            .map(|i| {
+                let e = effective_element(
+                    atoms.element.get(i).copied().unwrap_or_default(),
+                    atoms.name.get(i).map(String::as_str).unwrap_or(""),
+                );
+                (e.covalent_radius(), e == Element::H)
+            })
+            .unzip();
         let alt = (0..n)
             .map(|i| match atoms.alt_loc.get(i).copied().unwrap_or(' ') {
                 '\0' => ' ',

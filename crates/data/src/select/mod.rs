@@ -1,1 +1,116 @@
-//! Atom selection language (VMD / MDAnalysis style).
+//! Atom selection language in the style of VMD and MDAnalysis.
+//!
+//! ```text
+//! protein and name CA                 resid 10:20 and backbone
+//! within 5 of resname XK2             same residue as (water and within 3.5 of protein)
+//! name C* and not element H           beta > 30 or occupancy < 1
+//! ```
+//!
+//! Keywords: `all` `none` `protein` `nucleic` `water` `ion` `hetero` `backbone` `sidechain`
+//! `hydrogen`; text properties `name` `resname` `chain` `segid` `element` `altloc` (several values
+//! mean *or*, `*` and `?` are wildcards, `"…"` quotes a literal); integer properties `resid`
+//! (= `resnum`; values, `10:20`, `10-20`, `10 to 20`, `52A` with insertion code), `index` (0-based),
+//! `serial`, `model`, `residue` (0-based residue index); real properties `x` `y` `z` `occupancy`
+//! `beta` with `< <= > >= == !=` or values/ranges; `and` `or` `not` and parentheses; `within D of S`,
+//! `exwithin D of S` / `around D S` (excluding S), `same residue|chain|segid|model as S`, `byres S`,
+//! `bychain S`. Keywords are lowercase; `within`, `same` and `by…` extend to the closing parenthesis.
+
+mod eval;
+mod lexer;
+mod parser;
+mod pattern;
+mod spatial;
+
+use std::str::FromStr;
+
+use crate::structure::Structure;
+
+/// A syntax error, pointing at the offending token.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{message} at byte {position} (`{token}`)")]
+pub struct SelectError {
+    /// Byte offset of the offending token in the selection text (its length at end of input).
+    pub position: usize,
+    /// The offending token as written (`end of input` at the end).
+    pub token: String,
+    /// What was wrong or expected.
+    pub message: String,
+}
+
+impl SelectError {
+    fn new(position: usize, token: &str, message: impl Into<String>) -> SelectError {
+        SelectError {
+            position,
+            token: token.to_string(),
+            message: message.into(),
+        }
+    }
+
+    /// 1-based character column of the offending token in `text` (the selection it came from).
+    pub fn column(&self, text: &str) -> usize {
+        text.get(..self.position.min(text.len()))
+            .map_or(self.position, |s| s.chars().count())
+            + 1
+    }
+}
+
+/// A parsed atom selection, reusable on any number of structures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Selection {
+    text: String,
+    root: parser::Node,
+}
+
+impl Selection {
+    /// Parses a selection string.
+    pub fn parse(text: &str) -> Result<Selection, SelectError> {
+        let tokens = lexer::tokenize(text)?;
+        let root = parser::Parser::new(tokens).parse_all()?;
+        Ok(Selection {
+            text: text.to_string(),
+            root,
+        })
+    }
+
+    /// The text the selection was parsed from.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// One flag per atom of `structure`: whether the atom is selected.
+    pub fn evaluate(&self, structure: &Structure) -> Vec<bool> {
+        self.evaluate_at(structure, &structure.atoms.position)
+    }
+
+    /// Like [`evaluate`](Self::evaluate) but with coordinates from elsewhere (a trajectory frame):
+    /// `within`, `x`, `y`, `z` use `positions`; atoms beyond its length match no spatial test.
+    pub fn evaluate_at(&self, structure: &Structure, positions: &[[f32; 3]]) -> Vec<bool> {
+        eval::Context::new(structure, positions).eval(&self.root)
+    }
+
+    /// Indices of the selected atoms, ascending.
+    pub fn indices(&self, structure: &Structure) -> Vec<u32> {
+        let flags = self.evaluate(structure);
+        (0..flags.len() as u32)
+            .filter(|&i| flags[i as usize])
+            .collect()
+    }
+
+    /// Number of selected atoms.
+    pub fn count(&self, structure: &Structure) -> usize {
+        self.evaluate(structure).iter().filter(|f| **f).count()
+    }
+}
+
+impl FromStr for Selection {
+    type Err = SelectError;
+
+    fn from_str(s: &str) -> Result<Selection, SelectError> {
+        Selection::parse(s)
+    }
+}
+
+/// Parses and evaluates in one step.
+pub fn select(structure: &Structure, text: &str) -> Result<Vec<bool>, SelectError> {
+    Ok(Selection::parse(text)?.evaluate(structure))
+}

@@ -20,7 +20,7 @@ pub fn load(name: &str) -> Structure {
 
 fn col(line: &str, a: usize, b: usize) -> &str {
     let end = b.min(line.len());
-    if a - 1 >= end {
+    if a > end {
         ""
     } else {
         &line[a - 1..end]
