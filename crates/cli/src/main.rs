@@ -1,1 +1,78 @@
-fn main() {}
+//! `ferromol`: the command-line frontend. Every subcommand is a thin shell over the libraries.
+
+mod cmd_modules;
+mod cmd_run;
+mod failure;
+
+use clap::{Parser, Subcommand};
+use failure::Failure;
+use std::process::ExitCode;
+
+/// ferromol — interactive and headless visualization of large molecular and particle data.
+#[derive(Parser)]
+#[command(name = "ferromol", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    /// More log output on stderr (-v info, -vv debug, -vvv trace).
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    verbose: u8,
+    /// Only errors on stderr.
+    #[arg(short, long, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a Lua project headless (graph edits, parameter changes, pulls, screenshots).
+    Run(cmd_run::RunArgs),
+    /// List every module and call type with slots and parameters.
+    Modules(cmd_modules::ModulesArgs),
+}
+
+fn init_logging(verbose: u8, quiet: bool) {
+    let level = match (quiet, verbose) {
+        (true, _) => "error",
+        (false, 0) => "warn",
+        (false, 1) => "info",
+        (false, 2) => "debug",
+        _ => "trace",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_env("FERROMOL_LOG")
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_target(false)
+        .init();
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    init_logging(cli.verbose, cli.quiet);
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("ferromol: internal error: {info}");
+        eprintln!("this is a bug in ferromol; please report it with the command that caused it");
+    }));
+    let outcome = std::panic::catch_unwind(|| match cli.command {
+        Command::Run(args) => cmd_run::run(args),
+        Command::Modules(args) => cmd_modules::run(args),
+    });
+    match outcome {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Err(Failure::User(e))) => {
+            eprintln!("ferromol: {}", one_line(&e));
+            ExitCode::from(1)
+        }
+        Ok(Err(Failure::Internal(e))) => {
+            eprintln!("ferromol: internal error: {e:#}");
+            ExitCode::from(2)
+        }
+        Err(_) => ExitCode::from(2),
+    }
+}
+
+/// The error and its causes on one line, as users of command-line tools expect.
+fn one_line(e: &anyhow::Error) -> String {
+    format!("{e:#}").replace('\n', " ")
+}

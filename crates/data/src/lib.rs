@@ -6,5 +6,6 @@ pub mod element;
 pub mod residue;
 pub mod select;
 pub mod structure;
+mod subset;
 
 pub use structure::*;

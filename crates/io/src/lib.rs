@@ -8,4 +8,6 @@ pub mod error;
 pub use error::{IoError, Location, Result};
 pub mod cif;
 pub mod compress;
+pub mod detect;
 pub mod pdb;
+pub use detect::{detect, read_bytes, read_structure, Format};

@@ -1,0 +1,87 @@
+//! `StructureLoader`: reads any supported structure file, computing bonds when the file has none.
+
+use crate::calls::{aabb_of, StructureCall};
+use ferromol_core::{
+    key_of, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError, ModuleType, Param, PathExistence,
+    PathKind, Versioned,
+};
+use ferromol_data::Structure;
+use std::path::Path;
+
+/// Loads a structure file (PDB, mmCIF, …; gzip/bzip2 transparently).
+pub struct StructureLoader {
+    filename: Param<String>,
+    bonds: Param<String>,
+    memo: Memo<Structure>,
+}
+
+const BOND_MODES: &[&str] = &["file-or-computed", "file", "computed", "none"];
+
+impl Module for StructureLoader {}
+
+impl ModuleType for StructureLoader {
+    const NAME: &'static str = "StructureLoader";
+    const DESCRIPTION: &'static str = "reads a structure file (PDB, mmCIF, BinaryCIF, …; gzip and bzip2 too)";
+
+    fn build(b: &mut ModuleBuilder<Self>) -> Self {
+        b.data_callee::<StructureCall>("output", "the structure", Self::extent, Self::data);
+        StructureLoader {
+            filename: b.file_path(
+                "filename",
+                "the structure file to read",
+                PathKind::File,
+                PathExistence::MustExist,
+                &[],
+            ),
+            bonds: b.enumeration(
+                "bonds",
+                "where bonds come from: the file's records, computed from distances and residue templates, or none",
+                BOND_MODES,
+                "file-or-computed",
+            ),
+            memo: Memo::default(),
+        }
+    }
+}
+
+impl StructureLoader {
+    fn extent(&mut self, ctx: &Context, r: FrameRequest) -> Result<Extent, ModuleError> {
+        let s = self.data(ctx, r)?;
+        Ok(Extent {
+            frame_count: 1,
+            bounds: aabb_of(&s.data),
+        })
+    }
+
+    fn data(&mut self, ctx: &Context, _r: FrameRequest) -> Result<Versioned<Structure>, ModuleError> {
+        let filename = ctx.param(&self.filename);
+        if filename.is_empty() {
+            return Err(ctx.error(format!("no file set: set `::{}::filename`", ctx.module_name())));
+        }
+        let path = Path::new(&filename);
+        // The file's size and modification time are part of the key, so edits on disk reload.
+        let stamp = std::fs::metadata(path).ok().map(|m| (m.len(), m.modified().ok()));
+        let key = key_of((ctx.changed_at(&self.filename), ctx.changed_at(&self.bonds), &filename, stamp));
+        let mode = ctx.param(&self.bonds);
+        self.memo.get_or_try(key, 0, || {
+            let started = std::time::Instant::now();
+            let mut s = ferromol_io::read_structure(path).map_err(|e| ctx.error(e))?;
+            let from_file = s.bonds_from_file && !s.bonds.is_empty();
+            match mode.as_str() {
+                "file" => {}
+                "none" => s.bonds.clear(),
+                "computed" => s.bonds = ferromol_compute::compute_bonds(&s),
+                _ if !from_file => s.bonds = ferromol_compute::compute_bonds(&s),
+                _ => {}
+            }
+            tracing::info!(
+                file = %path.display(),
+                atoms = s.atom_count(),
+                bonds = s.bonds.len(),
+                ms = started.elapsed().as_millis() as u64,
+                "loaded structure"
+            );
+            Ok(s)
+        })
+    }
+}
