@@ -101,6 +101,9 @@ pub fn compute_bonds_with(structure: &Structure, options: &BondOptions) -> Vec<B
     } else {
         (0..n).filter_map(attach).collect()
     };
+    pairs.par_sort_unstable();
+    pairs.dedup();
+    let mut pairs = ctx.prune(pairs);
     pairs.extend(hydrogens);
     pairs.par_sort_unstable();
     pairs.dedup();
@@ -151,19 +154,20 @@ impl<'a> Context<'a> {
             .iter()
             .map(|&c| s.chains.model.get(c as usize).copied().unwrap_or(0))
             .collect();
-        let mut model = Vec::with_capacity(n);
-        let mut tid = Vec::with_capacity(n);
-        for i in 0..n {
-            let r = atoms.residue.get(i).map_or(usize::MAX, |&r| r as usize);
-            model.push(model_of_residue.get(r).copied().unwrap_or(0));
-            let id = match rules.get(r) {
-                Some(ResidueRule::Template(t)) if !hydrogen[i] => {
-                    t.atom_id(&atoms.name[i]).unwrap_or(NO_TID)
-                }
-                _ => NO_TID,
-            };
-            tid.push(id);
-        }
+        let (model, tid): (Vec<u32>, Vec<u8>) = hydrogen
+            .iter()
+            .enumerate()
+            .map(|(i, &is_h)| {
+                let r = atoms.residue.get(i).map_or(usize::MAX, |&r| r as usize);
+                let id = match (rules.get(r), atoms.name.get(i)) {
+                    (Some(ResidueRule::Template(t)), Some(name)) if !is_h => {
+                        t.atom_id(name).unwrap_or(NO_TID)
+                    }
+                    _ => NO_TID,
+                };
+                (model_of_residue.get(r).copied().unwrap_or(0), id)
+            })
+            .unzip();
         Context {
             s,
             opts,
@@ -295,6 +299,118 @@ impl<'a> Context<'a> {
             let i = i as u32;
             (i.min(j), i.max(j))
         })
+    }
+}
+
+/// Bonds longer than `r_a + r_b + STRETCHED` Å are suspect: kept only when no shorter path closes
+/// a triangle with them (real three-membered rings have normal bond lengths).
+const STRETCHED: f32 = 0.1;
+
+impl Context<'_> {
+    fn dist2(&self, a: u32, b: u32) -> f32 {
+        let (p, q) = (
+            self.s.atoms.position[a as usize],
+            self.s.atoms.position[b as usize],
+        );
+        (0..3).map(|k| (p[k] - q[k]) * (p[k] - q[k])).sum()
+    }
+
+    fn stretched(&self, a: u32, b: u32) -> bool {
+        let limit = self.radius[a as usize] + self.radius[b as usize] + STRETCHED;
+        self.dist2(a, b) > limit * limit
+    }
+
+    /// Removes the artefacts of the generous distance tolerance among heavy-atom bonds (sorted,
+    /// unique): stretched bonds that close a triangle (the 1–3 contact C…P across a C–O–P angle in
+    /// a squeezed snapshot) and, past the usual valence of C, N and O, the longest extra bonds.
+    fn prune(&self, pairs: Vec<(u32, u32)>) -> Vec<(u32, u32)> {
+        let n = self.radius.len();
+        let adjacency = Adjacency::new(n, &pairs);
+        let keep: Vec<bool> = pairs
+            .par_iter()
+            .map(|&(a, b)| {
+                if !self.stretched(a, b) {
+                    return true;
+                }
+                let d = self.dist2(a, b);
+                // A common neighbour joined to both by shorter bonds makes (a, b) a 1–3 contact.
+                !adjacency.of(a).iter().any(|&c| {
+                    c != b
+                        && self.dist2(a, c) < d
+                        && self.dist2(b, c) < d
+                        && adjacency.of(b).binary_search(&c).is_ok()
+                })
+            })
+            .collect();
+        let mut pairs: Vec<(u32, u32)> = pairs
+            .into_iter()
+            .zip(keep)
+            .filter_map(|(p, k)| k.then_some(p))
+            .collect();
+        let adjacency = Adjacency::new(n, &pairs);
+        let mut removed: Vec<(u32, u32)> = Vec::new();
+        for atom in 0..n as u32 {
+            let cap = match self.s.atoms.element.get(atom as usize).map(|e| e.number()) {
+                Some(6) | Some(7) => 4,
+                Some(8) => 2,
+                _ => continue,
+            };
+            let mut partners: Vec<u32> = adjacency
+                .of(atom)
+                .iter()
+                .copied()
+                .filter(|&o| removed.binary_search(&(atom.min(o), atom.max(o))).is_err())
+                .collect();
+            if partners.len() <= cap {
+                continue;
+            }
+            partners.sort_by(|&x, &y| self.dist2(atom, x).total_cmp(&self.dist2(atom, y)));
+            for &o in &partners[cap..] {
+                let key = (atom.min(o), atom.max(o));
+                let at = removed.binary_search(&key).unwrap_or_else(|e| e);
+                removed.insert(at, key);
+            }
+        }
+        if !removed.is_empty() {
+            pairs.retain(|p| removed.binary_search(p).is_err());
+        }
+        pairs
+    }
+}
+
+/// Compressed adjacency lists (sorted neighbours per atom) of a bond list.
+struct Adjacency {
+    starts: Vec<u32>,
+    neighbours: Vec<u32>,
+}
+
+impl Adjacency {
+    fn new(n: usize, pairs: &[(u32, u32)]) -> Adjacency {
+        let mut starts = vec![0u32; n + 1];
+        for &(a, b) in pairs {
+            starts[a as usize + 1] += 1;
+            starts[b as usize + 1] += 1;
+        }
+        for i in 0..n {
+            starts[i + 1] += starts[i];
+        }
+        let mut fill = starts.clone();
+        let mut neighbours = vec![0u32; 2 * pairs.len()];
+        for &(a, b) in pairs {
+            neighbours[fill[a as usize] as usize] = b;
+            fill[a as usize] += 1;
+            neighbours[fill[b as usize] as usize] = a;
+            fill[b as usize] += 1;
+        }
+        for i in 0..n {
+            neighbours[starts[i] as usize..starts[i + 1] as usize].sort_unstable();
+        }
+        Adjacency { starts, neighbours }
+    }
+
+    fn of(&self, atom: u32) -> &[u32] {
+        &self.neighbours
+            [self.starts[atom as usize] as usize..self.starts[atom as usize + 1] as usize]
     }
 }
 

@@ -1,4 +1,5 @@
 //! Bond perception on real structures, cross-checked against a CHARMM topology.
+#![allow(clippy::needless_range_loop)]
 
 #[path = "../../data/tests/common/pdbmini.rs"]
 mod pdbmini;
@@ -212,4 +213,55 @@ fn hiv_protease_with_inhibitor() {
         .find(|&r| s.residues.name[r] == "XK2")
         .unwrap();
     assert!(bonds.iter().all(|b| (res(b.a) == xk2) == (res(b.b) == xk2)));
+}
+
+/// Large MD snapshot (52k atoms): waters, DMPC lipids, protein with hydrogens; the parallel path.
+#[test]
+fn membrane_system_rho() {
+    let path = shared("structures/rho.pdb");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let s = pdbmini::parse(&text);
+    assert_eq!(s.atom_count(), 51983);
+    let t = std::time::Instant::now();
+    let bonds = compute_bonds(&s);
+    eprintln!("rho: {} bonds in {:?}", bonds.len(), t.elapsed());
+    check_sane(&s, &bonds);
+    let res = |i: u32| s.atoms.residue[i as usize] as usize;
+    let mut internal = vec![0usize; s.residue_count()];
+    let mut degree = vec![0usize; s.atom_count()];
+    for b in &bonds {
+        degree[b.a as usize] += 1;
+        degree[b.b as usize] += 1;
+        if res(b.a) == res(b.b) {
+            internal[res(b.a)] += 1;
+        }
+    }
+    let mut waters = 0;
+    let mut lipids = 0;
+    for r in 0..s.residue_count() {
+        let atoms = s.residues.atoms[r].clone();
+        match s.residues.name[r].as_str() {
+            "SOL" => {
+                waters += 1;
+                assert_eq!(atoms.len(), 3);
+                assert_eq!(internal[r], 2, "water {r}");
+                assert!(atoms.clone().all(|a| degree[a as usize]
+                    == 1 + (s.atoms.element[a as usize] == Element::O) as usize));
+            }
+            "DMP" => {
+                // DMPC is acyclic: a connected tree has exactly atoms − 1 bonds.
+                lipids += 1;
+                assert_eq!(internal[r], atoms.len() - 1, "lipid {r}");
+            }
+            _ => {}
+        }
+    }
+    assert_eq!(waters, 37950 / 3);
+    assert!(lipids > 0);
+    // Every hydrogen bonds exactly once.
+    for i in 0..s.atom_count() {
+        if s.atoms.element[i] == Element::H {
+            assert_eq!(degree[i], 1, "hydrogen {i} {}", s.atoms.name[i]);
+        }
+    }
 }

@@ -330,3 +330,81 @@ fn syntax_errors_point_at_the_token() {
     assert_eq!((e.position, e.column("name CA and ésidu 5")), (12, 13));
     assert!(e.to_string().contains("byte 12"));
 }
+
+#[test]
+fn random_inputs_never_panic() {
+    let s = pdbmini::load("1hvr.pdb");
+    let empty = Structure::default();
+    let words = [
+        "name",
+        "CA",
+        "C*",
+        "?A",
+        "and",
+        "or",
+        "not",
+        "(",
+        ")",
+        "within",
+        "5",
+        "of",
+        "same",
+        "residue",
+        "as",
+        "byres",
+        "resid",
+        "10:20",
+        "10-",
+        "to",
+        "-3",
+        "beta",
+        ">",
+        "<=",
+        "!=",
+        "=",
+        "\"",
+        "\"x y\"",
+        "protein",
+        "water",
+        "x",
+        "1e9",
+        "nan",
+        "around",
+        "chain",
+        "A",
+        "index",
+        "99999999999999999999",
+        "model",
+        "altloc",
+        "element",
+        "é",
+        "'",
+        "prop",
+        "segid",
+    ];
+    let mut seed = 0x1234_5678_9abc_def0u64;
+    for _ in 0..3000 {
+        let mut text = String::new();
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        let len = (seed % 9) as usize;
+        for k in 0..len {
+            let w = words[((seed >> (k * 6)) % words.len() as u64) as usize];
+            text.push_str(w);
+            if (seed >> (k + 3)) & 3 != 0 {
+                text.push(' ');
+            }
+        }
+        match Selection::parse(&text) {
+            Ok(sel) => {
+                assert_eq!(sel.evaluate(&s).len(), 1890);
+                assert!(sel.evaluate(&empty).is_empty());
+            }
+            Err(e) => {
+                assert!(e.position <= text.len(), "{text:?}: {e}");
+                assert!(text.is_char_boundary(e.position));
+            }
+        }
+    }
+}

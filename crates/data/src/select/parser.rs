@@ -452,9 +452,11 @@ fn parse_int(s: &str) -> Option<i64> {
 
 /// `10`, `10A` (insertion code), `10:20`, `10-20`, `-5--1`.
 fn parse_int_range(s: &str) -> Option<IntRange> {
+    // A leading '-' is a sign, so a '-' separator is searched from the second character on.
+    let first = s.chars().next().map_or(0, char::len_utf8);
     let split = s
         .find(':')
-        .or_else(|| s[1.min(s.len())..].find('-').map(|p| p + 1));
+        .or_else(|| s[first..].find('-').map(|p| p + first));
     if let Some(p) = split {
         let lo = parse_int(&s[..p])?;
         let hi = parse_int(&s[p + 1..])?;
