@@ -265,3 +265,81 @@ fn membrane_system_rho() {
         }
     }
 }
+
+/// Disulfide partners as (resSeq, resSeq) pairs, for bonds between two SG atoms.
+fn disulfides(s: &Structure, bonds: &[ferromol_data::Bond]) -> Vec<(i32, i32)> {
+    let seq = |a: u32| s.residues.seq_id[s.atoms.residue[a as usize] as usize];
+    let mut out: Vec<(i32, i32)> = bonds
+        .iter()
+        .filter(|b| s.atoms.name[b.a as usize] == "SG" && s.atoms.name[b.b as usize] == "SG")
+        .map(|b| (seq(b.a).min(seq(b.b)), seq(b.a).max(seq(b.b))))
+        .collect();
+    out.sort_unstable();
+    out
+}
+
+#[test]
+fn crambin_altlocs_hydrogens_disulfides() {
+    let s = pdbmini::load("pdb1ejg.pdb");
+    assert_eq!(s.atom_count(), 831);
+    let alt = &s.atoms.alt_loc;
+    assert_eq!(alt.iter().filter(|c| **c != ' ').count(), 363);
+    let bonds = compute_bonds(&s);
+    check_sane(&s, &bonds);
+    // The three SSBOND records of the file.
+    assert_eq!(disulfides(&s, &bonds), vec![(3, 40), (4, 32), (16, 26)]);
+    let mut degree = vec![0usize; s.atom_count()];
+    for b in &bonds {
+        let (x, y) = (alt[b.a as usize], alt[b.b as usize]);
+        assert!(x == ' ' || y == ' ' || x == y, "altloc {x}-{y} bond {b:?}");
+        degree[b.a as usize] += 1;
+        degree[b.b as usize] += 1;
+    }
+    let hydrogens: Vec<usize> = (0..s.atom_count())
+        .filter(|&i| s.atoms.element[i] == Element::H)
+        .collect();
+    assert!(hydrogens.len() > 300);
+    assert!(hydrogens.iter().all(|&h| degree[h] <= 1));
+    let attached = hydrogens.iter().filter(|&&h| degree[h] == 1).count();
+    assert!(
+        attached * 100 >= hydrogens.len() * 98,
+        "{attached} of {} H attached",
+        hydrogens.len()
+    );
+}
+
+#[test]
+fn nmr_models_never_bond_across() {
+    let path = shared("structures/nmr_neopetrosiamide.pdb");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let s = pdbmini::parse(&text);
+    assert_eq!(s.model_count(), 24);
+    assert_eq!(s.atom_count(), 24 * 392);
+    let bonds = compute_bonds(&s);
+    check_sane(&s, &bonds);
+    let model =
+        |a: u32| s.chains.model[s.residues.chain[s.atoms.residue[a as usize] as usize] as usize];
+    let mut per_model = vec![0usize; 24];
+    for b in &bonds {
+        assert_eq!(model(b.a), model(b.b), "bond {b:?} crosses models");
+        per_model[model(b.a) as usize] += 1;
+    }
+    // The same molecule in every model: identical topology, every hydrogen attached.
+    assert!(
+        per_model.iter().all(|&c| c == per_model[0]),
+        "{per_model:?}"
+    );
+    let first: Vec<(u32, u32)> = bonds
+        .iter()
+        .filter(|b| model(b.a) == 0)
+        .map(|b| (b.a, b.b))
+        .collect();
+    let last: Vec<(u32, u32)> = bonds
+        .iter()
+        .filter(|b| model(b.a) == 23)
+        .map(|b| (b.a - 23 * 392, b.b - 23 * 392))
+        .collect();
+    assert_eq!(first, last);
+    let model0: Vec<_> = bonds.iter().filter(|b| model(b.a) == 0).copied().collect();
+    assert_eq!(disulfides(&s, &model0), vec![(3, 26), (7, 12), (18, 28)]);
+}

@@ -408,3 +408,35 @@ fn random_inputs_never_panic() {
         }
     }
 }
+
+#[test]
+fn nmr_models() {
+    let path = format!(
+        "{}/../../../shared/data/structures/nmr_neopetrosiamide.pdb",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let s = pdbmini::parse(&text);
+    assert_eq!(s.model_count(), 24);
+    assert_eq!(count(&s, "model 5"), 392);
+    assert_eq!(count(&s, "model 1:3 24"), 4 * 392);
+    assert_eq!(count(&s, "same model as index 400"), 392);
+    assert_eq!(count(&s, "name CA and model 2"), count(&s, "name CA") / 24);
+    // `within` only looks inside the model of each atom.
+    let one = count(&s, "model 1 and within 4 of (model 1 and resid 5)");
+    assert_eq!(count(&s, "within 4 of (model 1 and resid 5)"), one);
+    let positions: Vec<[f32; 3]> = s
+        .atoms
+        .position
+        .iter()
+        .map(|p| [p[0] + 100.0, p[1], p[2]])
+        .collect();
+    let sel = Selection::parse("x > 100").unwrap();
+    assert_eq!(
+        sel.evaluate_at(&s, &positions)
+            .iter()
+            .filter(|f| **f)
+            .count(),
+        count(&s, "x > 0")
+    );
+}
