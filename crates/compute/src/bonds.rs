@@ -7,7 +7,12 @@
 //!   closer than `link_cutoff`) and disulfides; atoms a template does not know fall back on distance;
 //! * each hydrogen bonds once, to its nearest eligible heavy atom (same residue preferred);
 //! * waters bond only inside themselves; atoms of different models never bond, nor atoms of two
-//!   different non-blank alternate locations.
+//!   different non-blank alternate locations;
+//! * the generous tolerance's artefacts are pruned: a stretched bond (longer than `r_a + r_b +
+//!   0.1`) closing a triangle with two shorter bonds is a 1–3 contact, and C/N beyond 4 and O
+//!   beyond 2 partners lose their longest bonds.
+//!
+//! Atoms without a recorded element get one guessed from the first letter of their name.
 
 use ferromol_data::residue::{self, ResidueKind};
 use ferromol_data::{Bond, BondOrder, Element, Structure};
@@ -63,6 +68,8 @@ enum ResidueRule {
 struct Context<'a> {
     s: &'a Structure,
     opts: BondOptions,
+    /// Recorded element, or the one guessed from the atom name when none is recorded.
+    element: Vec<Element>,
     radius: Vec<f32>,
     hydrogen: Vec<bool>,
     alt: Vec<char>,
@@ -121,15 +128,16 @@ impl<'a> Context<'a> {
     fn new(s: &'a Structure, opts: BondOptions) -> Context<'a> {
         let atoms = &s.atoms;
         let n = s.atom_count();
-        let (radius, hydrogen): (Vec<f32>, Vec<bool>) = (0..n)
+        let element: Vec<Element> = (0..n)
             .map(|i| {
-                let e = effective_element(
+                effective_element(
                     atoms.element.get(i).copied().unwrap_or_default(),
                     atoms.name.get(i).map(String::as_str).unwrap_or(""),
-                );
-                (e.covalent_radius(), e == Element::H)
+                )
             })
-            .unzip();
+            .collect();
+        let radius = element.iter().map(|e| e.covalent_radius()).collect();
+        let hydrogen: Vec<bool> = element.iter().map(|&e| e == Element::H).collect();
         let alt = (0..n)
             .map(|i| match atoms.alt_loc.get(i).copied().unwrap_or(' ') {
                 '\0' => ' ',
@@ -171,6 +179,7 @@ impl<'a> Context<'a> {
         Context {
             s,
             opts,
+            element,
             radius,
             hydrogen,
             alt,
@@ -350,9 +359,9 @@ impl Context<'_> {
         let adjacency = Adjacency::new(n, &pairs);
         let mut removed: Vec<(u32, u32)> = Vec::new();
         for atom in 0..n as u32 {
-            let cap = match self.s.atoms.element.get(atom as usize).map(|e| e.number()) {
-                Some(6) | Some(7) => 4,
-                Some(8) => 2,
+            let cap = match self.element[atom as usize].number() {
+                6 | 7 => 4,
+                8 => 2,
                 _ => continue,
             };
             let mut partners: Vec<u32> = adjacency

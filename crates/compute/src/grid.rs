@@ -9,6 +9,15 @@ use rayon::prelude::*;
 const PARALLEL_MIN_POINTS: usize = 4096;
 
 /// A cell-list spatial index over a fixed set of points.
+///
+/// ```
+/// use ferromol_compute::NeighbourGrid;
+/// let pts = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [5.0, 0.0, 0.0]];
+/// let grid = NeighbourGrid::new(&pts, 2.0);
+/// assert_eq!(grid.within([0.2, 0.0, 0.0], 1.5), vec![0, 1]);
+/// assert_eq!(grid.k_nearest([4.0, 0.0, 0.0], 1)[0].0, 2);
+/// assert_eq!(grid.pairs_within_map(1.5, |i, j, _| Some((i, j))), vec![(0, 1)]);
+/// ```
 #[derive(Debug, Clone)]
 pub struct NeighbourGrid {
     origin: [f32; 3],

@@ -55,6 +55,14 @@ impl SelectError {
 }
 
 /// A parsed atom selection, reusable on any number of structures.
+///
+/// ```
+/// use ferromol_data::select::Selection;
+/// let sel = Selection::parse("protein and name CA").unwrap();
+/// assert_eq!(sel.count(&ferromol_data::Structure::default()), 0);
+/// let err = Selection::parse("name CA and (resid 5").unwrap_err();
+/// assert_eq!(err.position, 20); // end of input: the missing `)`
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Selection {
     text: String,
