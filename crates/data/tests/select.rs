@@ -440,3 +440,32 @@ fn nmr_models() {
         count(&s, "x > 0")
     );
 }
+
+#[test]
+fn large_membrane_system() {
+    let path = format!(
+        "{}/../../../shared/data/structures/rho.pdb",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let s = pdbmini::parse(&text);
+    assert_eq!(s.atom_count(), 51983);
+    let t = std::time::Instant::now();
+    assert_eq!(count(&s, "water"), 37950);
+    assert_eq!(count(&s, "resname SOL and name OW"), 37950 / 3);
+    let shell = count(&s, "same residue as (water and within 3.5 of protein)");
+    eprintln!(
+        "rho: {shell} atoms in the hydration shell residues, {:?}",
+        t.elapsed()
+    );
+    assert_eq!(shell % 3, 0);
+    assert!(shell > 0);
+    assert_eq!(
+        count(
+            &s,
+            "resname DMP and not hydrogen and not within 0 of protein"
+        ),
+        brute(&s, |i, r| s.residues.name[r] == "DMP"
+            && s.atoms.element[i].number() != 1)
+    );
+}
