@@ -1,4 +1,5 @@
 //! Bond perception on real structures, cross-checked against a CHARMM topology.
+#![allow(clippy::needless_range_loop)]
 
 #[path = "../../data/tests/common/pdbmini.rs"]
 mod pdbmini;
@@ -212,4 +213,133 @@ fn hiv_protease_with_inhibitor() {
         .find(|&r| s.residues.name[r] == "XK2")
         .unwrap();
     assert!(bonds.iter().all(|b| (res(b.a) == xk2) == (res(b.b) == xk2)));
+}
+
+/// Large MD snapshot (52k atoms): waters, DMPC lipids, protein with hydrogens; the parallel path.
+#[test]
+fn membrane_system_rho() {
+    let path = shared("structures/rho.pdb");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let s = pdbmini::parse(&text);
+    assert_eq!(s.atom_count(), 51983);
+    let t = std::time::Instant::now();
+    let bonds = compute_bonds(&s);
+    eprintln!("rho: {} bonds in {:?}", bonds.len(), t.elapsed());
+    check_sane(&s, &bonds);
+    let res = |i: u32| s.atoms.residue[i as usize] as usize;
+    let mut internal = vec![0usize; s.residue_count()];
+    let mut degree = vec![0usize; s.atom_count()];
+    for b in &bonds {
+        degree[b.a as usize] += 1;
+        degree[b.b as usize] += 1;
+        if res(b.a) == res(b.b) {
+            internal[res(b.a)] += 1;
+        }
+    }
+    let mut waters = 0;
+    let mut lipids = 0;
+    for r in 0..s.residue_count() {
+        let atoms = s.residues.atoms[r].clone();
+        match s.residues.name[r].as_str() {
+            "SOL" => {
+                waters += 1;
+                assert_eq!(atoms.len(), 3);
+                assert_eq!(internal[r], 2, "water {r}");
+                assert!(atoms.clone().all(|a| degree[a as usize]
+                    == 1 + (s.atoms.element[a as usize] == Element::O) as usize));
+            }
+            "DMP" => {
+                // DMPC is acyclic: a connected tree has exactly atoms − 1 bonds.
+                lipids += 1;
+                assert_eq!(internal[r], atoms.len() - 1, "lipid {r}");
+            }
+            _ => {}
+        }
+    }
+    assert_eq!(waters, 37950 / 3);
+    assert!(lipids > 0);
+    // Every hydrogen bonds exactly once.
+    for i in 0..s.atom_count() {
+        if s.atoms.element[i] == Element::H {
+            assert_eq!(degree[i], 1, "hydrogen {i} {}", s.atoms.name[i]);
+        }
+    }
+}
+
+/// Disulfide partners as (resSeq, resSeq) pairs, for bonds between two SG atoms.
+fn disulfides(s: &Structure, bonds: &[ferromol_data::Bond]) -> Vec<(i32, i32)> {
+    let seq = |a: u32| s.residues.seq_id[s.atoms.residue[a as usize] as usize];
+    let mut out: Vec<(i32, i32)> = bonds
+        .iter()
+        .filter(|b| s.atoms.name[b.a as usize] == "SG" && s.atoms.name[b.b as usize] == "SG")
+        .map(|b| (seq(b.a).min(seq(b.b)), seq(b.a).max(seq(b.b))))
+        .collect();
+    out.sort_unstable();
+    out
+}
+
+#[test]
+fn crambin_altlocs_hydrogens_disulfides() {
+    let s = pdbmini::load("pdb1ejg.pdb");
+    assert_eq!(s.atom_count(), 831);
+    let alt = &s.atoms.alt_loc;
+    assert_eq!(alt.iter().filter(|c| **c != ' ').count(), 363);
+    let bonds = compute_bonds(&s);
+    check_sane(&s, &bonds);
+    // The three SSBOND records of the file.
+    assert_eq!(disulfides(&s, &bonds), vec![(3, 40), (4, 32), (16, 26)]);
+    let mut degree = vec![0usize; s.atom_count()];
+    for b in &bonds {
+        let (x, y) = (alt[b.a as usize], alt[b.b as usize]);
+        assert!(x == ' ' || y == ' ' || x == y, "altloc {x}-{y} bond {b:?}");
+        degree[b.a as usize] += 1;
+        degree[b.b as usize] += 1;
+    }
+    let hydrogens: Vec<usize> = (0..s.atom_count())
+        .filter(|&i| s.atoms.element[i] == Element::H)
+        .collect();
+    assert!(hydrogens.len() > 300);
+    assert!(hydrogens.iter().all(|&h| degree[h] <= 1));
+    let attached = hydrogens.iter().filter(|&&h| degree[h] == 1).count();
+    assert!(
+        attached * 100 >= hydrogens.len() * 98,
+        "{attached} of {} H attached",
+        hydrogens.len()
+    );
+}
+
+#[test]
+fn nmr_models_never_bond_across() {
+    let path = shared("structures/nmr_neopetrosiamide.pdb");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let s = pdbmini::parse(&text);
+    assert_eq!(s.model_count(), 24);
+    assert_eq!(s.atom_count(), 24 * 392);
+    let bonds = compute_bonds(&s);
+    check_sane(&s, &bonds);
+    let model =
+        |a: u32| s.chains.model[s.residues.chain[s.atoms.residue[a as usize] as usize] as usize];
+    let mut per_model = vec![0usize; 24];
+    for b in &bonds {
+        assert_eq!(model(b.a), model(b.b), "bond {b:?} crosses models");
+        per_model[model(b.a) as usize] += 1;
+    }
+    // The same molecule in every model: identical topology, every hydrogen attached.
+    assert!(
+        per_model.iter().all(|&c| c == per_model[0]),
+        "{per_model:?}"
+    );
+    let first: Vec<(u32, u32)> = bonds
+        .iter()
+        .filter(|b| model(b.a) == 0)
+        .map(|b| (b.a, b.b))
+        .collect();
+    let last: Vec<(u32, u32)> = bonds
+        .iter()
+        .filter(|b| model(b.a) == 23)
+        .map(|b| (b.a - 23 * 392, b.b - 23 * 392))
+        .collect();
+    assert_eq!(first, last);
+    let model0: Vec<_> = bonds.iter().filter(|b| model(b.a) == 0).copied().collect();
+    assert_eq!(disulfides(&s, &model0), vec![(3, 26), (7, 12), (18, 28)]);
 }

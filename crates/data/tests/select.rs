@@ -330,3 +330,142 @@ fn syntax_errors_point_at_the_token() {
     assert_eq!((e.position, e.column("name CA and ésidu 5")), (12, 13));
     assert!(e.to_string().contains("byte 12"));
 }
+
+#[test]
+fn random_inputs_never_panic() {
+    let s = pdbmini::load("1hvr.pdb");
+    let empty = Structure::default();
+    let words = [
+        "name",
+        "CA",
+        "C*",
+        "?A",
+        "and",
+        "or",
+        "not",
+        "(",
+        ")",
+        "within",
+        "5",
+        "of",
+        "same",
+        "residue",
+        "as",
+        "byres",
+        "resid",
+        "10:20",
+        "10-",
+        "to",
+        "-3",
+        "beta",
+        ">",
+        "<=",
+        "!=",
+        "=",
+        "\"",
+        "\"x y\"",
+        "protein",
+        "water",
+        "x",
+        "1e9",
+        "nan",
+        "around",
+        "chain",
+        "A",
+        "index",
+        "99999999999999999999",
+        "model",
+        "altloc",
+        "element",
+        "é",
+        "'",
+        "prop",
+        "segid",
+    ];
+    let mut seed = 0x1234_5678_9abc_def0u64;
+    for _ in 0..3000 {
+        let mut text = String::new();
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        let len = (seed % 9) as usize;
+        for k in 0..len {
+            let w = words[((seed >> (k * 6)) % words.len() as u64) as usize];
+            text.push_str(w);
+            if (seed >> (k + 3)) & 3 != 0 {
+                text.push(' ');
+            }
+        }
+        match Selection::parse(&text) {
+            Ok(sel) => {
+                assert_eq!(sel.evaluate(&s).len(), 1890);
+                assert!(sel.evaluate(&empty).is_empty());
+            }
+            Err(e) => {
+                assert!(e.position <= text.len(), "{text:?}: {e}");
+                assert!(text.is_char_boundary(e.position));
+            }
+        }
+    }
+}
+
+#[test]
+fn nmr_models() {
+    let path = format!(
+        "{}/../../../shared/data/structures/nmr_neopetrosiamide.pdb",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let s = pdbmini::parse(&text);
+    assert_eq!(s.model_count(), 24);
+    assert_eq!(count(&s, "model 5"), 392);
+    assert_eq!(count(&s, "model 1:3 24"), 4 * 392);
+    assert_eq!(count(&s, "same model as index 400"), 392);
+    assert_eq!(count(&s, "name CA and model 2"), count(&s, "name CA") / 24);
+    // `within` only looks inside the model of each atom.
+    let one = count(&s, "model 1 and within 4 of (model 1 and resid 5)");
+    assert_eq!(count(&s, "within 4 of (model 1 and resid 5)"), one);
+    let positions: Vec<[f32; 3]> = s
+        .atoms
+        .position
+        .iter()
+        .map(|p| [p[0] + 100.0, p[1], p[2]])
+        .collect();
+    let sel = Selection::parse("x > 100").unwrap();
+    assert_eq!(
+        sel.evaluate_at(&s, &positions)
+            .iter()
+            .filter(|f| **f)
+            .count(),
+        count(&s, "x > 0")
+    );
+}
+
+#[test]
+fn large_membrane_system() {
+    let path = format!(
+        "{}/../../../shared/data/structures/rho.pdb",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let s = pdbmini::parse(&text);
+    assert_eq!(s.atom_count(), 51983);
+    let t = std::time::Instant::now();
+    assert_eq!(count(&s, "water"), 37950);
+    assert_eq!(count(&s, "resname SOL and name OW"), 37950 / 3);
+    let shell = count(&s, "same residue as (water and within 3.5 of protein)");
+    eprintln!(
+        "rho: {shell} atoms in the hydration shell residues, {:?}",
+        t.elapsed()
+    );
+    assert_eq!(shell % 3, 0);
+    assert!(shell > 0);
+    assert_eq!(
+        count(
+            &s,
+            "resname DMP and not hydrogen and not within 0 of protein"
+        ),
+        brute(&s, |i, r| s.residues.name[r] == "DMP"
+            && s.atoms.element[i].number() != 1)
+    );
+}
