@@ -6,6 +6,8 @@ use ferromol_core::{
     PathKind, Versioned,
 };
 use ferromol_data::Structure;
+use ferromol_io::detect::structure_from_bytes;
+use ferromol_io::Format;
 use std::path::Path;
 
 /// Loads a structure file (PDB, mmCIF, …; gzip/bzip2 transparently).
@@ -15,7 +17,13 @@ pub struct StructureLoader {
     memo: Memo<Structure>,
 }
 
-const BOND_MODES: &[&str] = &["file-or-computed", "file", "computed", "none"];
+const BOND_MODES: &[&str] = &["auto", "file", "computed", "none"];
+
+/// Formats whose bond records are only the exceptions (CONECT, struct_conn): the implicit
+/// polymer and template bonds must be computed and the records added to them.
+fn records_are_partial(format: Format) -> bool {
+    matches!(format, Format::Pdb | Format::MmCif | Format::BinaryCif | Format::Gro | Format::Xyz)
+}
 
 impl Module for StructureLoader {}
 
@@ -35,9 +43,10 @@ impl ModuleType for StructureLoader {
             ),
             bonds: b.enumeration(
                 "bonds",
-                "where bonds come from: the file's records, computed from distances and residue templates, or none",
+                "where bonds come from: auto (a topology file's bonds, else computed ones plus the file's \
+                 CONECT/struct_conn records), the file alone, computed alone, or none",
                 BOND_MODES,
-                "file-or-computed",
+                "auto",
             ),
             memo: Memo::default(),
         }
@@ -65,14 +74,21 @@ impl StructureLoader {
         let mode = ctx.param(&self.bonds);
         self.memo.get_or_try(key, 0, || {
             let started = std::time::Instant::now();
-            let mut s = ferromol_io::read_structure(path).map_err(|e| ctx.error(e))?;
-            let from_file = s.bonds_from_file && !s.bonds.is_empty();
+            let bytes = ferromol_io::read_bytes(path).map_err(|e| ctx.error(e))?;
+            let format = ferromol_io::detect(&bytes, path).map_err(|e| ctx.error(e))?;
+            let mut s = structure_from_bytes(&bytes, format, path).map_err(|e| ctx.error(e))?;
+            let complete_topology = s.bonds_from_file && !records_are_partial(format);
             match mode.as_str() {
                 "file" => {}
                 "none" => s.bonds.clear(),
                 "computed" => s.bonds = ferromol_compute::compute_bonds(&s),
-                _ if !from_file => s.bonds = ferromol_compute::compute_bonds(&s),
-                _ => {}
+                _ if complete_topology => {}
+                _ => {
+                    let records = std::mem::take(&mut s.bonds);
+                    s.bonds = ferromol_compute::compute_bonds(&s);
+                    s.bonds.extend(records);
+                    s.normalize_bonds();
+                }
             }
             tracing::info!(
                 file = %path.display(),
