@@ -3,6 +3,10 @@
 //! Plain data, no graph and no I/O: readers live in `ferromol-io`, the module graph in `ferromol-core`.
 
 pub mod element;
+pub mod particles;
 pub mod structure;
+pub mod trajectory;
 
+pub use particles::*;
 pub use structure::*;
+pub use trajectory::*;

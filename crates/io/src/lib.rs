@@ -4,5 +4,6 @@
 //! plain `ferromol-data` values or an [`IoError`] naming the file and the line or byte offset.
 
 pub mod error;
+pub mod xtc;
 
 pub use error::{IoError, Location, Result};

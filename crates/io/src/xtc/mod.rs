@@ -1,0 +1,10 @@
+//! GROMACS XTC trajectories: compressed coordinates, box, step and time per frame.
+
+mod codec;
+mod reader;
+pub(crate) mod xdr;
+
+pub use reader::{
+    decode_frame, decode_spans_parallel, index, read, FrameSpan, XtcReader, XTC_MAGIC,
+    XTC_MAGIC_2023,
+};
