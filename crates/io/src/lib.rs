@@ -3,6 +3,7 @@
 //! Every reader takes bytes (already decompressed) plus the path for messages, and returns
 //! plain `ferromol-data` values or an [`IoError`] naming the file and the line or byte offset.
 
+pub mod dcd;
 pub mod error;
 pub mod xtc;
 
