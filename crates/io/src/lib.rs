@@ -5,6 +5,7 @@
 
 pub mod dcd;
 pub mod error;
+pub mod gro;
 pub mod trr;
 pub mod xtc;
 
