@@ -68,7 +68,7 @@ impl ParticleList {
         self.positions.is_empty()
     }
 
-    /// The radius of particle `i`.
+    /// The radius of particle `i` (panics when `i` is past a per-particle radius array).
     pub fn radius(&self, i: usize) -> f32 {
         match &self.radii {
             Radii::Global(r) => *r,

@@ -6,6 +6,7 @@
 pub mod dcd;
 pub mod error;
 pub mod gro;
+pub mod mmpld;
 pub mod trr;
 pub mod xtc;
 
