@@ -166,9 +166,7 @@ mod tests {
     fn box_round_trip() {
         let b = SimBox::from_lengths_angles([80.02, 80.02, 80.02], [60.0, 60.0, 90.0]);
         let (l, a) = b.lengths_angles();
-        for k in 0..3 {
-            assert!((l[k] - 80.02).abs() < 1e-3);
-        }
+        assert!(l.iter().all(|x| (x - 80.02).abs() < 1e-3));
         assert!(
             (a[0] - 60.0).abs() < 1e-3 && (a[1] - 60.0).abs() < 1e-3 && (a[2] - 90.0).abs() < 1e-3
         );

@@ -521,8 +521,8 @@ impl<R: Read + Seek> DcdReader<R> {
             _ => raw,
         };
         let step = i64::from(self.header.istart) + i as i64 * i64::from(self.header.nsavc);
-        let time =
-            (self.header.delta != 0.0).then(|| (step as f64 * self.header.delta * AKMA_PS) as f32);
+        let time = (self.header.delta != 0.0)
+            .then_some((step as f64 * self.header.delta * AKMA_PS) as f32);
         Ok(Frame {
             positions,
             sim_box,

@@ -205,12 +205,12 @@ pub(crate) fn decode(
         return Err(CodecError::BadHeader("precision not positive"));
     }
     let mut sizeint = [0u32; 3];
-    for k in 0..3 {
-        let s = i64::from(h.maxint[k]) - i64::from(h.minint[k]) + 1;
+    for ((size, lo), hi) in sizeint.iter_mut().zip(h.minint).zip(h.maxint) {
+        let s = i64::from(hi) - i64::from(lo) + 1;
         if s <= 0 || s > i64::from(u32::MAX) {
             return Err(CodecError::BadHeader("coordinate range"));
         }
-        sizeint[k] = s as u32;
+        *size = s as u32;
     }
     let large = (sizeint[0] | sizeint[1] | sizeint[2]) > 0xff_ffff;
     let bitsizeint = sizeint.map(size_of_int);
@@ -247,8 +247,8 @@ pub(crate) fn decode(
             bits.read_ints(bitsize, sizeint)
         };
         i += 1;
-        for k in 0..3 {
-            this[k] = this[k].wrapping_add(h.minint[k]);
+        for (c, lo) in this.iter_mut().zip(h.minint) {
+            *c = c.wrapping_add(lo);
         }
         let mut prev = this;
         let flag = bits.read(1);
