@@ -3,9 +3,13 @@
 //! Plain data, no graph and no I/O: readers live in `ferromol-io`, the module graph in `ferromol-core`.
 
 pub mod element;
+pub mod particles;
 pub mod residue;
 pub mod select;
 pub mod structure;
 mod subset;
+pub mod trajectory;
 
+pub use particles::*;
 pub use structure::*;
+pub use trajectory::*;

@@ -3,7 +3,12 @@
 //! Every reader takes bytes (already decompressed) plus the path for messages, and returns
 //! plain `ferromol-data` values or an [`IoError`] naming the file and the line or byte offset.
 
+pub mod dcd;
 pub mod error;
+pub mod gro;
+pub mod mmpld;
+pub mod trr;
+pub mod xtc;
 
 pub use error::{IoError, Location, Result};
 pub mod cif;
