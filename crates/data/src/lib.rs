@@ -6,3 +6,5 @@ pub mod element;
 pub mod structure;
 
 pub use structure::*;
+pub mod volume;
+pub use volume::*;
