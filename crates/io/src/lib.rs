@@ -6,3 +6,6 @@
 pub mod error;
 
 pub use error::{IoError, Location, Result};
+
+pub(crate) mod molcommon;
+pub mod xyz;
