@@ -8,4 +8,5 @@ pub mod error;
 pub use error::{IoError, Location, Result};
 
 pub(crate) mod molcommon;
+pub mod sdf;
 pub mod xyz;
