@@ -110,21 +110,16 @@ fn bad_number(path: &Path, line: u64, what: &str, t: &str) -> IoError {
     IoError::at_line(path, line, format!("bad {what}: {shown:?}"))
 }
 
-/// The `i`-th whitespace-separated field, or an error naming what was expected.
-pub(crate) fn field<'a>(
-    fields: &[&'a str],
-    i: usize,
-    path: &Path,
-    line: u64,
-    what: &str,
-) -> Result<&'a str> {
-    fields.get(i).copied().ok_or_else(|| {
-        IoError::at_line(
-            path,
-            line,
-            format!("missing {what} (field {} of {})", i + 1, fields.len()),
-        )
-    })
+/// The first `N` whitespace-separated fields of a line without allocating, plus how many there were
+/// (capped at `N`); missing fields are empty.
+pub(crate) fn fields<const N: usize>(line: &str) -> ([&str; N], usize) {
+    let mut out = [""; N];
+    let mut n = 0;
+    for (slot, t) in out.iter_mut().zip(line.split_ascii_whitespace()) {
+        *slot = t;
+        n += 1;
+    }
+    (out, n)
 }
 
 /// Element closest to a mass, if one is within `tol` amu.
