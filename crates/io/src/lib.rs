@@ -9,5 +9,6 @@ pub use error::{IoError, Location, Result};
 
 pub mod mol2;
 pub(crate) mod molcommon;
+pub mod psf;
 pub mod sdf;
 pub mod xyz;
