@@ -7,6 +7,7 @@ pub mod error;
 
 pub use error::{IoError, Location, Result};
 
+pub mod ccp4;
 pub mod mol2;
 pub(crate) mod molcommon;
 pub mod psf;
