@@ -8,6 +8,8 @@ pub mod error;
 pub use error::{IoError, Location, Result};
 
 pub mod ccp4;
+pub mod cube;
+pub mod dx;
 pub mod mol2;
 pub(crate) mod molcommon;
 pub mod psf;
