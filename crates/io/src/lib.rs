@@ -12,6 +12,7 @@ pub mod cube;
 pub mod dx;
 pub mod mol2;
 pub(crate) mod molcommon;
+pub mod prmtop;
 pub mod psf;
 pub mod sdf;
 pub mod xyz;
