@@ -10,6 +10,7 @@ pub use error::{IoError, Location, Result};
 pub mod ccp4;
 pub mod cube;
 pub mod dx;
+pub mod lammps;
 pub mod mol2;
 pub(crate) mod molcommon;
 pub mod prmtop;
