@@ -9,7 +9,9 @@ pub mod select;
 pub mod structure;
 mod subset;
 pub mod trajectory;
+pub mod volume;
 
 pub use particles::*;
 pub use structure::*;
 pub use trajectory::*;
+pub use volume::*;
