@@ -3,6 +3,7 @@
 //! Plain data, no graph and no I/O: readers live in `ferromol-io`, the module graph in `ferromol-core`.
 
 pub mod element;
+pub mod merge;
 pub mod particles;
 pub mod residue;
 pub mod select;

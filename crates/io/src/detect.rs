@@ -212,16 +212,28 @@ pub fn read_structure(path: &Path) -> Result<Structure> {
     structure_from_bytes(&bytes, format, path)
 }
 
-/// Parses decompressed bytes of a known format into a [`Structure`].
+/// Parses decompressed bytes of a known format into a [`Structure`]. Multi-record files
+/// (SDF, MOL2) give one model per record.
 pub fn structure_from_bytes(bytes: &[u8], format: Format, path: &Path) -> Result<Structure> {
-    match format {
-        Format::Pdb => crate::pdb::read(bytes, path),
-        Format::MmCif => crate::cif::read_mmcif(bytes, path),
-        other => Err(IoError::whole(
-            path,
-            format!("a {} file holds no structure ferromol can read yet", other.name()),
-        )),
-    }
+    use ferromol_data::merge::concat_models;
+    Ok(match format {
+        Format::Pdb => crate::pdb::read(bytes, path)?,
+        Format::MmCif => crate::cif::read_mmcif(bytes, path)?,
+        Format::Gro => crate::gro::read(bytes, path)?.structure,
+        Format::Xyz => crate::xyz::read(bytes, path)?.structure,
+        Format::Sdf => concat_models(crate::sdf::read(bytes, path)?.into_iter().map(|r| r.structure)),
+        Format::Mol2 => concat_models(crate::mol2::read(bytes, path)?.into_iter().map(|r| r.structure)),
+        Format::Psf => crate::psf::read(bytes, path)?.structure,
+        Format::Prmtop => crate::prmtop::read(bytes, path)?.structure,
+        Format::LammpsData => crate::lammps::read_data(bytes, path)?.topology.structure,
+        Format::Cube => crate::cube::read(bytes, path)?.structure,
+        other => {
+            return Err(IoError::whole(
+                path,
+                format!("a {} file holds no structure (it is a trajectory, a map or particle data)", other.name()),
+            ))
+        }
+    })
 }
 
 #[cfg(test)]

@@ -15,6 +15,7 @@ pub mod gro;
 pub mod lammps;
 pub mod mmpld;
 pub mod mol2;
+pub mod open;
 pub(crate) mod molcommon;
 pub mod pdb;
 pub mod prmtop;

@@ -34,3 +34,50 @@ impl DataCall for StructureCall {
 pub(crate) fn aabb_of(s: &Structure) -> Option<ferromol_core::Aabb> {
     s.bounds().map(|(min, max)| ferromol_core::Aabb { min, max })
 }
+
+/// A scalar volume on a grid (density maps, potentials).
+pub struct VolumeCall;
+
+impl CallType for VolumeCall {
+    const NAME: &'static str = "VolumeCall";
+    const DESCRIPTION: &'static str = "a scalar field on a grid with origin and voxel axes";
+    const INTENTS: &'static [&'static str] = DATA_INTENTS;
+}
+
+impl DataCall for VolumeCall {
+    type Data = ferromol_data::Volume;
+
+    fn summarize(v: &ferromol_data::Volume) -> serde_json::Value {
+        json!({
+            "dims": v.dims,
+            "origin": v.origin,
+            "axes": v.axes,
+            "min": v.stats.min,
+            "max": v.stats.max,
+            "mean": v.stats.mean,
+            "rms": v.stats.rms,
+        })
+    }
+}
+
+/// Particle lists of one frame (MegaMol's multi-list model).
+pub struct ParticleCall;
+
+impl CallType for ParticleCall {
+    const NAME: &'static str = "ParticleCall";
+    const DESCRIPTION: &'static str = "particle lists per frame: positions, radii, colours, ids";
+    const INTENTS: &'static [&'static str] = DATA_INTENTS;
+}
+
+impl DataCall for ParticleCall {
+    type Data = ferromol_data::ParticleFrame;
+
+    fn summarize(f: &ferromol_data::ParticleFrame) -> serde_json::Value {
+        json!({
+            "lists": f.lists.len(),
+            "particles": f.particle_count(),
+            "bbox": { "min": f.bbox.0, "max": f.bbox.1 },
+            "time": f.time,
+        })
+    }
+}

@@ -2,12 +2,19 @@
 //! [`ferromol_core::Module`], plus the call types that join them.
 
 pub mod calls;
+mod file_param;
+mod particle_loader;
 mod selection;
 mod structure_loader;
+mod trajectory_loader;
+mod volume_loader;
 
-pub use calls::StructureCall;
+pub use calls::{ParticleCall, StructureCall, VolumeCall};
+pub use particle_loader::ParticleLoader;
 pub use selection::AtomSelection;
-pub use structure_loader::StructureLoader;
+pub use structure_loader::{load_structure, BondMode, StructureLoader};
+pub use trajectory_loader::TrajectoryLoader;
+pub use volume_loader::VolumeLoader;
 
 use ferromol_core::Registry;
 
@@ -15,7 +22,12 @@ use ferromol_core::Registry;
 pub fn registry() -> Registry {
     let mut r = Registry::new();
     r.register_data_call::<StructureCall>();
+    r.register_data_call::<VolumeCall>();
+    r.register_data_call::<ParticleCall>();
     r.register_module::<StructureLoader>();
+    r.register_module::<TrajectoryLoader>();
+    r.register_module::<VolumeLoader>();
+    r.register_module::<ParticleLoader>();
     r.register_module::<AtomSelection>();
     r
 }

@@ -8,6 +8,7 @@ use ferromol_core::{
 use ferromol_data::Structure;
 use ferromol_io::detect::structure_from_bytes;
 use ferromol_io::Format;
+use crate::file_param::{required_path, stamp};
 use std::path::Path;
 
 /// Loads a structure file (PDB, mmCIF, …; gzip/bzip2 transparently).
@@ -63,33 +64,12 @@ impl StructureLoader {
     }
 
     fn data(&mut self, ctx: &Context, _r: FrameRequest) -> Result<Versioned<Structure>, ModuleError> {
-        let filename = ctx.param(&self.filename);
-        if filename.is_empty() {
-            return Err(ctx.error(format!("no file set: set `::{}::filename`", ctx.module_name())));
-        }
-        let path = Path::new(&filename);
-        // The file's size and modification time are part of the key, so edits on disk reload.
-        let stamp = std::fs::metadata(path).ok().map(|m| (m.len(), m.modified().ok()));
-        let key = key_of((ctx.changed_at(&self.filename), ctx.changed_at(&self.bonds), &filename, stamp));
-        let mode = ctx.param(&self.bonds);
+        let path = required_path(ctx, &self.filename, "filename")?;
+        let key = key_of((ctx.changed_at(&self.filename), ctx.changed_at(&self.bonds), stamp(&path)));
+        let mode = BondMode::parse(&ctx.param(&self.bonds));
         self.memo.get_or_try(key, 0, || {
             let started = std::time::Instant::now();
-            let bytes = ferromol_io::read_bytes(path).map_err(|e| ctx.error(e))?;
-            let format = ferromol_io::detect(&bytes, path).map_err(|e| ctx.error(e))?;
-            let mut s = structure_from_bytes(&bytes, format, path).map_err(|e| ctx.error(e))?;
-            let complete_topology = s.bonds_from_file && !records_are_partial(format);
-            match mode.as_str() {
-                "file" => {}
-                "none" => s.bonds.clear(),
-                "computed" => s.bonds = ferromol_compute::compute_bonds(&s),
-                _ if complete_topology => {}
-                _ => {
-                    let records = std::mem::take(&mut s.bonds);
-                    s.bonds = ferromol_compute::compute_bonds(&s);
-                    s.bonds.extend(records);
-                    s.normalize_bonds();
-                }
-            }
+            let (s, _) = load_structure(&path, mode).map_err(|e| ctx.error(e))?;
             tracing::info!(
                 file = %path.display(),
                 atoms = s.atom_count(),
@@ -100,4 +80,50 @@ impl StructureLoader {
             Ok(s)
         })
     }
+}
+
+/// Where a loaded structure's bonds come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BondMode {
+    /// A topology format's bonds; otherwise computed ones plus the file's explicit records.
+    Auto,
+    /// Only what the file records.
+    File,
+    /// Only computed bonds.
+    Computed,
+    /// No bonds.
+    None,
+}
+
+impl BondMode {
+    /// From the parameter's option name (unknown names mean `Auto`).
+    pub fn parse(name: &str) -> BondMode {
+        match name {
+            "file" => BondMode::File,
+            "computed" => BondMode::Computed,
+            "none" => BondMode::None,
+            _ => BondMode::Auto,
+        }
+    }
+}
+
+/// Reads a structure file of any supported format and settles its bonds.
+pub fn load_structure(path: &Path, mode: BondMode) -> ferromol_io::Result<(Structure, Format)> {
+    let bytes = ferromol_io::read_bytes(path)?;
+    let format = ferromol_io::detect(&bytes, path)?;
+    let mut s = structure_from_bytes(&bytes, format, path)?;
+    let complete_topology = s.bonds_from_file && !records_are_partial(format);
+    match mode {
+        BondMode::File => {}
+        BondMode::None => s.bonds.clear(),
+        BondMode::Computed => s.bonds = ferromol_compute::compute_bonds(&s),
+        BondMode::Auto if complete_topology => {}
+        BondMode::Auto => {
+            let records = std::mem::take(&mut s.bonds);
+            s.bonds = ferromol_compute::compute_bonds(&s);
+            s.bonds.extend(records);
+            s.normalize_bonds();
+        }
+    }
+    Ok((s, format))
 }
