@@ -1,12 +1,15 @@
 //! CIF formats: text CIF/mmCIF and BinaryCIF, sharing one category/column model.
 
 pub mod assembly;
+pub mod bcif;
 pub mod doc;
 pub mod lexer;
 pub mod mmcif;
+pub mod msgpack;
 pub(crate) mod num;
 pub mod write;
 
+pub use bcif::{parse_bcif, read_bcif};
 pub use doc::{Block, Category, Column, ColumnData, Document};
 pub use lexer::parse;
 pub use mmcif::{block_to_structure, read_mmcif};
