@@ -308,6 +308,14 @@ impl Structure {
 
     /// Marks the residues between each range's first and last residue (inclusive, same chain).
     pub fn apply_secondary(&mut self, ranges: &[SecondaryRange]) {
+        let (by_label, by_author): (Vec<_>, Vec<_>) =
+            ranges.iter().cloned().partition(|r| r.by_label);
+        self.apply_secondary_group(&by_label);
+        self.apply_secondary_group(&by_author);
+    }
+
+    /// [`Structure::apply_secondary`] for ranges that all name chains the same way.
+    fn apply_secondary_group(&mut self, ranges: &[SecondaryRange]) {
         if ranges.is_empty() {
             return;
         }

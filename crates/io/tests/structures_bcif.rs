@@ -87,3 +87,11 @@ fn robustness() {
     let _ = cif::read_bcif(b"", Path::new("x"));
     let _ = cif::read_bcif(&[0xdf, 0xff, 0xff, 0xff, 0xff], Path::new("x"));
 }
+
+#[test]
+fn auto_detect() {
+    let p = testdata("1gbt.bcif");
+    assert_eq!(cif::read(&bytes(&p), &p).unwrap().atom_count(), 1761);
+    let p = testdata("1GBT.cif");
+    assert_eq!(cif::read(&bytes(&p), &p).unwrap().atom_count(), 1761);
+}

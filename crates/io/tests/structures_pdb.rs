@@ -315,3 +315,22 @@ fn robustness() {
     let _ = pdb::read(b"ATOM", Path::new("x"));
     let _ = pdb::read(&[0xff; 100], Path::new("x"));
 }
+
+#[test]
+#[ignore = "timing print only: cargo test --release -- --ignored --nocapture"]
+fn timing() {
+    let p = shared("rho.pdb");
+    let data = bytes(&p);
+    for _ in 0..5 {
+        let t = std::time::Instant::now();
+        let s = pdb::read(&data, &p).unwrap();
+        println!("rho.pdb {} atoms: {:?}", s.atom_count(), t.elapsed());
+    }
+    let p = shared("mmcif_6zu5.cif");
+    let data = bytes(&p);
+    for _ in 0..3 {
+        let t = std::time::Instant::now();
+        let s = ferromol_io::cif::read_mmcif(&data, &p).unwrap();
+        println!("6zu5 {} atoms: {:?}", s.atom_count(), t.elapsed());
+    }
+}

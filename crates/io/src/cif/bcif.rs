@@ -11,7 +11,7 @@ use super::msgpack::{self, Value};
 use crate::{IoError, Result};
 
 /// Most values one column may decode to; more is treated as a hostile file.
-const MAX_VALUES: usize = 1 << 28;
+const MAX_VALUES: usize = 1 << 26;
 
 /// Reads a BinaryCIF file (its first block with atoms) into a [`Structure`].
 pub fn read_bcif(bytes: &[u8], path: &Path) -> Result<Structure> {
@@ -349,6 +349,7 @@ fn apply<'a>(cur: Arr<'a>, enc: &Value<'a>, path: &Path, at: u64) -> Result<Arr<
 
 /// Little-endian typed array: Int8=1, Int16=2, Int32=3, Uint8=4, Uint16=5, Uint32=6,
 /// Float32=32, Float64=33.
+#[allow(clippy::modulo_one)]
 fn byte_array(b: &[u8], ty: i64) -> Option<Arr<'_>> {
     macro_rules! conv {
         ($t:ty, $n:expr, $wrap:ident, $as:ty) => {{

@@ -142,6 +142,12 @@ fn split_tag(tag: &[u8]) -> (String, String) {
 
 /// Parses text CIF into blocks, categories and columns (values stay spans into `bytes`).
 pub fn parse<'a>(bytes: &'a [u8], path: &'a Path) -> Result<Document<'a>> {
+    if bytes.len() > u32::MAX as usize {
+        return Err(IoError::whole(
+            path,
+            "text CIF files over 4 GiB are not supported",
+        ));
+    }
     let mut lx = Lexer {
         b: bytes,
         i: 0,

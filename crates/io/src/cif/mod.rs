@@ -14,3 +14,11 @@ pub use doc::{Block, Category, Column, ColumnData, Document};
 pub use lexer::parse;
 pub use mmcif::{block_to_structure, read_mmcif};
 pub use write::write_mmcif;
+
+/// Reads mmCIF or BinaryCIF, told apart by the first byte (a MessagePack map starts BinaryCIF).
+pub fn read(bytes: &[u8], path: &std::path::Path) -> crate::Result<ferromol_data::Structure> {
+    match bytes.first() {
+        Some(0x80..=0x8f | 0xde | 0xdf) => read_bcif(bytes, path),
+        _ => read_mmcif(bytes, path),
+    }
+}
