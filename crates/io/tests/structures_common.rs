@@ -94,7 +94,12 @@ pub fn robustness(data: &[u8], read: impl Fn(&[u8]) -> bool) {
         rng ^= rng << 17;
         rng
     };
-    for _ in 0..120 {
+    // More rounds on demand: FERROMOL_FUZZ_ROUNDS=20000 cargo test --release robustness
+    let rounds: usize = std::env::var("FERROMOL_FUZZ_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(120);
+    for _ in 0..rounds {
         let mut d = data.to_vec();
         for _ in 0..1 + next() % 8 {
             if d.is_empty() {

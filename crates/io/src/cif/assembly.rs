@@ -42,7 +42,9 @@ fn parse_group(g: &str) -> Option<Vec<String>> {
         }
         if let Some((a, b)) = item.split_once('-') {
             if let (Ok(a), Ok(b)) = (a.parse::<i64>(), b.parse::<i64>()) {
-                if b < a || (b - a) as usize >= MAX_OPERATORS {
+                if b.checked_sub(a)
+                    .is_none_or(|d| !(0..MAX_OPERATORS as i64).contains(&d))
+                {
                     return None;
                 }
                 out.extend((a..=b).map(|k| k.to_string()));
@@ -212,5 +214,6 @@ mod tests {
         assert!(parse_oper_expression("(1-").is_none());
         assert!(parse_oper_expression("").is_none());
         assert!(parse_oper_expression("5-1").is_none());
+        assert!(parse_oper_expression("1-9000000000000000000").is_none());
     }
 }

@@ -240,7 +240,7 @@ fn apply<'a>(cur: Arr<'a>, enc: &Value<'a>, path: &Path, at: u64) -> Result<Arr<
             let mut out = Vec::with_capacity((size as usize).min(1 << 20));
             for pair in v.chunks_exact(2) {
                 let n = pair[1];
-                if n < 0 || out.len() as i64 + n > size {
+                if n < 0 || n > size - out.len() as i64 {
                     return Err(err("RunLength expands past its srcSize".into()));
                 }
                 out.extend(std::iter::repeat_n(pair[0], n as usize));
