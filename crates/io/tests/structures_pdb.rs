@@ -334,3 +334,32 @@ fn timing() {
         println!("6zu5 {} atoms: {:?}", s.atom_count(), t.elapsed());
     }
 }
+
+#[test]
+fn hybrid36_round_trip() {
+    use ferromol_data::{NewAtom, StructureBuilder};
+    let mut b = StructureBuilder::new();
+    b.begin_chain("A", "A", "", None);
+    for i in 0..100_050i64 {
+        if i % 3 == 0 {
+            b.begin_residue("HOH", (i / 3) as i32, ' ', true);
+        }
+        b.add_atom(NewAtom {
+            name: if i % 3 == 0 { "OW" } else { "HW" },
+            element: if i % 3 == 0 { Element::O } else { Element::H },
+            position: [(i % 100) as f32, (i / 100 % 100) as f32, 0.5],
+            alt_loc: ' ',
+            occupancy: 1.0,
+            b_factor: 0.0,
+            formal_charge: 0,
+            serial: i + 1,
+        });
+    }
+    let a = b.finish();
+    let text = pdb::write(&a);
+    assert!(text.contains("HETATMA0000"), "hybrid-36 serial expected");
+    let r = parse(&text);
+    assert_same(&a, &r);
+    assert_eq!(r.atoms.serial[100_049], 100_050);
+    assert_eq!(r.residues.seq_id.last(), Some(&33_349));
+}
