@@ -363,3 +363,19 @@ fn hybrid36_round_trip() {
     assert_eq!(r.atoms.serial[100_049], 100_050);
     assert_eq!(r.residues.seq_id.last(), Some(&33_349));
 }
+
+#[test]
+fn element_guesses() {
+    use ferromol_io::pdb::guess_element;
+    let el = |s: &str| Element::from_symbol(s).unwrap();
+    assert_eq!(guess_element(b" CA ", "ALA", false), Element::C);
+    assert_eq!(guess_element(b"CA  ", "CA", true), el("Ca"));
+    assert_eq!(guess_element(b"CA  ", "CA", false), Element::C);
+    assert_eq!(guess_element(b"SOD ", "SOD", false), el("Na"));
+    assert_eq!(guess_element(b"CLA ", "CLA", false), el("Cl"));
+    assert_eq!(guess_element(b"HG21", "THR", false), Element::H);
+    assert_eq!(guess_element(b"1HB ", "ALA", false), Element::H);
+    assert_eq!(guess_element(b"CL1 ", "LIG", true), el("Cl"));
+    assert_eq!(guess_element(b" OW ", "SOL", true), Element::O);
+    assert_eq!(guess_element(b"    ", "X", true), Element::UNKNOWN);
+}

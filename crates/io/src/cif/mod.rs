@@ -13,7 +13,7 @@ pub use bcif::{parse_bcif, read_bcif};
 pub use doc::{Block, Category, Column, ColumnData, Document};
 pub use lexer::parse;
 pub use mmcif::{block_to_structure, read_mmcif};
-pub use write::write_mmcif;
+pub use write::{write_mmcif, write_mmcif_to};
 
 /// Reads mmCIF or BinaryCIF, told apart by the first byte (a MessagePack map starts BinaryCIF).
 pub fn read(bytes: &[u8], path: &std::path::Path) -> crate::Result<ferromol_data::Structure> {

@@ -93,6 +93,11 @@ pub fn write_mmcif(s: &Structure) -> String {
     o
 }
 
+/// Writes `s` as an mmCIF data block into `w`.
+pub fn write_mmcif_to(s: &Structure, w: &mut impl std::io::Write) -> std::io::Result<()> {
+    w.write_all(write_mmcif(s).as_bytes())
+}
+
 /// Label asym ids made unique within each model, as mmCIF requires.
 fn unique_labels(s: &Structure) -> Vec<String> {
     let mut out = Vec::with_capacity(s.chain_count());
@@ -357,5 +362,25 @@ fn write_assemblies(o: &mut String, s: &Structure) {
             }
         }
         o.push('\n');
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoting() {
+        assert_eq!(quote("CA"), "CA");
+        assert_eq!(quote("O5'"), "O5'");
+        assert_eq!(quote(""), ".");
+        assert_eq!(quote("."), "'.'");
+        assert_eq!(quote("a b"), "'a b'");
+        assert_eq!(quote("it's here"), "'it's here'");
+        assert_eq!(quote("it' s"), "\"it' s\"");
+        assert_eq!(quote("_x"), "'_x'");
+        assert_eq!(quote("data_x"), "'data_x'");
+        assert!(quote("a' \" b").starts_with("\n;"));
+        assert!(quote("two\nlines").starts_with("\n;"));
     }
 }

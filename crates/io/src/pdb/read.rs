@@ -354,9 +354,26 @@ pub fn guess_element(raw: &[u8], res_name: &str, hetero: bool) -> Element {
     if letters.is_empty() {
         return Element::UNKNOWN;
     }
-    if hetero && name.eq_ignore_ascii_case(res_name.as_bytes()) {
-        if let Some(e) = element_from_symbol(name) {
+    if name.eq_ignore_ascii_case(res_name.as_bytes()) {
+        // CHARMM/AMBER ion names, written as ATOM records too.
+        let ion = match name {
+            b"SOD" | b"NA+" => Some("Na"),
+            b"POT" | b"K+" => Some("K"),
+            b"CLA" | b"CL-" => Some("Cl"),
+            b"CAL" => Some("Ca"),
+            b"CES" => Some("Cs"),
+            b"LIT" => Some("Li"),
+            b"ZN2" => Some("Zn"),
+            b"MG2" => Some("Mg"),
+            _ => None,
+        };
+        if let Some(e) = ion.and_then(Element::from_symbol) {
             return e;
+        }
+        if hetero {
+            if let Some(e) = element_from_symbol(name) {
+                return e;
+            }
         }
     }
     let left_aligned = raw.first().is_some_and(|c| c.is_ascii_alphabetic());
