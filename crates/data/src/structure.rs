@@ -143,6 +143,10 @@ pub struct Residues {
 }
 
 /// Per-chain columns.
+///
+/// A chain is a contiguous run of residues in file order: PDB readers start one at each TER,
+/// chain id or segment id change, mmCIF readers at each `label_asym_id` change. Several chains
+/// may share an author id (a protein and its ligands); see [`Structure::author_chain_names`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Chains {
     /// Label asym id (mmCIF `label_asym_id`; PDB chain id otherwise).
