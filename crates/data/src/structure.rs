@@ -283,6 +283,17 @@ impl Structure {
         out
     }
 
+    /// Atom index range of chain `c` (empty when out of range).
+    pub fn chain_atoms(&self, c: usize) -> Range<u32> {
+        match self.chains.residues.get(c) {
+            Some(r) if !r.is_empty() => {
+                self.residues.atoms[r.start as usize].start
+                    ..self.residues.atoms[r.end as usize - 1].end
+            }
+            _ => 0..0,
+        }
+    }
+
     /// Chain index of atom `i`.
     pub fn atom_chain(&self, i: usize) -> u32 {
         self.residues.chain[self.atoms.residue[i] as usize]
@@ -527,5 +538,108 @@ impl StructureBuilder {
     /// The finished structure.
     pub fn finish(self) -> Structure {
         self.s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn atom(name: &str) -> NewAtom<'_> {
+        NewAtom {
+            name,
+            element: Element(6),
+            position: [0.0; 3],
+            alt_loc: ' ',
+            occupancy: 1.0,
+            b_factor: 0.0,
+            formal_charge: 0,
+            serial: 0,
+        }
+    }
+
+    #[test]
+    fn builder_keeps_ranges() {
+        let mut b = StructureBuilder::new();
+        b.add_atom(atom("X")); // implicit model, chain and residue
+        b.begin_chain("B", "B", "", None);
+        b.begin_residue("ALA", 1, ' ', false);
+        b.add_atom(atom("N"));
+        b.add_atom(atom("CA"));
+        b.begin_model(2);
+        b.begin_residue("GLY", 2, 'A', false);
+        b.add_atom(atom("N"));
+        let s = b.finish();
+        assert_eq!(
+            (
+                s.atom_count(),
+                s.residue_count(),
+                s.chain_count(),
+                s.model_count()
+            ),
+            (4, 3, 3, 2)
+        );
+        assert_eq!(s.model_atoms(0), 0..3);
+        assert_eq!(s.model_atoms(1), 3..4);
+        assert_eq!(s.chain_atoms(1), 1..3);
+        assert_eq!(s.model_residues(1), 2..3);
+        assert_eq!(s.chains.model, vec![0, 0, 1]);
+        assert_eq!(s.atom_chain(3), 2);
+        assert_eq!(s.author_chain_names(0), vec!["", "B"]);
+    }
+
+    #[test]
+    fn bonds_and_secondary() {
+        let mut b = StructureBuilder::new();
+        b.begin_chain("A", "P", "", None);
+        for k in 1..=4 {
+            b.begin_residue("ALA", k, ' ', false);
+            b.add_atom(atom("CA"));
+        }
+        let mut s = b.finish();
+        s.bonds = vec![
+            Bond {
+                a: 1,
+                b: 0,
+                order: BondOrder::Unknown,
+            },
+            Bond {
+                a: 0,
+                b: 1,
+                order: BondOrder::Single,
+            },
+            Bond {
+                a: 2,
+                b: 2,
+                order: BondOrder::Unknown,
+            },
+        ];
+        s.normalize_bonds();
+        assert_eq!(
+            s.bonds,
+            vec![Bond {
+                a: 0,
+                b: 1,
+                order: BondOrder::Single
+            }]
+        );
+        s.apply_secondary(&[
+            SecondaryRange {
+                chain: "P".into(),
+                by_label: false,
+                begin: (2, ' '),
+                end: (3, ' '),
+                kind: SecondaryStructure::Helix,
+            },
+            SecondaryRange {
+                chain: "A".into(),
+                by_label: true,
+                begin: (4, ' '),
+                end: (4, ' '),
+                kind: SecondaryStructure::Strand,
+            },
+        ]);
+        use SecondaryStructure::*;
+        assert_eq!(s.residues.secondary, vec![Coil, Helix, Helix, Strand]);
     }
 }

@@ -330,6 +330,13 @@ fn timing() {
     let data = bytes(&p);
     for _ in 0..3 {
         let t = std::time::Instant::now();
+        let d = ferromol_io::cif::parse(&data, &p).unwrap();
+        println!(
+            "6zu5 tokenized: {:?} ({} blocks)",
+            t.elapsed(),
+            d.blocks.len()
+        );
+        let t = std::time::Instant::now();
         let s = ferromol_io::cif::read_mmcif(&data, &p).unwrap();
         println!("6zu5 {} atoms: {:?}", s.atom_count(), t.elapsed());
     }
