@@ -315,3 +315,74 @@ fn robustness() {
     let _ = pdb::read(b"ATOM", Path::new("x"));
     let _ = pdb::read(&[0xff; 100], Path::new("x"));
 }
+
+#[test]
+#[ignore = "timing print only: cargo test --release -- --ignored --nocapture"]
+fn timing() {
+    let p = shared("rho.pdb");
+    let data = bytes(&p);
+    for _ in 0..5 {
+        let t = std::time::Instant::now();
+        let s = pdb::read(&data, &p).unwrap();
+        println!("rho.pdb {} atoms: {:?}", s.atom_count(), t.elapsed());
+    }
+    let p = shared("mmcif_6zu5.cif");
+    let data = bytes(&p);
+    for _ in 0..3 {
+        let t = std::time::Instant::now();
+        let d = ferromol_io::cif::parse(&data, &p).unwrap();
+        println!(
+            "6zu5 tokenized: {:?} ({} blocks)",
+            t.elapsed(),
+            d.blocks.len()
+        );
+        let t = std::time::Instant::now();
+        let s = ferromol_io::cif::read_mmcif(&data, &p).unwrap();
+        println!("6zu5 {} atoms: {:?}", s.atom_count(), t.elapsed());
+    }
+}
+
+#[test]
+fn hybrid36_round_trip() {
+    use ferromol_data::{NewAtom, StructureBuilder};
+    let mut b = StructureBuilder::new();
+    b.begin_chain("A", "A", "", None);
+    for i in 0..100_050i64 {
+        if i % 3 == 0 {
+            b.begin_residue("HOH", (i / 3) as i32, ' ', true);
+        }
+        b.add_atom(NewAtom {
+            name: if i % 3 == 0 { "OW" } else { "HW" },
+            element: if i % 3 == 0 { Element::O } else { Element::H },
+            position: [(i % 100) as f32, (i / 100 % 100) as f32, 0.5],
+            alt_loc: ' ',
+            occupancy: 1.0,
+            b_factor: 0.0,
+            formal_charge: 0,
+            serial: i + 1,
+        });
+    }
+    let a = b.finish();
+    let text = pdb::write(&a);
+    assert!(text.contains("HETATMA0000"), "hybrid-36 serial expected");
+    let r = parse(&text);
+    assert_same(&a, &r);
+    assert_eq!(r.atoms.serial[100_049], 100_050);
+    assert_eq!(r.residues.seq_id.last(), Some(&33_349));
+}
+
+#[test]
+fn element_guesses() {
+    use ferromol_io::pdb::guess_element;
+    let el = |s: &str| Element::from_symbol(s).unwrap();
+    assert_eq!(guess_element(b" CA ", "ALA", false), Element::C);
+    assert_eq!(guess_element(b"CA  ", "CA", true), el("Ca"));
+    assert_eq!(guess_element(b"CA  ", "CA", false), Element::C);
+    assert_eq!(guess_element(b"SOD ", "SOD", false), el("Na"));
+    assert_eq!(guess_element(b"CLA ", "CLA", false), el("Cl"));
+    assert_eq!(guess_element(b"HG21", "THR", false), Element::H);
+    assert_eq!(guess_element(b"1HB ", "ALA", false), Element::H);
+    assert_eq!(guess_element(b"CL1 ", "LIG", true), el("Cl"));
+    assert_eq!(guess_element(b" OW ", "SOL", true), Element::O);
+    assert_eq!(guess_element(b"    ", "X", true), Element::UNKNOWN);
+}
