@@ -219,6 +219,7 @@ pub fn structure_from_bytes(bytes: &[u8], format: Format, path: &Path) -> Result
     Ok(match format {
         Format::Pdb => crate::pdb::read(bytes, path)?,
         Format::MmCif => crate::cif::read_mmcif(bytes, path)?,
+        Format::BinaryCif => crate::cif::read_bcif(bytes, path)?,
         Format::Gro => crate::gro::read(bytes, path)?.structure,
         Format::Xyz => crate::xyz::read(bytes, path)?.structure,
         Format::Sdf => concat_models(crate::sdf::read(bytes, path)?.into_iter().map(|r| r.structure)),
