@@ -48,7 +48,15 @@ fn init_logging(verbose: u8, quiet: bool) {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // Usage errors are the user's to fix: exit 1 (clap's own default would be 2, our "bug" code).
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 1 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
     init_logging(cli.verbose, cli.quiet);
     std::panic::set_hook(Box::new(|info| {
         eprintln!("ferromol: internal error: {info}");
