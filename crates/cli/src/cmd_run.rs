@@ -44,7 +44,8 @@ pub fn run(args: RunArgs) -> CmdResult {
         }
     }
     if let Some(out) = &args.save_project {
-        std::fs::write(out, host.project_text()).with_context(|| format!("writing {}", out.display()))?;
+        std::fs::write(out, host.project_text())
+            .with_context(|| format!("writing {}", out.display()))?;
     }
     Ok(())
 }

@@ -1,5 +1,7 @@
 //! `ferromol`: the command-line frontend. Every subcommand is a thin shell over the libraries.
 
+mod cmd_convert;
+mod cmd_info;
 mod cmd_modules;
 mod cmd_run;
 mod failure;
@@ -28,6 +30,10 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// List every module and call type with slots and parameters.
     Modules(cmd_modules::ModulesArgs),
+    /// Describe a file: format, atoms, residues, chains, models, frames, bonds, box, bounds.
+    Info(cmd_info::InfoArgs),
+    /// Convert between formats, optionally keeping a selection and a range of frames.
+    Convert(cmd_convert::ConvertArgs),
 }
 
 fn init_logging(verbose: u8, quiet: bool) {
@@ -65,6 +71,8 @@ fn main() -> ExitCode {
     let outcome = std::panic::catch_unwind(|| match cli.command {
         Command::Run(args) => cmd_run::run(args),
         Command::Modules(args) => cmd_modules::run(args),
+        Command::Info(args) => cmd_info::run(args),
+        Command::Convert(args) => cmd_convert::run(args),
     });
     match outcome {
         Ok(Ok(())) => ExitCode::SUCCESS,

@@ -29,7 +29,8 @@ pub fn append_models(base: &mut Structure, other: &Structure) {
     r.insertion_code.extend_from_slice(&or.insertion_code);
     r.hetero.extend_from_slice(&or.hetero);
     r.secondary.extend_from_slice(&or.secondary);
-    r.atoms.extend(or.atoms.iter().map(|x| x.start + atom0..x.end + atom0));
+    r.atoms
+        .extend(or.atoms.iter().map(|x| x.start + atom0..x.end + atom0));
     r.chain.extend(or.chain.iter().map(|c| c + chain0));
     let c = &mut base.chains;
     let oc = &other.chains;
@@ -37,7 +38,8 @@ pub fn append_models(base: &mut Structure, other: &Structure) {
     c.author.extend(oc.author.iter().cloned());
     c.entity.extend_from_slice(&oc.entity);
     c.segment.extend(oc.segment.iter().cloned());
-    c.residues.extend(oc.residues.iter().map(|x| x.start + res0..x.end + res0));
+    c.residues
+        .extend(oc.residues.iter().map(|x| x.start + res0..x.end + res0));
     c.model.extend(oc.model.iter().map(|m| m + model0));
     let m = &mut base.models;
     for (i, range) in other.models.chains.iter().enumerate() {

@@ -113,8 +113,16 @@ fn first_lines(bytes: &[u8], n: usize) -> Vec<&[u8]> {
 
 /// The format of (decompressed) content, where its first bytes tell.
 pub fn format_from_content(bytes: &[u8]) -> Option<Format> {
-    let be_i32 = |o: usize| bytes.get(o..o + 4).map(|b| i32::from_be_bytes([b[0], b[1], b[2], b[3]]));
-    let le_i32 = |o: usize| bytes.get(o..o + 4).map(|b| i32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+    let be_i32 = |o: usize| {
+        bytes
+            .get(o..o + 4)
+            .map(|b| i32::from_be_bytes([b[0], b[1], b[2], b[3]]))
+    };
+    let le_i32 = |o: usize| {
+        bytes
+            .get(o..o + 4)
+            .map(|b| i32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    };
     if bytes.starts_with(b"MMPLD\0") {
         return Some(Format::Mmpld);
     }
@@ -133,15 +141,19 @@ pub fn format_from_content(bytes: &[u8]) -> Option<Format> {
     // A MessagePack map whose keys include BinaryCIF's.
     if matches!(bytes.first(), Some(0x80..=0x8f | 0xde | 0xdf)) {
         let head = &bytes[..bytes.len().min(256)];
-        if memchr::memmem::find(head, b"dataBlocks").is_some() || memchr::memmem::find(head, b"encoder").is_some() {
+        if memchr::memmem::find(head, b"dataBlocks").is_some()
+            || memchr::memmem::find(head, b"encoder").is_some()
+        {
             return Some(Format::BinaryCif);
         }
     }
-    let text = std::str::from_utf8(&bytes[..bytes.len().min(4096)]).ok().or_else(|| {
-        // A 4 KiB cut may split a UTF-8 sequence; judge the valid prefix.
-        let cut = &bytes[..bytes.len().min(4096)];
-        std::str::from_utf8(&cut[..std::str::from_utf8(cut).err()?.valid_up_to()]).ok()
-    })?;
+    let text = std::str::from_utf8(&bytes[..bytes.len().min(4096)])
+        .ok()
+        .or_else(|| {
+            // A 4 KiB cut may split a UTF-8 sequence; judge the valid prefix.
+            let cut = &bytes[..bytes.len().min(4096)];
+            std::str::from_utf8(&cut[..std::str::from_utf8(cut).err()?.valid_up_to()]).ok()
+        })?;
     if text.contains("@<TRIPOS>") {
         return Some(Format::Mol2);
     }
@@ -162,14 +174,21 @@ pub fn format_from_content(bytes: &[u8]) -> Option<Format> {
         return Some(Format::Dx);
     }
     let lines = first_lines(bytes, 5);
-    if lines.get(3).is_some_and(|l| l.windows(5).any(|w| w == b"V2000" || w == b"V3000")) {
+    if lines
+        .get(3)
+        .is_some_and(|l| l.windows(5).any(|w| w == b"V2000" || w == b"V3000"))
+    {
         return Some(Format::Sdf);
     }
     const PDB_RECORDS: &[&[u8]] = &[
-        b"HEADER", b"ATOM  ", b"HETATM", b"REMARK", b"CRYST1", b"MODEL ", b"TITLE ", b"COMPND", b"EXPDTA",
-        b"SEQRES", b"AUTHOR", b"SOURCE", b"KEYWDS",
+        b"HEADER", b"ATOM  ", b"HETATM", b"REMARK", b"CRYST1", b"MODEL ", b"TITLE ", b"COMPND",
+        b"EXPDTA", b"SEQRES", b"AUTHOR", b"SOURCE", b"KEYWDS",
     ];
-    if lines.iter().take(3).any(|l| PDB_RECORDS.iter().any(|r| l.starts_with(r))) {
+    if lines
+        .iter()
+        .take(3)
+        .any(|l| PDB_RECORDS.iter().any(|r| l.starts_with(r)))
+    {
         return Some(Format::Pdb);
     }
     let is_count = |l: &&[u8]| {
@@ -222,16 +241,28 @@ pub fn structure_from_bytes(bytes: &[u8], format: Format, path: &Path) -> Result
         Format::BinaryCif => crate::cif::read_bcif(bytes, path)?,
         Format::Gro => crate::gro::read(bytes, path)?.structure,
         Format::Xyz => crate::xyz::read(bytes, path)?.structure,
-        Format::Sdf => concat_models(crate::sdf::read(bytes, path)?.into_iter().map(|r| r.structure)),
-        Format::Mol2 => concat_models(crate::mol2::read(bytes, path)?.into_iter().map(|r| r.structure)),
+        Format::Sdf => concat_models(
+            crate::sdf::read(bytes, path)?
+                .into_iter()
+                .map(|r| r.structure),
+        ),
+        Format::Mol2 => concat_models(
+            crate::mol2::read(bytes, path)?
+                .into_iter()
+                .map(|r| r.structure),
+        ),
         Format::Psf => crate::psf::read(bytes, path)?.structure,
         Format::Prmtop => crate::prmtop::read(bytes, path)?.structure,
         Format::LammpsData => crate::lammps::read_data(bytes, path)?.topology.structure,
+        Format::LammpsDump => crate::lammps::read_dump(bytes, path)?.structure,
         Format::Cube => crate::cube::read(bytes, path)?.structure,
         other => {
             return Err(IoError::whole(
                 path,
-                format!("a {} file holds no structure (it is a trajectory, a map or particle data)", other.name()),
+                format!(
+                    "a {} file holds no structure (it is a trajectory, a map or particle data)",
+                    other.name()
+                ),
             ))
         }
     })
@@ -243,16 +274,37 @@ mod tests {
 
     #[test]
     fn names_and_magic() {
-        assert_eq!(format_from_name(Path::new("x/1ABC.cif.gz")), Some(Format::MmCif));
+        assert_eq!(
+            format_from_name(Path::new("x/1ABC.cif.gz")),
+            Some(Format::MmCif)
+        );
         assert_eq!(format_from_name(Path::new("traj.XTC")), Some(Format::Xtc));
-        assert_eq!(format_from_content(&1995i32.to_be_bytes()), Some(Format::Xtc));
+        assert_eq!(
+            format_from_content(&1995i32.to_be_bytes()),
+            Some(Format::Xtc)
+        );
         assert_eq!(format_from_content(b"MMPLD\0\x67\x00"), Some(Format::Mmpld));
-        assert_eq!(format_from_content(b"data_1ABC\n_entry.id 1ABC\n"), Some(Format::MmCif));
-        assert_eq!(format_from_content(b"HEADER    HYDROLASE\nATOM      1  N   ALA A   1\n"), Some(Format::Pdb));
-        assert_eq!(format_from_content(b"3\nwater\nO 0 0 0\n"), Some(Format::Xyz));
+        assert_eq!(
+            format_from_content(b"data_1ABC\n_entry.id 1ABC\n"),
+            Some(Format::MmCif)
+        );
+        assert_eq!(
+            format_from_content(b"HEADER    HYDROLASE\nATOM      1  N   ALA A   1\n"),
+            Some(Format::Pdb)
+        );
+        assert_eq!(
+            format_from_content(b"3\nwater\nO 0 0 0\n"),
+            Some(Format::Xyz)
+        );
         assert_eq!(format_from_content(b"\x00\x01binary"), None);
         // A PDB file named .cif is still read as PDB: content wins.
-        assert_eq!(detect(b"ATOM      1  N   ALA A   1\n", Path::new("x.cif")).unwrap(), Format::Pdb);
-        assert!(detect(b"hello", Path::new("x.unknown")).unwrap_err().to_string().contains("x.unknown"));
+        assert_eq!(
+            detect(b"ATOM      1  N   ALA A   1\n", Path::new("x.cif")).unwrap(),
+            Format::Pdb
+        );
+        assert!(detect(b"hello", Path::new("x.unknown"))
+            .unwrap_err()
+            .to_string()
+            .contains("x.unknown"));
     }
 }

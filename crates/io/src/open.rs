@@ -34,7 +34,10 @@ impl TrajectorySource for InMemory {
 
     fn read_frame(&mut self, i: usize) -> Result<Frame> {
         self.frames.get(i).cloned().ok_or_else(|| {
-            IoError::whole(&self.path, format!("frame {i} out of range ({} frames)", self.frames.len()))
+            IoError::whole(
+                &self.path,
+                format!("frame {i} out of range ({} frames)", self.frames.len()),
+            )
         })
     }
 }
@@ -148,7 +151,10 @@ pub fn read_volume(path: &Path) -> Result<Volume> {
             .into_iter()
             .next()
             .ok_or_else(|| IoError::whole(path, "the cube file holds no volume")),
-        other => Err(IoError::whole(path, format!("a {} file holds no volume", other.name()))),
+        other => Err(IoError::whole(
+            path,
+            format!("a {} file holds no volume", other.name()),
+        )),
     }
 }
 

@@ -9,7 +9,8 @@ pub struct StructureCall;
 
 impl CallType for StructureCall {
     const NAME: &'static str = "StructureCall";
-    const DESCRIPTION: &'static str = "a molecular structure: atoms, residues, chains, models, bonds";
+    const DESCRIPTION: &'static str =
+        "a molecular structure: atoms, residues, chains, models, bonds";
     const INTENTS: &'static [&'static str] = DATA_INTENTS;
 }
 
@@ -32,7 +33,8 @@ impl DataCall for StructureCall {
 
 /// The bounds of a structure as an extent's box.
 pub(crate) fn aabb_of(s: &Structure) -> Option<ferromol_core::Aabb> {
-    s.bounds().map(|(min, max)| ferromol_core::Aabb { min, max })
+    s.bounds()
+        .map(|(min, max)| ferromol_core::Aabb { min, max })
 }
 
 /// A scalar volume on a grid (density maps, potentials).

@@ -3,8 +3,8 @@
 use crate::calls::ParticleCall;
 use crate::file_param::{required_path, stamp};
 use ferromol_core::{
-    key_of, Aabb, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError, ModuleType, Param,
-    PathExistence, PathKind, Versioned,
+    key_of, Aabb, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError,
+    ModuleType, Param, PathExistence, PathKind, Versioned,
 };
 use ferromol_data::ParticleFrame;
 use ferromol_io::mmpld::MmpldReader;
@@ -21,10 +21,16 @@ impl Module for ParticleLoader {}
 
 impl ModuleType for ParticleLoader {
     const NAME: &'static str = "ParticleLoader";
-    const DESCRIPTION: &'static str = "reads MegaMol particle list data (MMPLD 1.0–1.3) frame by frame";
+    const DESCRIPTION: &'static str =
+        "reads MegaMol particle list data (MMPLD 1.0–1.3) frame by frame";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        b.data_callee::<ParticleCall>("output", "the particle lists of a frame", Self::extent, Self::data);
+        b.data_callee::<ParticleCall>(
+            "output",
+            "the particle lists of a frame",
+            Self::extent,
+            Self::data,
+        );
         ParticleLoader {
             filename: b.file_path(
                 "filename",
@@ -63,7 +69,11 @@ impl ParticleLoader {
         })
     }
 
-    fn data(&mut self, ctx: &Context, r: FrameRequest) -> Result<Versioned<ParticleFrame>, ModuleError> {
+    fn data(
+        &mut self,
+        ctx: &Context,
+        r: FrameRequest,
+    ) -> Result<Versioned<ParticleFrame>, ModuleError> {
         let key = self.open(ctx)?;
         let reader = &mut self.reader.as_mut().expect("opened above").1;
         let count = reader.frame_count() as u32;

@@ -2,8 +2,8 @@
 
 use crate::calls::{aabb_of, StructureCall};
 use ferromol_core::{
-    key_of, CallerSlot, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError, ModuleType, Param,
-    Versioned,
+    key_of, CallerSlot, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError,
+    ModuleType, Param, Versioned,
 };
 use ferromol_data::select::Selection;
 use ferromol_data::Structure;
@@ -19,7 +19,8 @@ impl Module for AtomSelection {}
 
 impl ModuleType for AtomSelection {
     const NAME: &'static str = "AtomSelection";
-    const DESCRIPTION: &'static str = "keeps the atoms an atom selection picks (VMD/MDAnalysis syntax)";
+    const DESCRIPTION: &'static str =
+        "keeps the atoms an atom selection picks (VMD/MDAnalysis syntax)";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
         let input = b.caller::<StructureCall>("input", "the structure to filter");
@@ -46,7 +47,11 @@ impl AtomSelection {
         })
     }
 
-    fn data(&mut self, ctx: &Context, r: FrameRequest) -> Result<Versioned<Structure>, ModuleError> {
+    fn data(
+        &mut self,
+        ctx: &Context,
+        r: FrameRequest,
+    ) -> Result<Versioned<Structure>, ModuleError> {
         let up = ctx.data(&self.input, r.frame)?;
         let text = ctx.param(&self.selection);
         let key = key_of((up.version, ctx.changed_at(&self.selection)));

@@ -1,14 +1,14 @@
 //! `StructureLoader`: reads any supported structure file, computing bonds when the file has none.
 
 use crate::calls::{aabb_of, StructureCall};
+use crate::file_param::{required_path, stamp};
 use ferromol_core::{
-    key_of, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError, ModuleType, Param, PathExistence,
-    PathKind, Versioned,
+    key_of, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError, ModuleType,
+    Param, PathExistence, PathKind, Versioned,
 };
 use ferromol_data::Structure;
 use ferromol_io::detect::structure_from_bytes;
 use ferromol_io::Format;
-use crate::file_param::{required_path, stamp};
 use std::path::Path;
 
 /// Loads a structure file (PDB, mmCIF, …; gzip/bzip2 transparently).
@@ -23,14 +23,18 @@ const BOND_MODES: &[&str] = &["auto", "file", "computed", "none"];
 /// Formats whose bond records are only the exceptions (CONECT, struct_conn): the implicit
 /// polymer and template bonds must be computed and the records added to them.
 fn records_are_partial(format: Format) -> bool {
-    matches!(format, Format::Pdb | Format::MmCif | Format::BinaryCif | Format::Gro | Format::Xyz)
+    matches!(
+        format,
+        Format::Pdb | Format::MmCif | Format::BinaryCif | Format::Gro | Format::Xyz
+    )
 }
 
 impl Module for StructureLoader {}
 
 impl ModuleType for StructureLoader {
     const NAME: &'static str = "StructureLoader";
-    const DESCRIPTION: &'static str = "reads a structure file (PDB, mmCIF, BinaryCIF, …; gzip and bzip2 too)";
+    const DESCRIPTION: &'static str =
+        "reads a structure file (PDB, mmCIF, BinaryCIF, …; gzip and bzip2 too)";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
         b.data_callee::<StructureCall>("output", "the structure", Self::extent, Self::data);
@@ -63,9 +67,17 @@ impl StructureLoader {
         })
     }
 
-    fn data(&mut self, ctx: &Context, _r: FrameRequest) -> Result<Versioned<Structure>, ModuleError> {
+    fn data(
+        &mut self,
+        ctx: &Context,
+        _r: FrameRequest,
+    ) -> Result<Versioned<Structure>, ModuleError> {
         let path = required_path(ctx, &self.filename, "filename")?;
-        let key = key_of((ctx.changed_at(&self.filename), ctx.changed_at(&self.bonds), stamp(&path)));
+        let key = key_of((
+            ctx.changed_at(&self.filename),
+            ctx.changed_at(&self.bonds),
+            stamp(&path),
+        ));
         let mode = BondMode::parse(&ctx.param(&self.bonds));
         self.memo.get_or_try(key, 0, || {
             let started = std::time::Instant::now();

@@ -4,8 +4,8 @@ use crate::calls::{aabb_of, StructureCall};
 use crate::file_param::{required_path, stamp};
 use crate::structure_loader::{load_structure, BondMode};
 use ferromol_core::{
-    key_of, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError, ModuleType, Param, PathExistence,
-    PathKind, Versioned,
+    key_of, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError, ModuleType,
+    Param, PathExistence, PathKind, Versioned,
 };
 use ferromol_data::{Structure, UnitCell};
 use ferromol_io::open::{open_trajectory, DynTrajectory};
@@ -30,7 +30,12 @@ impl ModuleType for TrajectoryLoader {
     const DESCRIPTION: &'static str = "a topology file plus a trajectory, one structure per frame";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        b.data_callee::<StructureCall>("output", "the structure at the requested frame", Self::extent, Self::data);
+        b.data_callee::<StructureCall>(
+            "output",
+            "the structure at the requested frame",
+            Self::extent,
+            Self::data,
+        );
         TrajectoryLoader {
             topology: b.file_path(
                 "topology",
@@ -78,7 +83,9 @@ impl TrajectoryLoader {
     }
 
     fn frame_count(&self) -> u32 {
-        self.traj.as_ref().map_or(0, |(_, t)| t.frame_count() as u32)
+        self.traj
+            .as_ref()
+            .map_or(0, |(_, t)| t.frame_count() as u32)
     }
 
     fn extent(&mut self, ctx: &Context, r: FrameRequest) -> Result<Extent, ModuleError> {
@@ -89,7 +96,11 @@ impl TrajectoryLoader {
         })
     }
 
-    fn data(&mut self, ctx: &Context, r: FrameRequest) -> Result<Versioned<Structure>, ModuleError> {
+    fn data(
+        &mut self,
+        ctx: &Context,
+        r: FrameRequest,
+    ) -> Result<Versioned<Structure>, ModuleError> {
         let keys = self.open(ctx)?;
         let count = self.frame_count();
         if count == 0 {
@@ -105,7 +116,11 @@ impl TrajectoryLoader {
             s.atoms.position = f.positions;
             if let Some(b) = f.sim_box {
                 let (lengths, angles) = b.lengths_angles();
-                let space_group = s.cell.as_ref().map(|c| c.space_group.clone()).unwrap_or_default();
+                let space_group = s
+                    .cell
+                    .as_ref()
+                    .map(|c| c.space_group.clone())
+                    .unwrap_or_default();
                 s.cell = Some(UnitCell {
                     lengths,
                     angles,

@@ -3,8 +3,8 @@
 use crate::calls::VolumeCall;
 use crate::file_param::{required_path, stamp};
 use ferromol_core::{
-    key_of, Aabb, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError, ModuleType, Param,
-    PathExistence, PathKind, Versioned,
+    key_of, Aabb, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError,
+    ModuleType, Param, PathExistence, PathKind, Versioned,
 };
 use ferromol_data::Volume;
 
@@ -18,12 +18,19 @@ impl Module for VolumeLoader {}
 
 impl ModuleType for VolumeLoader {
     const NAME: &'static str = "VolumeLoader";
-    const DESCRIPTION: &'static str = "reads a density map or grid (CCP4/MRC, OpenDX, Gaussian cube)";
+    const DESCRIPTION: &'static str =
+        "reads a density map or grid (CCP4/MRC, OpenDX, Gaussian cube)";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
         b.data_callee::<VolumeCall>("output", "the volume", Self::extent, Self::data);
         VolumeLoader {
-            filename: b.file_path("filename", "the map file", PathKind::File, PathExistence::MustExist, &[]),
+            filename: b.file_path(
+                "filename",
+                "the map file",
+                PathKind::File,
+                PathExistence::MustExist,
+                &[],
+            ),
             memo: Memo::default(),
         }
     }
@@ -42,7 +49,10 @@ fn bounds(v: &Volume) -> Option<Aabb> {
         [0.0, ny, nz],
         [nx, ny, nz],
     ];
-    let pts: Vec<[f32; 3]> = corners.iter().map(|c| v.voxel_to_cartesian(c[0], c[1], c[2])).collect();
+    let pts: Vec<[f32; 3]> = corners
+        .iter()
+        .map(|c| v.voxel_to_cartesian(c[0], c[1], c[2]))
+        .collect();
     ferromol_data::bounds_of(&pts).map(|(min, max)| Aabb { min, max })
 }
 
@@ -58,7 +68,8 @@ impl VolumeLoader {
     fn data(&mut self, ctx: &Context, _r: FrameRequest) -> Result<Versioned<Volume>, ModuleError> {
         let path = required_path(ctx, &self.filename, "filename")?;
         let key = key_of((ctx.changed_at(&self.filename), stamp(&path)));
-        self.memo
-            .get_or_try(key, 0, || ferromol_io::open::read_volume(&path).map_err(|e| ctx.error(e)))
+        self.memo.get_or_try(key, 0, || {
+            ferromol_io::open::read_volume(&path).map_err(|e| ctx.error(e))
+        })
     }
 }

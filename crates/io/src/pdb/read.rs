@@ -256,7 +256,10 @@ impl Reader<'_> {
             angles: [f(33, 40)?, f(40, 47)?, f(47, 54)?],
             space_group: text(col(line, 55, 66)).to_string(),
         };
-        self.b.structure_mut().cell = Some(cell);
+        // NMR and model files write a 1 Å cube to mean "no crystal" (PDB format guide).
+        if cell.lengths != [1.0; 3] {
+            self.b.structure_mut().cell = Some(cell);
+        }
         Ok(())
     }
 
