@@ -110,6 +110,9 @@ fn is_section(word: &str) -> bool {
         .is_some_and(|c| c.is_ascii_alphabetic())
 }
 
+/// One `Atoms` line: id, molecule, type, charge, position, image flags.
+type AtomRow = (i64, i64, i64, f32, [f32; 3], [i32; 3]);
+
 struct Header {
     natoms: usize,
     nbonds: usize,
@@ -163,8 +166,8 @@ pub fn read_data(bytes: &[u8], path: &Path) -> Result<LammpsData> {
                 h.hi[k] = parse_f64(f[1], path, ln, "box bound")?;
             }
             [_, _, "xy", "xz", "yz"] => {
-                for k in 0..3 {
-                    h.tilt[k] = parse_f64(f[k], path, ln, "box tilt")?;
+                for (t, s) in h.tilt.iter_mut().zip(&f[..3]) {
+                    *t = parse_f64(s, path, ln, "box tilt")?;
                 }
             }
             _ => {}
@@ -180,7 +183,7 @@ pub fn read_data(bytes: &[u8], path: &Path) -> Result<LammpsData> {
     let cap = capped(h.natoms, lines.rest().len(), 10);
     let mut masses_by_type: HashMap<i64, f32> = HashMap::new();
     // (id, mol, type, q, pos, image)
-    let mut atoms: Vec<(i64, i64, i64, f32, [f32; 3], [i32; 3])> = Vec::new();
+    let mut atoms: Vec<AtomRow> = Vec::new();
     let mut vels: Vec<(i64, [f32; 3])> = Vec::new();
     let mut bonds: Vec<(u64, i64, i64)> = Vec::new();
     let mut style_name = String::new();

@@ -60,6 +60,9 @@ struct AtomRow<'a> {
     charge: f32,
 }
 
+/// A `@<TRIPOS>` section: its name, header line number and (line number, text) rows.
+type SectionRows<'a> = (&'a str, u64, Vec<(u64, &'a str)>);
+
 /// Reads every molecule of a MOL2 file.
 pub fn read(bytes: &[u8], path: &Path) -> Result<Vec<Mol2Record>> {
     let text = text_of(bytes);
@@ -67,8 +70,8 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<Vec<Mol2Record>> {
     let mut out = Vec::new();
     // Section lines of the current record, in order: (section, line no, text).
     let mut pending: Option<usize> = None;
-    let mut sections: Vec<(&str, u64, Vec<(u64, &str)>)> = Vec::new();
-    let mut flush = |sections: &mut Vec<(&str, u64, Vec<(u64, &str)>)>| -> Result<()> {
+    let mut sections: Vec<SectionRows<'_>> = Vec::new();
+    let mut flush = |sections: &mut Vec<SectionRows<'_>>| -> Result<()> {
         if !sections.is_empty() {
             out.push(record(sections, path)?);
             sections.clear();
@@ -109,14 +112,13 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<Vec<Mol2Record>> {
         }
     }
     flush(&mut sections)?;
-    drop(flush);
     if out.is_empty() {
         return Err(IoError::whole(path, "no @<TRIPOS>MOLECULE record found"));
     }
     Ok(out)
 }
 
-fn record(sections: &[(&str, u64, Vec<(u64, &str)>)], path: &Path) -> Result<Mol2Record> {
+fn record(sections: &[SectionRows<'_>], path: &Path) -> Result<Mol2Record> {
     let (first, first_ln, _) = &sections[0];
     if *first != "MOLECULE" {
         return Err(IoError::at_line(

@@ -124,7 +124,7 @@ pub(crate) fn fields<const N: usize>(line: &str) -> ([&str; N], usize) {
 
 /// Element closest to a mass, if one is within `tol` amu.
 pub(crate) fn element_from_mass(mass: f32, tol: f32) -> Option<Element> {
-    if !(mass > 0.5) {
+    if mass.is_nan() || mass <= 0.5 {
         return None;
     }
     let (z, m) = ATOMIC_MASSES

@@ -374,8 +374,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<Vec<SdfRecord>> {
     let text = text_of(bytes);
     let mut lines = Lines::new(&text);
     let mut out = Vec::new();
-    loop {
-        let Some(title) = lines.next() else { break };
+    while let Some(title) = lines.next() {
         // Trailing whitespace after the last `$$$$` is not a record.
         if title.trim().is_empty() && lines.rest().trim().is_empty() {
             break;

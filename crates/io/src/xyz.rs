@@ -153,7 +153,7 @@ pub fn parse_comment(comment: &str) -> Option<Vec<(String, String)>> {
 
 fn parse_props(spec: &str, path: &Path, line: u64) -> Result<Vec<PropSpec>> {
     let parts: Vec<&str> = spec.split(':').collect();
-    if parts.len() % 3 != 0 || parts.is_empty() {
+    if !parts.len().is_multiple_of(3) || parts.is_empty() {
         return Err(IoError::at_line(
             path,
             line,
@@ -397,6 +397,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<XyzFile> {
             let mut ei = 0;
             for (k, p) in header.props.iter().enumerate() {
                 let is_extra = builder.is_some() && k != pos_ix && Some(k) != species_ix;
+                #[allow(clippy::needless_range_loop)]
                 for c in 0..p.cols {
                     let t = toks.next().ok_or_else(|| {
                         IoError::at_line(

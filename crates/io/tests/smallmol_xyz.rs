@@ -66,7 +66,7 @@ fn extended_properties() {
         f.properties[0].values,
         xyz::XyzValues::Int(vec![1, 1, 1, 2, 2, 2, 2, 2, 2])
     );
-    assert!((f.structure.atoms.position[8][2] + 1.389381355).abs() < 1e-6);
+    assert!((f.structure.atoms.position[8][2] + 1.389_381_4).abs() < 1e-6);
 }
 
 #[test]

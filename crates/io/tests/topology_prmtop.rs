@@ -24,7 +24,7 @@ fn bala() {
     assert_eq!(s.residues.name[0], "VAL");
     assert_eq!(s.residues.name[3], "Na+");
     assert_eq!(s.residues.seq_id[873], 874);
-    assert!((t.charges[0] - 1.05142671 / 18.2223).abs() < 1e-6);
+    assert!((t.charges[0] - 1.051_426_7 / 18.2223).abs() < 1e-6);
     let total: f32 = t.charges.iter().sum();
     assert!(total.abs() < 1e-3, "net charge {total}");
     assert_eq!(s.atoms.element[0], Element::N);

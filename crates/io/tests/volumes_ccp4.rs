@@ -94,6 +94,7 @@ fn tiny_5i55() {
 }
 
 /// Builds a minimal map header + data.
+#[allow(clippy::needless_range_loop)]
 fn synth(
     mode: i32,
     le: bool,

@@ -112,7 +112,7 @@ fn cube_h2o() {
     assert_eq!(c.volumes.len(), 1);
     let v = &c.volumes[0];
     assert_eq!(v.dims, [5, 5, 5]);
-    assert!((v.origin[0] + 4.959870 * b).abs() < 1e-5);
+    assert!((v.origin[0] + 4.95987 * b).abs() < 1e-5);
     assert!((v.axes[0][0] - 2.485368 * b).abs() < 1e-5);
     assert_eq!(v.stats.max, 297.621);
     assert_eq!(v.stats.min, 3.81249e-13);
