@@ -1,8 +1,9 @@
 //! CHARMM / NAMD / X-PLOR protein structure file (PSF) reader, standard and `EXT` layouts.
 //!
-//! Reads the title, `!NATOM` and `!NBOND` sections (angles and beyond are skipped). Atoms are
-//! split on whitespace, as NAMD writes fields wider than CHARMM's columns; when a line cannot be
-//! split that way (an empty segment id) the fixed CHARMM columns are used. Segment ids become
+//! Reads the title, `!NATOM` and `!NBOND` sections (angles and beyond are skipped). Atom lines
+//! are read with CHARMM's fixed columns when their separator columns are blank (so an empty
+//! segment id works), as MDAnalysis does, and split on whitespace otherwise or when the header
+//! says `NAMD` (VMD/NAMD write fields wider than CHARMM's columns). Segment ids become
 //! chains (label, author and segment), elements are guessed from the atom name and mass.
 //! Also defines [`Topology`], the result type of every topology reader (PSF, prmtop, LAMMPS data).
 
@@ -54,33 +55,40 @@ struct AtomLine<'a> {
     mass: &'a str,
 }
 
-/// Fixed CHARMM columns: (I8,1X,A4,1X,A4,1X,A4,1X,A4,1X,A4,1X,2G14.6) or the EXT widths.
-fn fixed(l: &str, ext: bool) -> AtomLine<'_> {
-    let c = |a: usize, b: usize| {
-        let n = l.len();
-        l.get(a.min(n)..b.min(n)).unwrap_or("").trim()
-    };
-    if ext {
-        AtomLine {
-            seg: c(11, 19),
-            resid: c(20, 28),
-            resname: c(29, 37),
-            name: c(38, 46),
-            atype: c(47, 53),
-            charge: c(53, 68),
-            mass: c(68, 82),
-        }
-    } else {
-        AtomLine {
-            seg: c(9, 13),
-            resid: c(14, 18),
-            resname: c(19, 23),
-            name: c(24, 28),
-            atype: c(29, 33),
-            charge: c(34, 48),
-            mass: c(48, 62),
-        }
+/// CHARMM's fixed columns for id, segment, residue id, residue name and atom name (standard:
+/// I8,1X,A4,1X,A4,1X,A4,1X,A4; EXT: I10,1X,A8,1X,A8,1X,A8,1X,A8), then type, charge and mass
+/// split on whitespace (the type is I4 or A4/A6 depending on XPLOR, never blank). Returns `None`
+/// when the separator columns are not blank, i.e. the line was not written with these widths.
+fn fixed(l: &str, ext: bool) -> Option<AtomLine<'_>> {
+    let (w_id, w) = if ext { (10, 8) } else { (8, 4) };
+    let b = l.as_bytes();
+    let seps = [
+        w_id,
+        w_id + 1 + w,
+        w_id + 2 + 2 * w,
+        w_id + 3 + 3 * w,
+        w_id + 4 + 4 * w,
+    ];
+    if !l.is_ascii() || b.len() <= seps[4] || seps.iter().any(|&k| b[k] != b' ') {
+        return None;
     }
+    let col = |k: usize| l[seps[k] + 1..seps[k] + 1 + w].trim();
+    let (f, nf) = fields::<3>(&l[seps[4]..]);
+    if nf < 3 || f[1].parse::<f32>().is_err() || f[2].parse::<f32>().is_err() {
+        return None;
+    }
+    if l[..w_id].trim().parse::<i64>().is_err() {
+        return None;
+    }
+    Some(AtomLine {
+        seg: col(0),
+        resid: col(1),
+        resname: col(2),
+        name: col(3),
+        atype: f[0],
+        charge: f[1],
+        mass: f[2],
+    })
 }
 
 /// Finds the next section header `<count> !<NAME>` and returns (count, name).
@@ -110,6 +118,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<Topology> {
         return Err(IoError::at_line(path, 1, "not a PSF file (no PSF header)"));
     }
     let ext = head.split_whitespace().any(|w| w == "EXT");
+    let namd = head.split_whitespace().any(|w| w == "NAMD");
     let mut top = Topology::default();
     let mut natom = None;
     let mut title = String::new();
@@ -125,7 +134,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<Topology> {
                 }
             }
             "NATOM" => {
-                read_atoms(&mut lines, count, ext, path, &mut top)?;
+                read_atoms(&mut lines, count, (ext, namd), path, &mut top)?;
                 natom = Some(count);
             }
             "NBOND" => {
@@ -152,7 +161,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<Topology> {
 fn read_atoms(
     lines: &mut Lines<'_>,
     count: usize,
-    ext: bool,
+    (ext, namd): (bool, bool),
     path: &Path,
     top: &mut Topology,
 ) -> Result<()> {
@@ -170,13 +179,9 @@ fn read_atoms(
             )
         })?;
         let ln = lines.line;
-        let (f, nf) = fields::<9>(l);
-        let split_ok = nf >= 8
-            && f[0].parse::<i64>().is_ok()
-            && f[6].parse::<f32>().is_ok()
-            && f[7].parse::<f32>().is_ok();
-        let a = if split_ok {
-            AtomLine {
+        let split = || {
+            let (f, nf) = fields::<8>(l);
+            (nf >= 8).then_some(AtomLine {
                 seg: f[1],
                 resid: f[2],
                 resname: f[3],
@@ -184,11 +189,21 @@ fn read_atoms(
                 atype: f[5],
                 charge: f[6],
                 mass: f[7],
-            }
-        } else {
-            fixed(l, ext)
+            })
         };
-        let serial = parse_i64(f[0], path, ln, "atom id")?;
+        // NAMD/VMD files may have fields wider than CHARMM's columns: split those on whitespace.
+        let a = if namd {
+            split()
+        } else {
+            fixed(l, ext).or_else(split)
+        };
+        let a = a.ok_or_else(|| IoError::at_line(path, ln, "atom line has fewer than 8 fields"))?;
+        let serial = parse_i64(
+            l.split_ascii_whitespace().next().unwrap_or(""),
+            path,
+            ln,
+            "atom id",
+        )?;
         let (seq, icode) = resid_of(a.resid, path, ln)?;
         let charge = parse_f32(a.charge, path, ln, "charge")?;
         let mass = parse_f32(a.mass, path, ln, "mass")?;

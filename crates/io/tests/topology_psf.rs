@@ -117,3 +117,21 @@ fn robustness() {
     let b = load("topology/tip125_tric_C36.psf");
     fuzz(&b, |x| psf::read(x, Path::new("tip125.psf")));
 }
+
+#[test]
+fn empty_segid_and_namd_wide_fields() {
+    let text = "PSF\n\n       1 !NTITLE\n* t\n\n       2 !NATOM\n       1      1    ALA  N    NH1   -0.470000       14.0070           0\n       2      1    ALA  CA   CT1    0.070000       12.0110           0\n\n       0 !NBOND\n";
+    let t = psf::read(text.as_bytes(), Path::new("noseg.psf")).unwrap();
+    assert_eq!(t.structure.chains.segment, vec![String::new()]);
+    assert_eq!(
+        t.structure.atoms.name,
+        vec!["N".to_string(), "CA".to_string()]
+    );
+    assert!((t.masses[0] - 14.007).abs() < 1e-4);
+    let text = "PSF NAMD\n\n       1 !NTITLE\n* t\n\n       1 !NATOM\n1 MEMBRANE1 1001 POPC C210 CTL2 -0.18 12.011 0\n\n       0 !NBOND\n";
+    let t = psf::read(text.as_bytes(), Path::new("namd.psf")).unwrap();
+    assert_eq!(t.structure.chains.segment[0], "MEMBRANE1");
+    assert_eq!(t.structure.residues.seq_id[0], 1001);
+    assert_eq!(t.structure.atoms.name[0], "C210");
+    assert_eq!(t.atom_types[0], "CTL2");
+}
