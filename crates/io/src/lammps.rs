@@ -1,8 +1,9 @@
 //! LAMMPS data file (`read_data` input) and text dump (`dump atom` / `dump custom`) readers.
 //!
 //! Data files: the header counts and box (`xlo xhi`, …, `xy xz yz`), `Masses`, `Atoms`
-//! (styles atomic, charge, molecular/bond/angle, full, sphere; taken from the `Atoms # style`
-//! comment, else guessed from the column count as MDAnalysis does), `Velocities` and `Bonds`.
+//! (styles atomic, charge, molecular/bond/angle, full, sphere, ellipsoid, peri, body, dipole,
+//! dpd, line, tri, electron, hybrid; taken from the `Atoms # style` comment, else guessed from
+//! the column count), `Velocities` and `Bonds`.
 //! Atoms are sorted by id; molecule ids become residues (numbered by mol id, named `MOL`) in
 //! one chain `A`; atom names and types are the type numbers; elements come from the type masses
 //! (within 0.1 amu; a mass of exactly 1, the Lennard-Jones reduced unit, gives no element).
@@ -97,8 +98,12 @@ fn style_of(name: &str) -> Option<Style> {
         "charge" => s(None, 1, Some(2), 3, 6),
         "molecular" | "bond" | "angle" => s(Some(1), 2, None, 3, 6),
         "full" => s(Some(1), 2, Some(3), 4, 7),
-        "sphere" => s(None, 1, None, 4, 7),
+        "sphere" | "ellipsoid" | "peri" | "body" => s(None, 1, None, 4, 7),
         "dipole" => s(None, 1, Some(2), 3, 9),
+        "dpd" => s(None, 1, None, 3, 6),
+        "line" | "tri" => s(Some(1), 2, None, 5, 8),
+        "electron" => s(None, 1, Some(2), 5, 8),
+        "hybrid" => s(None, 1, None, 2, 5),
         _ => return None,
     })
 }
@@ -241,9 +246,15 @@ pub fn read_data(bytes: &[u8], path: &Path) -> Result<LammpsData> {
                         s
                     }
                     None => {
-                        // MDAnalysis's guess: 7 or 10 columns = full, else atomic-like counts.
+                        // By column count: 7 or 10 = full, 5 or 8 = atomic; 6 or 9 is charge when
+                        // the third column is not an integer (a charge), else molecular.
+                        let third_is_int = rows
+                            .first()
+                            .and_then(|r| r.1.split_ascii_whitespace().nth(2))
+                            .is_some_and(|t| t.parse::<i64>().is_ok());
                         let guess = match first_cols {
                             5 | 8 => "atomic",
+                            6 | 9 if !third_is_int => "charge",
                             6 | 9 => "molecular",
                             _ => "full",
                         };
@@ -482,6 +493,18 @@ pub fn read_dump(bytes: &[u8], path: &Path) -> Result<LammpsDump> {
         let rest = lines.rest();
         if rest.trim().is_empty() {
             break;
+        }
+        // `dump_modify units/time yes` put ITEM: UNITS and ITEM: TIME before the timestep.
+        loop {
+            let mut peek = lines.clone();
+            let item = peek.next().unwrap_or("").trim_start();
+            let item = item.strip_prefix("ITEM:").map(str::trim);
+            if matches!(item, Some("UNITS") | Some("TIME")) {
+                lines.next();
+                lines.next();
+            } else {
+                break;
+            }
         }
         expect_item(&mut lines, "TIMESTEP", path)?;
         let l = next_line(&mut lines, path, "the timestep")?;

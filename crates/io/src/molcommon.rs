@@ -27,6 +27,7 @@ pub(crate) fn text_of(bytes: &[u8]) -> Cow<'_, str> {
 }
 
 /// Walks the lines of a text with 1-based line numbers, stripping `\r\n` and `\n`.
+#[derive(Clone)]
 pub(crate) struct Lines<'a> {
     rest: &'a str,
     /// Number of the line returned last (0 before the first).

@@ -123,6 +123,10 @@ fn styles_by_comment_and_guess() {
         .replace(" 0 1 -1", "");
     let d = lammps::read_data(guessed.as_bytes(), Path::new("g.data")).unwrap();
     assert_eq!(d.atom_style, "atomic");
+    let guessed_charge = charge.replace("Atoms # charge", "Atoms");
+    let d = lammps::read_data(guessed_charge.as_bytes(), Path::new("gc.data")).unwrap();
+    assert_eq!(d.atom_style, "charge");
+    assert_eq!(d.topology.charges, vec![0.5, -0.5]);
     let bad = atomic.replace("2 1 1.0 2.0 3.0", "2 1 1.0 x 3.0");
     let e = lammps::read_data(bad.as_bytes(), Path::new("bad.data")).unwrap_err();
     assert_eq!(e.location, ferromol_io::Location::Line(14));
@@ -190,6 +194,9 @@ fn triclinic_scaled_dump() {
     assert_eq!(d.frames[0].positions[1], [4.5, 5.0, 5.0]);
     let c = d.structure.cell.as_ref().unwrap();
     assert!(c.angles[2] < 90.0);
+    let with_units = format!("ITEM: UNITS\nreal\nITEM: TIME\n0.5\n{t}");
+    let u = lammps::read_dump(with_units.as_bytes(), Path::new("units.lammpstrj")).unwrap();
+    assert_eq!(u.frames[0].positions, d.frames[0].positions);
     let short = t.replace("1 2 0 1 0\n", "");
     let e = lammps::read_dump(short.as_bytes(), Path::new("short.lammpstrj")).unwrap_err();
     assert!(e.to_string().contains("short.lammpstrj"));
