@@ -108,6 +108,17 @@ fn v3000_matches_v2000() {
 }
 
 #[test]
+fn crlf_line_endings() {
+    let text = String::from_utf8(load("smallmol/acetate_v2000.sdf"))
+        .unwrap()
+        .replace('\n', "\r\n");
+    let r = sdf::read(text.as_bytes(), Path::new("crlf.sdf")).unwrap();
+    assert_eq!(r.len(), 2);
+    assert_eq!(r[0].structure.atoms.formal_charge[3], -1);
+    assert_eq!(r[0].property("note"), Some("line one\nline two"));
+}
+
+#[test]
 fn errors_name_line() {
     let t = b"t\np\nc\n  2  1  0  0  0  0  0  0  0  0999 V2000\n    0.0000    0.0000    0.0000 C   0  0\n    1.0000    0.0000    0.0000 C   0  0\n  1  3  1  0\nM  END\n";
     let e = sdf::read(t, Path::new("bad.sdf")).unwrap_err();

@@ -154,6 +154,20 @@ fn writer_round_trip() {
 }
 
 #[test]
+fn crlf_line_endings() {
+    let text = String::from_utf8(load("smallmol/opls_structure_ext.xyz"))
+        .unwrap()
+        .replace('\n', "\r\n");
+    let f = xyz::read(text.as_bytes(), Path::new("crlf.xyz")).unwrap();
+    assert_eq!(f.structure.atom_count(), 3);
+    assert_eq!(f.frames[0].pbc, Some([true; 3]));
+    assert_eq!(
+        f.properties[1].values,
+        xyz::XyzValues::Str(vec!["O".into(), "CT".into(), "HC".into()])
+    );
+}
+
+#[test]
 fn errors_name_line() {
     let e = xyz::read(b"3\nc\nH 0 0 0\nH 0 x 0\n", Path::new("bad.xyz")).unwrap_err();
     assert_eq!(e.location, ferromol_io::Location::Line(4));

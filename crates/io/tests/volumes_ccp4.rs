@@ -76,6 +76,10 @@ fn em_3001() {
     let c = v.cell.as_ref().unwrap();
     assert!(close(c.angles[1], 94.326, 1e-5));
     assert!(!v.is_orthogonal());
+    // Start indices (0, -21, -12) in file order: x starts at row -21, y at section -12.
+    assert!(close(v.origin[0], -21.0 * 17.93 / 40.0, 1e-5));
+    assert!(close(v.origin[1], -12.0 * 4.71 / 12.0, 1e-5));
+    assert!(v.origin[2].abs() < 1e-6);
     // Monoclinic: the c axis leans in x.
     assert!(v.axes[2][0] < 0.0);
     check_stats(&m);
