@@ -3,6 +3,7 @@
 //!
 //! DX lists values with the last (z) index varying fastest; they are reordered to x-fastest.
 //! The three `delta` lines are the voxel axes, so skewed grids are kept as they are.
+//! [`write`] writes a volume back as ASCII DX.
 
 use std::path::Path;
 
@@ -230,4 +231,47 @@ fn find_data_start(bytes: &[u8]) -> Option<usize> {
 
 fn contains(h: &[u8], n: &[u8]) -> bool {
     memchr::memmem::find(h, n).is_some()
+}
+
+/// Writes a volume as ASCII OpenDX (z fastest, three values a line), as VMD and APBS do.
+pub fn write(v: &Volume) -> String {
+    use std::fmt::Write as _;
+    let [nx, ny, nz] = v.dims;
+    let n = v.len();
+    let mut out = String::with_capacity(n * 14 + 512);
+    let _ = writeln!(out, "# written by ferromol");
+    let _ = writeln!(out, "object 1 class gridpositions counts {nx} {ny} {nz}");
+    let _ = writeln!(
+        out,
+        "origin {} {} {}",
+        v.origin[0], v.origin[1], v.origin[2]
+    );
+    for a in &v.axes {
+        let _ = writeln!(out, "delta {} {} {}", a[0], a[1], a[2]);
+    }
+    let _ = writeln!(out, "object 2 class gridconnections counts {nx} {ny} {nz}");
+    let _ = writeln!(
+        out,
+        "object 3 class array type float rank 0 items {n} data follows"
+    );
+    let mut k = 0;
+    for i in 0..nx {
+        for j in 0..ny {
+            for l in 0..nz {
+                let val = v.data.get(i + nx * (j + ny * l)).copied().unwrap_or(0.0);
+                let _ = write!(out, "{val}");
+                k += 1;
+                out.push(if k % 3 == 0 { '\n' } else { ' ' });
+            }
+        }
+    }
+    if k % 3 != 0 {
+        out.push('\n');
+    }
+    let _ = writeln!(out, "attribute \"dep\" string \"positions\"");
+    let _ = writeln!(out, "object \"density\" class field");
+    let _ = writeln!(out, "component \"positions\" value 1");
+    let _ = writeln!(out, "component \"connections\" value 2");
+    let _ = writeln!(out, "component \"data\" value 3");
+    out
 }

@@ -4,6 +4,7 @@
 //! (as RDKit names unknown ligands); bonds come from the file with their orders (aromatic = 4),
 //! formal charges from `M  CHG` (which, per the spec, supersedes the atom block's charge field)
 //! or from the atom block, and `> <name>` data items go to [`SdfRecord::properties`].
+//! [`write`] writes records back (V2000, V3000 when large or asked for).
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -422,4 +423,122 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<Vec<SdfRecord>> {
         return Err(IoError::whole(path, "no molecule found (empty file)"));
     }
     Ok(out)
+}
+
+fn bond_code(o: BondOrder) -> u8 {
+    match o {
+        BondOrder::Single => 1,
+        BondOrder::Double => 2,
+        BondOrder::Triple => 3,
+        BondOrder::Aromatic => 4,
+        // "Any" query bond: the order is not known.
+        BondOrder::Unknown => 8,
+    }
+}
+
+fn symbol_of(e: Element) -> &'static str {
+    if e == Element::UNKNOWN {
+        "*"
+    } else {
+        e.symbol()
+    }
+}
+
+/// Writes records as an SD file: V2000, or V3000 for molecules over 999 atoms or bonds.
+pub fn write(records: &[SdfRecord]) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    for r in records {
+        let s = &r.structure;
+        let na = s.atom_count();
+        let nb = s.bonds.len();
+        let one_line = |t: &str| t.replace(['\n', '\r'], " ");
+        let _ = writeln!(out, "{}", one_line(&s.title));
+        let program = if r.program.is_empty() {
+            "  ferromol          3D"
+        } else {
+            &r.program
+        };
+        let _ = writeln!(out, "{}", one_line(program));
+        let _ = writeln!(out, "{}", one_line(&r.comment));
+        let charge = |i: usize| s.atoms.formal_charge.get(i).copied().unwrap_or(0);
+        let element = |i: usize| s.atoms.element.get(i).copied().unwrap_or_default();
+        if na <= 999 && nb <= 999 && !r.v3000 {
+            let _ = writeln!(out, "{na:>3}{nb:>3}  0  0  0  0  0  0  0  0999 V2000");
+            for (i, p) in s.atoms.position.iter().enumerate() {
+                let _ = writeln!(
+                    out,
+                    "{:>10.4}{:>10.4}{:>10.4} {:<3} 0  0  0  0  0  0  0  0  0  0  0  0",
+                    p[0],
+                    p[1],
+                    p[2],
+                    symbol_of(element(i))
+                );
+            }
+            for b in &s.bonds {
+                let _ = writeln!(
+                    out,
+                    "{:>3}{:>3}{:>3}  0  0  0  0",
+                    b.a + 1,
+                    b.b + 1,
+                    bond_code(b.order)
+                );
+            }
+            let charged: Vec<(usize, i8)> = (0..na)
+                .map(|i| (i, charge(i)))
+                .filter(|c| c.1 != 0)
+                .collect();
+            for chunk in charged.chunks(8) {
+                let _ = write!(out, "M  CHG{:>3}", chunk.len());
+                for (i, c) in chunk {
+                    let _ = write!(out, " {:>3} {:>3}", i + 1, c);
+                }
+                out.push('\n');
+            }
+        } else {
+            let _ = writeln!(out, "  0  0  0     0  0            999 V3000");
+            let _ = writeln!(out, "M  V30 BEGIN CTAB");
+            let _ = writeln!(out, "M  V30 COUNTS {na} {nb} 0 0 0");
+            let _ = writeln!(out, "M  V30 BEGIN ATOM");
+            for (i, p) in s.atoms.position.iter().enumerate() {
+                let _ = write!(
+                    out,
+                    "M  V30 {} {} {} {} {} 0",
+                    i + 1,
+                    symbol_of(element(i)),
+                    p[0],
+                    p[1],
+                    p[2]
+                );
+                if charge(i) != 0 {
+                    let _ = write!(out, " CHG={}", charge(i));
+                }
+                out.push('\n');
+            }
+            let _ = writeln!(out, "M  V30 END ATOM");
+            let _ = writeln!(out, "M  V30 BEGIN BOND");
+            for (k, b) in s.bonds.iter().enumerate() {
+                let _ = writeln!(
+                    out,
+                    "M  V30 {} {} {} {}",
+                    k + 1,
+                    bond_code(b.order),
+                    b.a + 1,
+                    b.b + 1
+                );
+            }
+            let _ = writeln!(out, "M  V30 END BOND");
+            let _ = writeln!(out, "M  V30 END CTAB");
+        }
+        let _ = writeln!(out, "M  END");
+        for (k, v) in &r.properties {
+            let _ = writeln!(out, "> <{k}>");
+            for line in v.lines().filter(|l| !l.trim().is_empty()) {
+                let _ = writeln!(out, "{line}");
+            }
+            out.push('\n');
+        }
+        let _ = writeln!(out, "$$$$");
+    }
+    out
 }

@@ -108,6 +108,24 @@ fn v3000_matches_v2000() {
 }
 
 #[test]
+fn writer_round_trip_v2000_and_v3000() {
+    let r = sdf::read(&load("smallmol/cdk2.sdf"), Path::new("cdk2.sdf")).unwrap();
+    let back = sdf::read(sdf::write(&r).as_bytes(), Path::new("rt.sdf")).unwrap();
+    assert_eq!(back.len(), r.len());
+    for (a, b) in r.iter().zip(&back) {
+        assert_eq!(a.structure, b.structure);
+        assert_eq!(a.properties, b.properties);
+    }
+    let mut v3 = sdf::read(&load("smallmol/acetate_v2000.sdf"), Path::new("a.sdf")).unwrap();
+    v3.iter_mut().for_each(|m| m.v3000 = true);
+    let back = sdf::read(sdf::write(&v3).as_bytes(), Path::new("rt3.sdf")).unwrap();
+    assert!(back.iter().all(|m| m.v3000));
+    for (a, b) in v3.iter().zip(&back) {
+        assert_eq!(a.structure, b.structure);
+    }
+}
+
+#[test]
 fn crlf_line_endings() {
     let text = String::from_utf8(load("smallmol/acetate_v2000.sdf"))
         .unwrap()

@@ -82,6 +82,18 @@ fn small_dx_order_and_skew() {
 }
 
 #[test]
+fn dx_write_round_trip() {
+    let v = dx::read(SMALL_DX.as_bytes(), Path::new("small.dx")).unwrap();
+    let w = dx::read(dx::write(&v).as_bytes(), Path::new("rt.dx")).unwrap();
+    assert_eq!(w, v);
+    let c = cube::read(&load("density/aelta.cube"), Path::new("aelta.cube")).unwrap();
+    let v = &c.volumes[0];
+    let w = dx::read(dx::write(v).as_bytes(), Path::new("rt2.dx")).unwrap();
+    assert_eq!(w.data, v.data);
+    assert_eq!(w.axes, v.axes);
+}
+
+#[test]
 fn dx_errors() {
     let short = SMALL_DX.replace("9 10 11\n", "9 10\n");
     let e = dx::read(short.as_bytes(), Path::new("short.dx")).unwrap_err();
