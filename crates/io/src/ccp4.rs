@@ -5,6 +5,7 @@
 //! (NSYMBT bytes) is skipped; byte order comes from the machine stamp (with a plausibility check
 //! when the stamp is missing). The origin follows gemmi/Chimera: the MRC2014 ORIGIN field (Å)
 //! when it is non-zero, otherwise the start indices (NCSTART…) times the voxel steps.
+//! [`write`] writes a volume as an MRC2014 float map.
 
 use std::path::Path;
 
@@ -356,6 +357,64 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<Ccp4Map> {
         stats,
     };
     Ok(Ccp4Map { volume, header: h })
+}
+
+/// Writes a volume as a little-endian MRC2014 mode-2 map with axis order x, y, z.
+///
+/// The cell is the grid extent (sampling = grid size) with angles taken from the voxel axes, and
+/// the origin goes to the ORIGIN field with zero start indices, as EM software writes it. Axes
+/// that are not in the crystallographic orientation (a along x, b in the xy plane) cannot be
+/// expressed in the format and come back rotated into it.
+pub fn write(v: &Volume) -> Vec<u8> {
+    let mut b = vec![0u8; HEADER];
+    let put_i =
+        |b: &mut Vec<u8>, w: usize, x: i32| b[w * 4..w * 4 + 4].copy_from_slice(&x.to_le_bytes());
+    let put_f =
+        |b: &mut Vec<u8>, w: usize, x: f32| b[w * 4..w * 4 + 4].copy_from_slice(&x.to_le_bytes());
+    let len = |a: &[f32; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    let l = [len(&v.axes[0]), len(&v.axes[1]), len(&v.axes[2])];
+    let angle = |i: usize, j: usize| {
+        let d: f32 = (0..3).map(|c| v.axes[i][c] * v.axes[j][c]).sum();
+        if l[i] == 0.0 || l[j] == 0.0 {
+            90.0
+        } else {
+            let cos = (d / (l[i] * l[j])).clamp(-1.0, 1.0);
+            if cos.abs() < 1e-7 {
+                90.0
+            } else {
+                cos.acos().to_degrees()
+            }
+        }
+    };
+    for k in 0..3 {
+        put_i(&mut b, k, v.dims[k] as i32);
+        put_i(&mut b, 7 + k, v.dims[k] as i32);
+        put_f(&mut b, 10 + k, l[k] * v.dims[k] as f32);
+        put_i(&mut b, 16 + k, k as i32 + 1);
+        put_f(&mut b, 49 + k, v.origin[k]);
+    }
+    put_f(&mut b, 13, angle(1, 2));
+    put_f(&mut b, 14, angle(0, 2));
+    put_f(&mut b, 15, angle(0, 1));
+    put_i(&mut b, 3, 2);
+    let st = VolumeStats::of(&v.data);
+    put_f(&mut b, 19, st.min);
+    put_f(&mut b, 20, st.max);
+    put_f(&mut b, 21, st.mean);
+    put_i(&mut b, 22, 1);
+    b[104..108].copy_from_slice(b"MRCO");
+    put_i(&mut b, 27, 20140);
+    b[208..212].copy_from_slice(b"MAP ");
+    b[212..216].copy_from_slice(&[0x44, 0x44, 0, 0]);
+    put_f(&mut b, 54, st.rms);
+    put_i(&mut b, 55, 1);
+    let label = b"written by ferromol";
+    b[224..224 + label.len()].copy_from_slice(label);
+    b.reserve(v.data.len() * 4);
+    for x in &v.data {
+        b.extend_from_slice(&x.to_le_bytes());
+    }
+    b
 }
 
 #[cfg(test)]

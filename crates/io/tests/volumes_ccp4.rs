@@ -203,6 +203,33 @@ fn synthetic_modes_orders_endianness() {
 }
 
 #[test]
+fn write_round_trip() {
+    let m = ccp4::read(
+        &load_shared("density/EMD-3001.map"),
+        Path::new("EMD-3001.map"),
+    )
+    .unwrap();
+    let back = ccp4::read(&ccp4::write(&m.volume), Path::new("rt.map")).unwrap();
+    let (a, b) = (&m.volume, &back.volume);
+    assert_eq!(a.dims, b.dims);
+    assert_eq!(a.data, b.data);
+    assert_eq!(a.stats, b.stats);
+    for k in 0..3 {
+        assert!(close(a.origin[k], b.origin[k], 1e-5));
+        for c in 0..3 {
+            assert!(
+                (a.axes[k][c] - b.axes[k][c]).abs() < 1e-5,
+                "{:?} vs {:?}",
+                a.axes,
+                b.axes
+            );
+        }
+    }
+    check_stats(&back);
+    assert_eq!(back.header.nversion, 20140);
+}
+
+#[test]
 fn robustness() {
     let b = load("density/5i55_tiny.ccp4");
     for cut in (0..b.len()).step_by(7) {
