@@ -386,6 +386,7 @@ pub fn write(v: &Volume) -> Vec<u8> {
             }
         }
     };
+    #[allow(clippy::needless_range_loop)]
     for k in 0..3 {
         put_i(&mut b, k, v.dims[k] as i32);
         put_i(&mut b, 7 + k, v.dims[k] as i32);
