@@ -134,6 +134,30 @@ pub fn cell_vectors(lengths: [f32; 3], angles_deg: [f32; 3]) -> [[f32; 3]; 3] {
     ]
 }
 
+/// Lengths and angles of a cell given by its vectors.
+pub fn cell_from_vectors(m: &[[f32; 3]; 3]) -> UnitCell {
+    let len = |v: &[f32; 3]| (v[0] as f64).hypot(v[1] as f64).hypot(v[2] as f64);
+    let dot = |a: &[f32; 3], b: &[f32; 3]| {
+        a[0] as f64 * b[0] as f64 + a[1] as f64 * b[1] as f64 + a[2] as f64 * b[2] as f64
+    };
+    let l = [len(&m[0]), len(&m[1]), len(&m[2])];
+    let ang = |i: usize, j: usize| {
+        if l[i] == 0.0 || l[j] == 0.0 {
+            90.0
+        } else {
+            (dot(&m[i], &m[j]) / (l[i] * l[j]))
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees()
+        }
+    };
+    UnitCell {
+        lengths: l.map(|v| v as f32),
+        angles: [ang(1, 2) as f32, ang(0, 2) as f32, ang(0, 1) as f32],
+        space_group: String::new(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -164,5 +188,7 @@ mod tests {
         assert!((m[1][0] + 1.0).abs() < 1e-6);
         assert!((m[1][1] - 3f32.sqrt()).abs() < 1e-6);
         assert_eq!(m[2], [0.0, 0.0, 3.0]);
+        let c = cell_from_vectors(&m);
+        assert!((c.angles[2] - 120.0).abs() < 1e-4 && (c.lengths[2] - 3.0).abs() < 1e-6);
     }
 }

@@ -22,8 +22,8 @@ use crate::molcommon::{
     text_of, AtomIn, HierarchyBuilder, Lines,
 };
 use crate::psf::Topology;
-use crate::xyz::cell_from_vectors;
 use crate::{IoError, Result};
+use ferromol_data::cell_from_vectors;
 
 /// A simulation box: lower corner and the three edge vectors (a along x, b in the xy plane).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use ferromol_data::{Element, Structure, UnitCell};
+use ferromol_data::{Element, Structure};
 
 use crate::molcommon::{
     capped, guess_element, parse_count, parse_f32, parse_f64, text_of, AtomIn, HierarchyBuilder,
@@ -220,29 +220,8 @@ fn parse_lattice(v: &str, path: &Path, line: u64) -> Result<[[f32; 3]; 3]> {
     Ok(m)
 }
 
-/// Lengths and angles of a cell given by its vectors.
-pub fn cell_from_vectors(m: &[[f32; 3]; 3]) -> UnitCell {
-    let len = |v: &[f32; 3]| (v[0] as f64).hypot(v[1] as f64).hypot(v[2] as f64);
-    let dot = |a: &[f32; 3], b: &[f32; 3]| {
-        a[0] as f64 * b[0] as f64 + a[1] as f64 * b[1] as f64 + a[2] as f64 * b[2] as f64
-    };
-    let l = [len(&m[0]), len(&m[1]), len(&m[2])];
-    let ang = |i: usize, j: usize| {
-        if l[i] == 0.0 || l[j] == 0.0 {
-            90.0
-        } else {
-            (dot(&m[i], &m[j]) / (l[i] * l[j]))
-                .clamp(-1.0, 1.0)
-                .acos()
-                .to_degrees()
-        }
-    };
-    UnitCell {
-        lengths: l.map(|v| v as f32),
-        angles: [ang(1, 2) as f32, ang(0, 2) as f32, ang(0, 1) as f32],
-        space_group: String::new(),
-    }
-}
+/// Lengths and angles of a cell given by its vectors (re-exported from `ferromol-data`).
+pub use ferromol_data::cell_from_vectors;
 
 struct Header {
     frame: XyzFrame,
