@@ -1,8 +1,9 @@
 //! LAMMPS data file (`read_data` input) and text dump (`dump atom` / `dump custom`) readers.
 //!
 //! Data files: the header counts and box (`xlo xhi`, …, `xy xz yz`), `Masses`, `Atoms`
-//! (styles atomic, charge, molecular/bond/angle, full, sphere; taken from the `Atoms # style`
-//! comment, else guessed from the column count as MDAnalysis does), `Velocities` and `Bonds`.
+//! (styles atomic, charge, molecular/bond/angle, full, sphere, ellipsoid, peri, body, dipole,
+//! dpd, line, tri, electron, hybrid; taken from the `Atoms # style` comment, else guessed from
+//! the column count), `Velocities` and `Bonds`.
 //! Atoms are sorted by id; molecule ids become residues (numbered by mol id, named `MOL`) in
 //! one chain `A`; atom names and types are the type numbers; elements come from the type masses
 //! (within 0.1 amu; a mass of exactly 1, the Lennard-Jones reduced unit, gives no element).
@@ -21,8 +22,8 @@ use crate::molcommon::{
     text_of, AtomIn, HierarchyBuilder, Lines,
 };
 use crate::psf::Topology;
-use crate::xyz::cell_from_vectors;
 use crate::{IoError, Result};
+use ferromol_data::cell_from_vectors;
 
 /// A simulation box: lower corner and the three edge vectors (a along x, b in the xy plane).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -97,8 +98,12 @@ fn style_of(name: &str) -> Option<Style> {
         "charge" => s(None, 1, Some(2), 3, 6),
         "molecular" | "bond" | "angle" => s(Some(1), 2, None, 3, 6),
         "full" => s(Some(1), 2, Some(3), 4, 7),
-        "sphere" => s(None, 1, None, 4, 7),
+        "sphere" | "ellipsoid" | "peri" | "body" => s(None, 1, None, 4, 7),
         "dipole" => s(None, 1, Some(2), 3, 9),
+        "dpd" => s(None, 1, None, 3, 6),
+        "line" | "tri" => s(Some(1), 2, None, 5, 8),
+        "electron" => s(None, 1, Some(2), 5, 8),
+        "hybrid" => s(None, 1, None, 2, 5),
         _ => return None,
     })
 }
@@ -109,6 +114,9 @@ fn is_section(word: &str) -> bool {
         .first()
         .is_some_and(|c| c.is_ascii_alphabetic())
 }
+
+/// One `Atoms` line: id, molecule, type, charge, position, image flags.
+type AtomRow = (i64, i64, i64, f32, [f32; 3], [i32; 3]);
 
 struct Header {
     natoms: usize,
@@ -163,8 +171,8 @@ pub fn read_data(bytes: &[u8], path: &Path) -> Result<LammpsData> {
                 h.hi[k] = parse_f64(f[1], path, ln, "box bound")?;
             }
             [_, _, "xy", "xz", "yz"] => {
-                for k in 0..3 {
-                    h.tilt[k] = parse_f64(f[k], path, ln, "box tilt")?;
+                for (t, s) in h.tilt.iter_mut().zip(&f[..3]) {
+                    *t = parse_f64(s, path, ln, "box tilt")?;
                 }
             }
             _ => {}
@@ -180,7 +188,7 @@ pub fn read_data(bytes: &[u8], path: &Path) -> Result<LammpsData> {
     let cap = capped(h.natoms, lines.rest().len(), 10);
     let mut masses_by_type: HashMap<i64, f32> = HashMap::new();
     // (id, mol, type, q, pos, image)
-    let mut atoms: Vec<(i64, i64, i64, f32, [f32; 3], [i32; 3])> = Vec::new();
+    let mut atoms: Vec<AtomRow> = Vec::new();
     let mut vels: Vec<(i64, [f32; 3])> = Vec::new();
     let mut bonds: Vec<(u64, i64, i64)> = Vec::new();
     let mut style_name = String::new();
@@ -238,9 +246,15 @@ pub fn read_data(bytes: &[u8], path: &Path) -> Result<LammpsData> {
                         s
                     }
                     None => {
-                        // MDAnalysis's guess: 7 or 10 columns = full, else atomic-like counts.
+                        // By column count: 7 or 10 = full, 5 or 8 = atomic; 6 or 9 is charge when
+                        // the third column is not an integer (a charge), else molecular.
+                        let third_is_int = rows
+                            .first()
+                            .and_then(|r| r.1.split_ascii_whitespace().nth(2))
+                            .is_some_and(|t| t.parse::<i64>().is_ok());
                         let guess = match first_cols {
                             5 | 8 => "atomic",
+                            6 | 9 if !third_is_int => "charge",
                             6 | 9 => "molecular",
                             _ => "full",
                         };
@@ -479,6 +493,18 @@ pub fn read_dump(bytes: &[u8], path: &Path) -> Result<LammpsDump> {
         let rest = lines.rest();
         if rest.trim().is_empty() {
             break;
+        }
+        // `dump_modify units/time yes` put ITEM: UNITS and ITEM: TIME before the timestep.
+        loop {
+            let mut peek = lines.clone();
+            let item = peek.next().unwrap_or("").trim_start();
+            let item = item.strip_prefix("ITEM:").map(str::trim);
+            if matches!(item, Some("UNITS") | Some("TIME")) {
+                lines.next();
+                lines.next();
+            } else {
+                break;
+            }
         }
         expect_item(&mut lines, "TIMESTEP", path)?;
         let l = next_line(&mut lines, path, "the timestep")?;

@@ -27,6 +27,7 @@ pub(crate) fn text_of(bytes: &[u8]) -> Cow<'_, str> {
 }
 
 /// Walks the lines of a text with 1-based line numbers, stripping `\r\n` and `\n`.
+#[derive(Clone)]
 pub(crate) struct Lines<'a> {
     rest: &'a str,
     /// Number of the line returned last (0 before the first).
@@ -124,7 +125,7 @@ pub(crate) fn fields<const N: usize>(line: &str) -> ([&str; N], usize) {
 
 /// Element closest to a mass, if one is within `tol` amu.
 pub(crate) fn element_from_mass(mass: f32, tol: f32) -> Option<Element> {
-    if !(mass > 0.5) {
+    if mass.is_nan() || mass <= 0.5 {
         return None;
     }
     let (z, m) = ATOMIC_MASSES

@@ -66,7 +66,7 @@ fn extended_properties() {
         f.properties[0].values,
         xyz::XyzValues::Int(vec![1, 1, 1, 2, 2, 2, 2, 2, 2])
     );
-    assert!((f.structure.atoms.position[8][2] + 1.389381355).abs() < 1e-6);
+    assert!((f.structure.atoms.position[8][2] + 1.389_381_4).abs() < 1e-6);
 }
 
 #[test]
@@ -150,6 +150,20 @@ fn writer_round_trip() {
     assert_eq!(
         g.frames[0].info,
         vec![("comment".into(), "with cell".into())]
+    );
+}
+
+#[test]
+fn crlf_line_endings() {
+    let text = String::from_utf8(load("smallmol/opls_structure_ext.xyz"))
+        .unwrap()
+        .replace('\n', "\r\n");
+    let f = xyz::read(text.as_bytes(), Path::new("crlf.xyz")).unwrap();
+    assert_eq!(f.structure.atom_count(), 3);
+    assert_eq!(f.frames[0].pbc, Some([true; 3]));
+    assert_eq!(
+        f.properties[1].values,
+        xyz::XyzValues::Str(vec!["O".into(), "CT".into(), "HC".into()])
     );
 }
 

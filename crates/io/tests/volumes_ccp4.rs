@@ -76,6 +76,10 @@ fn em_3001() {
     let c = v.cell.as_ref().unwrap();
     assert!(close(c.angles[1], 94.326, 1e-5));
     assert!(!v.is_orthogonal());
+    // Start indices (0, -21, -12) in file order: x starts at row -21, y at section -12.
+    assert!(close(v.origin[0], -21.0 * 17.93 / 40.0, 1e-5));
+    assert!(close(v.origin[1], -12.0 * 4.71 / 12.0, 1e-5));
+    assert!(v.origin[2].abs() < 1e-6);
     // Monoclinic: the c axis leans in x.
     assert!(v.axes[2][0] < 0.0);
     check_stats(&m);
@@ -94,6 +98,7 @@ fn tiny_5i55() {
 }
 
 /// Builds a minimal map header + data.
+#[allow(clippy::needless_range_loop)]
 fn synth(
     mode: i32,
     le: bool,
@@ -195,6 +200,33 @@ fn synthetic_modes_orders_endianness() {
     .unwrap_err();
     assert!(matches!(e.location, ferromol_io::Location::Byte(_)));
     assert!(ccp4::read(&[0u8; 100], Path::new("tiny")).is_err());
+}
+
+#[test]
+fn write_round_trip() {
+    let m = ccp4::read(
+        &load_shared("density/EMD-3001.map"),
+        Path::new("EMD-3001.map"),
+    )
+    .unwrap();
+    let back = ccp4::read(&ccp4::write(&m.volume), Path::new("rt.map")).unwrap();
+    let (a, b) = (&m.volume, &back.volume);
+    assert_eq!(a.dims, b.dims);
+    assert_eq!(a.data, b.data);
+    assert_eq!(a.stats, b.stats);
+    for k in 0..3 {
+        assert!(close(a.origin[k], b.origin[k], 1e-5));
+        for c in 0..3 {
+            assert!(
+                (a.axes[k][c] - b.axes[k][c]).abs() < 1e-5,
+                "{:?} vs {:?}",
+                a.axes,
+                b.axes
+            );
+        }
+    }
+    check_stats(&back);
+    assert_eq!(back.header.nversion, 20140);
 }
 
 #[test]
