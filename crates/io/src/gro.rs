@@ -183,7 +183,12 @@ fn read_frame(
     let count_line = lines
         .next()
         .ok_or_else(|| IoError::at_line(path, lines.line + 1, "file ends before the atom count"))?;
-    let n = parse_int(count_line).filter(|&n| n >= 0).ok_or_else(|| {
+    // GROMACS reads the count with scanf: text after the number is ignored.
+    let count_token = count_line
+        .split(u8::is_ascii_whitespace)
+        .find(|t| !t.is_empty())
+        .unwrap_or_default();
+    let n = parse_int(count_token).filter(|&n| n >= 0).ok_or_else(|| {
         IoError::at_line(
             path,
             lines.line,

@@ -105,4 +105,83 @@ fn xtc_throughput() {
         "XTC decode: {rate:.1} M atom-frames/s on {} threads",
         rayon::current_num_threads()
     );
+    let t = std::time::Instant::now();
+    for _ in 0..reps {
+        for sp in &spans {
+            let (a, b) = (sp.offset as usize, (sp.offset + sp.len) as usize);
+            xtc::decode_frame(&data[a..b], sp.offset, &p).unwrap();
+        }
+    }
+    let s = t.elapsed().as_secs_f64();
+    let rate = (natoms * spans.len() * reps) as f64 / s / 1e6;
+    println!("XTC decode: {rate:.1} M atom-frames/s on 1 thread");
+}
+
+#[test]
+fn encoder_reproduces_gromacs_bytes() {
+    // Re-encoding decoded frames must give GROMACS's compressed block bit for bit.
+    for rel in ["md/gromacs/adk_oplsaa.xtc", "md/gromacs/cobrotoxin.xtc"] {
+        let p = shared(rel);
+        let data = bytes(&p);
+        let (_, spans) = xtc::index(&data, &p).unwrap();
+        let frames = xtc::read(&data, &p).unwrap();
+        for (f, s) in frames.iter().zip(&spans) {
+            let mut out = Vec::new();
+            xtc::write_frame(f, 1000.0, &mut out).unwrap();
+            let orig = &data[s.offset as usize..(s.offset + s.len) as usize];
+            assert_eq!(out.len(), orig.len(), "{rel}");
+            // Header up to the box is exact; the box went through Å and back.
+            assert_eq!(out[..16], orig[..16]);
+            assert_eq!(out[52..], orig[52..], "{rel} frame at {}", s.offset);
+        }
+    }
+}
+
+#[test]
+fn writer_round_trips_small_large_and_tiny_systems() {
+    use ferromol_data::{Frame, SimBox};
+    let p = std::path::Path::new("rt.xtc");
+    let mk = |n: usize, spread: f32| Frame {
+        positions: (0..n)
+            .map(|i| {
+                let f = i as f32;
+                [
+                    (f * 0.37).sin() * spread,
+                    (f * 0.11).cos() * spread,
+                    (i % 7) as f32 * 0.9 + (i / 3) as f32 * 0.05,
+                ]
+            })
+            .collect(),
+        sim_box: Some(SimBox::from_lengths_angles(
+            [50.0, 60.0, 70.0],
+            [90.0, 90.0, 90.0],
+        )),
+        time: Some(1.5),
+        step: Some(7),
+        ..Frame::default()
+    };
+    // 5 atoms: stored as plain floats; 2000 atoms: normal; 300 atoms spread ±2e5 Å: the large-
+    // integer path (ranges over 2^24 at precision 1000).
+    for (n, spread, prec) in [
+        (5, 10.0, 1000.0),
+        (2000, 30.0, 1000.0),
+        (300, 2.0e5, 1000.0),
+        (500, 8.0, 100.0),
+    ] {
+        let f = mk(n, spread);
+        let bytes = xtc::write(&[f.clone(), f.clone()], prec).unwrap();
+        let back = xtc::read(&bytes, p).unwrap();
+        assert_eq!(back.len(), 2);
+        assert_eq!((back[1].time, back[1].step), (Some(1.5), Some(7)));
+        let tol = if n <= 9 {
+            1e-5
+        } else {
+            10.0 / prec * 0.5 + spread * 1e-6
+        };
+        for (a, b) in back[0].positions.iter().zip(&f.positions) {
+            for k in 0..3 {
+                assert!((a[k] - b[k]).abs() <= tol, "n={n}: {a:?} vs {b:?}");
+            }
+        }
+    }
 }
