@@ -58,12 +58,16 @@ fn size_of_ints(sizes: [u32; 3]) -> u32 {
     128 - p.leading_zeros()
 }
 
-/// Compresses coordinates (in the file's unit, nm) at `precision`; returns
-/// (minint, maxint, smallidx, bytes).
-pub(crate) fn encode(
-    coords: &[[f32; 3]],
-    precision: f32,
-) -> std::result::Result<([i32; 3], [i32; 3], i32, Vec<u8>), String> {
+/// A compressed block: integer ranges, starting small index and the bit stream.
+pub(crate) struct Encoded {
+    minint: [i32; 3],
+    maxint: [i32; 3],
+    smallidx: i32,
+    bytes: Vec<u8>,
+}
+
+/// Compresses coordinates (in the file's unit, nm) at `precision`.
+pub(crate) fn encode(coords: &[[f32; 3]], precision: f32) -> std::result::Result<Encoded, String> {
     let max_abs = f32::from_bits((i32::MAX as f32).to_bits() - 1);
     let mut ints = Vec::with_capacity(coords.len());
     let mut minint = [i32::MAX; 3];
@@ -79,7 +83,7 @@ pub(crate) fn encode(
             } else {
                 (f64::from(s) - 0.5) as f32
             };
-            if !(lf.abs() <= max_abs) {
+            if lf.is_nan() || lf.abs() > max_abs {
                 return Err(format!(
                     "coordinate {} of atom {i} too large for precision {precision}",
                     c[k]
@@ -199,7 +203,12 @@ pub(crate) fn encode(
             sizesmall = [MAGIC[smallidx]; 3];
         }
     }
-    Ok((minint, maxint, start_idx, out.finish()))
+    Ok(Encoded {
+        minint,
+        maxint,
+        smallidx: start_idx,
+        bytes: out.finish(),
+    })
 }
 
 /// Appends one XTC frame (positions in Å, box in Å) at `precision` (GROMACS default 1000).
@@ -231,7 +240,12 @@ pub fn write_frame(frame: &Frame, precision: f32, out: &mut Vec<u8>) -> Result<(
         }
         return Ok(());
     }
-    let (minint, maxint, smallidx, bytes) = encode(&nm, precision).map_err(werr)?;
+    let Encoded {
+        minint,
+        maxint,
+        smallidx,
+        bytes,
+    } = encode(&nm, precision).map_err(werr)?;
     float(out, precision);
     for v in minint.iter().chain(&maxint) {
         int(out, *v);
