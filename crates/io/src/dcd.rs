@@ -551,8 +551,27 @@ impl<R: Read + Seek + Send> TrajectorySource for DcdReader<R> {
 }
 
 /// Reads a whole DCD file from bytes: header and every frame.
+/// Unlike [`DcdReader`], which serves the complete frames of a file still being written, this
+/// reports a trailing partial frame as an error.
 pub fn read(bytes: &[u8], path: &Path) -> Result<(DcdHeader, Vec<Frame>)> {
     let mut r = DcdReader::new(std::io::Cursor::new(bytes), path)?;
+    let end = match r.geom.count {
+        0 => r.geom.first_offset,
+        n => {
+            let (off, len) = r.geom.span(n - 1);
+            off + len
+        }
+    };
+    if end != bytes.len() as u64 {
+        return Err(IoError::at_byte(
+            path,
+            end,
+            format!(
+                "{} bytes after the last complete frame (truncated file?)",
+                bytes.len() as u64 - end
+            ),
+        ));
+    }
     let frames = (0..r.geom.count)
         .map(|i| r.read_frame(i))
         .collect::<Result<Vec<_>>>()?;

@@ -309,3 +309,75 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<Vec<Frame>> {
     let mut r = TrrReader::new(std::io::Cursor::new(bytes), path)?;
     (0..r.spans.len()).map(|i| r.read_frame(i)).collect()
 }
+
+/// Appends one TRR frame (Å, Å/ps, kJ/(mol·Å) converted to GROMACS units) in single or
+/// double precision; absent velocities or forces are left out of the frame.
+pub fn write_frame(frame: &Frame, double: bool, out: &mut Vec<u8>) {
+    let n = frame.positions.len();
+    let real = if double { 8 } else { 4 };
+    let int = |out: &mut Vec<u8>, v: i32| out.extend_from_slice(&v.to_be_bytes());
+    let r = |out: &mut Vec<u8>, v: f64| {
+        if double {
+            out.extend_from_slice(&v.to_be_bytes());
+        } else {
+            out.extend_from_slice(&(v as f32).to_be_bytes());
+        }
+    };
+    let block = |present: bool, count: usize| {
+        if present {
+            (count * 3 * real) as i32
+        } else {
+            0
+        }
+    };
+    let vel = frame.velocities.as_ref().filter(|v| v.len() == n);
+    let frc = frame.forces.as_ref().filter(|f| f.len() == n);
+    int(out, TRR_MAGIC);
+    int(out, 13);
+    int(out, 12);
+    out.extend_from_slice(b"GMX_trn_file");
+    let sizes = [
+        0,
+        0,
+        block(frame.sim_box.is_some(), 3),
+        0,
+        0,
+        0,
+        0,
+        block(n > 0, n),
+        block(vel.is_some(), n),
+        block(frc.is_some(), n),
+    ];
+    for v in sizes {
+        int(out, v);
+    }
+    int(out, n as i32);
+    int(out, frame.step.unwrap_or(0) as i32);
+    int(out, 0);
+    r(out, f64::from(frame.time.unwrap_or(0.0)));
+    r(out, 0.0);
+    let mut vecs = |out: &mut Vec<u8>, v: &[[f32; 3]], scale: f64| {
+        for x in v.iter().flatten() {
+            r(out, f64::from(*x) * scale);
+        }
+    };
+    if let Some(b) = frame.sim_box {
+        vecs(out, &b.vectors, 0.1);
+    }
+    vecs(out, &frame.positions, 0.1);
+    if let Some(v) = vel {
+        vecs(out, v, 0.1);
+    }
+    if let Some(f) = frc {
+        vecs(out, f, 10.0);
+    }
+}
+
+/// Writes frames as a TRR file.
+pub fn write(frames: &[Frame], double: bool) -> Vec<u8> {
+    let mut out = Vec::new();
+    for f in frames {
+        write_frame(f, double, &mut out);
+    }
+    out
+}

@@ -130,3 +130,35 @@ fn truncated_and_corrupt_trr_never_panics() {
         let _ = trr::read(b, &real);
     });
 }
+
+#[test]
+fn writer_round_trip_single_and_double() {
+    let p = shared("md/gromacs/cobrotoxin.trr");
+    let frames = trr::read(&bytes(&p), &p).unwrap();
+    let single = trr::write(&frames, false);
+    assert_eq!(single.len(), bytes(&p).len());
+    let back = trr::read(&single, &p).unwrap();
+    for (a, b) in back.iter().zip(&frames) {
+        assert_eq!((a.time, a.step), (b.time, b.step));
+        let close = |x: &[[f32; 3]], y: &[[f32; 3]]| {
+            x.iter()
+                .flatten()
+                .zip(y.iter().flatten())
+                .all(|(u, v)| (u - v).abs() <= 1e-5 * v.abs().max(1.0))
+        };
+        assert!(close(&a.positions, &b.positions));
+        assert!(close(
+            a.velocities.as_ref().unwrap(),
+            b.velocities.as_ref().unwrap()
+        ));
+        assert!(close(
+            a.forces.as_ref().unwrap(),
+            b.forces.as_ref().unwrap()
+        ));
+    }
+    let double = trr::write(&frames[..1], true);
+    let mut r = trr::TrrReader::new(std::io::Cursor::new(&double), &p).unwrap();
+    assert!(r.headers()[0].double);
+    let d = r.read_frame(0).unwrap();
+    assert_eq!(d.positions.len(), 19385);
+}
