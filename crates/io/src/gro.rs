@@ -98,13 +98,11 @@ fn coordinate_width(line: &[u8]) -> Option<usize> {
 
 /// Guesses an element from a GRO atom name (GRO files carry none).
 fn guess_element(atom: &str, residue: &str) -> Element {
-    let letters: String = atom
-        .chars()
-        .skip_while(|c| c.is_ascii_digit())
-        .take_while(|c| c.is_ascii_alphabetic())
-        .collect();
+    let letters = atom.trim_start_matches(|c: char| c.is_ascii_digit());
+    let alpha = letters.bytes().take_while(u8::is_ascii_alphabetic).count();
+    let letters = &letters[..alpha];
     // Monatomic ions are named after their element (NA, CL, MG …), often like their residue.
-    if letters.len() >= 2
+    if alpha >= 2
         && residue
             .trim_end_matches(['+', '-'])
             .eq_ignore_ascii_case(atom)
@@ -113,10 +111,14 @@ fn guess_element(atom: &str, residue: &str) -> Element {
             return e;
         }
     }
-    letters
-        .get(..1)
-        .and_then(Element::from_symbol)
-        .unwrap_or_default()
+    match letters.as_bytes().first().map(u8::to_ascii_uppercase) {
+        Some(b'H') => Element::H,
+        Some(b'C') => Element::C,
+        Some(b'N') => Element::N,
+        Some(b'O') => Element::O,
+        Some(_) => Element::from_symbol(&letters[..1]).unwrap_or_default(),
+        None => Element::default(),
+    }
 }
 
 /// Pulls `t= <time>` and `step= <n>` out of a GROMACS title line.

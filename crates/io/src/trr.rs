@@ -356,7 +356,7 @@ pub fn write_frame(frame: &Frame, double: bool, out: &mut Vec<u8>) {
     int(out, 0);
     r(out, f64::from(frame.time.unwrap_or(0.0)));
     r(out, 0.0);
-    let mut vecs = |out: &mut Vec<u8>, v: &[[f32; 3]], scale: f64| {
+    let vecs = |out: &mut Vec<u8>, v: &[[f32; 3]], scale: f64| {
         for x in v.iter().flatten() {
             r(out, f64::from(*x) * scale);
         }

@@ -131,3 +131,19 @@ fn truncated_and_corrupt_gro_never_panics() {
         let _ = gro::read(b, &m);
     });
 }
+
+/// Timing: `cargo test --release -p ferromol-io --test trajectories_gro -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn gro_throughput() {
+    let p = shared("md/gromacs/adk_oplsaa.gro");
+    let data = bytes(&p);
+    let t = std::time::Instant::now();
+    for _ in 0..10 {
+        gro::read(&data, &p).unwrap();
+    }
+    println!(
+        "GRO read: {:.2} ms per 47681-atom file",
+        t.elapsed().as_secs_f64() * 100.0
+    );
+}
