@@ -93,6 +93,8 @@ fn xtc_throughput() {
     let p = shared("md/gromacs/adk_oplsaa.xtc");
     let data = bytes(&p);
     let (natoms, spans) = xtc::index(&data, &p).unwrap();
+    // Warm up the allocator and the thread pool so both loops start equal.
+    xtc::decode_spans_parallel(&data, &spans, &p).unwrap();
     let t = std::time::Instant::now();
     let reps = 20;
     for _ in 0..reps {

@@ -36,7 +36,7 @@ impl std::fmt::Display for CodecError {
     }
 }
 
-/// MSB-first bit reader over the compressed bytes.
+/// MSB-first bit reader over the compressed bytes, refilled eight bytes at a time.
 struct Bits<'a> {
     data: &'a [u8],
     pos: usize,
@@ -48,30 +48,32 @@ struct Bits<'a> {
 
 impl<'a> Bits<'a> {
     fn new(data: &'a [u8]) -> Self {
-        Self {
-            data,
-            pos: 0,
-            acc: 0,
-            avail: 0,
-            overrun: false,
+        Self { data, pos: 0, acc: 0, avail: 0, overrun: false }
+    }
+
+    /// Makes at least `n` ≤ 56 bits available.
+    #[inline(always)]
+    fn ensure(&mut self, n: u32) {
+        if self.avail >= n {
+            return;
+        }
+        if let Some(w) = self.data.get(self.pos..self.pos + 8) {
+            let w = u64::from_be_bytes(w.try_into().expect("8 bytes"));
+            // Whole bytes that fit beside the live bits (at least one, as avail < 56).
+            let take = (63 - self.avail) >> 3;
+            self.acc = (self.acc << (take * 8)) | (w >> (64 - take * 8));
+            self.pos += take as usize;
+            self.avail += take * 8;
+        } else {
+            self.ensure_slow(n);
         }
     }
 
-    #[inline(always)]
-    fn refill(&mut self) {
-        if self.pos + 4 <= self.data.len() {
-            let w = u32::from_be_bytes([
-                self.data[self.pos],
-                self.data[self.pos + 1],
-                self.data[self.pos + 2],
-                self.data[self.pos + 3],
-            ]);
-            self.acc = (self.acc << 32) | u64::from(w);
-            self.pos += 4;
-            self.avail += 32;
-        } else {
-            // Near the end only one byte at a time, so that running out is noticed only when a
-            // bit past the end is actually needed.
+    #[cold]
+    fn ensure_slow(&mut self, n: u32) {
+        // Near the end one byte at a time, so that running out is noticed only when a bit past
+        // the end is actually needed.
+        while self.avail < n {
             let b = match self.data.get(self.pos) {
                 Some(&b) => b,
                 None => {
@@ -85,34 +87,43 @@ impl<'a> Bits<'a> {
         }
     }
 
-    /// Reads `n` ≤ 32 bits.
+    /// Reads `n` ≤ 56 bits.
     #[inline(always)]
-    fn read(&mut self, n: u32) -> u32 {
+    fn read(&mut self, n: u32) -> u64 {
         if n == 0 {
             return 0;
         }
-        while self.avail < n {
-            self.refill();
-        }
+        self.ensure(n);
         self.avail -= n;
-        ((self.acc >> self.avail) & ((1u64 << n) - 1)) as u32
+        (self.acc >> self.avail) & ((1u64 << n) - 1)
     }
 
-    /// Reads an `nbits`-bit mixed-radix number: byte chunks sent first are least significant.
+    /// Reads an `nbits`-bit mixed-radix number: GROMACS sends it as whole bytes, least
+    /// significant first, then the remaining high bits.
     #[inline(always)]
     fn read_packed_u64(&mut self, nbits: u32) -> u64 {
-        let mut v = 0u64;
-        let mut shift = 0;
-        let mut left = nbits;
-        while left > 8 {
-            v |= u64::from(self.read(8)) << shift;
-            shift += 8;
-            left -= 8;
+        if nbits <= 56 {
+            if nbits <= 8 {
+                return self.read(nbits);
+            }
+            let x = self.read(nbits);
+            let full = (nbits - 1) / 8;
+            let rest = nbits - 8 * full;
+            let bytes = x >> rest;
+            let last = x & ((1u64 << rest) - 1);
+            // The full bytes arrived low byte first: reverse them into place.
+            (bytes.swap_bytes() >> (64 - 8 * full)) | (last << (8 * full))
+        } else {
+            let mut v = 0u64;
+            let mut shift = 0;
+            let mut left = nbits;
+            while left > 8 {
+                v |= self.read(8) << shift;
+                shift += 8;
+                left -= 8;
+            }
+            v | (self.read(left) << shift)
         }
-        if left > 0 {
-            v |= u64::from(self.read(left)) << shift;
-        }
-        v
     }
 
     fn read_packed_u128(&mut self, nbits: u32) -> u128 {
@@ -124,10 +135,7 @@ impl<'a> Bits<'a> {
             shift += 8;
             left -= 8;
         }
-        if left > 0 {
-            v |= u128::from(self.read(left)) << shift;
-        }
-        v
+        v | (u128::from(self.read(left)) << shift)
     }
 
     /// Reads three integers packed with radices `sizes` into `nbits` bits.
@@ -135,7 +143,6 @@ impl<'a> Bits<'a> {
     fn read_ints(&mut self, nbits: u32, sizes: [u32; 3]) -> [i32; 3] {
         if nbits <= 64 {
             let v = self.read_packed_u64(nbits);
-            let (s1, s2) = (u64::from(sizes[1]), u64::from(sizes[2]));
             if v <= u64::from(u32::MAX) {
                 // 32-bit division is much cheaper, and small packed numbers are the common case.
                 let v = v as u32;
@@ -144,6 +151,7 @@ impl<'a> Bits<'a> {
                 let y = v % sizes[1];
                 return [(v / sizes[1]) as i32, y as i32, z as i32];
             }
+            let (s1, s2) = (u64::from(sizes[1]), u64::from(sizes[2]));
             let z = v % s2;
             let v = v / s2;
             let y = v % s1;
@@ -254,7 +262,7 @@ pub(crate) fn decode(
         let flag = bits.read(1);
         let mut is_smaller: i32 = 0;
         if flag == 1 {
-            run = bits.read(5);
+            run = bits.read(5) as u32;
             is_smaller = (run % 3) as i32;
             run -= is_smaller as u32;
             is_smaller -= 1;
