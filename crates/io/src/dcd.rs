@@ -418,6 +418,14 @@ pub struct DcdReader<R> {
     buf: Vec<u8>,
 }
 
+impl DcdReader<std::fs::File> {
+    /// Opens a file by path (frames are read on demand).
+    pub fn open(path: impl AsRef<Path>) -> Result<Self> {
+        let file = std::fs::File::open(path.as_ref()).map_err(|e| IoError::os(path.as_ref(), e))?;
+        Self::new(file, path)
+    }
+}
+
 impl<R: Read + Seek> DcdReader<R> {
     /// Opens a DCD stream, reading its header.
     pub fn new(mut src: R, path: impl AsRef<Path>) -> Result<Self> {

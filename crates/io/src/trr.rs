@@ -205,6 +205,14 @@ pub struct TrrReader<R> {
     buf: Vec<u8>,
 }
 
+impl TrrReader<std::fs::File> {
+    /// Opens a file by path (frames are read on demand).
+    pub fn open(path: impl AsRef<Path>) -> Result<Self> {
+        let file = std::fs::File::open(path.as_ref()).map_err(|e| IoError::os(path.as_ref(), e))?;
+        Self::new(file, path)
+    }
+}
+
 impl<R: Read + Seek> TrrReader<R> {
     /// Opens a TRR stream, indexing frames by reading only their headers.
     pub fn new(mut src: R, path: impl AsRef<Path>) -> Result<Self> {

@@ -156,3 +156,18 @@ fn truncated_and_corrupt_dcd_never_panics() {
         let _ = dcd::read(b, &p);
     });
 }
+
+#[test]
+fn open_by_path_and_missing_file() {
+    let p = testdata("md/tip125_tric_C36.dcd");
+    let mut r = dcd::DcdReader::open(&p).unwrap();
+    assert_eq!(r.frame_count(), 10);
+    assert_eq!(r.read_frame(9).unwrap().positions.len(), 375);
+    let e = match dcd::DcdReader::open(testdata("md/does_not_exist.dcd")) {
+        Err(e) => e,
+        Ok(_) => panic!("missing file opened"),
+    };
+    assert!(e.to_string().contains("does_not_exist.dcd"), "{e}");
+    assert!(ferromol_io::xtc::XtcReader::open(testdata("md/cobrotoxin.xtc")).is_ok());
+    assert!(ferromol_io::trr::TrrReader::open(shared("md/gromacs/cobrotoxin.trr")).is_ok());
+}

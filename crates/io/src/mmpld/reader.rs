@@ -354,6 +354,14 @@ pub struct MmpldReader<R> {
     buf: Vec<u8>,
 }
 
+impl MmpldReader<std::fs::File> {
+    /// Opens a file by path (frames are read on demand).
+    pub fn open(path: impl AsRef<Path>) -> Result<Self> {
+        let file = std::fs::File::open(path.as_ref()).map_err(|e| IoError::os(path.as_ref(), e))?;
+        Self::new(file, path)
+    }
+}
+
 impl<R: Read + Seek> MmpldReader<R> {
     /// Opens an MMPLD stream, reading its header and seek table.
     pub fn new(mut src: R, path: impl AsRef<Path>) -> Result<Self> {

@@ -48,7 +48,13 @@ struct Bits<'a> {
 
 impl<'a> Bits<'a> {
     fn new(data: &'a [u8]) -> Self {
-        Self { data, pos: 0, acc: 0, avail: 0, overrun: false }
+        Self {
+            data,
+            pos: 0,
+            acc: 0,
+            avail: 0,
+            overrun: false,
+        }
     }
 
     /// Makes at least `n` ≤ 56 bits available.

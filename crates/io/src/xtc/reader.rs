@@ -244,6 +244,14 @@ pub struct XtcReader<R> {
     buf: Vec<u8>,
 }
 
+impl XtcReader<std::fs::File> {
+    /// Opens a file by path (frames are read on demand).
+    pub fn open(path: impl AsRef<Path>) -> Result<Self> {
+        let file = std::fs::File::open(path.as_ref()).map_err(|e| IoError::os(path.as_ref(), e))?;
+        Self::new(file, path)
+    }
+}
+
 impl<R: Read + Seek> XtcReader<R> {
     /// Opens an XTC stream and indexes its frames by reading only their headers.
     pub fn new(mut src: R, path: impl AsRef<Path>) -> Result<Self> {
