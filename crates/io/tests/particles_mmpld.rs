@@ -83,7 +83,10 @@ fn every_vertex_and_colour_type_round_trips_in_every_version() {
         })
         .collect();
     for version in [100u16, 101, 102, 103] {
-        let bytes = mmpld::write(&frames, version, &layouts).unwrap();
+        let mut bytes = mmpld::write(&frames, version, &layouts).unwrap();
+        if version == 103 {
+            bytes = fixture("all_layouts_v103.mmpld", bytes);
+        }
         let f = mmpld::read(&bytes, p).unwrap();
         assert_eq!(f.header.version, version);
         assert_eq!(f.frames.len(), 3);
@@ -142,6 +145,25 @@ impl B {
     }
 }
 
+/// Checks hand-built bytes against the committed copy in `testdata/particles/` (so other
+/// readers can use the files); `FERROMOL_REGEN=1` rewrites them.
+fn fixture(name: &str, bytes: Vec<u8>) -> Vec<u8> {
+    let path = md_common::testdata("particles").join(name);
+    if std::env::var_os("FERROMOL_REGEN").is_some() {
+        std::fs::write(&path, &bytes).unwrap();
+    }
+    let stored = md_common::bytes(&path);
+    assert_eq!(
+        stored,
+        bytes,
+        "{} differs from the hand-built bytes",
+        path.display()
+    );
+    let m = mmpld::read(&stored, &path).unwrap();
+    assert!(!m.frames.is_empty());
+    bytes
+}
+
 /// Header plus seek table for `frames` (frame byte blobs).
 fn file(version: u16, frames: &[Vec<u8>]) -> Vec<u8> {
     let mut b = B::default();
@@ -171,7 +193,7 @@ fn hand_crafted_version_100() {
     f.u32(1).u8(1).u8(1).f32(0.7).u64(2);
     f.f32(1.0).f32(2.0).f32(3.0).u8(255).u8(0).u8(0);
     f.f32(4.0).f32(5.0).f32(6.0).u8(0).u8(255).u8(0);
-    let bytes = file(100, &[f.0]);
+    let bytes = fixture("v100.mmpld", file(100, &[f.0]));
     let m = mmpld::read(&bytes, Path::new("v100.mmpld")).unwrap();
     let l = &m.frames[0].lists[0];
     assert_eq!(l.positions, vec![[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]);
@@ -212,7 +234,7 @@ fn hand_crafted_version_101_with_cluster_data() {
         .f32(9.0)
         .f32(1.5);
     f.u32(0).u64(0);
-    let bytes = file(101, &[f.0]);
+    let bytes = fixture("v101_clusters.mmpld", file(101, &[f.0]));
     let m = mmpld::read(&bytes, Path::new("v101.mmpld")).unwrap();
     assert_eq!(m.info[0].clusters, vec![3, 0]);
     let [a, b] = &m.frames[0].lists[..] else {
@@ -249,7 +271,10 @@ fn hand_crafted_version_102_with_timestamps() {
             .u16(40);
         f.0
     };
-    let bytes = file(102, &[frame(0.25), frame(0.5)]);
+    let bytes = fixture(
+        "v102_timestamps.mmpld",
+        file(102, &[frame(0.25), frame(0.5)]),
+    );
     let m = mmpld::read(&bytes, Path::new("v102.mmpld")).unwrap();
     assert_eq!(m.frames.len(), 2);
     assert_eq!(m.frames[1].time, Some(0.5));
@@ -270,7 +295,7 @@ fn version_103_without_timestamp_quirk() {
         f.f32(v);
     }
     f.f32(0.0).f32(0.0).f32(0.0).f32(1.0).f32(1.0).f32(1.0);
-    let bytes = file(103, &[f.0.clone(), f.0]);
+    let bytes = fixture("v103_no_timestamp.mmpld", file(103, &[f.0.clone(), f.0]));
     let m = mmpld::read(&bytes, Path::new("v103.mmpld")).unwrap();
     assert!(!m.info[0].has_timestamp);
     assert_eq!(m.frames[1].time, None);
@@ -296,7 +321,7 @@ fn double_xyz_colour_type_6_quirk() {
         f.f32(v);
     }
     f.f64(1.0).f64(1.5).f64(2.0).f64(0.0).f64(0.5).f64(2.0);
-    let bytes = file(103, &[f.0]);
+    let bytes = fixture("v103_double_colour6.mmpld", file(103, &[f.0]));
     let m = mmpld::read(&bytes, Path::new("q6.mmpld")).unwrap();
     assert!(m.info[0].colour6_quirk && m.info[0].has_timestamp);
     let l = &m.frames[0].lists[0];
