@@ -418,6 +418,14 @@ pub struct DcdReader<R> {
     buf: Vec<u8>,
 }
 
+impl DcdReader<std::fs::File> {
+    /// Opens a file by path (frames are read on demand).
+    pub fn open(path: impl AsRef<Path>) -> Result<Self> {
+        let file = std::fs::File::open(path.as_ref()).map_err(|e| IoError::os(path.as_ref(), e))?;
+        Self::new(file, path)
+    }
+}
+
 impl<R: Read + Seek> DcdReader<R> {
     /// Opens a DCD stream, reading its header.
     pub fn new(mut src: R, path: impl AsRef<Path>) -> Result<Self> {
@@ -551,8 +559,27 @@ impl<R: Read + Seek + Send> TrajectorySource for DcdReader<R> {
 }
 
 /// Reads a whole DCD file from bytes: header and every frame.
+/// Unlike [`DcdReader`], which serves the complete frames of a file still being written, this
+/// reports a trailing partial frame as an error.
 pub fn read(bytes: &[u8], path: &Path) -> Result<(DcdHeader, Vec<Frame>)> {
     let mut r = DcdReader::new(std::io::Cursor::new(bytes), path)?;
+    let end = match r.geom.count {
+        0 => r.geom.first_offset,
+        n => {
+            let (off, len) = r.geom.span(n - 1);
+            off + len
+        }
+    };
+    if end != bytes.len() as u64 {
+        return Err(IoError::at_byte(
+            path,
+            end,
+            format!(
+                "{} bytes after the last complete frame (truncated file?)",
+                bytes.len() as u64 - end
+            ),
+        ));
+    }
     let frames = (0..r.geom.count)
         .map(|i| r.read_frame(i))
         .collect::<Result<Vec<_>>>()?;
