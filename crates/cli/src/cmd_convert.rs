@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 pub struct ConvertArgs {
     /// Input: a structure file, or a trajectory with `--topology`.
     input: PathBuf,
-    /// Output; the format follows the extension: pdb, cif, xyz, gro, dcd, mmpld.
+    /// Output; the format follows the extension: pdb, cif, xyz, gro, xtc, trr, dcd, mmpld.
     output: PathBuf,
     /// Keep only the atoms of this selection (e.g. `protein and not hydrogen`).
     #[arg(long, value_name = "SEL")]
@@ -166,12 +166,14 @@ fn write_output(out: &Path, format: Format, s: &Structure, frames: &[Frame]) -> 
                 title: vec![format!("written by ferromol {}", env!("CARGO_PKG_VERSION"))],
             },
         ),
+        Format::Xtc => ferromol_io::xtc::write(frames, 1000.0)?,
+        Format::Trr => ferromol_io::trr::write(frames, false),
         Format::Mmpld => {
             let pf: Vec<ParticleFrame> = frames.iter().map(|f| particles(s, f)).collect();
             ferromol_io::mmpld::write(&pf, 103, &[])?
         }
         other => bail!(
-            "cannot write {} files (pdb, cif, xyz, gro, dcd and mmpld can be written)",
+            "cannot write {} files (pdb, cif, xyz, gro, xtc, trr, dcd and mmpld can be written)",
             other.name()
         ),
     };

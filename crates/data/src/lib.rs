@@ -4,15 +4,19 @@
 
 pub mod element;
 pub mod merge;
+pub mod mesh;
 pub mod particles;
 pub mod residue;
 pub mod select;
 pub mod structure;
 mod subset;
+pub mod table;
 pub mod trajectory;
 pub mod volume;
 
+pub use mesh::Mesh;
 pub use particles::*;
 pub use structure::*;
+pub use table::{Column, Table};
 pub use trajectory::*;
 pub use volume::*;
