@@ -110,7 +110,9 @@ fn gather(path: &Path) -> anyhow::Result<Info> {
         ..Info::default()
     };
     match format {
-        Format::Xtc | Format::Trr | Format::Dcd => trajectory_info(&mut info, path)?,
+        Format::Xtc | Format::Trr | Format::Dcd | Format::AmberNetcdf => {
+            trajectory_info(&mut info, path)?
+        }
         Format::Mmpld => {
             let mut r = open_particles(path)?;
             info.frames = Some(r.frame_count());

@@ -36,6 +36,8 @@ pub enum Format {
     Trr,
     /// CHARMM/NAMD/LAMMPS DCD trajectory.
     Dcd,
+    /// AMBER NetCDF trajectory or restart.
+    AmberNetcdf,
     /// MegaMol particle list data.
     Mmpld,
     /// CCP4 / MRC density map.
@@ -64,6 +66,7 @@ impl Format {
             Format::Xtc => "xtc",
             Format::Trr => "trr",
             Format::Dcd => "dcd",
+            Format::AmberNetcdf => "amber-netcdf",
             Format::Mmpld => "mmpld",
             Format::Ccp4 => "ccp4",
             Format::Dx => "dx",
@@ -95,6 +98,7 @@ pub fn format_from_name(path: &Path) -> Option<Format> {
         "xtc" => Format::Xtc,
         "trr" => Format::Trr,
         "dcd" => Format::Dcd,
+        "nc" | "ncdf" | "netcdf" | "ncrst" => Format::AmberNetcdf,
         "mmpld" => Format::Mmpld,
         "ccp4" | "mrc" | "map" => Format::Ccp4,
         "dx" => Format::Dx,
@@ -123,6 +127,9 @@ pub fn format_from_content(bytes: &[u8]) -> Option<Format> {
             .get(o..o + 4)
             .map(|b| i32::from_le_bytes([b[0], b[1], b[2], b[3]]))
     };
+    if bytes.len() >= 4 && &bytes[..3] == b"CDF" && matches!(bytes[3], 1 | 2 | 5) {
+        return Some(Format::AmberNetcdf);
+    }
     if bytes.starts_with(b"MMPLD\0") {
         return Some(Format::Mmpld);
     }
@@ -219,7 +226,7 @@ pub fn detect(bytes: &[u8], path: &Path) -> Result<Format> {
         (None, Some(n)) => Ok(n),
         (None, None) => Err(IoError::whole(
             path,
-            "unrecognised file format (neither its content nor its name tells; supported: pdb, cif, bcif, gro, xyz, sdf, mol2, psf, prmtop, lammps, xtc, trr, dcd, mmpld, ccp4/mrc, dx, cube)",
+            "unrecognised file format (neither its content nor its name tells; supported: pdb, cif, bcif, gro, xyz, sdf, mol2, psf, prmtop, lammps, xtc, trr, dcd, amber netcdf, mmpld, ccp4/mrc, dx, cube)",
         )),
     }
 }

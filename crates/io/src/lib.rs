@@ -16,6 +16,7 @@ pub mod lammps;
 pub mod mmpld;
 pub mod mol2;
 pub(crate) mod molcommon;
+pub mod netcdf;
 pub mod open;
 pub mod pdb;
 pub mod prmtop;

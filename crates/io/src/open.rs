@@ -101,6 +101,7 @@ pub fn open_trajectory(path: &Path) -> Result<(Format, DynTrajectory)> {
         Format::Xtc => Box::new(crate::xtc::XtcReader::new(src, path)?),
         Format::Trr => Box::new(crate::trr::TrrReader::new(src, path)?),
         Format::Dcd => Box::new(crate::dcd::DcdReader::new(src, path)?),
+        Format::AmberNetcdf => Box::new(crate::netcdf::AmberNetcdfReader::new(src, path)?),
         _ => {
             drop(src);
             let bytes = read_bytes(path)?;
