@@ -50,7 +50,16 @@ fn scratch(name: &str) -> PathBuf {
 #[test]
 fn info_matches_the_manifest() {
     // (file, format, atoms, residues, chains, models, frames) as MANIFEST.md gives them.
-    let cases: &[(&str, &str, u64, Option<u64>, Option<u64>, Option<u64>, u64)] = &[
+    type Case = (
+        &'static str,
+        &'static str,
+        u64,
+        Option<u64>,
+        Option<u64>,
+        Option<u64>,
+        u64,
+    );
+    let cases: &[Case] = &[
         (
             "testdata/structures/1hvr.pdb",
             "pdb",

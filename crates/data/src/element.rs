@@ -69,7 +69,7 @@ impl Element {
 
     /// Element from an atomic number, if it is a known one (1..=118).
     pub fn from_number(z: u32) -> Option<Element> {
-        (1..=118).contains(&z).then(|| Element(z as u8))
+        (1..=118).contains(&z).then_some(Element(z as u8))
     }
 
     /// The atomic number (0 for unknown).

@@ -302,8 +302,7 @@ pub(crate) fn install(lua: &Lua, state: &Rc<RefCell<HostState>>) -> mlua::Result
     }
 
     // Errors are raised from Lua one level up, so messages carry the script's file and line.
-    let prelude = format!(
-        r#"
+    let prelude = r#"
 local raw, QUIT = ...
 local function wrap(f)
   return function(...)
@@ -333,8 +332,7 @@ mmRenderNextFrame = wrap(raw.renderNextFrame)
 mmScreenshot = wrap(raw.screenshot)
 mmSetFramebufferSize = wrap(raw.setFramebufferSize)
 function mmQuit() raw.quit() error(QUIT, 0) end
-"#
-    );
+"#;
     lua.load(prelude)
         .set_name("=ferromol prelude")
         .call::<()>((raw, QUIT))?;

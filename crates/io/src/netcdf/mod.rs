@@ -89,14 +89,11 @@ impl<R: Read + Seek> AmberNetcdfReader<R> {
         } else {
             // Streaming writers leave the record count at -1; trust the file length then, and
             // in any case serve only records that lie wholly inside the file.
-            let fit = if record_size == 0 {
-                0
-            } else {
-                file_len
-                    .saturating_sub(coords.begin)
-                    .saturating_add(record_size - coords.vsize)
-                    / record_size
-            };
+            let fit = file_len
+                .saturating_sub(coords.begin)
+                .saturating_add(record_size.saturating_sub(coords.vsize))
+                .checked_div(record_size)
+                .unwrap_or(0);
             if header.records == u64::from(u32::MAX) {
                 fit
             } else {
