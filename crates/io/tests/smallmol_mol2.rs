@@ -1,36 +1,12 @@
 //! MOL2 reader against real files.
 
+mod common;
+use common::*;
+
 use std::path::Path;
 
 use ferromol_data::{BondOrder, Element};
 use ferromol_io::mol2;
-
-fn load(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../testdata/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("test file {p} missing: {e}"))
-}
-
-fn load_shared(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../../shared/data/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("shared test file {p} missing: {e}"))
-}
-
-/// Truncates at many offsets and flips bytes; the reader may fail but must not panic.
-fn fuzz<T>(bytes: &[u8], f: impl Fn(&[u8]) -> T) {
-    let step = (bytes.len() / 97).max(1);
-    for cut in (0..bytes.len()).step_by(step) {
-        let _ = f(&bytes[..cut]);
-    }
-    let mut b = bytes.to_vec();
-    for i in (0..b.len()).step_by(step.max(3)) {
-        let old = b[i];
-        for v in [b'\n', b'9', b'-', 0xff, b' ', b'@'] {
-            b[i] = v;
-            let _ = f(&b);
-        }
-        b[i] = old;
-    }
-}
 
 #[test]
 fn single_molecule() {
@@ -120,6 +96,6 @@ fn errors_name_line() {
 #[test]
 fn robustness() {
     for f in ["smallmol/Molecule.mol2", "smallmol/caffeine.mol2"] {
-        fuzz(&load(f), |b| mol2::read(b, Path::new(f)));
+        fuzz(&load(f), b"@", |b| mol2::read(b, Path::new(f)));
     }
 }

@@ -1,31 +1,12 @@
 //! SDF / MOL (V2000, V3000) reader against real and hand-made files.
 
+mod common;
+use common::*;
+
 use std::path::Path;
 
 use ferromol_data::{BondOrder, Element};
 use ferromol_io::sdf;
-
-fn load(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../testdata/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("test file {p} missing: {e}"))
-}
-
-/// Truncates at many offsets and flips bytes; the reader may fail but must not panic.
-fn fuzz<T>(bytes: &[u8], f: impl Fn(&[u8]) -> T) {
-    let step = (bytes.len() / 97).max(1);
-    for cut in (0..bytes.len()).step_by(step) {
-        let _ = f(&bytes[..cut]);
-    }
-    let mut b = bytes.to_vec();
-    for i in (0..b.len()).step_by(step.max(3)) {
-        let old = b[i];
-        for v in [b'\n', b'9', b'-', 0xff, b' ', b'$'] {
-            b[i] = v;
-            let _ = f(&b);
-        }
-        b[i] = old;
-    }
-}
 
 #[test]
 fn molecule_sdf() {
@@ -153,8 +134,8 @@ fn robustness() {
         "smallmol/acetate_v2000.sdf",
         "smallmol/acetate_v3000.sdf",
     ] {
-        fuzz(&load(f), |b| sdf::read(b, Path::new(f)));
+        fuzz(&load(f), b"$", |b| sdf::read(b, Path::new(f)));
     }
     let big = load("smallmol/cdk2.sdf");
-    fuzz(&big[..20000], |b| sdf::read(b, Path::new("cdk2.sdf")));
+    fuzz(&big[..20000], b"$", |b| sdf::read(b, Path::new("cdk2.sdf")));
 }

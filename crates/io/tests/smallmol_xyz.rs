@@ -1,36 +1,12 @@
 //! XYZ / extended XYZ reader and writer against real files.
 
+mod common;
+use common::*;
+
 use std::path::Path;
 
 use ferromol_data::Element;
 use ferromol_io::xyz;
-
-fn load(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../testdata/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("test file {p} missing: {e}"))
-}
-
-fn load_shared(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../../shared/data/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("shared test file {p} missing: {e}"))
-}
-
-/// Truncates at many offsets and flips bytes; the reader may fail but must not panic.
-fn fuzz<T>(bytes: &[u8], f: impl Fn(&[u8]) -> T) {
-    let step = (bytes.len() / 97).max(1);
-    for cut in (0..bytes.len()).step_by(step) {
-        let _ = f(&bytes[..cut]);
-    }
-    let mut b = bytes.to_vec();
-    for i in (0..b.len()).step_by(step.max(3)) {
-        let old = b[i];
-        for v in [b'\n', b'9', b'-', 0xff, b' ', b'"'] {
-            b[i] = v;
-            let _ = f(&b);
-        }
-        b[i] = old;
-    }
-}
 
 #[test]
 fn water() {
@@ -184,6 +160,6 @@ fn robustness() {
         "smallmol/s66_4114_02WaterMeOH.xyz",
         "smallmol/opls_structure_ext.xyz",
     ] {
-        fuzz(&load(f), |b| xyz::read(b, Path::new(f)));
+        fuzz(&load(f), b"\"", |b| xyz::read(b, Path::new(f)));
     }
 }

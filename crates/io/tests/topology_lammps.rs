@@ -1,40 +1,12 @@
 //! LAMMPS data and dump readers against real and hand-made files.
 
+mod common;
+use common::*;
+
 use std::path::Path;
 
 use ferromol_data::Element;
 use ferromol_io::lammps;
-
-fn load(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../testdata/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("test file {p} missing: {e}"))
-}
-
-fn load_shared(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../../shared/data/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("shared test file {p} missing: {e}"))
-}
-
-/// Truncates at many offsets and flips bytes; the reader may fail but must not panic.
-fn fuzz<T>(bytes: &[u8], f: impl Fn(&[u8]) -> T) {
-    let step = (bytes.len() / 97).max(1);
-    for cut in (0..bytes.len()).step_by(step) {
-        let _ = f(&bytes[..cut]);
-    }
-    let mut b = bytes.to_vec();
-    for i in (0..b.len()).step_by(step.max(3)) {
-        let old = b[i];
-        for v in [b'\n', b'9', b'-', 0xff, b' ', b'A'] {
-            b[i] = v;
-            let _ = f(&b);
-        }
-        b[i] = old;
-    }
-}
-
-fn close(a: f32, b: f32, tol: f32) -> bool {
-    (a - b).abs() <= tol
-}
 
 #[test]
 fn image_vf_data() {
@@ -204,16 +176,16 @@ fn triclinic_scaled_dump() {
 
 #[test]
 fn robustness() {
-    fuzz(&load("topology/image_vf.data"), |b| {
+    fuzz(&load("topology/image_vf.data"), b"A", |b| {
         lammps::read_data(b, Path::new("image_vf.data"))
     });
-    fuzz(&load("topology/chain_initial.data"), |b| {
+    fuzz(&load("topology/chain_initial.data"), b"A", |b| {
         lammps::read_data(b, Path::new("chain_initial.data"))
     });
-    fuzz(&load("topology/image_vf.lammpstrj"), |b| {
+    fuzz(&load("topology/image_vf.lammpstrj"), b"A", |b| {
         lammps::read_dump(b, Path::new("image_vf.lammpstrj"))
     });
-    fuzz(&load("topology/chain_dump_1.lammpstrj"), |b| {
+    fuzz(&load("topology/chain_dump_1.lammpstrj"), b"A", |b| {
         lammps::read_dump(b, Path::new("chain.lammpstrj"))
     });
 }

@@ -1,14 +1,12 @@
 //! AMBER prmtop reader against real files.
 
+mod common;
+use common::*;
+
 use std::path::Path;
 
 use ferromol_data::Element;
 use ferromol_io::prmtop;
-
-fn load_shared(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../../shared/data/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("shared test file {p} missing: {e}"))
-}
 
 #[test]
 fn bala() {

@@ -1,34 +1,23 @@
 //! CCP4/MRC reader against real X-ray and EM maps and synthetic headers.
 
+mod common;
+use common::*;
+
 use std::path::Path;
 
 use ferromol_io::ccp4;
-
-fn load(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../testdata/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("test file {p} missing: {e}"))
-}
-
-fn load_shared(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../../shared/data/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("shared test file {p} missing: {e}"))
-}
-
-fn close(a: f32, b: f32, tol: f32) -> bool {
-    (a - b).abs() <= tol * (1.0 + b.abs())
-}
 
 fn check_stats(m: &ccp4::Ccp4Map) {
     let (s, h) = (&m.volume.stats, &m.header);
     assert_eq!(s.min, h.dmin);
     assert_eq!(s.max, h.dmax);
     assert!(
-        close(s.mean, h.dmean, 1e-5),
+        close_rel(s.mean, h.dmean, 1e-5),
         "mean {} vs {}",
         s.mean,
         h.dmean
     );
-    assert!(close(s.rms, h.rms, 1e-5), "rms {} vs {}", s.rms, h.rms);
+    assert!(close_rel(s.rms, h.rms, 1e-5), "rms {} vs {}", s.rms, h.rms);
 }
 
 #[test]
@@ -49,16 +38,16 @@ fn xray_1jzv() {
     assert_eq!(c.lengths, [45.8, 45.8, 89.65]);
     assert_eq!(c.angles, [90.0; 3]);
     assert!(v.is_orthogonal());
-    assert!(close(v.axes[0][0], 45.8 / 84.0, 1e-6));
-    assert!(close(v.axes[2][2], 89.65 / 160.0, 1e-6));
-    assert!(close(v.origin[0], -23.0 * 45.8 / 84.0, 1e-5));
-    assert!(close(v.origin[1], -4.0 * 45.8 / 84.0, 1e-5));
-    assert!(close(v.origin[2], 102.0 * 89.65 / 160.0, 1e-5));
+    assert!(close_rel(v.axes[0][0], 45.8 / 84.0, 1e-6));
+    assert!(close_rel(v.axes[2][2], 89.65 / 160.0, 1e-6));
+    assert!(close_rel(v.origin[0], -23.0 * 45.8 / 84.0, 1e-5));
+    assert!(close_rel(v.origin[1], -4.0 * 45.8 / 84.0, 1e-5));
+    assert!(close_rel(v.origin[2], 102.0 * 89.65 / 160.0, 1e-5));
     check_stats(&m);
     // File values 0, 1 and nc land at (0,0,0), (0,1,0) and (1,0,0).
-    assert!(close(v.get(0, 0, 0).unwrap(), -0.08334893, 1e-6));
-    assert!(close(v.get(0, 1, 0).unwrap(), -0.2764879, 1e-6));
-    assert!(close(v.get(1, 0, 0).unwrap(), -0.09779317, 1e-6));
+    assert!(close_rel(v.get(0, 0, 0).unwrap(), -0.08334893, 1e-6));
+    assert!(close_rel(v.get(0, 1, 0).unwrap(), -0.2764879, 1e-6));
+    assert!(close_rel(v.get(1, 0, 0).unwrap(), -0.09779317, 1e-6));
 }
 
 #[test]
@@ -74,17 +63,17 @@ fn em_3001() {
     let v = &m.volume;
     assert_eq!(v.dims, [43, 25, 73]);
     let c = v.cell.as_ref().unwrap();
-    assert!(close(c.angles[1], 94.326, 1e-5));
+    assert!(close_rel(c.angles[1], 94.326, 1e-5));
     assert!(!v.is_orthogonal());
     // Start indices (0, -21, -12) in file order: x starts at row -21, y at section -12.
-    assert!(close(v.origin[0], -21.0 * 17.93 / 40.0, 1e-5));
-    assert!(close(v.origin[1], -12.0 * 4.71 / 12.0, 1e-5));
+    assert!(close_rel(v.origin[0], -21.0 * 17.93 / 40.0, 1e-5));
+    assert!(close_rel(v.origin[1], -12.0 * 4.71 / 12.0, 1e-5));
     assert!(v.origin[2].abs() < 1e-6);
     // Monoclinic: the c axis leans in x.
     assert!(v.axes[2][0] < 0.0);
     check_stats(&m);
-    assert!(close(v.get(0, 0, 1).unwrap(), 0.026947163, 1e-6));
-    assert!(close(v.get(1, 0, 0).unwrap(), 0.037556887, 1e-6));
+    assert!(close_rel(v.get(0, 0, 1).unwrap(), 0.026947163, 1e-6));
+    assert!(close_rel(v.get(1, 0, 0).unwrap(), 0.037556887, 1e-6));
 }
 
 #[test]
@@ -215,7 +204,7 @@ fn write_round_trip() {
     assert_eq!(a.data, b.data);
     assert_eq!(a.stats, b.stats);
     for k in 0..3 {
-        assert!(close(a.origin[k], b.origin[k], 1e-5));
+        assert!(close_rel(a.origin[k], b.origin[k], 1e-5));
         for c in 0..3 {
             assert!(
                 (a.axes[k][c] - b.axes[k][c]).abs() < 1e-5,

@@ -1,36 +1,12 @@
 //! OpenDX and Gaussian cube readers against real and hand-made files.
 
+mod common;
+use common::*;
+
 use std::path::Path;
 
 use ferromol_data::Element;
 use ferromol_io::{cube, dx};
-
-fn load(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../testdata/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("test file {p} missing: {e}"))
-}
-
-fn load_shared(rel: &str) -> Vec<u8> {
-    let p = format!("{}/../../../shared/data/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&p).unwrap_or_else(|e| panic!("shared test file {p} missing: {e}"))
-}
-
-/// Truncates at many offsets and flips bytes; the reader may fail but must not panic.
-fn fuzz<T>(bytes: &[u8], f: impl Fn(&[u8]) -> T) {
-    let step = (bytes.len() / 97).max(1);
-    for cut in (0..bytes.len()).step_by(step) {
-        let _ = f(&bytes[..cut]);
-    }
-    let mut b = bytes.to_vec();
-    for i in (0..b.len()).step_by(step.max(3)) {
-        let old = b[i];
-        for v in [b'\n', b'9', b'-', 0xff, b' '] {
-            b[i] = v;
-            let _ = f(&b);
-        }
-        b[i] = old;
-    }
-}
 
 #[test]
 fn volmap_dx() {
@@ -166,10 +142,12 @@ fn cube_orbitals_and_angstrom() {
 
 #[test]
 fn robustness() {
-    fuzz(SMALL_DX.as_bytes(), |b| dx::read(b, Path::new("small.dx")));
-    fuzz(&load("density/cubegen_h2o_5points.cube"), |b| {
+    fuzz(SMALL_DX.as_bytes(), b"", |b| {
+        dx::read(b, Path::new("small.dx"))
+    });
+    fuzz(&load("density/cubegen_h2o_5points.cube"), b"", |b| {
         cube::read(b, Path::new("h2o.cube"))
     });
     let a = load("density/aelta.cube");
-    fuzz(&a[..6000], |b| cube::read(b, Path::new("aelta.cube")));
+    fuzz(&a[..6000], b"", |b| cube::read(b, Path::new("aelta.cube")));
 }
