@@ -6,6 +6,7 @@ pub mod element;
 pub mod merge;
 pub mod particles;
 pub mod residue;
+pub mod scene;
 pub mod select;
 pub mod structure;
 mod subset;
