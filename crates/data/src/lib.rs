@@ -7,6 +7,7 @@ pub mod merge;
 pub mod mesh;
 pub mod particles;
 pub mod residue;
+pub mod scene;
 pub mod select;
 pub mod structure;
 mod subset;
