@@ -83,3 +83,45 @@ impl DataCall for ParticleCall {
         })
     }
 }
+
+/// Render objects a representation or renderer produced (renderers chain, MegaMol-style).
+pub struct SceneCall;
+
+impl CallType for SceneCall {
+    const NAME: &'static str = "SceneCall";
+    const DESCRIPTION: &'static str =
+        "render objects (spheres, cylinders, meshes, …) with their styles";
+    const INTENTS: &'static [&'static str] = DATA_INTENTS;
+}
+
+impl DataCall for SceneCall {
+    type Data = Vec<ferromol_data::scene::RenderObject>;
+
+    fn summarize(objects: &Self::Data) -> serde_json::Value {
+        let elements: usize = objects.iter().map(|o| o.primitive.element_count()).sum();
+        json!({ "objects": objects.len(), "elements": elements })
+    }
+}
+
+/// A whole scene as a view sees it: objects, camera, lights, background — what frontends draw.
+pub struct ViewCall;
+
+impl CallType for ViewCall {
+    const NAME: &'static str = "ViewCall";
+    const DESCRIPTION: &'static str = "the complete scene of a view, ready for a rendering engine";
+    const INTENTS: &'static [&'static str] = DATA_INTENTS;
+}
+
+impl DataCall for ViewCall {
+    type Data = ferromol_data::scene::Scene;
+
+    fn summarize(s: &Self::Data) -> serde_json::Value {
+        let b = s.bounds();
+        json!({
+            "objects": s.objects.len(),
+            "camera": { "position": s.camera.position, "target": s.camera.target, "up": s.camera.up,
+                        "fov": s.camera.fov_y_deg },
+            "bounds": { "min": b.min, "max": b.max },
+        })
+    }
+}

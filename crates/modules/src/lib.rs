@@ -4,16 +4,20 @@
 pub mod calls;
 mod file_param;
 mod particle_loader;
+mod renderers;
 mod selection;
 mod structure_loader;
 mod trajectory_loader;
+mod view;
 mod volume_loader;
 
-pub use calls::{ParticleCall, StructureCall, VolumeCall};
+pub use calls::{ParticleCall, SceneCall, StructureCall, ViewCall, VolumeCall};
 pub use particle_loader::ParticleLoader;
+pub use renderers::{BallAndStickRenderer, ParticleSphereRenderer, SpacefillRenderer};
 pub use selection::AtomSelection;
 pub use structure_loader::{load_structure, BondMode, StructureLoader};
 pub use trajectory_loader::TrajectoryLoader;
+pub use view::{View3D, ENGINES};
 pub use volume_loader::VolumeLoader;
 
 use ferromol_core::Registry;
@@ -24,10 +28,16 @@ pub fn registry() -> Registry {
     r.register_data_call::<StructureCall>();
     r.register_data_call::<VolumeCall>();
     r.register_data_call::<ParticleCall>();
+    r.register_data_call::<SceneCall>();
+    r.register_data_call::<ViewCall>();
     r.register_module::<StructureLoader>();
     r.register_module::<TrajectoryLoader>();
     r.register_module::<VolumeLoader>();
     r.register_module::<ParticleLoader>();
     r.register_module::<AtomSelection>();
+    r.register_module::<SpacefillRenderer>();
+    r.register_module::<BallAndStickRenderer>();
+    r.register_module::<ParticleSphereRenderer>();
+    r.register_module::<View3D>();
     r
 }

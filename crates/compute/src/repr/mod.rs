@@ -1,0 +1,12 @@
+//! Representations: structures and particles turned into render objects (geometry plus style
+//! data), engine-agnostic so the raster engine and the ray tracer draw the same thing.
+
+mod ball_and_stick;
+pub mod color;
+mod particles;
+mod spacefill;
+
+pub use ball_and_stick::{ball_and_stick, BallAndStickParams};
+pub use color::ColorTheme;
+pub use particles::particle_spheres;
+pub use spacefill::{spacefill, SpacefillParams};

@@ -1,0 +1,224 @@
+//! `View3D`: the graph's entry point for 3D scenes — camera, background, output size, engine.
+
+use crate::calls::{SceneCall, ViewCall};
+use ferromol_core::{
+    key_of, Aabb, CallerSlot, Color, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder,
+    ModuleError, ModuleType, Param, ParamKind, ParamSpec, ParamValue, Versioned,
+};
+use ferromol_data::scene::{math, Camera, Fog, Lights, Primitive, Projection, Scene};
+
+/// Which engine a frontend should draw a view with.
+pub const ENGINES: &[&str] = &["auto", "gpu", "cpu"];
+
+/// A 3D view: composes the objects of its renderers with a camera into a scene.
+pub struct View3D {
+    objects: CallerSlot<SceneCall>,
+    width: Param<i64>,
+    height: Param<i64>,
+    background: Param<Color>,
+    frame: Param<i64>,
+    auto_fit: Param<bool>,
+    projection: Param<String>,
+    fov: Param<f64>,
+    position: Param<[f32; 3]>,
+    target: Param<[f32; 3]>,
+    up: Param<[f32; 3]>,
+    fog: Param<bool>,
+    frames: u32,
+    memo: Memo<Scene>,
+}
+
+impl Module for View3D {}
+
+fn vec3(
+    b: &mut ModuleBuilder<View3D>,
+    name: &str,
+    description: &str,
+    v: [f32; 3],
+) -> Param<[f32; 3]> {
+    b.param(ParamSpec::new(
+        name,
+        description,
+        ParamKind::Vec3,
+        ParamValue::Vec3(v),
+    ))
+}
+
+impl ModuleType for View3D {
+    const NAME: &'static str = "View3D";
+    const DESCRIPTION: &'static str =
+        "a 3D view: camera, background and image size; frontends render it";
+
+    fn build(b: &mut ModuleBuilder<Self>) -> Self {
+        b.view();
+        let objects =
+            b.caller::<SceneCall>("objects", "what to draw (the last renderer of a chain)");
+        b.data_callee::<ViewCall>("view", "the composed scene", Self::extent, Self::data);
+        let width = b.int("width", "image width in pixels", 1920, 1, 65536);
+        let height = b.int("height", "image height in pixels", 1080, 1, 65536);
+        b.enumeration(
+            "engine",
+            "rendering engine: GPU raster, CPU ray tracer, or GPU when available",
+            ENGINES,
+            "auto",
+        );
+        View3D {
+            objects,
+            width,
+            height,
+            background: b.color(
+                "background",
+                "background colour",
+                Color([1.0, 1.0, 1.0, 1.0]),
+            ),
+            frame: b.int(
+                "frame",
+                "the frame (time step) to show",
+                0,
+                0,
+                i64::from(u32::MAX),
+            ),
+            auto_fit: b.bool(
+                "camera::auto_fit",
+                "frame the scene like Mol* on load (principal axes, whole scene visible)",
+                true,
+            ),
+            projection: b.enumeration(
+                "camera::projection",
+                "projection",
+                &["perspective", "orthographic"],
+                "perspective",
+            ),
+            fov: b.float(
+                "camera::fov",
+                "vertical field of view in degrees",
+                45.0,
+                1.0,
+                170.0,
+            ),
+            position: vec3(
+                b,
+                "camera::position",
+                "eye position (when not auto-fitting)",
+                [0.0, 0.0, 100.0],
+            ),
+            target: vec3(
+                b,
+                "camera::target",
+                "point looked at (when not auto-fitting)",
+                [0.0; 3],
+            ),
+            up: vec3(
+                b,
+                "camera::up",
+                "up direction (when not auto-fitting)",
+                [0.0, 1.0, 0.0],
+            ),
+            fog: b.bool("fog", "depth fog, as Mol* shows it", true),
+            frames: 1,
+            memo: Memo::default(),
+        }
+    }
+}
+
+/// Every sphere centre and cylinder end of the scene, for orienting the camera.
+fn sample_points(scene: &Scene) -> Vec<[f32; 3]> {
+    let mut pts = Vec::new();
+    for o in &scene.objects {
+        let local: Vec<[f32; 3]> = match &o.primitive {
+            Primitive::Spheres { centers, .. } => centers.clone(),
+            Primitive::Cylinders { starts, ends, .. } => {
+                starts.iter().chain(ends).copied().collect()
+            }
+            Primitive::Mesh { positions, .. } | Primitive::Points { positions, .. } => {
+                positions.clone()
+            }
+            Primitive::Lines { starts, ends, .. } => starts.iter().chain(ends).copied().collect(),
+        };
+        for m in o.instance_transforms() {
+            pts.extend(local.iter().map(|p| math::transform_point(&m, *p)));
+        }
+    }
+    pts
+}
+
+/// Mol*'s framing: look along the axis of least extent with the largest extent horizontal,
+/// then back off until the whole scene fits.
+fn fit_camera(scene: &mut Scene, aspect: f32) {
+    if let Some((center, axes)) = ferromol_compute::principal_axes(&sample_points(scene)) {
+        let view_dir = math::scale(axes[2], -1.0);
+        scene.camera.up = axes[1];
+        scene.camera.target = center;
+        scene.camera.position = math::sub(center, view_dir);
+    }
+    let bounds = scene.bounds();
+    if !bounds.is_empty() {
+        scene.camera.fit_bounds(&bounds, aspect);
+    }
+}
+
+impl View3D {
+    fn extent(&mut self, ctx: &Context, r: FrameRequest) -> Result<Extent, ModuleError> {
+        let s = self.data(ctx, r)?;
+        let b = s.data.bounds();
+        Ok(Extent {
+            frame_count: self.frames,
+            bounds: (!b.is_empty()).then_some(Aabb {
+                min: b.min,
+                max: b.max,
+            }),
+        })
+    }
+
+    /// The scene at the view's own `frame` parameter (the request's frame is not used: the view
+    /// decides what time it shows).
+    fn data(&mut self, ctx: &Context, _r: FrameRequest) -> Result<Versioned<Scene>, ModuleError> {
+        let frame = ctx.param(&self.frame) as u32;
+        let objects = ctx.data(&self.objects, frame)?;
+        self.frames = ctx.extent(&self.objects, frame)?.frame_count.max(1);
+        let key = key_of((objects.version, ctx.params_generation()));
+        let aspect = ctx.param(&self.width) as f32 / ctx.param(&self.height).max(1) as f32;
+        self.memo.get_or_try(key, objects.version.frame, || {
+            let mut scene = Scene {
+                objects: (*objects.data).clone(),
+                camera: Camera {
+                    fov_y_deg: ctx.param(&self.fov) as f32,
+                    projection: if ctx.param(&self.projection) == "orthographic" {
+                        Projection::Orthographic
+                    } else {
+                        Projection::Perspective
+                    },
+                    ..Camera::default()
+                },
+                lights: Lights::default(),
+                background: ctx.param(&self.background).0,
+                fog: None,
+            };
+            if ctx.param(&self.auto_fit) {
+                fit_camera(&mut scene, aspect);
+            } else {
+                let c = Camera::look_at(
+                    ctx.param(&self.position),
+                    ctx.param(&self.target),
+                    ctx.param(&self.up),
+                );
+                scene.camera = Camera {
+                    fov_y_deg: scene.camera.fov_y_deg,
+                    projection: scene.camera.projection,
+                    ..c
+                };
+                let b = scene.bounds();
+                if !b.is_empty() {
+                    // Near and far follow the scene, whatever the eye.
+                    let d = math::length(math::sub(b.center(), scene.camera.position));
+                    scene.camera.near = (d - b.radius() * 1.5).max(d * 0.01).max(1e-3);
+                    scene.camera.far = d + b.radius() * 1.5;
+                }
+            }
+            if ctx.param(&self.fog) {
+                scene.fog = Some(Fog::for_scene(&scene.camera, &scene.bounds()));
+            }
+            Ok(scene)
+        })
+    }
+}
