@@ -1,1 +1,39 @@
-//! stub
+//! ferromol's wgpu raster engine: a flat [`Scene`](ferromol_data::scene::Scene) of render
+//! objects drawn offscreen into RGBA8 images.
+//!
+//! Spheres and cylinders are ray-cast impostors with exact depth; meshes, pixel-sized points
+//! and lines are plain rasterised; every primitive is instanced and carries group ids for
+//! picking and per-group colours. Styling lives apart from geometry (a uniform block and a
+//! colour data texture), so recolouring never re-uploads geometry. Images larger than the
+//! device allows are rendered as off-centre tiles and stitched.
+
+pub mod camera;
+pub mod context;
+pub mod error;
+pub mod objects;
+pub mod picking;
+pub mod png_out;
+pub mod renderer;
+pub mod shader;
+pub mod styling;
+pub mod target;
+pub mod tiles;
+
+pub use context::RenderContext;
+pub use error::{RenderError, Result};
+pub use picking::PickHit;
+pub use png_out::{read_png, read_png_project, write_png, PROJECT_KEYWORD};
+pub use renderer::{Renderer, UploadStats, DEFAULT_TILE_SIZE};
+pub use target::RgbaImage;
+
+/// Renders `scene` at `width × height` on a fresh headless context (native only).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn render_to_image(
+    scene: &ferromol_data::scene::Scene,
+    width: u32,
+    height: u32,
+) -> Result<RgbaImage> {
+    let ctx = RenderContext::new_headless()?;
+    let mut r = Renderer::new(&ctx)?;
+    r.render_scene(scene, width, height)
+}

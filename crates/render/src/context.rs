@@ -1,0 +1,117 @@
+//! Adapter and device selection.
+
+use crate::error::{RenderError, Result};
+
+/// The GPU handles every renderer shares: instance, adapter, device and queue.
+#[derive(Clone, Debug)]
+pub struct RenderContext {
+    /// The wgpu instance.
+    pub instance: wgpu::Instance,
+    /// The chosen adapter.
+    pub adapter: wgpu::Adapter,
+    /// The logical device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+    info: wgpu::AdapterInfo,
+}
+
+/// The backends a headless context searches by default: all primary ones natively; tests
+/// narrow this to Vulkan so that Mesa's lavapipe answers identically everywhere.
+pub fn default_backends() -> wgpu::Backends {
+    wgpu::Backends::PRIMARY
+}
+
+impl RenderContext {
+    /// A headless context on the best adapter of the primary backends (a real GPU first,
+    /// then a software one such as lavapipe/llvmpipe).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn new_headless() -> Result<RenderContext> {
+        pollster::block_on(Self::new_async(default_backends()))
+    }
+
+    /// A headless context restricted to `backends` (e.g. `wgpu::Backends::VULKAN`).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn new_headless_with(backends: wgpu::Backends) -> Result<RenderContext> {
+        pollster::block_on(Self::new_async(backends))
+    }
+
+    /// Creates a context asynchronously (the only way on the web).
+    pub async fn new_async(backends: wgpu::Backends) -> Result<RenderContext> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends,
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        });
+        let adapter = Self::pick_adapter(&instance, backends).await?;
+        let info = adapter.get_info();
+        tracing::info!(adapter = %info.name, backend = ?info.backend, "render adapter");
+        // Ask for what the adapter has (large textures matter for big renders), within
+        // WebGL2-compatible features.
+        let limits = adapter.limits();
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("ferromol-render"),
+                required_features: wgpu::Features::empty(),
+                required_limits: limits,
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| RenderError::Device {
+                adapter: info.name.clone(),
+                message: e.to_string(),
+            })?;
+        Ok(RenderContext {
+            instance,
+            adapter,
+            device,
+            queue,
+            info,
+        })
+    }
+
+    async fn pick_adapter(
+        instance: &wgpu::Instance,
+        backends: wgpu::Backends,
+    ) -> Result<wgpu::Adapter> {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            // Rank explicitly: discrete > integrated > virtual > software (CPU) adapters.
+            let mut adapters = instance.enumerate_adapters(backends).await;
+            adapters.sort_by_key(|a| match a.get_info().device_type {
+                wgpu::DeviceType::DiscreteGpu => 0,
+                wgpu::DeviceType::IntegratedGpu => 1,
+                wgpu::DeviceType::VirtualGpu => 2,
+                wgpu::DeviceType::Other => 3,
+                wgpu::DeviceType::Cpu => 4,
+            });
+            if let Some(a) = adapters.into_iter().next() {
+                return Ok(a);
+            }
+        }
+        instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                force_fallback_adapter: false,
+                compatible_surface: None,
+            })
+            .await
+            .map_err(|_| RenderError::NoAdapter {
+                backends: format!("{backends:?}"),
+            })
+    }
+
+    /// The adapter's name (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
+    pub fn adapter_name(&self) -> &str {
+        &self.info.name
+    }
+
+    /// Full adapter information.
+    pub fn adapter_info(&self) -> &wgpu::AdapterInfo {
+        &self.info
+    }
+
+    /// The largest 2D texture edge the device accepts.
+    pub fn max_texture_dimension(&self) -> u32 {
+        self.device.limits().max_texture_dimension_2d
+    }
+}

@@ -1,0 +1,362 @@
+//! The renderer: uploads a scene once, restyles cheaply, draws tiles offscreen and picks.
+
+use crate::camera::{FrameUniforms, Rect};
+use crate::context::RenderContext;
+use crate::error::{RenderError, Result};
+use crate::objects::{self, GpuObject, Layouts, Pipelines, KINDS};
+use crate::picking::{self, PickHit};
+use crate::target::{self, RgbaImage, Targets};
+use crate::tiles;
+use ferromol_data::scene::{math, Camera, ObjectFlags, Scene, Style};
+
+/// Default largest tile edge: bounds GPU memory for huge renders (16k and beyond).
+pub const DEFAULT_TILE_SIZE: u32 = 4096;
+
+/// Counters of bytes sent to the GPU, split into geometry and styling.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct UploadStats {
+    /// Geometry buffer creations or writes.
+    pub geometry_uploads: u64,
+    /// Geometry bytes uploaded.
+    pub geometry_bytes: u64,
+    /// Styling writes (uniform block + colour texture).
+    pub style_uploads: u64,
+    /// Styling bytes uploaded.
+    pub style_bytes: u64,
+}
+
+/// Draws a [`Scene`] with wgpu into offscreen images.
+pub struct Renderer {
+    ctx: RenderContext,
+    layouts: Layouts,
+    pipelines: Vec<Pipelines>,
+    frame_buffer: wgpu::Buffer,
+    frame_bind_group: wgpu::BindGroup,
+    objects: Vec<GpuObject>,
+    flags: Vec<ObjectFlags>,
+    /// Camera, lights, background and fog of the scene (its objects live on the GPU).
+    settings: Scene,
+    tile_size: Option<u32>,
+    stats: UploadStats,
+    targets: Option<Targets>,
+    pick_targets: Option<Targets>,
+    last_size: (u32, u32),
+}
+
+impl Renderer {
+    /// Creates the pipelines on `ctx`.
+    pub fn new(ctx: &RenderContext) -> Result<Renderer> {
+        let device = &ctx.device;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let layouts = Layouts::new(device);
+        let pipelines = KINDS
+            .iter()
+            .map(|&k| objects::create_pipelines(device, &layouts, k))
+            .collect::<Result<Vec<_>>>()?;
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame"),
+            size: std::mem::size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &layouts.frame,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_buffer.as_entire_binding(),
+            }],
+        });
+        if let Some(e) = pollster_block(scope.pop()) {
+            return Err(RenderError::Gpu(e.to_string()));
+        }
+        Ok(Renderer {
+            ctx: ctx.clone(),
+            layouts,
+            pipelines,
+            frame_buffer,
+            frame_bind_group,
+            objects: Vec::new(),
+            flags: Vec::new(),
+            settings: Scene::default(),
+            tile_size: None,
+            stats: UploadStats::default(),
+            targets: None,
+            pick_targets: None,
+            last_size: (0, 0),
+        })
+    }
+
+    /// The GPU context.
+    pub fn context(&self) -> &RenderContext {
+        &self.ctx
+    }
+
+    /// Upload counters since creation.
+    pub fn stats(&self) -> UploadStats {
+        self.stats
+    }
+
+    /// Forces tiles of at most `tile × tile` pixels (`None`: the default, capped by the device).
+    pub fn set_tile_size(&mut self, tile: Option<u32>) {
+        self.tile_size = tile;
+    }
+
+    /// The tile edge used for renders.
+    pub fn tile_size(&self) -> u32 {
+        self.tile_size
+            .unwrap_or(DEFAULT_TILE_SIZE)
+            .clamp(1, self.ctx.max_texture_dimension())
+    }
+
+    /// Replaces the scene: uploads every object's geometry, styling and instances.
+    pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
+        for (i, o) in scene.objects.iter().enumerate() {
+            o.primitive
+                .validate()
+                .map_err(|e| RenderError::InvalidScene(format!("object {i}: {e}")))?;
+        }
+        let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+        self.objects = scene
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(i, o)| GpuObject::new(device, queue, &self.layouts, i as u32, o))
+            .collect();
+        for o in &self.objects {
+            self.stats.geometry_uploads +=
+                o.vertex_buffers.len() as u64 + o.index_buffer.is_some() as u64;
+            self.stats.geometry_bytes += o.geometry_bytes;
+        }
+        self.flags = scene.objects.iter().map(|o| o.flags).collect();
+        self.settings = Scene {
+            objects: Vec::new(),
+            ..scene.clone()
+        };
+        Ok(())
+    }
+
+    /// Replaces the camera only.
+    pub fn set_camera(&mut self, camera: &Camera) {
+        self.settings.camera = camera.clone();
+    }
+
+    /// The current camera.
+    pub fn camera(&self) -> &Camera {
+        &self.settings.camera
+    }
+
+    /// Restyles object `object_id`, writing only its styling data (never its geometry).
+    pub fn update_style(&mut self, object_id: usize, style: &Style) -> Result<()> {
+        let n = self.objects.len();
+        let o = self.objects.get_mut(object_id).ok_or_else(|| {
+            RenderError::InvalidScene(format!("no object {object_id} (scene has {n})"))
+        })?;
+        let bytes = o.restyle(
+            &self.ctx.device,
+            &self.ctx.queue,
+            &self.layouts,
+            object_id as u32,
+            style,
+            &self.flags[object_id],
+        );
+        self.stats.style_uploads += 1;
+        self.stats.style_bytes += bytes;
+        Ok(())
+    }
+
+    fn ensure_targets(slot: &mut Option<Targets>, device: &wgpu::Device, w: u32, h: u32) {
+        if slot.as_ref().is_none_or(|t| t.width < w || t.height < h) {
+            *slot = Some(Targets::new(device, w, h));
+        }
+    }
+
+    /// Renders the scene at `width × height`, in tiles when larger than the tile size.
+    pub fn render(&mut self, width: u32, height: u32) -> Result<RgbaImage> {
+        if width == 0 || height == 0 {
+            return Err(RenderError::InvalidScene(format!(
+                "image size {width}×{height}"
+            )));
+        }
+        self.last_size = (width, height);
+        let tile = self.tile_size();
+        let plan = tiles::plan(width, height, tile);
+        let (tw, th) = (width.min(tile), height.min(tile));
+        Self::ensure_targets(&mut self.targets, &self.ctx.device, tw, th);
+        let mut image = RgbaImage::new(width, height);
+        let single = plan.len() == 1;
+        for rect in plan {
+            let scope = self
+                .ctx
+                .device
+                .push_error_scope(wgpu::ErrorFilter::Validation);
+            self.draw_tile(width, height, rect, false);
+            let targets = self.targets.as_ref().expect("allocated above");
+            let px = target::read_texture(
+                &self.ctx.device,
+                &self.ctx.queue,
+                &targets.color,
+                rect.width,
+                rect.height,
+                4,
+            )?;
+            if let Some(e) = pollster_block(scope.pop()) {
+                return Err(RenderError::Gpu(e.to_string()));
+            }
+            if single {
+                image.pixels = px;
+            } else {
+                tiles::blit(&mut image.pixels, width, rect, &px);
+            }
+        }
+        Ok(image)
+    }
+
+    /// Uploads the scene and renders it (convenience for one-off images).
+    pub fn render_scene(&mut self, scene: &Scene, width: u32, height: u32) -> Result<RgbaImage> {
+        self.set_scene(scene)?;
+        self.render(width, height)
+    }
+
+    /// What is visible at pixel `(x, y)` of the last rendered size.
+    pub fn pick(&mut self, x: u32, y: u32) -> Result<Option<PickHit>> {
+        let (w, h) = self.last_size;
+        if w == 0 {
+            return Err(RenderError::InvalidScene(
+                "pick before any render: size unknown".into(),
+            ));
+        }
+        self.pick_at(x, y, w, h)
+    }
+
+    /// What is visible at pixel `(x, y)` of a `width × height` image (renders a 1×1 id tile).
+    pub fn pick_at(&mut self, x: u32, y: u32, width: u32, height: u32) -> Result<Option<PickHit>> {
+        if x >= width || y >= height {
+            return Ok(None);
+        }
+        Self::ensure_targets(&mut self.pick_targets, &self.ctx.device, 1, 1);
+        self.draw_tile(
+            width,
+            height,
+            Rect {
+                x,
+                y,
+                width: 1,
+                height: 1,
+            },
+            true,
+        );
+        let t = self.pick_targets.as_ref().expect("allocated above");
+        let tex = &t.pick.as_ref().expect("pick target made by draw_tile").0;
+        let bytes = target::read_texture(&self.ctx.device, &self.ctx.queue, tex, 1, 1, 16)?;
+        let texel: [u32; 4] = std::array::from_fn(|i| {
+            u32::from_le_bytes(bytes[i * 4..i * 4 + 4].try_into().expect("4 bytes"))
+        });
+        Ok(picking::decode(texel))
+    }
+
+    /// Encodes and submits one tile of the colour (or id) pass into the cached targets.
+    fn draw_tile(&mut self, full_w: u32, full_h: u32, rect: Rect, pick: bool) {
+        let device = self.ctx.device.clone();
+        let uniforms = FrameUniforms::new(&self.settings, full_w, full_h, rect);
+        self.ctx
+            .queue
+            .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
+        let view = self.settings.camera.view_matrix();
+        let mut enc = device.create_command_encoder(&Default::default());
+        {
+            let targets = if pick {
+                self.pick_targets.as_mut()
+            } else {
+                self.targets.as_mut()
+            }
+            .expect("targets allocated");
+            let bg = self.settings.background;
+            let (color_view, clear) = if pick {
+                (targets.pick_view(&device).clone(), wgpu::Color::TRANSPARENT)
+            } else {
+                let c = wgpu::Color {
+                    r: bg[0] as f64,
+                    g: bg[1] as f64,
+                    b: bg[2] as f64,
+                    a: bg[3] as f64,
+                };
+                (targets.color_view.clone(), c)
+            };
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some(if pick { "pick" } else { "color" }),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &color_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(clear),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_viewport(0.0, 0.0, rect.width as f32, rect.height as f32, 0.0, 1.0);
+            pass.set_scissor_rect(0, 0, rect.width, rect.height);
+            pass.set_bind_group(0, &self.frame_bind_group, &[]);
+            let mut order: Vec<usize> = (0..self.objects.len())
+                .filter(|&i| {
+                    let o = &self.objects[i];
+                    o.visible && (!pick || o.pickable)
+                })
+                .collect();
+            // Opaque first; then transparent objects back to front (most negative view z first).
+            let depth = |i: usize| math::transform_point(&view, self.objects[i].center)[2];
+            order.sort_by(|&a, &b| {
+                let (ta, tb) = (
+                    self.objects[a].transparent && !pick,
+                    self.objects[b].transparent && !pick,
+                );
+                ta.cmp(&tb).then_with(|| {
+                    if ta {
+                        depth(a).total_cmp(&depth(b))
+                    } else {
+                        std::cmp::Ordering::Equal
+                    }
+                })
+            });
+            for i in order {
+                let o = &self.objects[i];
+                let p = &self.pipelines[o.kind as usize];
+                let pipeline = if pick {
+                    &p.pick
+                } else if o.transparent {
+                    &p.blended
+                } else {
+                    &p.opaque
+                };
+                pass.set_pipeline(pipeline);
+                o.draw(&mut pass);
+            }
+        }
+        self.ctx.queue.submit([enc.finish()]);
+    }
+}
+
+/// Waits for a wgpu future natively; on the web error scopes are left unchecked here.
+#[cfg(not(target_arch = "wasm32"))]
+fn pollster_block<F: std::future::Future>(f: F) -> F::Output {
+    pollster::block_on(f)
+}
+
+#[cfg(target_arch = "wasm32")]
+fn pollster_block<F: std::future::Future<Output = Option<wgpu::Error>>>(
+    _f: F,
+) -> Option<wgpu::Error> {
+    None
+}

@@ -1,0 +1,150 @@
+// Shared declarations: frame uniforms (group 0), object + instance data (group 1),
+// colour lookup from the style data texture, Blinn-Phong lighting and linear fog.
+
+struct Frame {
+    view: mat4x4<f32>,
+    proj: mat4x4<f32>,
+    inv_proj: mat4x4<f32>,
+    // x, y: target size in pixels; z, w: reciprocals.
+    viewport: vec4<f32>,
+    // xyz: unit vector towards the light in view space.
+    light_dir: array<vec4<f32>, 4>,
+    // rgb: colour times intensity.
+    light_color: array<vec4<f32>, 4>,
+    // x: ambient, y: light count, z: fog start, w: fog end.
+    ambient_fog: vec4<f32>,
+    // rgb: fog colour, a: 1 when fog is on.
+    fog_color: vec4<f32>,
+};
+
+struct Object {
+    // ambient, diffuse, specular, shininess.
+    material: vec4<f32>,
+    // x: alpha, y: emissive, z: size factor, w: pixel size (points, lines).
+    params: vec4<f32>,
+    uniform_color: vec4<f32>,
+    // x: object id, y: colour mode (0 uniform, 1 per group, 2 per instance),
+    // z: colour texture width, w: flags (1 flat, 2 unlit).
+    ids: vec4<u32>,
+    // x: number of colours in the texture.
+    counts: vec4<u32>,
+};
+
+struct Instance {
+    model: mat4x4<f32>,
+    // Inverse transpose of model's linear part, for normals.
+    normal_mat: mat4x4<f32>,
+    // x: instance index.
+    ids: vec4<u32>,
+    // x: uniform scale of model (radii, widths).
+    scale: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(1) @binding(0) var<uniform> object: Object;
+@group(1) @binding(1) var colors: texture_2d<f32>;
+@group(1) @binding(2) var<uniform> instance: Instance;
+
+const FLAG_FLAT: u32 = 1u;
+const FLAG_UNLIT: u32 = 2u;
+
+// The colour of `group` in this instance, from the style data texture.
+fn group_color(group: u32) -> vec4<f32> {
+    let mode = object.ids.y;
+    if mode == 0u {
+        return object.uniform_color;
+    }
+    var idx = group;
+    if mode == 2u {
+        idx = instance.ids.x;
+    }
+    idx = min(idx, object.counts.x - 1u);
+    let w = object.ids.z;
+    return textureLoad(colors, vec2<i32>(i32(idx % w), i32(idx / w)), 0);
+}
+
+// The view-space model-view transform of a point.
+fn to_view(p: vec3<f32>) -> vec3<f32> {
+    return (frame.view * (instance.model * vec4<f32>(p, 1.0))).xyz;
+}
+
+// Normal (view space) of a model-space normal.
+fn normal_to_view(n: vec3<f32>) -> vec3<f32> {
+    return normalize((frame.view * (instance.normal_mat * vec4<f32>(n, 0.0))).xyz);
+}
+
+// The eye ray through a fragment, in view space: origin (near plane) and unit direction.
+// Works for perspective, orthographic and off-centre tile projections alike.
+struct Ray {
+    origin: vec3<f32>,
+    dir: vec3<f32>,
+};
+
+fn fragment_ray(frag_xy: vec2<f32>) -> Ray {
+    let ndc = vec2<f32>(frag_xy.x * frame.viewport.z * 2.0 - 1.0, 1.0 - frag_xy.y * frame.viewport.w * 2.0);
+    let pn = frame.inv_proj * vec4<f32>(ndc, 0.0, 1.0);
+    let pf = frame.inv_proj * vec4<f32>(ndc, 1.0, 1.0);
+    let a = pn.xyz / pn.w;
+    let b = pf.xyz / pf.w;
+    var r: Ray;
+    r.origin = a;
+    r.dir = normalize(b - a);
+    return r;
+}
+
+// Window depth of a view-space point.
+fn view_depth(p: vec3<f32>) -> f32 {
+    let c = frame.proj * vec4<f32>(p, 1.0);
+    return c.z / c.w;
+}
+
+// Blinn-Phong with camera-fixed lights, then emissive mix and linear fog.
+fn shade(base: vec3<f32>, n_in: vec3<f32>, view_pos: vec3<f32>) -> vec3<f32> {
+    var c: vec3<f32>;
+    if (object.ids.w & FLAG_UNLIT) != 0u {
+        c = base;
+    } else {
+        let m = object.material;
+        var n = normalize(n_in);
+        // The eye direction; orthographic views look along -z everywhere.
+        var v = normalize(-view_pos);
+        if frame.proj[3][3] > 0.5 {
+            v = vec3<f32>(0.0, 0.0, 1.0);
+        }
+        if dot(n, v) < 0.0 {
+            n = -n;
+        }
+        var diffuse = vec3<f32>(frame.ambient_fog.x * m.x);
+        var spec = vec3<f32>(0.0);
+        let count = u32(frame.ambient_fog.y);
+        for (var i = 0u; i < 4u; i = i + 1u) {
+            if i >= count {
+                break;
+            }
+            let l = frame.light_dir[i].xyz;
+            let ndl = max(dot(n, l), 0.0);
+            diffuse = diffuse + frame.light_color[i].rgb * (ndl * m.y);
+            let h = normalize(l + v);
+            let s = select(0.0, pow(max(dot(n, h), 0.0), m.w), ndl > 0.0);
+            spec = spec + frame.light_color[i].rgb * (s * m.z);
+        }
+        c = base * diffuse + spec;
+    }
+    c = mix(c, base, object.params.y);
+    if frame.fog_color.a > 0.5 {
+        let d = -view_pos.z;
+        let f = clamp((d - frame.ambient_fog.z) / max(frame.ambient_fog.w - frame.ambient_fog.z, 1e-6), 0.0, 1.0);
+        c = mix(c, frame.fog_color.rgb, f);
+    }
+    return c;
+}
+
+// Final colour output with the object's opacity.
+fn out_color(rgb: vec3<f32>, a: f32) -> vec4<f32> {
+    return vec4<f32>(rgb, a * object.params.x);
+}
+
+// Id-pass output: object id + 1 (0 is background), instance, group, depth bits.
+fn pick_value(group: u32, depth: f32) -> vec4<u32> {
+    return vec4<u32>(object.ids.x + 1u, instance.ids.x, group, bitcast<u32>(depth));
+}

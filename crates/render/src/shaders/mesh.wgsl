@@ -1,0 +1,40 @@
+// Triangle meshes: per-vertex normals (or flat normals from screen derivatives) and
+// per-vertex group colours.
+#import common.wgsl
+
+struct VsOut {
+    @builtin(position) position: vec4<f32>,
+    @location(0) view_pos: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) @interpolate(flat) group: u32,
+};
+
+@vertex
+fn vs_main(
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) group: u32,
+) -> VsOut {
+    var out: VsOut;
+    let p = to_view(position);
+    out.position = frame.proj * vec4<f32>(p, 1.0);
+    out.view_pos = p;
+    out.normal = (frame.view * (instance.normal_mat * vec4<f32>(normal, 0.0))).xyz;
+    out.group = group;
+    return out;
+}
+
+@fragment
+fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
+    var n = in.normal;
+    if (object.ids.w & FLAG_FLAT) != 0u || dot(n, n) < 1e-12 {
+        n = cross(dpdx(in.view_pos), dpdy(in.view_pos));
+    }
+    let base = group_color(in.group);
+    return out_color(shade(base.rgb, n, in.view_pos), base.a);
+}
+
+@fragment
+fn fs_pick(in: VsOut) -> @location(0) vec4<u32> {
+    return pick_value(in.group, in.position.z);
+}

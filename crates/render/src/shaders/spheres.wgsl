@@ -1,0 +1,117 @@
+// Sphere impostors: one camera-facing quad per sphere (instanced), exact ray-sphere
+// intersection per fragment, true depth written so spheres intersect everything exactly.
+#import common.wgsl
+
+struct VsOut {
+    @builtin(position) position: vec4<f32>,
+    @location(0) @interpolate(flat) center: vec3<f32>,
+    @location(1) @interpolate(flat) radius: f32,
+    @location(2) @interpolate(flat) group: u32,
+};
+
+@vertex
+fn vs_main(
+    @builtin(vertex_index) vi: u32,
+    @builtin(instance_index) ii: u32,
+    @location(0) sphere: vec4<f32>,
+#ifdef GROUP_BUFFER
+    @location(1) group_in: u32,
+#endif
+) -> VsOut {
+    var out: VsOut;
+    let corner = vec2<f32>(f32(vi & 1u) * 2.0 - 1.0, f32((vi >> 1u) & 1u) * 2.0 - 1.0);
+    let c = to_view(sphere.xyz);
+    let r = sphere.w * instance.scale.x * object.params.z;
+    var axis = vec3<f32>(0.0, 0.0, -1.0);
+    var half = r;
+    let perspective = frame.proj[3][3] < 0.5;
+    if perspective {
+        let d = length(c);
+        axis = c / d;
+        // The silhouette cone's cross-section through the centre is wider than r.
+        half = r * d / sqrt(max(d * d - r * r, 1e-12));
+        if d <= r {
+            half = 0.0;
+        }
+    }
+    var up0 = vec3<f32>(0.0, 1.0, 0.0);
+    if abs(axis.y) > 0.99 {
+        up0 = vec3<f32>(1.0, 0.0, 0.0);
+    }
+    let right = normalize(cross(up0, axis));
+    let up = cross(axis, right);
+    let p = c + (corner.x * right + corner.y * up) * half;
+    out.position = frame.proj * vec4<f32>(p, 1.0);
+    out.center = c;
+    out.radius = r;
+#ifdef GROUP_BUFFER
+    out.group = group_in;
+#else
+    out.group = ii;
+#endif
+    return out;
+}
+
+struct Hit {
+    pos: vec3<f32>,
+    normal: vec3<f32>,
+    depth: f32,
+    ok: bool,
+};
+
+fn intersect(frag_xy: vec2<f32>, c: vec3<f32>, r: f32) -> Hit {
+    var hit: Hit;
+    hit.ok = false;
+    let ray = fragment_ray(frag_xy);
+    let oc = ray.origin - c;
+    let b = dot(oc, ray.dir);
+    let k = dot(oc, oc) - r * r;
+    let h = b * b - k;
+    if h < 0.0 {
+        return hit;
+    }
+    let t = -b - sqrt(h);
+    if t < 0.0 {
+        return hit;
+    }
+    hit.pos = ray.origin + t * ray.dir;
+    hit.normal = (hit.pos - c) / r;
+    hit.depth = view_depth(hit.pos);
+    hit.ok = hit.depth <= 1.0;
+    return hit;
+}
+
+struct FsOut {
+    @location(0) color: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+};
+
+@fragment
+fn fs_main(in: VsOut) -> FsOut {
+    let hit = intersect(in.position.xy, in.center, in.radius);
+    if !hit.ok {
+        discard;
+    }
+    let base = group_color(in.group);
+    var out: FsOut;
+    out.color = out_color(shade(base.rgb, hit.normal, hit.pos), base.a);
+    out.depth = hit.depth;
+    return out;
+}
+
+struct PickOut {
+    @location(0) id: vec4<u32>,
+    @builtin(frag_depth) depth: f32,
+};
+
+@fragment
+fn fs_pick(in: VsOut) -> PickOut {
+    let hit = intersect(in.position.xy, in.center, in.radius);
+    if !hit.ok {
+        discard;
+    }
+    var out: PickOut;
+    out.id = pick_value(in.group, hit.depth);
+    out.depth = hit.depth;
+    return out;
+}
