@@ -32,6 +32,7 @@ pub fn run(args: RunArgs) -> CmdResult {
             allow_unsafe: args.allow_unsafe_lua,
         },
     )?;
+    host.set_frontend(Box::new(crate::frontend::HeadlessFrontend::default()));
     tracing::info!(project = %args.project.display(), "running project");
     host.run_file(&args.project)?;
     for (i, code) in args.execute.iter().enumerate() {

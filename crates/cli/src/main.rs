@@ -3,8 +3,10 @@
 mod cmd_convert;
 mod cmd_info;
 mod cmd_modules;
+mod cmd_render;
 mod cmd_run;
 mod failure;
+mod frontend;
 
 use clap::{Parser, Subcommand};
 use failure::Failure;
@@ -26,6 +28,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Render a structure, particle file or Lua project to a PNG (the project is embedded).
+    Render(cmd_render::RenderArgs),
     /// Run a Lua project headless (graph edits, parameter changes, pulls, screenshots).
     Run(cmd_run::RunArgs),
     /// List every module and call type with slots and parameters.
@@ -53,7 +57,20 @@ fn init_logging(verbose: u8, quiet: bool) {
         .init();
 }
 
+/// Vulkan's window-system layers complain on stderr when `XDG_RUNTIME_DIR` is unset, as on
+/// headless servers; give them a private directory so the output stays clean.
+fn quiet_vulkan_loader() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        let dir = std::env::temp_dir().join("ferromol-xdg-runtime");
+        if std::fs::create_dir_all(&dir).is_ok() {
+            // Set before any thread exists, so no other thread reads the environment meanwhile.
+            std::env::set_var("XDG_RUNTIME_DIR", &dir);
+        }
+    }
+}
+
 fn main() -> ExitCode {
+    quiet_vulkan_loader();
     // Usage errors are the user's to fix: exit 1 (clap's own default would be 2, our "bug" code).
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -69,6 +86,7 @@ fn main() -> ExitCode {
         eprintln!("this is a bug in ferromol; please report it with the command that caused it");
     }));
     let outcome = std::panic::catch_unwind(|| match cli.command {
+        Command::Render(args) => cmd_render::run(args),
         Command::Run(args) => cmd_run::run(args),
         Command::Modules(args) => cmd_modules::run(args),
         Command::Info(args) => cmd_info::run(args),

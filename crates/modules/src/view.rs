@@ -5,7 +5,7 @@ use ferromol_core::{
     key_of, Aabb, CallerSlot, Color, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder,
     ModuleError, ModuleType, Param, ParamKind, ParamSpec, ParamValue, Versioned,
 };
-use ferromol_data::scene::{math, Camera, Fog, Lights, Primitive, Projection, Scene};
+use ferromol_data::scene::{math, radius_at, Camera, Fog, Lights, Primitive, Projection, Scene};
 
 /// Which engine a frontend should draw a view with.
 pub const ENGINES: &[&str] = &["auto", "gpu", "cpu"];
@@ -121,40 +121,104 @@ impl ModuleType for View3D {
     }
 }
 
-/// Every sphere centre and cylinder end of the scene, for orienting the camera.
-fn sample_points(scene: &Scene) -> Vec<[f32; 3]> {
+/// Every sphere centre and cylinder end of the scene with its radius, for framing.
+fn sample_points(scene: &Scene) -> Vec<([f32; 3], f32)> {
     let mut pts = Vec::new();
     for o in &scene.objects {
-        let local: Vec<[f32; 3]> = match &o.primitive {
-            Primitive::Spheres { centers, .. } => centers.clone(),
-            Primitive::Cylinders { starts, ends, .. } => {
-                starts.iter().chain(ends).copied().collect()
-            }
+        let f = o.style.size_factor;
+        let local: Vec<([f32; 3], f32)> = match &o.primitive {
+            Primitive::Spheres { centers, radii, .. } => centers
+                .iter()
+                .enumerate()
+                .map(|(i, c)| (*c, radius_at(radii, i) * f))
+                .collect(),
+            Primitive::Cylinders {
+                starts,
+                ends,
+                radii,
+                ..
+            } => starts
+                .iter()
+                .zip(ends)
+                .enumerate()
+                .flat_map(|(i, (s, e))| {
+                    [(*s, radius_at(radii, i) * f), (*e, radius_at(radii, i) * f)]
+                })
+                .collect(),
             Primitive::Mesh { positions, .. } | Primitive::Points { positions, .. } => {
-                positions.clone()
+                positions.iter().map(|p| (*p, 0.0)).collect()
             }
-            Primitive::Lines { starts, ends, .. } => starts.iter().chain(ends).copied().collect(),
+            Primitive::Lines { starts, ends, .. } => {
+                starts.iter().chain(ends).map(|p| (*p, 0.0)).collect()
+            }
         };
         for m in o.instance_transforms() {
-            pts.extend(local.iter().map(|p| math::transform_point(&m, *p)));
+            pts.extend(
+                local
+                    .iter()
+                    .map(|(p, r)| (math::transform_point(&m, *p), *r)),
+            );
         }
     }
     pts
 }
 
 /// Mol*'s framing: look along the axis of least extent with the largest extent horizontal,
-/// then back off until the whole scene fits.
+/// centre the projected extents, and move in until the scene fits with a 15 % margin.
 fn fit_camera(scene: &mut Scene, aspect: f32) {
-    if let Some((center, axes)) = ferromol_compute::principal_axes(&sample_points(scene)) {
-        let view_dir = math::scale(axes[2], -1.0);
-        scene.camera.up = axes[1];
-        scene.camera.target = center;
-        scene.camera.position = math::sub(center, view_dir);
+    let pts = sample_points(scene);
+    let centers: Vec<[f32; 3]> = pts.iter().map(|(p, _)| *p).collect();
+    let Some((centroid, axes)) = ferromol_compute::principal_axes(&centers) else {
+        return;
+    };
+    let (right, up, back) = (axes[0], axes[1], axes[2]);
+    let local = |p: [f32; 3], c: [f32; 3]| {
+        let d = math::sub(p, c);
+        [math::dot(d, right), math::dot(d, up), math::dot(d, back)]
+    };
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for (p, r) in &pts {
+        let q = local(*p, centroid);
+        for k in 0..3 {
+            lo[k] = lo[k].min(q[k] - r);
+            hi[k] = hi[k].max(q[k] + r);
+        }
     }
-    let bounds = scene.bounds();
-    if !bounds.is_empty() {
-        scene.camera.fit_bounds(&bounds, aspect);
+    let shift = [
+        0.5 * (lo[0] + hi[0]),
+        0.5 * (lo[1] + hi[1]),
+        0.5 * (lo[2] + hi[2]),
+    ];
+    let center = [0, 1, 2]
+        .map(|k| centroid[k] + right[k] * shift[0] + up[k] * shift[1] + back[k] * shift[2]);
+    let margin = 1.15;
+    let t = (0.5 * scene.camera.fov_y_deg.to_radians()).tan();
+    let aspect = aspect.max(1e-3);
+    let (half_w, half_h) = (0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]));
+    let depth = 0.5 * (hi[2] - lo[2]);
+    let distance = match scene.camera.projection {
+        // Every point must project inside the frustum: d ≥ z + |y|/t and d ≥ z + |x|/(t·aspect).
+        Projection::Perspective => pts
+            .iter()
+            .map(|(p, r)| {
+                let q = local(*p, center);
+                let need_y = (q[1].abs() + r) * margin / t;
+                let need_x = (q[0].abs() + r) * margin / (t * aspect);
+                q[2] + r + need_x.max(need_y)
+            })
+            .fold(0.0f32, f32::max),
+        // The visible height at the target distance is what an orthographic camera shows.
+        Projection::Orthographic => (half_h * margin / t)
+            .max(half_w * margin / (t * aspect))
+            .max(depth * 2.0),
     }
+    .max(depth + 1e-3);
+    scene.camera.up = up;
+    scene.camera.target = center;
+    scene.camera.position = math::add(center, math::scale(back, distance));
+    scene.camera.near = (distance - depth * 1.05).max(distance * 0.01);
+    scene.camera.far = distance + depth * 1.05;
 }
 
 impl View3D {

@@ -1,0 +1,174 @@
+//! `ferromol render INPUT -o OUT.png`: the main job — a file or a Lua project to an image.
+
+use crate::failure::{CmdResult, Failure};
+use crate::frontend::{views, HeadlessFrontend};
+use anyhow::{anyhow, Context as _};
+use ferromol_core::{Command, Graph};
+use ferromol_io::Format;
+use ferromol_script::{ScriptHost, ScriptOptions};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Arguments of `ferromol render`.
+#[derive(clap::Args)]
+pub struct RenderArgs {
+    /// A structure or particle file (any supported format), or a Lua project.
+    input: PathBuf,
+    /// The PNG to write (it embeds the project that made it).
+    #[arg(short, long, value_name = "OUT.png")]
+    output: PathBuf,
+    /// Image width in pixels.
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels.
+    #[arg(long)]
+    height: Option<u32>,
+    /// Representation of structures.
+    #[arg(long, value_parser = ["spacefill", "ball-and-stick"], default_value = "spacefill")]
+    repr: String,
+    /// Colour theme of structures: auto (Mol*-like), element, chain, uniform.
+    #[arg(long, value_parser = ["auto", "element", "chain", "uniform"])]
+    color: Option<String>,
+    /// Rendering engine.
+    #[arg(long, value_parser = ["auto", "gpu", "cpu"], default_value = "auto")]
+    engine: String,
+    /// Background colour (#RRGGBB, #RRGGBBAA, r;g;b or a name).
+    #[arg(long, value_name = "COLOR")]
+    background: Option<String>,
+    /// Lift the Lua sandbox for project inputs.
+    #[arg(long)]
+    allow_unsafe_lua: bool,
+}
+
+fn apply(graph: &mut Graph, cmd: Command) -> anyhow::Result<()> {
+    graph.apply(cmd).map(|_| ()).map_err(|e| anyhow!(e))
+}
+
+fn set(graph: &mut Graph, path: &str, value: &str) -> anyhow::Result<()> {
+    apply(
+        graph,
+        Command::SetParam {
+            path: path.into(),
+            value: value.into(),
+        },
+    )
+}
+
+fn connect(graph: &mut Graph, call: &str, caller: &str, callee: &str) -> anyhow::Result<()> {
+    apply(
+        graph,
+        Command::Connect {
+            call: call.into(),
+            caller: caller.into(),
+            callee: callee.into(),
+        },
+    )
+}
+
+fn create(graph: &mut Graph, ty: &str, name: &str) -> anyhow::Result<()> {
+    apply(
+        graph,
+        Command::CreateModule {
+            type_name: ty.into(),
+            name: name.into(),
+        },
+    )
+}
+
+/// The graph `ferromol render FILE` runs: loader → renderer → view, as a project would build it.
+fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
+    let path = args
+        .input
+        .canonicalize()
+        .with_context(|| format!("{}", args.input.display()))?;
+    let bytes = ferromol_io::read_bytes(&path)?;
+    let format = ferromol_io::detect(&bytes, &path)?;
+    drop(bytes);
+    let mut g = Graph::new(Arc::new(ferromol_modules::registry()));
+    apply(
+        &mut g,
+        Command::CreateView {
+            graph: "main".into(),
+            type_name: "View3D".into(),
+            name: "view".into(),
+        },
+    )?;
+    let file = path
+        .to_str()
+        .ok_or_else(|| anyhow!("{}: the path is not UTF-8", path.display()))?;
+    if format == Format::Mmpld {
+        create(&mut g, "ParticleLoader", "loader")?;
+        create(&mut g, "ParticleSphereRenderer", "repr")?;
+        connect(&mut g, "ParticleCall", "::repr::input", "::loader::output")?;
+    } else {
+        create(&mut g, "StructureLoader", "loader")?;
+        let renderer = if args.repr == "ball-and-stick" {
+            "BallAndStickRenderer"
+        } else {
+            "SpacefillRenderer"
+        };
+        create(&mut g, renderer, "repr")?;
+        connect(&mut g, "StructureCall", "::repr::input", "::loader::output")?;
+        if let Some(theme) = &args.color {
+            set(&mut g, "::repr::color::theme", theme)?;
+        }
+    }
+    connect(&mut g, "SceneCall", "::view::objects", "::repr::objects")?;
+    set(&mut g, "::loader::filename", file)?;
+    Ok(g)
+}
+
+fn is_project(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("lua"))
+}
+
+/// Renders the input and writes the PNG.
+pub fn run(args: RenderArgs) -> CmdResult {
+    let host = if is_project(&args.input) {
+        let g = Graph::new(Arc::new(ferromol_modules::registry()));
+        let host = ScriptHost::new(
+            g,
+            ScriptOptions {
+                allow_unsafe: args.allow_unsafe_lua,
+            },
+        )?;
+        host.set_frontend(Box::new(HeadlessFrontend::default()));
+        host.run_file(&args.input)?;
+        host
+    } else {
+        let g = graph_for_file(&args)?;
+        ScriptHost::new(g, ScriptOptions::default())?
+    };
+    host.with_graph(|g| -> anyhow::Result<()> {
+        let view = views(g)
+            .first()
+            .map(|v| g.name(*v).to_string())
+            .ok_or_else(|| {
+                anyhow!(
+                    "{}: the project creates no view (mmCreateView)",
+                    args.input.display()
+                )
+            })?;
+        if let Some(w) = args.width {
+            set(g, &format!("::{view}::width"), &w.to_string())?;
+        }
+        if let Some(h) = args.height {
+            set(g, &format!("::{view}::height"), &h.to_string())?;
+        }
+        if let Some(bg) = &args.background {
+            set(g, &format!("::{view}::background"), bg)?;
+        }
+        if args.engine != "auto" {
+            set(g, &format!("::{view}::engine"), &args.engine)?;
+        }
+        g.validate()?;
+        Ok(())
+    })?;
+    let project = host.project_text();
+    let mut frontend = HeadlessFrontend::default();
+    host.with_graph(|g| frontend.write_screenshot(g, &args.output, &project))
+        .map_err(|e| Failure::User(anyhow!(e)))?;
+    tracing::info!(output = %args.output.display(), "wrote image");
+    Ok(())
+}
