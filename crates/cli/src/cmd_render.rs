@@ -6,13 +6,14 @@ use anyhow::{anyhow, Context as _};
 use ferromol_core::{Command, Graph};
 use ferromol_io::Format;
 use ferromol_script::{ScriptHost, ScriptOptions};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Arguments of `ferromol render`.
 #[derive(clap::Args)]
 pub struct RenderArgs {
-    /// A structure or particle file (any supported format), or a Lua project.
+    /// A structure or particle file (any supported format), a Lua project, or a PNG ferromol
+    /// rendered (its embedded project is rendered again).
     input: PathBuf,
     /// The PNG to write (it embeds the project that made it).
     #[arg(short, long, value_name = "OUT.png")]
@@ -118,14 +119,9 @@ fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
     Ok(g)
 }
 
-fn is_project(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("lua"))
-}
-
 /// Renders the input and writes the PNG.
 pub fn run(args: RenderArgs) -> CmdResult {
-    let host = if is_project(&args.input) {
+    let host = if crate::project::is_project(&args.input) {
         let g = Graph::new(Arc::new(ferromol_modules::registry()));
         let host = ScriptHost::new(
             g,
@@ -134,7 +130,7 @@ pub fn run(args: RenderArgs) -> CmdResult {
             },
         )?;
         host.set_frontend(Box::new(HeadlessFrontend::default()));
-        host.run_file(&args.input)?;
+        crate::project::run_project(&host, &args.input)?;
         host
     } else {
         let g = graph_for_file(&args)?;

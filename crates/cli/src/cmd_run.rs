@@ -10,7 +10,7 @@ use std::sync::Arc;
 /// Arguments of `ferromol run`.
 #[derive(clap::Args)]
 pub struct RunArgs {
-    /// The Lua project file.
+    /// The Lua project file (or a PNG that ferromol rendered: its embedded project).
     project: PathBuf,
     /// Lua code to run after the project (repeatable); results are printed.
     #[arg(short = 'e', long = "execute", value_name = "CODE")]
@@ -34,7 +34,7 @@ pub fn run(args: RunArgs) -> CmdResult {
     )?;
     host.set_frontend(Box::new(crate::frontend::HeadlessFrontend::default()));
     tracing::info!(project = %args.project.display(), "running project");
-    host.run_file(&args.project)?;
+    crate::project::run_project(&host, &args.project)?;
     for (i, code) in args.execute.iter().enumerate() {
         if host.quit_requested() {
             break;

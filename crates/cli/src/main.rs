@@ -7,6 +7,7 @@ mod cmd_render;
 mod cmd_run;
 mod failure;
 mod frontend;
+mod project;
 
 use clap::{Parser, Subcommand};
 use failure::Failure;

@@ -385,6 +385,17 @@ pub(crate) fn run_file(
     let text = std::fs::read_to_string(path).map_err(|e| ScriptError {
         message: format!("{}: {e}", path.display()),
     })?;
+    run_source(lua, state, &text, path)
+}
+
+/// Runs project text as if it were the file `path` (errors name it; relative files resolve
+/// against its folder) — for projects embedded in PNG files.
+pub(crate) fn run_source(
+    lua: &Lua,
+    state: &Rc<RefCell<HostState>>,
+    text: &str,
+    path: &Path,
+) -> Result<(), ScriptError> {
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let dir = if dir.as_os_str().is_empty() {
         PathBuf::from(".")

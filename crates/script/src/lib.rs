@@ -75,6 +75,11 @@ impl ScriptHost {
         api::run_file(&self.lua, &self.state, path)
     }
 
+    /// Runs project text as though it were the file `path` (a project embedded in a PNG).
+    pub fn run_source(&self, text: &str, path: &Path) -> Result<(), ScriptError> {
+        api::run_source(&self.lua, &self.state, text, path)
+    }
+
     /// Runs Lua code given on a command line or over the network; returns what it returned,
     /// rendered as text (empty when nothing).
     pub fn run_code(&self, code: &str, chunk_name: &str) -> Result<String, ScriptError> {
