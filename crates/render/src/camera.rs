@@ -149,9 +149,9 @@ mod tests {
         );
         let full = math::transform_vec4(&p, [0.0, 0.0, -1.0, 1.0]);
         let tile = math::transform_vec4(&t, [0.0, 0.0, -1.0, 1.0]);
-        // The view axis hits the full image's centre (ndc 0,0) = the tile's left edge at 1/4 height.
+        // The view axis hits the full image's centre (ndc 0,0) = the tile's bottom-left corner.
         assert!((full[0] / full[3]).abs() < 1e-6);
         assert!((tile[0] / tile[3] + 1.0).abs() < 1e-5);
-        assert!((tile[1] / tile[3] - 0.0).abs() < 1e-5);
+        assert!((tile[1] / tile[3] + 1.0).abs() < 1e-5);
     }
 }

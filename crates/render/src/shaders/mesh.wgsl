@@ -1,5 +1,5 @@
 // Triangle meshes: per-vertex normals (or flat normals from screen derivatives) and
-// per-vertex group colours.
+// per-vertex group colours interpolated across triangles (flat group ids for picking).
 #import common.wgsl
 
 struct VsOut {
@@ -7,6 +7,7 @@ struct VsOut {
     @location(0) view_pos: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) @interpolate(flat) group: u32,
+    @location(3) color: vec4<f32>,
 };
 
 @vertex
@@ -21,6 +22,7 @@ fn vs_main(
     out.view_pos = p;
     out.normal = (frame.view * (instance.normal_mat * vec4<f32>(normal, 0.0))).xyz;
     out.group = group;
+    out.color = group_color(group);
     return out;
 }
 
@@ -30,7 +32,7 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     if (object.ids.w & FLAG_FLAT) != 0u || dot(n, n) < 1e-12 {
         n = cross(dpdx(in.view_pos), dpdy(in.view_pos));
     }
-    let base = group_color(in.group);
+    let base = in.color;
     return out_color(shade(base.rgb, n, in.view_pos), base.a);
 }
 

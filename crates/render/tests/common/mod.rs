@@ -135,3 +135,107 @@ pub fn dominant(p: [u8; 4]) -> usize {
 pub fn is_background(p: [u8; 4]) -> bool {
     p[0] > 250 && p[1] > 250 && p[2] > 250
 }
+
+/// The pixel `(x, y)` where world point `p` lands in a `w × h` image.
+pub fn project(cam: &Camera, w: u32, h: u32, p: [f32; 3]) -> (u32, u32) {
+    let vp = math::mul(
+        &cam.projection_matrix(w as f32 / h as f32),
+        &cam.view_matrix(),
+    );
+    let c = math::transform_vec4(&vp, [p[0], p[1], p[2], 1.0]);
+    let (nx, ny) = (c[0] / c[3], c[1] / c[3]);
+    (
+        ((nx + 1.0) * 0.5 * w as f32) as u32,
+        ((1.0 - ny) * 0.5 * h as f32) as u32,
+    )
+}
+
+/// A scene with every primitive kind (used by tiles and reference tests).
+pub fn showcase_scene() -> Scene {
+    let atoms = vec![
+        [-3.0, 0.0, 0.0],
+        [-1.5, 1.0, 0.5],
+        [0.0, 0.0, 0.0],
+        [1.5, 1.0, -0.5],
+    ];
+    let colors = vec![
+        [0.9, 0.2, 0.2, 1.0],
+        [0.2, 0.4, 0.9, 1.0],
+        [0.9, 0.9, 0.9, 1.0],
+        [0.2, 0.8, 0.3, 1.0],
+    ];
+    let balls = RenderObject::new(Primitive::Spheres {
+        centers: atoms.clone(),
+        radii: vec![0.45],
+        groups: None,
+    })
+    .with_style(Style {
+        color: ColorSource::PerGroup(colors.clone()),
+        ..Style::default()
+    });
+    let sticks = RenderObject::new(Primitive::Cylinders {
+        starts: atoms[..3].to_vec(),
+        ends: atoms[1..].to_vec(),
+        radii: vec![0.18],
+        caps: CylinderCaps::Flat,
+        groups: Some(vec![[0, 1], [1, 2], [2, 3]]),
+    })
+    .with_style(Style {
+        color: ColorSource::PerGroup(colors),
+        ..Style::default()
+    });
+    let capsules = RenderObject::new(Primitive::Cylinders {
+        starts: vec![[-3.5, -1.0, 1.0]],
+        ends: vec![[-1.0, -1.2, -0.5]],
+        radii: vec![0.3],
+        caps: CylinderCaps::Round,
+        groups: None,
+    })
+    .with_style(Style::uniform([0.9, 0.5, 0.1, 1.0]));
+    let mesh = RenderObject::new(Primitive::Mesh {
+        positions: vec![
+            [-4.0, -2.0, -2.0],
+            [4.0, -2.0, -2.0],
+            [4.0, -2.0, 2.0],
+            [-4.0, -2.0, 2.0],
+            [0.0, -0.5, -2.5],
+        ],
+        normals: None,
+        indices: vec![0, 1, 2, 0, 2, 3, 0, 4, 1],
+        groups: Some(vec![0, 0, 0, 0, 1]),
+    })
+    .with_style(Style {
+        color: ColorSource::PerGroup(vec![[0.95, 0.8, 0.4, 1.0], [0.3, 0.8, 0.9, 1.0]]),
+        ..Style::default()
+    });
+    let points = RenderObject::new(Primitive::Points {
+        positions: (0..20).map(|i| [-4.0 + i as f32 * 0.4, 2.5, 0.0]).collect(),
+        size_px: 5.0,
+        groups: None,
+    })
+    .with_style(Style::uniform([0.5, 0.0, 0.5, 1.0]));
+    let lines = RenderObject::new(Primitive::Lines {
+        starts: vec![[-4.0, -1.5, 0.0], [-4.0, -1.0, 0.0]],
+        ends: vec![[4.0, -1.5, 0.0], [4.0, 2.0, 0.0]],
+        width_px: 3.0,
+        groups: None,
+    })
+    .with_style(Style::uniform([0.1, 0.1, 0.1, 1.0]));
+    let mut glass = RenderObject::new(Primitive::Spheres {
+        centers: vec![[3.0, 0.0, 0.0]],
+        radii: vec![1.0],
+        groups: None,
+    })
+    .with_style(Style {
+        alpha: 0.4,
+        ..Style::uniform([0.2, 0.6, 1.0, 1.0])
+    });
+    glass.instances = vec![math::IDENTITY, math::translation([0.0, 0.0, -3.0])];
+    let mut s = Scene {
+        objects: vec![mesh, balls, sticks, capsules, points, lines, glass],
+        ..Scene::default()
+    };
+    s.camera = Camera::look_at([1.0, 2.0, 10.0], [0.0; 3], [0.0, 1.0, 0.0]);
+    s.fit_camera(4.0 / 3.0);
+    s
+}
