@@ -45,13 +45,14 @@ impl RenderContext {
         let adapter = Self::pick_adapter(&instance, backends).await?;
         let info = adapter.get_info();
         tracing::info!(adapter = %info.name, backend = ?info.backend, "render adapter");
-        // Ask for what the adapter has (large textures matter for big renders), within
-        // WebGL2-compatible features.
+        // Ask for the adapter's limits (large textures matter for big renders).
         let limits = adapter.limits();
+        // Early depth rejection for impostors where the platform has it (never on the web).
+        let features = adapter.features() & wgpu::Features::SHADER_EARLY_DEPTH_TEST;
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("ferromol-render"),
-                required_features: wgpu::Features::empty(),
+                required_features: features,
                 required_limits: limits,
                 ..Default::default()
             })

@@ -49,9 +49,12 @@ impl Renderer {
         let device = &ctx.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let layouts = Layouts::new(device);
+        let conservative = device
+            .features()
+            .contains(wgpu::Features::SHADER_EARLY_DEPTH_TEST);
         let pipelines = KINDS
             .iter()
-            .map(|&k| objects::create_pipelines(device, &layouts, k))
+            .map(|&k| objects::create_pipelines(device, &layouts, k, conservative))
             .collect::<Result<Vec<_>>>()?;
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame"),
@@ -210,6 +213,35 @@ impl Renderer {
             }
         }
         Ok(image)
+    }
+
+    /// Draws a full frame (all tiles) without reading it back and waits for the GPU:
+    /// what a benchmark or an on-screen frame costs.
+    pub fn draw_frame(&mut self, width: u32, height: u32) -> Result<()> {
+        if width == 0 || height == 0 {
+            return Err(RenderError::InvalidScene(format!(
+                "image size {width}×{height}"
+            )));
+        }
+        self.last_size = (width, height);
+        let tile = self.tile_size();
+        Self::ensure_targets(
+            &mut self.targets,
+            &self.ctx.device,
+            width.min(tile),
+            height.min(tile),
+        );
+        for rect in tiles::plan(width, height, tile) {
+            self.draw_tile(width, height, rect, false);
+        }
+        self.ctx
+            .device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .map_err(|e| RenderError::Gpu(e.to_string()))?;
+        Ok(())
     }
 
     /// Uploads the scene and renders it (convenience for one-off images).

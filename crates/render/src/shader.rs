@@ -48,7 +48,26 @@ pub const VARIANTS: &[ShaderVariant] = &[
         file: "lines.wgsl",
         defines: &[],
     },
+    // Sphere variants promising frag_depth >= the quad's depth, for early depth rejection
+    // where the device has `SHADER_EARLY_DEPTH_TEST` (native Vulkan/GLES).
+    ShaderVariant {
+        file: "spheres.wgsl",
+        defines: &["CONSERVATIVE_DEPTH"],
+    },
+    ShaderVariant {
+        file: "spheres.wgsl",
+        defines: &["GROUP_BUFFER", "CONSERVATIVE_DEPTH"],
+    },
 ];
+
+/// Index in [`VARIANTS`] of the conservative-depth variant of `VARIANTS[i]`, if any.
+pub fn conservative_variant(i: usize) -> Option<usize> {
+    match i {
+        0 => Some(6),
+        1 => Some(7),
+        _ => None,
+    }
+}
 
 fn source(name: &str) -> Result<&'static str> {
     SOURCES

@@ -10,7 +10,13 @@ use ferromol_render::Renderer;
 fn adapter_has_a_name() {
     let Some(ctx) = context() else { return };
     assert!(!ctx.adapter_name().is_empty());
-    eprintln!("adapter: {}", ctx.adapter_name());
+    eprintln!(
+        "adapter: {}, early depth test: {}",
+        ctx.adapter_name(),
+        ctx.device
+            .features()
+            .contains(wgpu::Features::SHADER_EARLY_DEPTH_TEST)
+    );
 }
 
 #[test]

@@ -21,10 +21,13 @@ fn all_shader_variants_validate() {
             }
         };
         // Validate against the downlevel (WebGL2-like) capability set the shaders target.
-        let mut validator = naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
-            naga::valid::Capabilities::empty(),
-        );
+        // The conservative-depth variants also need early depth tests.
+        let caps = if v.defines.contains(&"CONSERVATIVE_DEPTH") {
+            naga::valid::Capabilities::EARLY_DEPTH_TEST
+        } else {
+            naga::valid::Capabilities::empty()
+        };
+        let mut validator = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), caps);
         if let Err(e) = validator.validate(&module) {
             failures.push(format!(
                 "{} {:?}: validate: {}",

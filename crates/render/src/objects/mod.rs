@@ -53,8 +53,12 @@ pub const KINDS: [Kind; 6] = [
 ];
 
 impl Kind {
-    fn variant(self) -> ShaderVariant {
-        shader::VARIANTS[self as usize]
+    fn variant(self, conservative_depth: bool) -> ShaderVariant {
+        let i = self as usize;
+        match shader::conservative_variant(i) {
+            Some(c) if conservative_depth => shader::VARIANTS[c],
+            _ => shader::VARIANTS[i],
+        }
     }
 
     fn layouts(self) -> Vec<wgpu::VertexBufferLayout<'static>> {
@@ -163,9 +167,15 @@ impl Layouts {
     }
 }
 
-/// Builds the three pipelines of `kind`.
-pub fn create_pipelines(device: &wgpu::Device, layouts: &Layouts, kind: Kind) -> Result<Pipelines> {
-    let module = shader::create_module(device, &kind.variant())?;
+/// Builds the three pipelines of `kind`; `conservative_depth` picks the early-depth sphere
+/// shaders (the device must have `SHADER_EARLY_DEPTH_TEST`).
+pub fn create_pipelines(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+    kind: Kind,
+    conservative_depth: bool,
+) -> Result<Pipelines> {
+    let module = shader::create_module(device, &kind.variant(conservative_depth))?;
     let buffers = kind.layouts();
     let make = |fs: &str, target: wgpu::ColorTargetState, depth_write: bool| {
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {

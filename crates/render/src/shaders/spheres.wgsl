@@ -22,14 +22,21 @@ fn vs_main(
     let corner = vec2<f32>(f32(vi & 1u) * 2.0 - 1.0, f32((vi >> 1u) & 1u) * 2.0 - 1.0);
     let c = to_view(sphere.xyz);
     let r = sphere.w * instance.scale.x * object.params.z;
+    // The quad lies in the plane touching the sphere's front (clamped to the near plane), so
+    // its depth never exceeds the true one: conservative depth stays valid.
+    let pn = frame.inv_proj * vec4<f32>(0.0, 0.0, 0.0, 1.0);
+    let near = -pn.z / pn.w;
     var axis = vec3<f32>(0.0, 0.0, -1.0);
     var half = r;
+    var base = vec3<f32>(c.xy, min(c.z + r, -near * 1.0001));
     let perspective = frame.proj[3][3] < 0.5;
     if perspective {
         let d = length(c);
         axis = c / d;
-        // The silhouette cone's cross-section through the centre is wider than r.
-        half = r * d / sqrt(max(d * d - r * r, 1e-12));
+        // Cross-section of the silhouette cone at distance s from the eye.
+        let s = max(d - r, near * 1.0001 / max(-axis.z, 1e-3));
+        half = r * s / sqrt(max(d * d - r * r, 1e-12));
+        base = axis * s;
         if d <= r {
             half = 0.0;
         }
@@ -40,7 +47,7 @@ fn vs_main(
     }
     let right = normalize(cross(up0, axis));
     let up = cross(axis, right);
-    let p = c + (corner.x * right + corner.y * up) * half;
+    let p = base + (corner.x * right + corner.y * up) * half;
     out.position = frame.proj * vec4<f32>(p, 1.0);
     out.center = c;
     out.radius = r;
@@ -86,6 +93,9 @@ struct FsOut {
     @builtin(frag_depth) depth: f32,
 };
 
+#ifdef CONSERVATIVE_DEPTH
+@early_depth_test(greater_equal)
+#endif
 @fragment
 fn fs_main(in: VsOut) -> FsOut {
     let hit = intersect(in.position.xy, in.center, in.radius);
@@ -104,6 +114,9 @@ struct PickOut {
     @builtin(frag_depth) depth: f32,
 };
 
+#ifdef CONSERVATIVE_DEPTH
+@early_depth_test(greater_equal)
+#endif
 @fragment
 fn fs_pick(in: VsOut) -> PickOut {
     let hit = intersect(in.position.xy, in.center, in.radius);
