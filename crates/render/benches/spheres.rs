@@ -59,7 +59,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ctx.adapter_info().device_type,
         ctx.adapter_info().backend
     );
-    let (w, h) = (1920, 1080);
+    let (w, h) = match std::env::var("BENCH_SIZE") {
+        Ok(s) => {
+            let (a, b) = s.split_once('x').ok_or("BENCH_SIZE=WxH")?;
+            (a.parse()?, b.parse()?)
+        }
+        Err(_) => (1920, 1080),
+    };
     for n in counts {
         let scene = sphere_scene(n);
         let mut r = Renderer::new(&ctx)?;

@@ -73,29 +73,31 @@ fn normal_to_view(n: vec3<f32>) -> vec3<f32> {
     return normalize((frame.view * (instance.normal_mat * vec4<f32>(n, 0.0))).xyz);
 }
 
-// The eye ray through a fragment, in view space: origin (near plane) and unit direction.
-// Works for perspective, orthographic and off-centre tile projections alike.
+// The eye ray through a view-space point (e.g. an interpolated impostor vertex, exact on
+// its plane): from the eye for perspective, along -z for orthographic projections.
 struct Ray {
     origin: vec3<f32>,
     dir: vec3<f32>,
 };
 
-fn fragment_ray(frag_xy: vec2<f32>) -> Ray {
-    let ndc = vec2<f32>(frag_xy.x * frame.viewport.z * 2.0 - 1.0, 1.0 - frag_xy.y * frame.viewport.w * 2.0);
-    let pn = frame.inv_proj * vec4<f32>(ndc, 0.0, 1.0);
-    let pf = frame.inv_proj * vec4<f32>(ndc, 1.0, 1.0);
-    let a = pn.xyz / pn.w;
-    let b = pf.xyz / pf.w;
+fn view_ray(p: vec3<f32>) -> Ray {
     var r: Ray;
-    r.origin = a;
-    r.dir = normalize(b - a);
+    if frame.proj[3][3] > 0.5 {
+        r.origin = vec3<f32>(p.xy, 0.0);
+        r.dir = vec3<f32>(0.0, 0.0, -1.0);
+    } else {
+        r.origin = vec3<f32>(0.0);
+        r.dir = normalize(p);
+    }
     return r;
 }
 
 // Window depth of a view-space point.
+// Tile adjustments only touch x and y, so the z and w rows suffice.
 fn view_depth(p: vec3<f32>) -> f32 {
-    let c = frame.proj * vec4<f32>(p, 1.0);
-    return c.z / c.w;
+    let z = frame.proj[2][2] * p.z + frame.proj[3][2];
+    let w = frame.proj[2][3] * p.z + frame.proj[3][3];
+    return z / w;
 }
 
 // Blinn-Phong with camera-fixed lights, then emissive mix and linear fog.

@@ -12,6 +12,7 @@ struct VsOut {
     @location(1) @interpolate(flat) b: vec3<f32>,
     @location(2) @interpolate(flat) radius: f32,
     @location(3) @interpolate(flat) groups: vec2<u32>,
+    @location(4) view_pos: vec3<f32>,
 };
 
 @vertex
@@ -49,6 +50,7 @@ fn vs_main(
     let v = cross(axis, u);
     let p = a + axis * mix(-ext, len + ext, z) + (u * (x * 2.0 - 1.0) + v * (y * 2.0 - 1.0)) * r;
     out.position = frame.proj * vec4<f32>(p, 1.0);
+    out.view_pos = p;
     if len <= 0.0 || r <= 0.0 {
         out.position = vec4<f32>(0.0, 0.0, -1.0, 1.0);
     }
@@ -79,10 +81,10 @@ fn sphere_t(ro: vec3<f32>, rd: vec3<f32>, c: vec3<f32>, r: f32) -> f32 {
     return select(1e30, t, t > 0.0);
 }
 
-fn intersect(frag_xy: vec2<f32>, a: vec3<f32>, b: vec3<f32>, r: f32) -> Hit {
+fn intersect(view_pos: vec3<f32>, a: vec3<f32>, b: vec3<f32>, r: f32) -> Hit {
     var hit: Hit;
     hit.ok = false;
-    let ray = fragment_ray(frag_xy);
+    let ray = view_ray(view_pos);
     let ro = ray.origin;
     let rd = ray.dir;
     let ba = b - a;
@@ -149,7 +151,7 @@ fn intersect(frag_xy: vec2<f32>, a: vec3<f32>, b: vec3<f32>, r: f32) -> Hit {
     hit.normal = normal;
     hit.side = side;
     hit.depth = view_depth(hit.pos);
-    hit.ok = hit.depth <= 1.0;
+    hit.ok = hit.depth >= 0.0 && hit.depth <= 1.0;
     return hit;
 }
 
@@ -160,7 +162,7 @@ struct FsOut {
 
 @fragment
 fn fs_main(in: VsOut) -> FsOut {
-    let hit = intersect(in.position.xy, in.a, in.b, in.radius);
+    let hit = intersect(in.view_pos, in.a, in.b, in.radius);
     if !hit.ok {
         discard;
     }
@@ -178,7 +180,7 @@ struct PickOut {
 
 @fragment
 fn fs_pick(in: VsOut) -> PickOut {
-    let hit = intersect(in.position.xy, in.a, in.b, in.radius);
+    let hit = intersect(in.view_pos, in.a, in.b, in.radius);
     if !hit.ok {
         discard;
     }

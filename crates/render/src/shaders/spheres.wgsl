@@ -7,6 +7,7 @@ struct VsOut {
     @location(0) @interpolate(flat) center: vec3<f32>,
     @location(1) @interpolate(flat) radius: f32,
     @location(2) @interpolate(flat) group: u32,
+    @location(3) view_pos: vec3<f32>,
 };
 
 @vertex
@@ -49,6 +50,7 @@ fn vs_main(
     let up = cross(axis, right);
     let p = base + (corner.x * right + corner.y * up) * half;
     out.position = frame.proj * vec4<f32>(p, 1.0);
+    out.view_pos = p;
     out.center = c;
     out.radius = r;
 #ifdef GROUP_BUFFER
@@ -66,10 +68,10 @@ struct Hit {
     ok: bool,
 };
 
-fn intersect(frag_xy: vec2<f32>, c: vec3<f32>, r: f32) -> Hit {
+fn intersect(view_pos: vec3<f32>, c: vec3<f32>, r: f32) -> Hit {
     var hit: Hit;
     hit.ok = false;
-    let ray = fragment_ray(frag_xy);
+    let ray = view_ray(view_pos);
     let oc = ray.origin - c;
     let b = dot(oc, ray.dir);
     let k = dot(oc, oc) - r * r;
@@ -84,7 +86,7 @@ fn intersect(frag_xy: vec2<f32>, c: vec3<f32>, r: f32) -> Hit {
     hit.pos = ray.origin + t * ray.dir;
     hit.normal = (hit.pos - c) / r;
     hit.depth = view_depth(hit.pos);
-    hit.ok = hit.depth <= 1.0;
+    hit.ok = hit.depth >= 0.0 && hit.depth <= 1.0;
     return hit;
 }
 
@@ -98,7 +100,7 @@ struct FsOut {
 #endif
 @fragment
 fn fs_main(in: VsOut) -> FsOut {
-    let hit = intersect(in.position.xy, in.center, in.radius);
+    let hit = intersect(in.view_pos, in.center, in.radius);
     if !hit.ok {
         discard;
     }
@@ -119,7 +121,7 @@ struct PickOut {
 #endif
 @fragment
 fn fs_pick(in: VsOut) -> PickOut {
-    let hit = intersect(in.position.xy, in.center, in.radius);
+    let hit = intersect(in.view_pos, in.center, in.radius);
     if !hit.ok {
         discard;
     }
