@@ -186,8 +186,16 @@ impl Renderer {
         let plan = tiles::plan(width, height, tile);
         let (tw, th) = (width.min(tile), height.min(tile));
         Self::ensure_targets(&mut self.targets, &self.ctx.device, tw, th);
-        let mut image = RgbaImage::new(width, height);
         let single = plan.len() == 1;
+        let mut image = if single {
+            RgbaImage {
+                width,
+                height,
+                pixels: Vec::new(),
+            }
+        } else {
+            RgbaImage::new(width, height)
+        };
         for rect in plan {
             let scope = self
                 .ctx

@@ -243,3 +243,37 @@ fn orthographic_disc_has_analytic_radius() {
         );
     }
 }
+
+#[test]
+fn sphere_cut_by_an_oblique_mesh_plane() {
+    // A tilted square through the sphere: the sphere shows only on the plane's near side.
+    let quad = [
+        [-3.0, -2.0, -3.0],
+        [3.0, -2.0, 3.0],
+        [3.0, 2.0, 3.0],
+        [-3.0, 2.0, -3.0],
+    ];
+    let plane = RenderObject::new(Primitive::Mesh {
+        positions: quad.to_vec(),
+        normals: None,
+        indices: vec![0, 1, 2, 0, 2, 3],
+        groups: None,
+    })
+    .with_style(Style::uniform(GREEN));
+    let ball = spheres(vec![[0.0, 0.0, 0.2]], 1.0, RED);
+    for projection in [Projection::Perspective, Projection::Orthographic] {
+        let mut cam = Camera::look_at([0.5, 1.0, 7.0], [0.0; 3], [0.0, 1.0, 0.0]);
+        cam.projection = projection;
+        let s = scene(vec![plane.clone(), ball.clone()], cam);
+        let shapes = [
+            Shape::Triangle([quad[0], quad[1], quad[2]]),
+            Shape::Triangle([quad[0], quad[2], quad[3]]),
+            Shape::Sphere([0.0, 0.0, 0.2], 1.0),
+        ];
+        let contested = compare(&s, &shapes, &[1, 1, 0], 240, 180);
+        assert!(
+            contested[2] > 100 && contested[0] + contested[1] > 100,
+            "{contested:?}"
+        );
+    }
+}

@@ -279,3 +279,46 @@ fn invalid_scene_is_an_error() {
     let e = r.set_scene(&scene(vec![o], Camera::default())).unwrap_err();
     assert!(e.to_string().contains("out of range"), "{e}");
 }
+
+#[test]
+fn points_and_lines_have_their_pixel_sizes() {
+    let Some(ctx) = context() else { return };
+    let (w, h) = (200u32, 100u32);
+    let line = RenderObject::new(Primitive::Lines {
+        starts: vec![[-3.0, 0.0, 0.0]],
+        ends: vec![[3.0, 0.0, 0.0]],
+        width_px: 5.0,
+        groups: None,
+    })
+    .with_style(Style::uniform([0.0, 0.0, 0.0, 1.0]));
+    let point = RenderObject::new(Primitive::Points {
+        positions: vec![[0.0, 1.5, 0.0]],
+        size_px: 9.0,
+        groups: None,
+    })
+    .with_style(Style::uniform([0.0, 0.0, 0.0, 1.0]));
+    let s = scene(
+        vec![line, point],
+        front_camera(10.0, Projection::Perspective),
+    );
+    let mut r = Renderer::new(&ctx).unwrap();
+    let img = r.render_scene(&s, w, h).unwrap();
+    let (lx, ly) = project(&s.camera, w, h, [0.0, 0.0, 0.0]);
+    let line_px = (0..h)
+        .filter(|&y| !is_background(img.pixel(lx, y)) && y.abs_diff(ly) < 8)
+        .count();
+    assert!(line_px.abs_diff(5) <= 1, "line is {line_px} px wide");
+    let (px, py) = project(&s.camera, w, h, [0.0, 1.5, 0.0]);
+    let point_w = (0..w).filter(|&x| !is_background(img.pixel(x, py))).count();
+    let point_h = (0..h)
+        .filter(|&y| !is_background(img.pixel(px, y)) && y.abs_diff(py) < 8)
+        .count();
+    assert!(
+        point_w.abs_diff(9) <= 1 && point_h.abs_diff(9) <= 1,
+        "point is {point_w}×{point_h} px"
+    );
+    // The same pixel sizes hold in tiles (pixel offsets use the tile's own viewport).
+    r.set_tile_size(Some(32));
+    let tiled = r.render(w, h).unwrap();
+    assert!(diff_images(&img, &tiled, 1).0 <= 20);
+}

@@ -142,7 +142,7 @@ impl Camera {
         // 5 % margin around the bounding sphere.
         let distance = radius * 1.05 / half.sin();
         let mut dir = self.forward();
-        if !(math::length(dir) > 0.5) {
+        if math::length(dir).is_nan() || math::length(dir) <= 0.5 {
             dir = [0.0, 0.0, -1.0];
         }
         if math::length(math::cross(dir, self.up)) < 1e-4 {

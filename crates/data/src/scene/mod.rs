@@ -35,9 +35,9 @@ impl Aabb {
 
     /// Grows the box to hold the sphere at `p` with radius `r`.
     pub fn add_sphere(&mut self, p: [f32; 3], r: f32) {
-        for i in 0..3 {
-            self.min[i] = self.min[i].min(p[i] - r);
-            self.max[i] = self.max[i].max(p[i] + r);
+        for (i, v) in p.iter().enumerate() {
+            self.min[i] = self.min[i].min(v - r);
+            self.max[i] = self.max[i].max(v + r);
         }
     }
 

@@ -352,8 +352,8 @@ fn instance_uniforms(instances: &[Mat4]) -> Vec<u8> {
         let inv = math::invert(m).unwrap_or(math::IDENTITY);
         let mut normal_mat = math::transpose(&inv);
         normal_mat[3] = [0.0, 0.0, 0.0, 1.0];
-        for r in 0..3 {
-            normal_mat[r][3] = 0.0;
+        for col in normal_mat.iter_mut().take(3) {
+            col[3] = 0.0;
         }
         let scale = math::length([m[0][0], m[0][1], m[0][2]]);
         let u = InstanceUniforms {

@@ -9,6 +9,8 @@ pub enum Shape {
     Sphere([f32; 3], f32),
     /// Flat-capped cylinder: start, end, radius.
     Cylinder([f32; 3], [f32; 3], f32),
+    /// Triangle: three corners.
+    Triangle([[f32; 3]; 3]),
 }
 
 /// The world-space ray through the centre of pixel `(px, py)`.
@@ -86,7 +88,27 @@ pub fn hit(o: [f64; 3], d: [f64; 3], shape: &Shape) -> Option<f64> {
             }
             best.is_finite().then_some(best)
         }
+        Shape::Triangle(v) => triangle_hit(o, d, v).map(|(t, _)| t),
     }
+}
+
+/// Möller–Trumbore: distance and the smallest barycentric coordinate (edge closeness).
+fn triangle_hit(o: [f64; 3], d: [f64; 3], v: [[f32; 3]; 3]) -> Option<(f64, f64)> {
+    let (a, b, c) = (f(v[0]), f(v[1]), f(v[2]));
+    let e1 = sub(b, a);
+    let e2 = sub(c, a);
+    let p = cross(d, e2);
+    let det = dot(e1, p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let s = sub(o, a);
+    let u = dot(s, p) / det;
+    let q = cross(s, e1);
+    let w = dot(d, q) / det;
+    let t = dot(e2, q) / det;
+    let bary = u.min(w).min(1.0 - u - w);
+    (t > 0.0 && bary >= 0.0).then_some((t, bary))
 }
 
 /// Ray parameters where the ray crosses the two end planes, with the plane's centre point.
@@ -138,6 +160,11 @@ fn silhouette_margin(o: [f64; 3], d: [f64; 3], shape: &Shape) -> f64 {
                 }
             }
             m
+        }
+        Shape::Triangle(v) => {
+            // Edge closeness in barycentric units scaled by the triangle size.
+            let size = dot(sub(f(v[1]), f(v[0])), sub(f(v[1]), f(v[0]))).sqrt();
+            triangle_hit(o, d, v).map_or(f64::INFINITY, |(_, b)| b * size)
         }
     }
 }
