@@ -48,3 +48,14 @@ pub enum RenderError {
 
 /// Result with a [`RenderError`].
 pub type Result<T, E = RenderError> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_adapter_says_how_to_install_lavapipe() {
+        let e = RenderError::NoAdapter { backends: "VULKAN".into() };
+        assert!(e.to_string().contains("apt-get install mesa-vulkan-drivers"), "{e}");
+    }
+}
