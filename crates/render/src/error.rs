@@ -55,7 +55,13 @@ mod tests {
 
     #[test]
     fn no_adapter_says_how_to_install_lavapipe() {
-        let e = RenderError::NoAdapter { backends: "VULKAN".into() };
-        assert!(e.to_string().contains("apt-get install mesa-vulkan-drivers"), "{e}");
+        let e = RenderError::NoAdapter {
+            backends: "VULKAN".into(),
+        };
+        assert!(
+            e.to_string()
+                .contains("apt-get install mesa-vulkan-drivers"),
+            "{e}"
+        );
     }
 }

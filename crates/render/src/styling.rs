@@ -14,6 +14,8 @@ pub const FLAG_UNLIT: u32 = 2;
 pub const FLAG_CAP_FLAT: u32 = 4;
 /// Shader flag: round cylinder caps.
 pub const FLAG_CAP_ROUND: u32 = 8;
+/// Shader flag: meshes drop back faces (counter-clockwise triangles face front).
+pub const FLAG_SINGLE_SIDED: u32 = 16;
 
 /// The `Object` uniform block of `common.wgsl`.
 #[repr(C)]
@@ -57,6 +59,9 @@ pub fn object_uniforms(
     }
     if flags.unlit {
         f |= FLAG_UNLIT;
+    }
+    if !flags.double_sided {
+        f |= FLAG_SINGLE_SIDED;
     }
     ObjectUniforms {
         material: [m.ambient, m.diffuse, m.specular, m.shininess.max(1.0)],

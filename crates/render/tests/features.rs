@@ -322,3 +322,28 @@ fn points_and_lines_have_their_pixel_sizes() {
     let tiled = r.render(w, h).unwrap();
     assert!(diff_images(&img, &tiled, 1).0 <= 20);
 }
+
+#[test]
+fn single_sided_meshes_drop_back_faces() {
+    let Some(ctx) = context() else { return };
+    // Clockwise as seen from +z: a back face for this camera.
+    let tri = Primitive::Mesh {
+        positions: vec![[-1.0, -1.0, 0.0], [0.0, 1.0, 0.0], [1.0, -1.0, 0.0]],
+        normals: None,
+        indices: vec![0, 1, 2],
+        groups: None,
+    };
+    let mut r = Renderer::new(&ctx).unwrap();
+    for double_sided in [true, false] {
+        let mut o = RenderObject::new(tri.clone()).with_style(Style::uniform([0.9, 0.1, 0.1, 1.0]));
+        o.flags.double_sided = double_sided;
+        let s = scene(vec![o], front_camera(5.0, Projection::Perspective));
+        let img = r.render_scene(&s, 64, 64).unwrap();
+        assert_eq!(
+            !is_background(img.pixel(32, 32)),
+            double_sided,
+            "double_sided = {double_sided}"
+        );
+        assert_eq!(r.pick(32, 32).unwrap().is_some(), double_sided);
+    }
+}

@@ -26,8 +26,13 @@ fn vs_main(
     return out;
 }
 
+const FLAG_SINGLE_SIDED: u32 = 16u;
+
 @fragment
-fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
+fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    if !front && (object.ids.w & FLAG_SINGLE_SIDED) != 0u {
+        discard;
+    }
     var n = in.normal;
     if (object.ids.w & FLAG_FLAT) != 0u || dot(n, n) < 1e-12 {
         n = cross(dpdx(in.view_pos), dpdy(in.view_pos));
@@ -37,6 +42,9 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
 }
 
 @fragment
-fn fs_pick(in: VsOut) -> @location(0) vec4<u32> {
+fn fs_pick(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<u32> {
+    if !front && (object.ids.w & FLAG_SINGLE_SIDED) != 0u {
+        discard;
+    }
     return pick_value(in.group, in.position.z);
 }
