@@ -7,6 +7,7 @@ struct VsOut {
     @location(0) @interpolate(flat) center: vec3<f32>,
     @location(1) @interpolate(flat) radius: f32,
     @location(2) @interpolate(flat) group: u32,
+    @location(3) view_pos: vec3<f32>,
 };
 
 @vertex
@@ -22,14 +23,21 @@ fn vs_main(
     let corner = vec2<f32>(f32(vi & 1u) * 2.0 - 1.0, f32((vi >> 1u) & 1u) * 2.0 - 1.0);
     let c = to_view(sphere.xyz);
     let r = sphere.w * instance.scale.x * object.params.z;
+    // The quad lies in the plane touching the sphere's front (clamped to the near plane), so
+    // its depth never exceeds the true one: conservative depth stays valid.
+    let pn = frame.inv_proj * vec4<f32>(0.0, 0.0, 0.0, 1.0);
+    let near = -pn.z / pn.w;
     var axis = vec3<f32>(0.0, 0.0, -1.0);
     var half = r;
+    var base = vec3<f32>(c.xy, min(c.z + r, -near * 1.0001));
     let perspective = frame.proj[3][3] < 0.5;
     if perspective {
         let d = length(c);
         axis = c / d;
-        // The silhouette cone's cross-section through the centre is wider than r.
-        half = r * d / sqrt(max(d * d - r * r, 1e-12));
+        // Cross-section of the silhouette cone at distance s from the eye.
+        let s = max(d - r, near * 1.0001 / max(-axis.z, 1e-3));
+        half = r * s / sqrt(max(d * d - r * r, 1e-12));
+        base = axis * s;
         if d <= r {
             half = 0.0;
         }
@@ -40,8 +48,9 @@ fn vs_main(
     }
     let right = normalize(cross(up0, axis));
     let up = cross(axis, right);
-    let p = c + (corner.x * right + corner.y * up) * half;
+    let p = base + (corner.x * right + corner.y * up) * half;
     out.position = frame.proj * vec4<f32>(p, 1.0);
+    out.view_pos = p;
     out.center = c;
     out.radius = r;
 #ifdef GROUP_BUFFER
@@ -59,10 +68,10 @@ struct Hit {
     ok: bool,
 };
 
-fn intersect(frag_xy: vec2<f32>, c: vec3<f32>, r: f32) -> Hit {
+fn intersect(view_pos: vec3<f32>, c: vec3<f32>, r: f32) -> Hit {
     var hit: Hit;
     hit.ok = false;
-    let ray = fragment_ray(frag_xy);
+    let ray = view_ray(view_pos);
     let oc = ray.origin - c;
     let b = dot(oc, ray.dir);
     let k = dot(oc, oc) - r * r;
@@ -77,7 +86,7 @@ fn intersect(frag_xy: vec2<f32>, c: vec3<f32>, r: f32) -> Hit {
     hit.pos = ray.origin + t * ray.dir;
     hit.normal = (hit.pos - c) / r;
     hit.depth = view_depth(hit.pos);
-    hit.ok = hit.depth <= 1.0;
+    hit.ok = hit.depth >= 0.0 && hit.depth <= 1.0;
     return hit;
 }
 
@@ -86,9 +95,12 @@ struct FsOut {
     @builtin(frag_depth) depth: f32,
 };
 
+#ifdef CONSERVATIVE_DEPTH
+@early_depth_test(greater_equal)
+#endif
 @fragment
 fn fs_main(in: VsOut) -> FsOut {
-    let hit = intersect(in.position.xy, in.center, in.radius);
+    let hit = intersect(in.view_pos, in.center, in.radius);
     if !hit.ok {
         discard;
     }
@@ -104,9 +116,12 @@ struct PickOut {
     @builtin(frag_depth) depth: f32,
 };
 
+#ifdef CONSERVATIVE_DEPTH
+@early_depth_test(greater_equal)
+#endif
 @fragment
 fn fs_pick(in: VsOut) -> PickOut {
-    let hit = intersect(in.position.xy, in.center, in.radius);
+    let hit = intersect(in.view_pos, in.center, in.radius);
     if !hit.ok {
         discard;
     }
