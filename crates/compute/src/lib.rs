@@ -1,14 +1,19 @@
-//! ferromol's geometric computations on structures: neighbour search and bond perception.
+//! ferromol's geometric computations on structures: neighbour search, bond perception,
+//! secondary structure (DSSP) and solvent-accessible surface area.
 //!
 //! Everything here works on `ferromol-data` types and is parallelised with rayon where the
 //! input is large enough to pay for it.
 
 pub mod axes;
 pub mod bonds;
+pub mod dssp;
 pub mod grid;
 mod templates;
 
 pub use axes::principal_axes;
 pub use bonds::{compute_bonds, compute_bonds_with, BondOptions};
+pub use dssp::{assign_secondary, dssp, dssp_codes};
 pub use grid::NeighbourGrid;
+pub use sasa::{sasa, SasaResult};
 pub mod repr;
+pub mod sasa;

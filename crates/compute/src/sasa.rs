@@ -1,0 +1,362 @@
+//! Solvent-accessible surface area by Shrake & Rupley (1973), with freesasa's default radii.
+//!
+//! Each atom's sphere, enlarged by the probe radius, carries `points` test points on a golden
+//! spiral; a point is exposed when no neighbouring enlarged sphere contains it, and the atom's
+//! area is its sphere's area times the exposed fraction. Atoms are processed in parallel and
+//! occluders come from a [`NeighbourGrid`]; models never occlude each other.
+//!
+//! Radii ([`protor_radius`]) follow freesasa 2.x's default classifier, the ProtOr set of Tsai et
+//! al. (1999), keyed by residue and atom name for the 20 standard amino acids plus SEC, PYL,
+//! MSE, ASX, GLX and the ACE/NH2 caps (for ASX/GLX only their backbone and the atoms they share
+//! with ASN/GLN):
+//!
+//! | ProtOr type | Radius (Å) | Atoms |
+//! |---|---|---|
+//! | C4H1/C4H2/C4H3 | 1.88 | CA, aliphatic side-chain carbons |
+//! | C3H0 | 1.61 | carbonyl C, CG of ASN/ASP/PHE/TYR/TRP/HIS, CD of GLN/GLU, CZ of ARG/TYR, CD2/CE2 of TRP |
+//! | C3H1 | 1.76 | aromatic CH carbons (PHE, TYR, TRP, HIS ring CH), ACE C |
+//! | N3H0–N4H3 | 1.64 | every nitrogen |
+//! | O1H0 | 1.42 | carbonyl O, OD1 of ASN/ASP, OE1 of GLN/GLU |
+//! | O2H1 | 1.46 | OXT, OD2 of ASP, OE2 of GLU, OG, OG1, OH |
+//! | S2H0/S2H1 | 1.77 | SG, SD |
+//! | Se | 1.90 | SE |
+//!
+//! Every other atom (ligands, nucleic acids, force-field names such as CHARMM's ILE `CD` or
+//! `OT1`, residue names like `HSD`) gets its element's van der Waals radius, as freesasa's
+//! fallback does (C 1.70, N 1.55, O 1.52, S 1.80, P 1.80…).
+
+use rayon::prelude::*;
+
+use ferromol_data::residue::is_water;
+use ferromol_data::{Element, Structure};
+
+use crate::NeighbourGrid;
+
+/// Above this many atoms the per-atom loop runs in parallel.
+const PARALLEL_MIN: usize = 512;
+
+/// Options of [`sasa_with`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SasaOptions {
+    /// Probe (solvent) radius in Å.
+    pub probe: f32,
+    /// Test points per atom.
+    pub points: usize,
+    /// Include hydrogen atoms (freesasa: off by default).
+    pub include_hydrogens: bool,
+    /// Include HETATM residues other than water (freesasa: off by default).
+    pub include_hetero: bool,
+    /// Include waters (off by default).
+    pub include_water: bool,
+}
+
+impl Default for SasaOptions {
+    fn default() -> Self {
+        SasaOptions {
+            probe: 1.4,
+            points: 100,
+            include_hydrogens: false,
+            include_hetero: false,
+            include_water: false,
+        }
+    }
+}
+
+/// Areas in Å²: per atom (0 for skipped atoms), per residue and in total.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SasaResult {
+    /// Solvent-accessible area of each atom.
+    pub per_atom: Vec<f32>,
+    /// Sum over each residue's atoms.
+    pub per_residue: Vec<f32>,
+    /// Sum over all atoms.
+    pub total: f64,
+}
+
+/// Shrake–Rupley SASA with `probe` Å and `points` test points, freesasa's default atom selection.
+pub fn sasa(s: &Structure, probe: f32, points: usize) -> SasaResult {
+    sasa_with(
+        s,
+        &SasaOptions {
+            probe,
+            points,
+            ..SasaOptions::default()
+        },
+    )
+}
+
+/// Unit test points on a golden spiral (the same construction as freesasa's).
+pub fn golden_spiral(n: usize) -> Vec<[f32; 3]> {
+    let dlong = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let dz = 2.0 / n as f64;
+    (0..n)
+        .map(|k| {
+            let z = 1.0 - dz / 2.0 - k as f64 * dz;
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            let lon = k as f64 * dlong;
+            [(lon.cos() * r) as f32, (lon.sin() * r) as f32, z as f32]
+        })
+        .collect()
+}
+
+/// ProtOr radius (Å) of an atom of a standard residue, as freesasa's default classifier gives.
+pub fn protor_radius(residue: &str, atom: &str) -> Option<f32> {
+    const C4: f32 = 1.88;
+    const C3H0: f32 = 1.61;
+    const C3H1: f32 = 1.76;
+    const N: f32 = 1.64;
+    const O1: f32 = 1.42;
+    const O2: f32 = 1.46;
+    const S: f32 = 1.77;
+    const SE: f32 = 1.90;
+    let res = residue.trim();
+    let atom = atom.trim();
+    match res {
+        "ACE" => {
+            return match atom {
+                "C" => Some(C3H1),
+                "O" => Some(O1),
+                "CH3" => Some(C4),
+                _ => None,
+            }
+        }
+        "NH2" => return (atom == "N").then_some(N),
+        _ => {}
+    }
+    let side: &[(&str, f32)] = match res {
+        "ALA" => &[("CB", C4)],
+        "ARG" => &[
+            ("CB", C4),
+            ("CG", C4),
+            ("CD", C4),
+            ("NE", N),
+            ("CZ", C3H0),
+            ("NH1", N),
+            ("NH2", N),
+        ],
+        "ASN" => &[("CB", C4), ("CG", C3H0), ("OD1", O1), ("ND2", N)],
+        "ASP" => &[("CB", C4), ("CG", C3H0), ("OD1", O1), ("OD2", O2)],
+        "CYS" => &[("CB", C4), ("SG", S)],
+        "GLN" => &[
+            ("CB", C4),
+            ("CG", C4),
+            ("CD", C3H0),
+            ("OE1", O1),
+            ("NE2", N),
+        ],
+        "GLU" => &[
+            ("CB", C4),
+            ("CG", C4),
+            ("CD", C3H0),
+            ("OE1", O1),
+            ("OE2", O2),
+        ],
+        "GLY" => &[],
+        "HIS" => &[
+            ("CB", C4),
+            ("CG", C3H0),
+            ("ND1", N),
+            ("CD2", C3H1),
+            ("CE1", C3H1),
+            ("NE2", N),
+        ],
+        "ILE" => &[("CB", C4), ("CG1", C4), ("CG2", C4), ("CD1", C4)],
+        "LEU" => &[("CB", C4), ("CG", C4), ("CD1", C4), ("CD2", C4)],
+        "LYS" => &[("CB", C4), ("CG", C4), ("CD", C4), ("CE", C4), ("NZ", N)],
+        "MET" => &[("CB", C4), ("CG", C4), ("SD", S), ("CE", C4)],
+        "MSE" => &[("CB", C4), ("CG", C4), ("SE", SE), ("CE", C4)],
+        "PHE" => &[
+            ("CB", C4),
+            ("CG", C3H0),
+            ("CD1", C3H1),
+            ("CD2", C3H1),
+            ("CE1", C3H1),
+            ("CE2", C3H1),
+            ("CZ", C3H1),
+        ],
+        "PRO" => &[("CB", C4), ("CG", C4), ("CD", C4)],
+        "SER" => &[("CB", C4), ("OG", O2)],
+        "THR" => &[("CB", C4), ("OG1", O2), ("CG2", C4)],
+        "TRP" => &[
+            ("CB", C4),
+            ("CG", C3H0),
+            ("CD1", C3H1),
+            ("CD2", C3H0),
+            ("NE1", N),
+            ("CE2", C3H0),
+            ("CE3", C3H1),
+            ("CZ2", C3H1),
+            ("CZ3", C3H1),
+            ("CH2", C3H1),
+        ],
+        "TYR" => &[
+            ("CB", C4),
+            ("CG", C3H0),
+            ("CD1", C3H1),
+            ("CD2", C3H1),
+            ("CE1", C3H1),
+            ("CE2", C3H1),
+            ("CZ", C3H0),
+            ("OH", O2),
+        ],
+        "VAL" => &[("CB", C4), ("CG1", C4), ("CG2", C4)],
+        "SEC" => &[("CB", C4), ("SE", SE)],
+        "PYL" => &[
+            ("CB", C4),
+            ("CG", C4),
+            ("CD", C4),
+            ("CE", C4),
+            ("NZ", N),
+            ("CD2", C4),
+            ("CE2", C3H1),
+        ],
+        "ASX" => &[("CB", C4), ("CG", C3H0)],
+        "GLX" => &[("CB", C4), ("CG", C4), ("CD", C3H0)],
+        _ => return None,
+    };
+    match atom {
+        "N" => Some(N),
+        "CA" => Some(C4),
+        "C" => Some(C3H0),
+        "O" => Some(O1),
+        "OXT" => Some(O2),
+        _ => side.iter().find(|(a, _)| *a == atom).map(|&(_, r)| r),
+    }
+}
+
+/// Radius of atom `i` of `s`: ProtOr where known, the element's van der Waals radius otherwise.
+pub fn atom_radius(s: &Structure, i: usize) -> f32 {
+    let r = s.atoms.residue[i] as usize;
+    protor_radius(&s.residues.name[r], &s.atoms.name[i])
+        .unwrap_or_else(|| s.atoms.element[i].vdw_radius())
+}
+
+/// Which atoms take part: hydrogens, HETATM residues and waters as the options say, and only the
+/// first alternate location of each residue (freesasa keeps one conformer too).
+fn selected(s: &Structure, opts: &SasaOptions) -> Vec<bool> {
+    let mut keep = vec![false; s.atom_count()];
+    for r in 0..s.residue_count() {
+        let water = is_water(&s.residues.name[r]);
+        if water && !opts.include_water {
+            continue;
+        }
+        if !water && s.residues.hetero[r] && !opts.include_hetero {
+            continue;
+        }
+        let atoms = &s.residues.atoms[r];
+        let mut first_alt: Option<char> = None;
+        for a in atoms.start as usize..(atoms.end as usize).min(keep.len()) {
+            if !opts.include_hydrogens && s.atoms.element[a] == Element(1) {
+                continue;
+            }
+            if !s.atoms.position[a].iter().all(|v| v.is_finite()) {
+                continue;
+            }
+            let alt = s.atoms.alt_loc.get(a).copied().unwrap_or(' ');
+            if alt != ' ' && alt != '\0' {
+                match first_alt {
+                    None => first_alt = Some(alt),
+                    Some(f) if f != alt => continue,
+                    _ => {}
+                }
+            }
+            keep[a] = true;
+        }
+    }
+    keep
+}
+
+/// Shrake–Rupley SASA with explicit options.
+pub fn sasa_with(s: &Structure, opts: &SasaOptions) -> SasaResult {
+    let n_atoms = s.atom_count();
+    let mut per_atom = vec![0.0f32; n_atoms];
+    let keep = selected(s, opts);
+    let sphere = golden_spiral(opts.points);
+    let probe = if opts.probe.is_finite() {
+        opts.probe.max(0.0)
+    } else {
+        0.0
+    };
+    for m in 0..s.model_count() {
+        let range = s.model_atoms(m);
+        let idx: Vec<u32> = (range.start..range.end)
+            .filter(|&a| keep[a as usize])
+            .collect();
+        if idx.is_empty() {
+            continue;
+        }
+        let pos: Vec<[f32; 3]> = idx.iter().map(|&a| s.atoms.position[a as usize]).collect();
+        let rad: Vec<f32> = idx
+            .iter()
+            .map(|&a| atom_radius(s, a as usize) + probe)
+            .collect();
+        let r_max = rad.iter().copied().fold(0.0f32, f32::max);
+        let grid = NeighbourGrid::new(&pos, 2.0 * r_max);
+        let area = |k: usize| -> f32 { atom_area(k, &pos, &rad, r_max, &grid, &sphere) };
+        let areas: Vec<f32> = if idx.len() >= PARALLEL_MIN {
+            (0..idx.len()).into_par_iter().map(area).collect()
+        } else {
+            (0..idx.len()).map(area).collect()
+        };
+        for (&a, v) in idx.iter().zip(areas) {
+            per_atom[a as usize] = v;
+        }
+    }
+    let mut per_residue = vec![0.0f32; s.residue_count()];
+    let mut total = 0.0f64;
+    for (a, &v) in per_atom.iter().enumerate() {
+        per_residue[s.atoms.residue[a] as usize] += v;
+        total += v as f64;
+    }
+    SasaResult {
+        per_atom,
+        per_residue,
+        total,
+    }
+}
+
+/// Exposed area of atom `k` (enlarged radius `rad[k]`) among `pos`/`rad`.
+fn atom_area(
+    k: usize,
+    pos: &[[f32; 3]],
+    rad: &[f32],
+    r_max: f32,
+    grid: &NeighbourGrid,
+    sphere: &[[f32; 3]],
+) -> f32 {
+    let c = pos[k];
+    let r = rad[k];
+    // Occluders as (centre, squared radius), nearest first so that most points stop early.
+    let mut occ: Vec<([f32; 3], f32, f32)> = Vec::new();
+    grid.for_each_within(c, r + r_max, |j, d2| {
+        let j = j as usize;
+        let reach = r + rad[j];
+        if j != k && d2 < reach * reach {
+            occ.push((pos[j], rad[j] * rad[j], d2));
+        }
+    });
+    occ.sort_unstable_by(|a, b| a.2.total_cmp(&b.2));
+    let mut exposed = 0usize;
+    let mut last = 0usize;
+    for u in sphere {
+        let p = [c[0] + r * u[0], c[1] + r * u[1], c[2] + r * u[2]];
+        let inside = |o: &([f32; 3], f32, f32)| {
+            let d = [p[0] - o.0[0], p[1] - o.0[1], p[2] - o.0[2]];
+            d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < o.1
+        };
+        // Neighbouring test points tend to share their occluder: try the last one first.
+        if last < occ.len() && inside(&occ[last]) {
+            continue;
+        }
+        match occ.iter().position(inside) {
+            Some(j) => last = j,
+            None => exposed += 1,
+        }
+    }
+    let full = 4.0 * std::f32::consts::PI * r * r;
+    if sphere.is_empty() {
+        0.0
+    } else {
+        full * exposed as f32 / sphere.len() as f32
+    }
+}

@@ -1,0 +1,146 @@
+//! DSSP against the three-state references of MDAnalysis's test set (`shared/data/dssp`).
+
+use std::path::{Path, PathBuf};
+
+use ferromol_compute::dssp::{dssp_codes, three_state};
+use ferromol_data::{SecondaryStructure, Structure};
+
+const LOCAL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../testdata/dssp");
+const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/dssp");
+
+fn load(path: &Path) -> Structure {
+    let raw = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let bytes = ferromol_io::compress::decompress(raw, path).expect("decompress");
+    ferromol_io::pdb::read(&bytes, path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The `.pdb.gz` files of a folder, sorted; fails when the folder is missing.
+fn inputs(dir: &str) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("test data folder {dir} missing: {e}"))
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.to_string_lossy().ends_with(".pdb.gz"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// The reference three-state string beside `NAME.pdb.gz`, if there is one.
+fn reference(pdb: &Path) -> Option<String> {
+    let name = pdb.to_string_lossy().trim_end_matches(".gz").to_string() + ".dssp";
+    let text = std::fs::read_to_string(name).ok()?;
+    text.split_whitespace().next().map(str::to_string)
+}
+
+/// (agreeing residues, compared residues) of our three-state string against the reference.
+fn agreement(ours: &str, reference: &str) -> (usize, usize) {
+    let a: Vec<char> = ours.chars().map(three_state).collect();
+    let b: Vec<char> = reference.chars().collect();
+    let same = a.iter().zip(&b).filter(|(x, y)| x == y).count();
+    (same, a.len().max(b.len()))
+}
+
+fn check_folder(dir: &str, min_files: usize) -> (usize, usize) {
+    let files = inputs(dir);
+    assert!(
+        files.len() >= min_files,
+        "{dir}: only {} inputs",
+        files.len()
+    );
+    let (mut same, mut total) = (0, 0);
+    let mut worst = (2.0f64, String::new());
+    for f in &files {
+        let s = load(f);
+        let codes = dssp_codes(&s);
+        let Some(r) = reference(f) else {
+            println!(
+                "{}: no reference, {} residues assigned",
+                f.display(),
+                codes.len()
+            );
+            continue;
+        };
+        let (a, n) = agreement(&codes, &r);
+        let frac = a as f64 / n.max(1) as f64;
+        println!(
+            "{:<16} {:>4}/{:<4} {:.4}",
+            f.file_name().unwrap().to_string_lossy(),
+            a,
+            n,
+            frac
+        );
+        if frac < worst.0 {
+            worst = (frac, f.display().to_string());
+        }
+        same += a;
+        total += n;
+    }
+    println!(
+        "overall {same}/{total} = {:.4}; worst {:.4} ({})",
+        same as f64 / total.max(1) as f64,
+        worst.0,
+        worst.1
+    );
+    (same, total)
+}
+
+#[test]
+fn dssp_matches_references_local() {
+    let (same, total) = check_folder(LOCAL, 4);
+    assert!(total > 0);
+    assert!(same as f64 >= 0.98 * total as f64, "{same}/{total}");
+}
+
+#[test]
+fn dssp_matches_references_shared() {
+    let (same, total) = check_folder(SHARED, 30);
+    assert!(same as f64 >= 0.98 * total as f64, "{same}/{total}");
+}
+
+#[test]
+fn assign_secondary_fills_only_when_empty() {
+    let path = Path::new(LOCAL).join("2xdgA.pdb.gz");
+    let mut s = load(&path);
+    s.residues
+        .secondary
+        .iter_mut()
+        .for_each(|c| *c = SecondaryStructure::Coil);
+    ferromol_compute::assign_secondary(&mut s, false);
+    let assigned = s.residues.secondary.clone();
+    assert!(assigned.iter().any(|&c| c == SecondaryStructure::Helix));
+    // A file's own assignment stays unless asked to recompute.
+    s.residues
+        .secondary
+        .iter_mut()
+        .for_each(|c| *c = SecondaryStructure::Strand);
+    ferromol_compute::assign_secondary(&mut s, false);
+    assert!(s
+        .residues
+        .secondary
+        .iter()
+        .all(|&c| c == SecondaryStructure::Strand));
+    ferromol_compute::assign_secondary(&mut s, true);
+    assert_eq!(s.residues.secondary, assigned);
+}
+
+#[test]
+fn awkward_inputs_do_not_panic() {
+    let s = load(&Path::new(LOCAL).join("1mr1D_failing.pdb.gz"));
+    let codes = dssp_codes(&s);
+    assert!(!codes.is_empty());
+    assert_eq!(ferromol_compute::dssp(&s).len(), s.residue_count());
+    // Empty structure, and one whose atoms are scrambled, missing or NaN.
+    assert!(dssp_codes(&Structure::default()).is_empty());
+    let mut t = load(&Path::new(LOCAL).join("2xcjA.pdb.gz"));
+    let n = t.atom_count();
+    for i in (0..n).step_by(7) {
+        t.atoms.position[i] = [f32::NAN; 3];
+    }
+    for i in (3..n).step_by(11) {
+        t.atoms.position[i] = t.atoms.position[i - 3];
+    }
+    for i in (5..n).step_by(13) {
+        t.atoms.name[i] = "X".into();
+    }
+    let _ = dssp_codes(&t);
+}
