@@ -1,8 +1,10 @@
-//! DSSP against the three-state references of MDAnalysis's test set (`shared/data/dssp`).
+//! DSSP against the three-state references of MDAnalysis's test set (`shared/data/dssp`, made by
+//! MDAnalysis's pydssp port) and against mkdssp 4.2.2's eight-state strings of the same files.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use ferromol_compute::dssp::{dssp_codes, three_state};
+use ferromol_compute::dssp::{dssp_codes, dssp_codes_with, three_state, DsspOptions, Flavour};
 use ferromol_data::{SecondaryStructure, Structure};
 
 const LOCAL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../testdata/dssp");
@@ -40,7 +42,12 @@ fn agreement(ours: &str, reference: &str) -> (usize, usize) {
     (same, a.len().max(b.len()))
 }
 
-fn check_folder(dir: &str, min_files: usize) -> (usize, usize) {
+const PYDSSP: DsspOptions = DsspOptions {
+    pi_priority: true,
+    flavour: Flavour::Pydssp,
+};
+
+fn check_folder(dir: &str, min_files: usize, opts: DsspOptions) -> (usize, usize) {
     let files = inputs(dir);
     assert!(
         files.len() >= min_files,
@@ -51,7 +58,7 @@ fn check_folder(dir: &str, min_files: usize) -> (usize, usize) {
     let mut worst = (2.0f64, String::new());
     for f in &files {
         let s = load(f);
-        let codes = dssp_codes(&s);
+        let codes = dssp_codes_with(&s, opts);
         let Some(r) = reference(f) else {
             println!(
                 "{}: no reference, {} residues assigned",
@@ -85,16 +92,63 @@ fn check_folder(dir: &str, min_files: usize) -> (usize, usize) {
 }
 
 #[test]
-fn dssp_matches_references_local() {
-    let (same, total) = check_folder(LOCAL, 4);
+fn pydssp_flavour_matches_references_local() {
+    let (same, total) = check_folder(LOCAL, 4, PYDSSP);
     assert!(total > 0);
     assert!(same as f64 >= 0.98 * total as f64, "{same}/{total}");
 }
 
 #[test]
-fn dssp_matches_references_shared() {
-    let (same, total) = check_folder(SHARED, 30);
+fn pydssp_flavour_matches_references_shared() {
+    let (same, total) = check_folder(SHARED, 30, PYDSSP);
     assert!(same as f64 >= 0.98 * total as f64, "{same}/{total}");
+}
+
+/// mkdssp's own rules reduce to these references on only ~97 % of residues (mkdssp keeps two
+/// H-bonds per donor, fills β-bulges, tests chain breaks and places H differently).
+#[test]
+fn mkdssp_flavour_three_state_against_references() {
+    let (same, total) = check_folder(SHARED, 30, DsspOptions::default());
+    assert!(same as f64 >= 0.95 * total as f64, "{same}/{total}");
+}
+
+/// mkdssp 4.2.2's eight-state strings (see the header of the file for how they were made).
+fn mkdssp_strings() -> HashMap<String, String> {
+    let path = Path::new(LOCAL).join("mkdssp-4.2.2.txt");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .filter(|l| !l.starts_with('#'))
+        .filter_map(|l| {
+            let mut it = l.split_whitespace();
+            Some((it.next()?.to_string(), it.next()?.to_string()))
+        })
+        .map(|(s, n)| (n, s))
+        .collect()
+}
+
+#[test]
+fn eight_states_match_mkdssp() {
+    let refs = mkdssp_strings();
+    assert!(refs.len() >= 30);
+    let (mut same, mut total) = (0, 0);
+    for f in inputs(SHARED) {
+        let name = f
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .replace(".pdb.gz", "");
+        let r = refs
+            .get(&name)
+            .unwrap_or_else(|| panic!("no mkdssp string for {name}"));
+        let ours = dssp_codes(&load(&f));
+        let a = ours.chars().zip(r.chars()).filter(|(x, y)| x == y).count();
+        let n = ours.len().max(r.len());
+        println!("{name:<16} {a:>4}/{n:<4}");
+        same += a;
+        total += n;
+    }
+    println!("eight-state agreement with mkdssp 4.2.2: {same}/{total}");
+    assert!(same as f64 >= 0.99 * total as f64, "{same}/{total}");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use ferromol_data::SecondaryStructure as Ss;
 
-use super::hbond::{Backbone, Partner, HBOND_CUTOFF};
+use super::hbond::Backbone;
 
 /// A bend is a Cα(i−2)–Cα(i)–Cα(i+2) direction change above this (degrees).
 const BEND_ANGLE: f32 = 70.0;
@@ -23,22 +23,98 @@ struct Ladder {
     j: Vec<u32>,
 }
 
-/// H-bond lookups over the kept acceptors.
+/// H-bond lookups over each donor's sorted acceptor list.
 struct Bonds<'a> {
-    acc: &'a [[Partner; 2]],
+    acc: &'a [Vec<u32>],
 }
 
 impl Bonds<'_> {
     /// Whether N–H of `donor` bonds to C=O of `acceptor` (DSSP's `TestBond`).
     fn test(&self, donor: usize, acceptor: usize) -> bool {
-        self.acc[donor]
-            .iter()
-            .any(|&(a, e)| a as usize == acceptor && e < HBOND_CUTOFF)
+        self.acc
+            .get(donor)
+            .is_some_and(|v| v.binary_search(&(acceptor as u32)).is_ok())
+    }
+
+    /// H-bond partners of every residue in either role.
+    fn partners(&self) -> Vec<Vec<u32>> {
+        let mut partners: Vec<Vec<u32>> = vec![Vec::new(); self.acc.len()];
+        for (d, list) in self.acc.iter().enumerate() {
+            for &a in list {
+                partners[d].push(a);
+                partners[a as usize].push(d as u32);
+            }
+        }
+        partners
+    }
+
+    /// Bridge candidates `j` of residue `i`: residues next to a partner of `i-1..=i+1`.
+    fn candidates(&self, partners: &[Vec<u32>], i: usize, out: &mut Vec<u32>) {
+        out.clear();
+        for x in i.saturating_sub(1)..=(i + 1).min(partners.len() - 1) {
+            for &p in &partners[x] {
+                out.extend(p.saturating_sub(1)..=p + 1);
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
     }
 }
 
-/// Assigns DSSP classes to the backbone residues from their kept acceptors.
-pub fn assign(bb: &Backbone, acc: &[[Partner; 2]], pi_priority: bool) -> Vec<Ss> {
+/// Assigns classes as pydssp and MDAnalysis's DSSP do (three-state at heart): all H-bonds count,
+/// no chain-break tests, helices as in DSSP but 3₁₀/π only blocked by an α helix at their first
+/// two residues, and every residue in a bridge is a strand (no bulges, no B).
+pub fn assign_pydssp(bb: &Backbone, acc: &[Vec<u32>]) -> Vec<Ss> {
+    let n = bb.len();
+    let bonds = Bonds { acc };
+    let turn = |k: usize, i: usize| i + k < n && bonds.test(i + k, i);
+    let start = |k: usize, i: usize| i >= 1 && turn(k, i - 1) && turn(k, i);
+    let mut ss = vec![Ss::Coil; n];
+    let mut alpha = vec![false; n];
+    for i in 1..n {
+        if start(4, i) {
+            alpha[i..(i + 4).min(n)].fill(true);
+        }
+    }
+    for (s, &a) in ss.iter_mut().zip(&alpha) {
+        if a {
+            *s = Ss::Helix;
+        }
+    }
+    for (k, class) in [(3, Ss::Helix310), (5, Ss::HelixPi)] {
+        for i in 1..n {
+            if start(k, i) && !alpha[i] && !(i + 1 < n && alpha[i + 1]) {
+                for s in &mut ss[i..(i + k).min(n)] {
+                    if *s == Ss::Coil {
+                        *s = class;
+                    }
+                }
+            }
+        }
+    }
+    let partners = bonds.partners();
+    let mut strand = vec![false; n];
+    let mut cand = Vec::new();
+    for i in 1..n.saturating_sub(1) {
+        bonds.candidates(&partners, i, &mut cand);
+        for &j in &cand {
+            let j = j as usize;
+            if j != i && j >= 1 && j + 1 < n && pattern(&bonds, i, j).is_some() {
+                strand[i] = true;
+                strand[j] = true;
+            }
+        }
+    }
+    for (s, &e) in ss.iter_mut().zip(&strand) {
+        if e && *s == Ss::Coil {
+            *s = Ss::Strand;
+        }
+    }
+    ss
+}
+
+/// Assigns DSSP classes to the backbone residues from their H-bonds (mkdssp's rules).
+pub fn assign(bb: &Backbone, acc: &[Vec<u32>], pi_priority: bool) -> Vec<Ss> {
     let n = bb.len();
     let mut ss = vec![Ss::Coil; n];
     if n == 0 {
@@ -140,6 +216,11 @@ fn bridge(bb: &Backbone, bonds: &Bonds, i: usize, j: usize) -> Option<BridgeKind
     if !bb.no_break(i - 1, i + 1) || !bb.no_break(j - 1, j + 1) {
         return None;
     }
+    pattern(bonds, i, j)
+}
+
+/// The H-bond pattern of a bridge between `i` and `j` (both with neighbours on each side).
+fn pattern(bonds: &Bonds, i: usize, j: usize) -> Option<BridgeKind> {
     let (a, b, c, d, e, f) = (i - 1, i, i + 1, j - 1, j, j + 1);
     // Bond(x, y): N–H of x to C=O of y.
     let t = |x, y| bonds.test(x, y);
@@ -164,34 +245,15 @@ fn udiff(b: u32, a: u32) -> u64 {
 /// Bridges, ladders (with β-bulges) and the E/B labels they give.
 fn beta(bb: &Backbone, bonds: &Bonds, ss: &mut [Ss]) {
     let n = bb.len();
-    // H-bond partners of every residue in either role, to find bridge candidates in O(n).
-    let mut partners: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for (d, kept) in bonds.acc.iter().enumerate() {
-        for &(a, e) in kept {
-            if a != u32::MAX && e < HBOND_CUTOFF {
-                partners[d].push(a);
-                partners[a as usize].push(d as u32);
-            }
-        }
-    }
+    let partners = bonds.partners();
     let mut ladders: Vec<Ladder> = Vec::new();
     // Ladders that ended at residue i-1, in creation order: the only ones i can extend.
     let mut open_prev: Vec<usize> = Vec::new();
     let mut open_cur: Vec<usize> = Vec::new();
     let mut cand: Vec<u32> = Vec::new();
     for i in 1..n.saturating_sub(4) {
-        cand.clear();
-        for x in i - 1..=i + 1 {
-            for &p in &partners[x] {
-                for q in p.saturating_sub(1)..=p + 1 {
-                    if q as usize >= i + 3 && (q as usize) + 1 < n {
-                        cand.push(q);
-                    }
-                }
-            }
-        }
-        cand.sort_unstable();
-        cand.dedup();
+        bonds.candidates(&partners, i, &mut cand);
+        cand.retain(|&q| q as usize >= i + 3 && (q as usize) + 1 < n);
         open_cur.clear();
         for &j in &cand {
             let Some(kind) = bridge(bb, bonds, i, j as usize) else {

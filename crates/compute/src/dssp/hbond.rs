@@ -5,6 +5,7 @@ use rayon::prelude::*;
 use ferromol_data::residue::is_amino_acid;
 use ferromol_data::Structure;
 
+use super::Flavour;
 use crate::NeighbourGrid;
 
 /// q1·q2·f = 0.42 e · 0.20 e · 332 kcal Å/mol: the coupling constant of the DSSP energy.
@@ -58,7 +59,7 @@ impl Backbone {
 }
 
 /// Collects the residues of model `m` that carry N, CA, C and O and look like amino acids.
-pub fn backbone(s: &Structure, m: usize) -> Backbone {
+pub fn backbone(s: &Structure, m: usize, flavour: Flavour) -> Backbone {
     let mut bb = Backbone::default();
     let res = s.model_residues(m);
     for r in res.start as usize..res.end as usize {
@@ -92,13 +93,26 @@ pub fn backbone(s: &Structure, m: usize) -> Backbone {
         let chain = s.residues.chain[r];
         let k = bb.len();
         let brk = k == 0 || bb.chain[k - 1] != chain || dist(bb.c[k - 1], n) > PEPTIDE_BREAK;
-        let h = if brk || name.trim() == "PRO" {
+        let new_chain = k == 0 || bb.chain[k - 1] != chain;
+        let h = if name.trim() == "PRO" {
             None
         } else {
-            // H lies 1 Å from N, antiparallel to the previous residue's C=O.
-            let d = sub(bb.c[k - 1], bb.o[k - 1]);
-            let len = norm(d);
-            (len > 1e-6).then(|| [n[0] + d[0] / len, n[1] + d[1] / len, n[2] + d[2] / len])
+            match flavour {
+                Flavour::Mkdssp if !brk => {
+                    // 1 Å from N, antiparallel to the previous residue's C=O.
+                    unit(sub(bb.c[k - 1], bb.o[k - 1])).map(|d| add(n, d, 1.0))
+                }
+                Flavour::Pydssp if !new_chain => {
+                    // 1.01 Å from N along the bisector of C(i−1)→N and CA→N (120° angles).
+                    let a = unit(sub(n, bb.c[k - 1]));
+                    let b = unit(sub(n, ca));
+                    match (a, b) {
+                        (Some(a), Some(b)) => unit(add(a, b, 1.0)).map(|d| add(n, d, 1.01)),
+                        _ => None,
+                    }
+                }
+                _ => None,
+            }
         };
         let prev_breaks = if k == 0 { 0 } else { bb.breaks[k - 1] };
         bb.residue.push(r as u32);
@@ -116,6 +130,11 @@ pub fn backbone(s: &Structure, m: usize) -> Backbone {
 
 /// DSSP's H-bond energy in kcal/mol of donor N–H `(n, h)` to acceptor C=O `(c, o)`.
 pub fn energy(n: [f32; 3], h: [f32; 3], c: [f32; 3], o: [f32; 3]) -> f32 {
+    ((raw_energy(n, h, c, o) * 1000.0).round() / 1000.0).max(MIN_ENERGY)
+}
+
+/// The energy before mkdssp's rounding to 0.001 kcal/mol (pydssp uses it as is).
+fn raw_energy(n: [f32; 3], h: [f32; 3], c: [f32; 3], o: [f32; 3]) -> f32 {
     let r_on = dist(o, n);
     let r_ch = dist(c, h);
     let r_oh = dist(o, h);
@@ -123,55 +142,87 @@ pub fn energy(n: [f32; 3], h: [f32; 3], c: [f32; 3], o: [f32; 3]) -> f32 {
     if r_on < MIN_DISTANCE || r_ch < MIN_DISTANCE || r_oh < MIN_DISTANCE || r_cn < MIN_DISTANCE {
         return MIN_ENERGY;
     }
-    let e = COUPLING * (1.0 / r_on + 1.0 / r_ch - 1.0 / r_oh - 1.0 / r_cn);
-    // mkdssp rounds to 0.001 kcal/mol ("DSSP compatibility"), which settles near-ties alike.
-    ((e * 1000.0).round() / 1000.0).max(MIN_ENERGY)
+    // mkdssp then rounds to 0.001 kcal/mol ("DSSP compatibility"), which settles near-ties alike.
+    COUPLING * (1.0 / r_on + 1.0 / r_ch - 1.0 / r_oh - 1.0 / r_cn)
 }
 
-/// One H-bond partner: backbone index and energy (kcal/mol); `u32::MAX` when empty.
-pub type Partner = (u32, f32);
-
-/// The empty partner slot.
-pub const NO_PARTNER: Partner = (u32::MAX, 0.0);
-
-/// For each backbone residue as donor (N–H), its two lowest-energy acceptors (C=O), as DSSP keeps.
-pub fn best_acceptors(bb: &Backbone) -> Vec<[Partner; 2]> {
+/// For each backbone residue as donor (N–H), the acceptors (C=O) it is H-bonded to.
+///
+/// mkdssp flavour: of all acceptors the two lowest-energy ones are kept (visited in index order,
+/// a new one only when strictly lower, as mkdssp does), then those below −0.5 kcal/mol count;
+/// the donor's own C=O and that of the residue before are skipped. pydssp flavour: every
+/// acceptor below −0.5 kcal/mol counts except residues i, i−1, i−2 and the model's last residue.
+pub fn hbonds(bb: &Backbone, flavour: Flavour) -> Vec<Vec<u32>> {
     let n = bb.len();
     if n == 0 {
         return Vec::new();
     }
     let grid = NeighbourGrid::new(&bb.ca, CA_CUTOFF);
-    let one = |d: usize| -> [Partner; 2] {
-        let mut best = [NO_PARTNER; 2];
+    let one = |d: usize| -> Vec<u32> {
         let Some(h) = bb.h[d] else {
-            return best;
+            return Vec::new();
         };
         let mut cand: Vec<u32> = Vec::new();
         grid.for_each_within(bb.ca[d], CA_CUTOFF, |j, d2| {
-            // mkdssp skips the donor's own C=O and that of the residue just before it.
-            if d2 < CA_CUTOFF * CA_CUTOFF && j as usize != d && j as usize + 1 != d {
+            let j_ = j as usize;
+            let local = match flavour {
+                Flavour::Mkdssp => j_ == d || j_ + 1 == d,
+                Flavour::Pydssp => j_ <= d && j_ + 2 >= d || j_ + 1 == n,
+            };
+            if d2 < CA_CUTOFF * CA_CUTOFF && !local {
                 cand.push(j);
             }
         });
-        // mkdssp visits acceptors in index order and keeps a new one only when strictly lower.
         cand.sort_unstable();
-        for a in cand {
-            let a_ = a as usize;
-            let e = energy(bb.n[d], h, bb.c[a_], bb.o[a_]);
-            if e < best[0].1 {
-                best[1] = best[0];
-                best[0] = (a, e);
-            } else if e < best[1].1 {
-                best[1] = (a, e);
+        match flavour {
+            Flavour::Mkdssp => {
+                let mut best = [(u32::MAX, 0.0f32); 2];
+                for a in cand {
+                    let a_ = a as usize;
+                    let e = energy(bb.n[d], h, bb.c[a_], bb.o[a_]);
+                    if e < best[0].1 {
+                        best[1] = best[0];
+                        best[0] = (a, e);
+                    } else if e < best[1].1 {
+                        best[1] = (a, e);
+                    }
+                }
+                let mut out: Vec<u32> = best
+                    .iter()
+                    .filter(|&&(a, e)| a != u32::MAX && e < HBOND_CUTOFF)
+                    .map(|&(a, _)| a)
+                    .collect();
+                out.sort_unstable();
+                out
             }
+            Flavour::Pydssp => cand
+                .into_iter()
+                .filter(|&a| {
+                    let a_ = a as usize;
+                    let e = raw_energy(bb.n[d], h, bb.c[a_], bb.o[a_]).max(MIN_ENERGY);
+                    e < HBOND_CUTOFF
+                })
+                .collect(),
         }
-        best
     };
     if n >= PARALLEL_MIN {
         (0..n).into_par_iter().map(one).collect()
     } else {
         (0..n).map(one).collect()
     }
+}
+
+fn add(a: [f32; 3], b: [f32; 3], scale: f32) -> [f32; 3] {
+    [
+        a[0] + scale * b[0],
+        a[1] + scale * b[1],
+        a[2] + scale * b[2],
+    ]
+}
+
+fn unit(a: [f32; 3]) -> Option<[f32; 3]> {
+    let l = norm(a);
+    (l > 1e-6).then(|| [a[0] / l, a[1] / l, a[2] / l])
 }
 
 fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {

@@ -7,9 +7,11 @@
 //! n-turns, α (H), 3₁₀ (G) and π (I) helices, bridges (B) and ladders (E, merged over β-bulges),
 //! turns (T) and bends (S), with DSSP's priority H > B/E > G > I > T > S.
 //!
-//! Convention: by default α helices win over π helices as in the original DSSP and mkdssp 2.x
-//! ([`DsspOptions::pi_priority`] gives mkdssp ≥ 4's π-first rule). In the three-state reduction
-//! (H, G, I → helix; E, B → strand) both agree.
+//! Convention: by default π helices win over α helices as in mkdssp ≥ 4 (with it the eight-state
+//! strings equal mkdssp 4.2's on the 34 files of `shared/data/dssp`); [`DsspOptions::pi_priority`]
+//! = false gives the original DSSP / mkdssp 2.x α-first rule. [`Flavour::Pydssp`] instead
+//! reproduces pydssp / MDAnalysis's simplified rules, whose three-state strings differ from
+//! mkdssp's on about 3 % of residues.
 
 mod assign;
 mod hbond;
@@ -20,11 +22,33 @@ use ferromol_data::{SecondaryStructure, Structure};
 
 pub use hbond::energy as hbond_energy;
 
-/// Options of the DSSP assignment.
+/// Which implementation's rules to follow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Flavour {
+    /// mkdssp (4.x): eight states, chain breaks, two best H-bonds per donor, β-bulges.
+    #[default]
+    Mkdssp,
+    /// pydssp / MDAnalysis `DSSP(guess_hydrogens=True)`: H on the C–N–CA bisector at 1.01 Å,
+    /// every H-bond below −0.5 kcal/mol, no break tests, strands = residues in any bridge.
+    Pydssp,
+}
+
+/// Options of the DSSP assignment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct DsspOptions {
-    /// Let π helices (I) override α helices, as mkdssp ≥ 4 does by default.
+    /// Let π helices (I) override α helices, as mkdssp ≥ 4 does (default true).
     pub pi_priority: bool,
+    /// Rules to follow (default mkdssp).
+    pub flavour: Flavour,
+}
+
+impl Default for DsspOptions {
+    fn default() -> Self {
+        DsspOptions {
+            pi_priority: true,
+            flavour: Flavour::Mkdssp,
+        }
+    }
 }
 
 /// One assigned model: structure residue indices of the protein residues and their classes.
@@ -41,10 +65,13 @@ fn run(s: &Structure, opts: DsspOptions) -> Vec<ModelResult> {
             let bb = if s.model_count() == 0 {
                 hbond::Backbone::default()
             } else {
-                hbond::backbone(s, m)
+                hbond::backbone(s, m, opts.flavour)
             };
-            let acc = hbond::best_acceptors(&bb);
-            let classes = assign::assign(&bb, &acc, opts.pi_priority);
+            let acc = hbond::hbonds(&bb, opts.flavour);
+            let classes = match opts.flavour {
+                Flavour::Mkdssp => assign::assign(&bb, &acc, opts.pi_priority),
+                Flavour::Pydssp => assign::assign_pydssp(&bb, &acc),
+            };
             ModelResult {
                 residues: bb.residue,
                 classes,
