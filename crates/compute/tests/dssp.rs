@@ -161,7 +161,7 @@ fn assign_secondary_fills_only_when_empty() {
         .for_each(|c| *c = SecondaryStructure::Coil);
     ferromol_compute::assign_secondary(&mut s, false);
     let assigned = s.residues.secondary.clone();
-    assert!(assigned.iter().any(|&c| c == SecondaryStructure::Helix));
+    assert!(assigned.contains(&SecondaryStructure::Helix));
     // A file's own assignment stays unless asked to recompute.
     s.residues
         .secondary

@@ -51,8 +51,9 @@ impl Bonds<'_> {
     /// Bridge candidates `j` of residue `i`: residues next to a partner of `i-1..=i+1`.
     fn candidates(&self, partners: &[Vec<u32>], i: usize, out: &mut Vec<u32>) {
         out.clear();
-        for x in i.saturating_sub(1)..=(i + 1).min(partners.len() - 1) {
-            for &p in &partners[x] {
+        let hi = (i + 2).min(partners.len());
+        for list in &partners[i.saturating_sub(1).min(hi)..hi] {
+            for &p in list {
                 out.extend(p.saturating_sub(1)..=p + 1);
             }
         }
@@ -134,8 +135,8 @@ fn turns(bb: &Backbone, bonds: &Bonds) -> [Vec<bool>; 3] {
     let mut out = [vec![false; n], vec![false; n], vec![false; n]];
     for (k, t) in out.iter_mut().enumerate() {
         let stride = k + 3;
-        for i in 0..n.saturating_sub(stride) {
-            t[i] = bb.no_break(i, i + stride) && bonds.test(i + stride, i);
+        for (i, turn) in t.iter_mut().enumerate().take(n.saturating_sub(stride)) {
+            *turn = bb.no_break(i, i + stride) && bonds.test(i + stride, i);
         }
     }
     out
