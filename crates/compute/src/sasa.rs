@@ -8,7 +8,8 @@
 //! Radii ([`protor_radius`]) follow freesasa 2.x's default classifier, the ProtOr set of Tsai et
 //! al. (1999), keyed by residue and atom name for the 20 standard amino acids plus SEC, PYL,
 //! MSE, ASX, GLX and the ACE/NH2 caps (for ASX/GLX only their backbone and the atoms they share
-//! with ASN/GLN):
+//! with ASN/GLN), and the nucleotides A C G U I, DA DC DG DT DU DI, T (P 1.80 Å, the rest by the
+//! same types):
 //!
 //! | ProtOr type | Radius (Å) | Atoms |
 //! |---|---|---|
@@ -48,6 +49,8 @@ pub struct SasaOptions {
     pub include_hetero: bool,
     /// Include waters (off by default).
     pub include_water: bool,
+    /// Compute every model (each on its own); by default only the first, as freesasa does.
+    pub all_models: bool,
 }
 
 impl Default for SasaOptions {
@@ -58,11 +61,12 @@ impl Default for SasaOptions {
             include_hydrogens: false,
             include_hetero: false,
             include_water: false,
+            all_models: false,
         }
     }
 }
 
-/// Areas in Å²: per atom (0 for skipped atoms), per residue and in total.
+/// Areas in Å²: per atom (0 for skipped atoms and models not computed), per residue and in total.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SasaResult {
     /// Solvent-accessible area of each atom.
@@ -121,6 +125,9 @@ pub fn protor_radius(residue: &str, atom: &str) -> Option<f32> {
             }
         }
         "NH2" => return (atom == "N").then_some(N),
+        "A" | "C" | "G" | "U" | "I" | "DA" | "DC" | "DG" | "DT" | "DU" | "DI" | "T" => {
+            return nucleotide_radius(res, atom)
+        }
         _ => {}
     }
     let side: &[(&str, f32)] = match res {
@@ -224,6 +231,52 @@ pub fn protor_radius(residue: &str, atom: &str) -> Option<f32> {
     }
 }
 
+/// ProtOr radius of a nucleotide atom (freesasa's default classifier covers A C G U I and the
+/// deoxy forms DA DC DG DT DU DI T).
+fn nucleotide_radius(res: &str, atom: &str) -> Option<f32> {
+    const C4: f32 = 1.88;
+    const C3H0: f32 = 1.61;
+    const C3H1: f32 = 1.76;
+    const N: f32 = 1.64;
+    const O1: f32 = 1.42;
+    const O2: f32 = 1.46;
+    let rna = matches!(res, "A" | "C" | "G" | "U" | "I");
+    let base = res.trim_start_matches('D');
+    let purine = matches!(base, "A" | "G" | "I");
+    let r = match atom {
+        "P" => 1.80,
+        "OP1" => O1,
+        "OP2" | "OP3" | "O5'" | "O4'" | "O3'" => O2,
+        "O2'" if rna => O2,
+        "C5'" | "C4'" | "C3'" | "C2'" | "C1'" => C4,
+        "N1" | "N3" => N,
+        "C4" => C3H0,
+        _ if purine => match atom {
+            "N9" | "N7" => N,
+            "C8" => C3H1,
+            "C5" | "C6" => C3H0,
+            "C2" if base == "G" => C3H0,
+            "C2" => C3H1,
+            "N6" if base == "A" => N,
+            "O6" if base != "A" => O1,
+            "N2" if base == "G" => N,
+            _ => return None,
+        },
+        _ => match atom {
+            "C2" => C3H0,
+            "O2" => O1,
+            "C6" => C3H1,
+            "C5" if base == "T" => C3H0,
+            "C5" => C3H1,
+            "N4" if base == "C" => N,
+            "O4" if base != "C" => O1,
+            "C7" if base == "T" => C4,
+            _ => return None,
+        },
+    };
+    Some(r)
+}
+
 /// Radius of atom `i` of `s`: ProtOr where known, the element's van der Waals radius otherwise.
 pub fn atom_radius(s: &Structure, i: usize) -> f32 {
     let r = s.atoms.residue[i] as usize;
@@ -231,37 +284,67 @@ pub fn atom_radius(s: &Structure, i: usize) -> f32 {
         .unwrap_or_else(|| s.atoms.element[i].vdw_radius())
 }
 
-/// Which atoms take part: hydrogens, HETATM residues and waters as the options say, and only the
-/// first alternate location of each residue (freesasa keeps one conformer too).
+/// Alternate-location label of atom `a`, `None` when blank.
+fn alt_of(s: &Structure, a: usize) -> Option<char> {
+    match s.atoms.alt_loc.get(a).copied() {
+        None | Some(' ') | Some('\0') => None,
+        c => c,
+    }
+}
+
+/// Which atoms take part: hydrogens, HETATM residues and waters as the options say, and one
+/// conformer per residue position: the file's first alternate-location label where the position
+/// has it (so microheterogeneous residues, split into one residue per name, count once), else
+/// the position's first label.
 fn selected(s: &Structure, opts: &SasaOptions) -> Vec<bool> {
-    let mut keep = vec![false; s.atom_count()];
-    for r in 0..s.residue_count() {
-        let water = is_water(&s.residues.name[r]);
-        if water && !opts.include_water {
-            continue;
+    let n = s.atom_count();
+    let mut keep = vec![false; n];
+    let global_first = (0..n).find_map(|a| alt_of(s, a));
+    let atoms_of = |r: usize| {
+        let a = &s.residues.atoms[r];
+        a.start as usize..(a.end as usize).min(n)
+    };
+    let position = |r: usize| {
+        (
+            s.residues.chain[r],
+            s.residues.seq_id[r],
+            s.residues.insertion_code[r],
+        )
+    };
+    let mut r = 0;
+    while r < s.residue_count() {
+        // Consecutive residues at the same chain position are alternates of one another.
+        let mut end = r + 1;
+        while end < s.residue_count() && position(end) == position(r) {
+            end += 1;
         }
-        if !water && s.residues.hetero[r] && !opts.include_hetero {
-            continue;
+        let labels = (r..end).flat_map(atoms_of).filter_map(|a| alt_of(s, a));
+        let mut first = None;
+        let mut has_global = false;
+        for l in labels {
+            first.get_or_insert(l);
+            has_global |= Some(l) == global_first;
         }
-        let atoms = &s.residues.atoms[r];
-        let mut first_alt: Option<char> = None;
-        for a in atoms.start as usize..(atoms.end as usize).min(keep.len()) {
-            if !opts.include_hydrogens && s.atoms.element[a] == Element(1) {
+        let chosen = if has_global { global_first } else { first };
+        for res in r..end {
+            let water = is_water(&s.residues.name[res]);
+            if (water && !opts.include_water)
+                || (!water && s.residues.hetero[res] && !opts.include_hetero)
+            {
                 continue;
             }
-            if !s.atoms.position[a].iter().all(|v| v.is_finite()) {
-                continue;
-            }
-            let alt = s.atoms.alt_loc.get(a).copied().unwrap_or(' ');
-            if alt != ' ' && alt != '\0' {
-                match first_alt {
-                    None => first_alt = Some(alt),
-                    Some(f) if f != alt => continue,
-                    _ => {}
+            for a in atoms_of(res) {
+                if !opts.include_hydrogens && s.atoms.element[a] == Element(1) {
+                    continue;
                 }
+                if !s.atoms.position[a].iter().all(|v| v.is_finite()) {
+                    continue;
+                }
+                let alt = alt_of(s, a);
+                keep[a] = alt.is_none() || alt == chosen;
             }
-            keep[a] = true;
         }
+        r = end;
     }
     keep
 }
@@ -277,7 +360,12 @@ pub fn sasa_with(s: &Structure, opts: &SasaOptions) -> SasaResult {
     } else {
         0.0
     };
-    for m in 0..s.model_count() {
+    let models = if opts.all_models {
+        s.model_count()
+    } else {
+        s.model_count().min(1)
+    };
+    for m in 0..models {
         let range = s.model_atoms(m);
         let idx: Vec<u32> = (range.start..range.end)
             .filter(|&a| keep[a as usize])
@@ -358,5 +446,56 @@ fn atom_area(
         0.0
     } else {
         full * exposed as f32 / sphere.len() as f32
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn radii_follow_freesasa_classifier() {
+        // Values read from freesasa 2.2.1's `Classifier().radius(residue, atom)`.
+        let cases = [
+            ("ALA", "CB", Some(1.88)),
+            ("PHE", "CG", Some(1.61)),
+            ("PHE", "CZ", Some(1.76)),
+            ("TYR", "CZ", Some(1.61)),
+            ("ASP", "OD2", Some(1.46)),
+            ("GLU", "OE1", Some(1.42)),
+            ("TRP", "CE2", Some(1.61)),
+            ("HIS", "CE1", Some(1.76)),
+            ("ALA", "OXT", Some(1.46)),
+            ("ACE", "C", Some(1.76)),
+            ("MSE", "SE", Some(1.90)),
+            ("DT", "C7", Some(1.88)),
+            ("DT", "C5", Some(1.61)),
+            ("U", "C5", Some(1.76)),
+            ("A", "C2", Some(1.76)),
+            ("G", "C2", Some(1.61)),
+            ("G", "O6", Some(1.42)),
+            ("A", "O2'", Some(1.46)),
+            ("DA", "O2'", None),
+            ("ILE", "CD", None),
+            ("HSD", "CB", None),
+        ];
+        for (r, a, want) in cases {
+            assert_eq!(protor_radius(r, a), want, "{r} {a}");
+        }
+    }
+
+    #[test]
+    fn spiral_points_are_unit_and_balanced() {
+        let pts = golden_spiral(100);
+        assert_eq!(pts.len(), 100);
+        let mut c = [0.0f64; 3];
+        for p in &pts {
+            let l = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+            assert!((l - 1.0).abs() < 1e-5);
+            for k in 0..3 {
+                c[k] += p[k] as f64 / 100.0;
+            }
+        }
+        assert!(c.iter().all(|v| v.abs() < 0.02), "{c:?}");
     }
 }

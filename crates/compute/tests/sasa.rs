@@ -63,6 +63,37 @@ fn matches_freesasa_adk_open() {
     assert!(with_h.total != r.total);
 }
 
+/// More freesasa 2.2.1 totals, obtained as above: DNA–protein (3mht), alternate locations
+/// and microheterogeneity (1ejg), NMR models of which freesasa takes the first (neopetrosiamide).
+#[test]
+fn matches_freesasa_more() {
+    let cases = [
+        ("pdb3mht.pdb", 17154.62),
+        ("1orc.pdb", 4508.29),
+        ("4E43.pdb", 9729.63),
+        ("pdb1ejg.pdb", 2930.98),
+        ("nmr_neopetrosiamide.pdb", 2514.58),
+    ];
+    for (name, reference) in cases {
+        let s = load(&Path::new(SHARED).join(name));
+        let r = sasa(&s, 1.4, 100);
+        println!("{name}: {:.2} Å² (freesasa {reference})", r.total);
+        assert!(within(r.total, reference, 0.001), "{name}: {}", r.total);
+    }
+    // Every model on its own: 24 NMR models, each about as exposed as the first.
+    let s = load(&Path::new(SHARED).join("nmr_neopetrosiamide.pdb"));
+    let all = sasa_with(
+        &s,
+        &SasaOptions {
+            all_models: true,
+            ..SasaOptions::default()
+        },
+    );
+    assert_eq!(s.model_count(), 24);
+    let per_model = all.total / 24.0;
+    assert!(within(per_model, 2514.58, 0.2), "{per_model}");
+}
+
 fn atoms(points: &[([f32; 3], &str)]) -> Structure {
     let mut b = StructureBuilder::with_capacity(points.len());
     b.begin_chain("A", "A", "", None);
