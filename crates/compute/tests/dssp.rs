@@ -198,3 +198,56 @@ fn awkward_inputs_do_not_panic() {
     }
     let _ = dssp_codes(&t);
 }
+
+/// mkdssp 4.2.2 strings of further files (multi-chain dimer 1hvr, DNA–protein 3mht, NMR).
+#[test]
+fn eight_states_match_mkdssp_on_structures() {
+    let path = Path::new(LOCAL).join("mkdssp-4.2.2-structures.txt");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let dir = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/structures"
+    );
+    let mut checked = 0;
+    for line in text.lines().filter(|l| !l.starts_with('#')) {
+        let (reference, name) = line.split_once(' ').expect("STRING NAME");
+        let path = Path::new(dir).join(name);
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let s = ferromol_io::pdb::read(&bytes, &path).expect("read");
+        let ours = dssp_codes(&s);
+        // mkdssp reads only the first model; ours has one string per model, in order.
+        assert_eq!(
+            &ours[..reference.len().min(ours.len())],
+            reference,
+            "{name}"
+        );
+        if s.model_count() > 1 {
+            assert_eq!(ours.len(), reference.len() * s.model_count(), "{name}");
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 5);
+}
+
+/// Chain breaks: 2xdgA without residues 65 and 80, against mkdssp 4.2.2 on the same file
+/// (made with the `grep`/`awk` filter below plus HEADER/CRYST1 lines).
+#[test]
+fn chain_breaks_match_mkdssp() {
+    let path = Path::new(LOCAL).join("2xdgA.pdb.gz");
+    let raw = std::fs::read(&path).expect("read");
+    let bytes = ferromol_io::compress::decompress(raw, &path).expect("gunzip");
+    let text = String::from_utf8(bytes).expect("utf8");
+    let kept: String = text
+        .lines()
+        .filter(|l| {
+            let atom = l.starts_with("ATOM") || l.starts_with("HETATM");
+            let seq = l.get(22..26).and_then(|v| v.trim().parse::<i32>().ok());
+            !(atom && matches!(seq, Some(65) | Some(80)))
+        })
+        .flat_map(|l| [l, "\n"])
+        .collect();
+    let s = ferromol_io::pdb::read(kept.as_bytes(), &path).expect("parse");
+    let want =
+        "-HHHHHHHHHHHHTTS-SS-SSB-----SS----B-TTEEEEE----GGGT-SS---EEEEEETTEE---BS-HHHHS---GGGGT-";
+    assert_eq!(dssp_codes(&s), want);
+}

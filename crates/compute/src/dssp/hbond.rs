@@ -92,6 +92,17 @@ pub fn backbone(s: &Structure, m: usize, flavour: Flavour) -> Backbone {
         };
         let chain = s.residues.chain[r];
         let k = bb.len();
+        // A second residue at the same position is a microheterogeneity alternate (PRO 22 A /
+        // SER 22 B): like mkdssp, keep the first.
+        if k > 0 {
+            let p = bb.residue[k - 1] as usize;
+            if bb.chain[k - 1] == chain
+                && s.residues.seq_id[p] == s.residues.seq_id[r]
+                && s.residues.insertion_code[p] == s.residues.insertion_code[r]
+            {
+                continue;
+            }
+        }
         let brk = k == 0 || bb.chain[k - 1] != chain || dist(bb.c[k - 1], n) > PEPTIDE_BREAK;
         let new_chain = k == 0 || bb.chain[k - 1] != chain;
         let h = if name.trim() == "PRO" {
