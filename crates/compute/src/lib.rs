@@ -12,8 +12,8 @@ mod templates;
 
 pub use axes::principal_axes;
 pub use bonds::{compute_bonds, compute_bonds_with, BondOptions};
-pub use dssp::{assign_secondary, dssp, dssp_codes};
+pub use dssp::{assign_secondary, dssp, dssp_codes, DsspOptions};
 pub use grid::NeighbourGrid;
-pub use sasa::{sasa, SasaResult};
+pub use sasa::{sasa, sasa_with, SasaOptions, SasaResult};
 pub mod repr;
 pub mod sasa;

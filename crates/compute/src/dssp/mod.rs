@@ -5,7 +5,8 @@
 //! C(i)–N(i+1) > 2.5 Å); H-bonds are the electrostatic energies below −0.5 kcal/mol among
 //! residues with Cα–Cα < 9 Å, each donor keeping its two best acceptors. From them come
 //! n-turns, α (H), 3₁₀ (G) and π (I) helices, bridges (B) and ladders (E, merged over β-bulges),
-//! turns (T) and bends (S), with DSSP's priority H > B/E > G > I > T > S.
+//! turns (T) and bends (S), with DSSP's priority H > B/E > G > I > T > S (I over H, see below).
+//! mkdssp 4's polyproline class (P) is not assigned: such residues stay coil or bend.
 //!
 //! Convention: by default π helices win over α helices as in mkdssp ≥ 4 (with it the eight-state
 //! strings equal mkdssp 4.2's on the 34 files of `shared/data/dssp`); [`DsspOptions::pi_priority`]
