@@ -15,6 +15,7 @@ use std::path::Path;
 pub struct StructureLoader {
     filename: Param<String>,
     bonds: Param<String>,
+    secondary: Param<String>,
     memo: Memo<Structure>,
 }
 
@@ -53,6 +54,13 @@ impl ModuleType for StructureLoader {
                 BOND_MODES,
                 "auto",
             ),
+            secondary: b.enumeration(
+                "secondary",
+                "secondary structure: the file's HELIX/SHEET or struct_conf records, else DSSP (auto); \
+                 always DSSP; or only the file's",
+                &["auto", "dssp", "file"],
+                "auto",
+            ),
             memo: Memo::default(),
         }
     }
@@ -76,12 +84,19 @@ impl StructureLoader {
         let key = key_of((
             ctx.changed_at(&self.filename),
             ctx.changed_at(&self.bonds),
+            ctx.changed_at(&self.secondary),
             stamp(&path),
         ));
         let mode = BondMode::parse(&ctx.param(&self.bonds));
+        let secondary = ctx.param(&self.secondary);
         self.memo.get_or_try(key, 0, || {
             let started = std::time::Instant::now();
-            let (s, _) = load_structure(&path, mode).map_err(|e| ctx.error(e))?;
+            let (mut s, _) = load_structure(&path, mode).map_err(|e| ctx.error(e))?;
+            match secondary.as_str() {
+                "file" => {}
+                "dssp" => ferromol_compute::assign_secondary(&mut s, true),
+                _ => ferromol_compute::assign_secondary(&mut s, false),
+            }
             tracing::info!(
                 file = %path.display(),
                 atoms = s.atom_count(),

@@ -92,6 +92,61 @@ fn bond_modes_choose_the_source_of_bonds() {
 }
 
 #[test]
+fn secondary_structure_from_the_file_or_dssp() {
+    use ferromol_data::SecondaryStructure as Ss;
+    let counts = |h: &ScriptHost| {
+        h.with_graph(|g| {
+            let s = g
+                .pull::<GetData<StructureCall>>("::l::output", FrameRequest::default())
+                .unwrap();
+            let n = |k: Ss| {
+                s.data
+                    .residues
+                    .secondary
+                    .iter()
+                    .filter(|x| **x == k)
+                    .count()
+            };
+            (
+                n(Ss::Helix) + n(Ss::Helix310) + n(Ss::HelixPi),
+                n(Ss::Strand),
+            )
+        })
+    };
+    // adk_open.pdb has no HELIX/SHEET records: auto computes DSSP; `file` leaves coil.
+    let h = host();
+    run(&h, "mmCreateModule('StructureLoader', '::l')");
+    run(
+        &h,
+        &format!(
+            "mmSetParamValue('::l::filename', {:?})",
+            repo("testdata/structures/adk_open.pdb")
+        ),
+    );
+    let (helix, strand) = counts(&h);
+    assert!(
+        helix > 80 && strand > 20,
+        "AdK is an α/β protein: {helix} helix, {strand} strand residues"
+    );
+    run(&h, "mmSetParamValue('::l::secondary', 'file')");
+    assert_eq!(counts(&h), (0, 0));
+    // 1hvr has sheet records; auto keeps them, dssp recomputes.
+    run(
+        &h,
+        &format!(
+            "mmSetParamValue('::l::filename', {:?})",
+            repo("testdata/structures/1hvr.pdb")
+        ),
+    );
+    run(&h, "mmSetParamValue('::l::secondary', 'auto')");
+    let from_file = counts(&h);
+    assert!(from_file.1 > 50, "HIV protease is mostly β: {from_file:?}");
+    run(&h, "mmSetParamValue('::l::secondary', 'dssp')");
+    let computed = counts(&h);
+    assert!(computed.1 > 50, "{computed:?}");
+}
+
+#[test]
 fn trajectory_loader_serves_frames_and_clamps_past_the_end() {
     let h = host();
     run(&h, "mmCreateModule('TrajectoryLoader', '::t')");
