@@ -5,17 +5,28 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap()
 }
 
 fn shared(rel: &str) -> String {
     let p = repo().join("../shared/data").join(rel);
-    assert!(p.exists(), "{} is missing: the shared data set must lie beside the repo", p.display());
+    assert!(
+        p.exists(),
+        "{} is missing: the shared data set must lie beside the repo",
+        p.display()
+    );
     p.to_str().unwrap().to_string()
 }
 
 fn ferromol(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ferromol")).args(args).current_dir(repo()).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_ferromol"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -40,21 +51,121 @@ fn scratch(name: &str) -> PathBuf {
 fn info_matches_the_manifest() {
     // (file, format, atoms, residues, chains, models, frames) as MANIFEST.md gives them.
     let cases: &[(&str, &str, u64, Option<u64>, Option<u64>, Option<u64>, u64)] = &[
-        ("testdata/structures/1hvr.pdb", "pdb", 1890, Some(199), Some(2), Some(1), 1),
-        ("testdata/structures/4E43.pdb", "pdb", 1877, Some(408), Some(3), Some(1), 1),
-        ("testdata/structures/5i55.cif", "mmcif", 218, Some(36), Some(1), Some(1), 1),
-        ("testdata/structures/1gbt.bcif.gz", "bcif", 1761, Some(344), Some(1), Some(1), 1),
-        ("structures/nmr_neopetrosiamide.pdb", "pdb", 392, Some(28), Some(1), Some(24), 24),
-        ("structures/1AS5.cif", "mmcif", 357, Some(25), Some(1), Some(14), 14),
-        ("md/gromacs/adk_oplsaa.gro", "gro", 47681, Some(11302), None, Some(1), 1),
-        ("md/gromacs/two_water_gro_multiframe.gro", "gro", 6, Some(2), None, Some(1), 2),
-        ("md/gromacs/adk_oplsaa.xtc", "xtc", 47681, None, None, None, 10),
-        ("md/gromacs/cobrotoxin.trr", "trr", 19385, None, None, None, 3),
-        ("md/charmm_namd/adk_dims.dcd", "dcd", 3341, None, None, None, 98),
-        ("md/charmm_namd/adk.psf", "psf", 3341, Some(214), None, Some(1), 0),
+        (
+            "testdata/structures/1hvr.pdb",
+            "pdb",
+            1890,
+            Some(199),
+            Some(2),
+            Some(1),
+            1,
+        ),
+        (
+            "testdata/structures/4E43.pdb",
+            "pdb",
+            1877,
+            Some(408),
+            Some(3),
+            Some(1),
+            1,
+        ),
+        (
+            "testdata/structures/5i55.cif",
+            "mmcif",
+            218,
+            Some(36),
+            Some(1),
+            Some(1),
+            1,
+        ),
+        (
+            "testdata/structures/1gbt.bcif.gz",
+            "bcif",
+            1761,
+            Some(344),
+            Some(1),
+            Some(1),
+            1,
+        ),
+        (
+            "structures/nmr_neopetrosiamide.pdb",
+            "pdb",
+            392,
+            Some(28),
+            Some(1),
+            Some(24),
+            24,
+        ),
+        (
+            "structures/1AS5.cif",
+            "mmcif",
+            357,
+            Some(25),
+            Some(1),
+            Some(14),
+            14,
+        ),
+        (
+            "md/gromacs/adk_oplsaa.gro",
+            "gro",
+            47681,
+            Some(11302),
+            None,
+            Some(1),
+            1,
+        ),
+        (
+            "md/gromacs/two_water_gro_multiframe.gro",
+            "gro",
+            6,
+            Some(2),
+            None,
+            Some(1),
+            2,
+        ),
+        (
+            "md/gromacs/adk_oplsaa.xtc",
+            "xtc",
+            47681,
+            None,
+            None,
+            None,
+            10,
+        ),
+        (
+            "md/gromacs/cobrotoxin.trr",
+            "trr",
+            19385,
+            None,
+            None,
+            None,
+            3,
+        ),
+        (
+            "md/charmm_namd/adk_dims.dcd",
+            "dcd",
+            3341,
+            None,
+            None,
+            None,
+            98,
+        ),
+        (
+            "md/charmm_namd/adk.psf",
+            "psf",
+            3341,
+            Some(214),
+            None,
+            Some(1),
+            0,
+        ),
     ];
     for &(file, format, atoms, residues, chains, models, frames) in cases {
-        let path = if file.starts_with("testdata") { file.to_string() } else { shared(file) };
+        let path = if file.starts_with("testdata") {
+            file.to_string()
+        } else {
+            shared(file)
+        };
         let v = info(&path);
         assert_eq!(v["format"], format, "{file}");
         assert_eq!(v["atoms"], atoms, "{file}");
@@ -69,7 +180,9 @@ fn info_matches_the_manifest() {
             None => assert!(v["models"].is_null(), "{file}"),
         }
         assert_eq!(v["frames"], frames, "{file}");
-        for key in ["format", "atoms", "residues", "chains", "models", "frames", "bonds"] {
+        for key in [
+            "format", "atoms", "residues", "chains", "models", "frames", "bonds",
+        ] {
             assert!(v.get(key).is_some(), "{file}: key {key}");
         }
     }
@@ -88,13 +201,20 @@ fn info_matches_the_manifest() {
 fn info_text_and_errors() {
     let (code, out, _) = ferromol(&["info", "testdata/structures/1hvr.pdb"]);
     assert_eq!(code, 0);
-    assert!(out.lines().any(|l| l.starts_with("atoms") && l.ends_with("1890")), "{out}");
+    assert!(
+        out.lines()
+            .any(|l| l.starts_with("atoms") && l.ends_with("1890")),
+        "{out}"
+    );
     let dir = scratch("bad");
     let bad = dir.join("garbage.bin");
     std::fs::write(&bad, [0u8, 1, 2, 3, 250, 251]).unwrap();
     let (code, _, err) = ferromol(&["info", bad.to_str().unwrap()]);
     assert_eq!(code, 1);
-    assert!(err.contains("garbage.bin") && err.contains("unrecognised"), "{err}");
+    assert!(
+        err.contains("garbage.bin") && err.contains("unrecognised"),
+        "{err}"
+    );
     let truncated = dir.join("cut.xtc");
     let bytes = std::fs::read(shared("md/gromacs/cobrotoxin.xtc")).unwrap();
     std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
@@ -120,11 +240,27 @@ fn convert_trajectory_with_selection_and_frames() {
     ]);
     assert_eq!(code, 0, "{err}");
     let v = info(out.to_str().unwrap());
-    assert_eq!((v["atoms"].as_u64(), v["models"].as_u64(), v["frames"].as_u64()), (Some(214), Some(10), Some(10)));
+    assert_eq!(
+        (
+            v["atoms"].as_u64(),
+            v["models"].as_u64(),
+            v["frames"].as_u64()
+        ),
+        (Some(214), Some(10), Some(10))
+    );
     // GRO → GRO keeps the atoms; XYZ and mmCIF and MMPLD and DCD all read back.
-    for (ext, format) in [("gro", "gro"), ("xyz", "xyz"), ("cif", "mmcif"), ("mmpld", "mmpld")] {
+    for (ext, format) in [
+        ("gro", "gro"),
+        ("xyz", "xyz"),
+        ("cif", "mmcif"),
+        ("mmpld", "mmpld"),
+    ] {
         let o = dir.join(format!("two.{ext}"));
-        let (code, _, err) = ferromol(&["convert", &shared("md/gromacs/two_water_gro_multiframe.gro"), o.to_str().unwrap()]);
+        let (code, _, err) = ferromol(&[
+            "convert",
+            &shared("md/gromacs/two_water_gro_multiframe.gro"),
+            o.to_str().unwrap(),
+        ]);
         assert_eq!(code, 0, "{ext}: {err}");
         let v = info(o.to_str().unwrap());
         assert_eq!(v["format"], format);
@@ -145,15 +281,27 @@ fn convert_trajectory_with_selection_and_frames() {
 #[test]
 fn convert_errors_are_user_errors() {
     let dir = scratch("errs");
-    let (code, _, err) = ferromol(&["convert", "testdata/structures/1hvr.pdb", dir.join("x.unknown").to_str().unwrap()]);
+    let (code, _, err) = ferromol(&[
+        "convert",
+        "testdata/structures/1hvr.pdb",
+        dir.join("x.unknown").to_str().unwrap(),
+    ]);
     assert_eq!(code, 1);
     assert!(err.contains("x.unknown"), "{err}");
-    let (code, _, err) =
-        ferromol(&["convert", "testdata/structures/1hvr.pdb", dir.join("x.pdb").to_str().unwrap(), "--select", "name ("]);
+    let (code, _, err) = ferromol(&[
+        "convert",
+        "testdata/structures/1hvr.pdb",
+        dir.join("x.pdb").to_str().unwrap(),
+        "--select",
+        "name (",
+    ]);
     assert_eq!(code, 1);
     assert!(err.contains("--select"), "{err}");
-    let (code, _, err) =
-        ferromol(&["convert", &shared("md/gromacs/adk_oplsaa.xtc"), dir.join("x.pdb").to_str().unwrap()]);
+    let (code, _, err) = ferromol(&[
+        "convert",
+        &shared("md/gromacs/adk_oplsaa.xtc"),
+        dir.join("x.pdb").to_str().unwrap(),
+    ]);
     assert_eq!(code, 1);
     assert!(err.contains("--topology"), "{err}");
 }
