@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""Puts ferromol-bench and peers.py JSON lines side by side: ratios ferromol speed / peer speed.
+
+Usage: compare.py FERROMOL_OUTPUT PEERS_OUTPUT  (files holding each program's stdout; only the
+lines starting with '{' are read). Prints a Markdown table. For each peer row the ferromol rows
+of the same case with the same `repeat` flag are used (falling back to the single-pass rows);
+`file` rows read the file inside the timing as the peers do, `mem` rows parse a buffer.
+"""
+
+import json
+import sys
+
+
+def load(path):
+    with open(path) as f:
+        return [json.loads(l) for l in f if l.startswith("{")]
+
+
+def human(x):
+    for f, s in ((1e9, "G"), (1e6, "M"), (1e3, "k")):
+        if x >= f:
+            return f"{x / f:.1f} {s}"
+    return f"{x:.1f}"
+
+
+def main(argv):
+    if len(argv) != 3:
+        print(__doc__, file=sys.stderr)
+        return 2
+    ours, peers = load(argv[1]), load(argv[2])
+    # Column order: the ferromol variants a peer is compared with.
+    cols = [("file", 1), ("file", "par"), ("mem", 1), ("mem", "par")]
+
+    def pick(case, repeat, source, threads):
+        rows = [r for r in ours if r["case"] == case and r["source"] == source]
+        rows = [r for r in rows if (r["threads"] == 1) == (threads == 1)]
+        same = [r for r in rows if r["repeat"] == repeat]
+        rows = same or [r for r in rows if not r["repeat"]]
+        return rows[0] if rows else None
+
+    head = ["case", "peer", "repeat", "peer speed"]
+    for src, thr in cols:
+        label = f"ferromol {src} {'1T' if thr == 1 else 'par'}"
+        head += [label, "ratio"]
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    for p in peers:
+        unit = "atoms/s" if p["unit"] == "atoms/s" else "af/s"
+        cells = [p["case"], f"{p['tool']} {p['version']}", "yes" if p["repeat"] else "no",
+                 f"{human(p['throughput'])} {unit}"]
+        for src, thr in cols:
+            r = pick(p["case"], p["repeat"], src, thr)
+            if r is None:
+                cells += ["–", "–"]
+            else:
+                cells += [human(r["throughput"]), f"**{r['throughput'] / p['throughput']:.2f}×**"]
+        print("| " + " | ".join(cells) + " |")
+    print()
+    print("Units: atoms/s for structures, atom-frames/s (af/s) for trajectories; "
+          "ratio = ferromol throughput / peer throughput (> 1: ferromol faster).")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
