@@ -57,8 +57,8 @@ def cases(data):
 
         return fn
 
-    yield "gemmi", gemmi.__version__, "pdb", PDB, "gemmi.read_structure", False, gemmi_read(PDB)
-    yield "gemmi", gemmi.__version__, "mmcif", MMCIF, "gemmi.read_structure", False, gemmi_read(MMCIF)
+    yield "gemmi", gemmi.__version__, "pdb", PDB, "gemmi.read_structure", True, gemmi_read(PDB)
+    yield "gemmi", gemmi.__version__, "mmcif", MMCIF, "gemmi.read_structure", True, gemmi_read(MMCIF)
 
     import MDAnalysis as mda
 
@@ -83,8 +83,8 @@ def cases(data):
 
         return fn
 
-    yield "MDAnalysis", mver, "pdb", PDB, "Universe(pdb)", False, mda_parse(PDB)
-    yield "MDAnalysis", mver, "gro", GRO, "Universe(gro)", False, mda_parse(GRO)
+    yield "MDAnalysis", mver, "pdb", PDB, "Universe(pdb)", True, mda_parse(PDB)
+    yield "MDAnalysis", mver, "gro", GRO, "Universe(gro)", True, mda_parse(GRO)
     for case, top, traj in (("xtc", GRO, XTC), ("dcd", PSF, DCD), ("trr", TPR, TRR)):
         fn = mda_iter(top, traj)
         yield "MDAnalysis", mver, case, traj, "iterate Universe(top, traj).trajectory", True, fn

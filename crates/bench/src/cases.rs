@@ -38,13 +38,13 @@ fn frames_work(frames: &[Frame]) -> Work {
     }
 }
 
-fn structure_case(case: &'static str, file: &'static str, src: Source) -> Case {
+fn structure_case(case: &'static str, file: &'static str, src: Source, repeat: bool) -> Case {
     Case {
         case,
         file,
         source: src,
         threads: 1,
-        repeat: false,
+        repeat,
         run: Box::new(move |path, bytes| {
             with_bytes(src, path, bytes, |b| {
                 let s = match case {
@@ -138,13 +138,13 @@ fn dcd_case(src: Source, repeat: bool) -> Case {
     }
 }
 
-fn trr_case(src: Source) -> Case {
+fn trr_case(src: Source, repeat: bool) -> Case {
     Case {
         case: "trr",
         file: TRR,
         source: src,
         threads: 1,
-        repeat: false,
+        repeat,
         run: Box::new(move |path, bytes| {
             with_bytes(src, path, bytes, |b| {
                 frames_work(&trr::read(b, path).unwrap_or_else(|e| panic!("{e}")))
@@ -153,13 +153,13 @@ fn trr_case(src: Source) -> Case {
     }
 }
 
-fn gro_case(src: Source) -> Case {
+fn gro_case(src: Source, repeat: bool) -> Case {
     Case {
         case: "gro",
         file: GRO,
         source: src,
         threads: 1,
-        repeat: false,
+        repeat,
         run: Box::new(move |path, bytes| {
             with_bytes(src, path, bytes, |b| {
                 let g = gro::read(b, path).unwrap_or_else(|e| panic!("{e}"));
@@ -175,19 +175,25 @@ fn gro_case(src: Source) -> Case {
 /// Every case, in the order they are printed; `pool` is the rayon pool size.
 pub fn all(pool: usize) -> Vec<Case> {
     let mut v = Vec::new();
-    for src in [Source::Mem, Source::File] {
-        v.push(structure_case("pdb", PDB, src));
-    }
-    for src in [Source::Mem, Source::File] {
-        v.push(structure_case("mmcif", MMCIF, src));
-    }
-    for src in [Source::Mem, Source::File] {
-        v.push(gro_case(src));
+    let sources = [Source::Mem, Source::File];
+    for (case, file) in [("pdb", PDB), ("mmcif", MMCIF)] {
+        for repeat in [false, true] {
+            for src in sources {
+                v.push(structure_case(case, file, src, repeat));
+            }
+        }
     }
     for repeat in [false, true] {
+        for src in sources {
+            v.push(gro_case(src, repeat));
+        }
+    }
+    let threads = [1, pool];
+    let threads = &threads[..if pool > 1 { 2 } else { 1 }];
+    for repeat in [false, true] {
         for src in [Source::Mem, Source::File, Source::Stream] {
-            for threads in [1, pool].into_iter().take(if pool > 1 { 2 } else { 1 }) {
-                v.push(xtc_case(src, threads, repeat));
+            for &t in threads {
+                v.push(xtc_case(src, t, repeat));
             }
         }
     }
@@ -196,8 +202,10 @@ pub fn all(pool: usize) -> Vec<Case> {
             v.push(dcd_case(src, repeat));
         }
     }
-    for src in [Source::Mem, Source::File] {
-        v.push(trr_case(src));
+    for repeat in [false, true] {
+        for src in sources {
+            v.push(trr_case(src, repeat));
+        }
     }
     v
 }
