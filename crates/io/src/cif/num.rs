@@ -101,9 +101,49 @@ pub(crate) fn parse_f64(b: &[u8]) -> Option<f64> {
     Some(if neg { -v } else { v })
 }
 
+/// Powers of ten up to 10^7, all exact in `f32`.
+const POW10_F32: [f32; 8] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7];
+
 /// Parses a float as `f32`.
+#[inline]
 pub(crate) fn parse_f32(b: &[u8]) -> Option<f32> {
-    parse_f64(b).map(|v| v as f32)
+    // PDB coordinates, occupancies and B-factors (`%8.3f`, `%6.2f`) are short plain decimals:
+    // a single pass suffices, and the general parser is only the fallback.
+    short_decimal_f32(b).or_else(|| parse_f64(b).map(|v| v as f32))
+}
+
+/// A blank-padded `[-]digits[.digits]` with at most 7 digits, or `None` for anything else
+/// (other forms go to the general parser). With at most 7 digits the mantissa and the power
+/// of ten are exact in `f32`, so one IEEE division rounds the decimal correctly.
+#[inline]
+fn short_decimal_f32(b: &[u8]) -> Option<f32> {
+    let mut i = 0;
+    while i < b.len() && b[i] == b' ' {
+        i += 1;
+    }
+    let neg = i < b.len() && b[i] == b'-';
+    i += neg as usize;
+    let mut mant: u32 = 0;
+    let mut digits = 0usize;
+    let mut dot = None;
+    while i < b.len() {
+        let d = b[i].wrapping_sub(b'0');
+        if d < 10 {
+            mant = mant.wrapping_mul(10).wrapping_add(u32::from(d));
+            digits += 1;
+        } else if b[i] == b'.' && dot.is_none() {
+            dot = Some(digits);
+        } else {
+            break;
+        }
+        i += 1;
+    }
+    if digits == 0 || digits > 7 || b[i..].iter().any(|&c| c != b' ') {
+        return None;
+    }
+    let frac = dot.map_or(0, |d| digits - d);
+    let v = mant as f32 / POW10_F32[frac];
+    Some(if neg { -v } else { v })
 }
 
 /// Parses a decimal integer (surrounding blanks allowed).
@@ -164,6 +204,34 @@ mod tests {
         }
         for s in ["", "-", ".", "1.2.3", "abc", "1e", "1x"] {
             assert!(parse_f64(s.as_bytes()).is_none(), "{s}");
+        }
+        // The short-decimal path rounds correctly: it agrees with the standard library.
+        for i in (-999_999i32..=9_999_999).step_by(997) {
+            for (s, frac) in [(i, 3usize), (i / 10, 2), (i / 100, 0)] {
+                let t = if frac == 0 {
+                    format!("{s}")
+                } else {
+                    let p = 10i32.pow(frac as u32);
+                    let sign = if s < 0 { "-" } else { "" };
+                    format!("{sign}{}.{:0frac$}", (s / p).abs(), (s % p).abs())
+                };
+                let padded = format!("{t:>9} ");
+                let want: f32 = t.parse().unwrap();
+                assert_eq!(parse_f32(padded.as_bytes()), Some(want), "{padded:?}");
+            }
+        }
+        for s in [
+            "12.5\r",
+            "\t1.5",
+            "+1.5",
+            "1e2",
+            "1.5x",
+            "-",
+            " . ",
+            "12345678.9",
+        ] {
+            let want = s.trim().parse::<f64>().ok().map(|v| v as f32);
+            assert_eq!(parse_f32(s.as_bytes()), want, "{s:?}");
         }
         assert_eq!(parse_i64(b" -42"), Some(-42));
         assert_eq!(parse_i64(b"4a"), None);
