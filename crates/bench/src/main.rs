@@ -42,6 +42,9 @@ pub struct Work {
     pub frames: usize,
 }
 
+/// The timed operation of a case: gets the file's path and its bytes (read before timing).
+pub type RunFn = Box<dyn Fn(&std::path::Path, &[u8]) -> Work>;
+
 /// One benchmark case: a reader on a file with one source and thread count.
 pub struct Case {
     /// Format family shared with the peer script (`pdb`, `mmcif`, `xtc`, ...).
@@ -54,8 +57,8 @@ pub struct Case {
     pub threads: usize,
     /// Whether one run repeats the operation to last at least `--min-time`.
     pub repeat: bool,
-    /// The timed operation; gets the file's path and its bytes (read before timing).
-    pub run: Box<dyn Fn(&std::path::Path, &[u8]) -> Work>,
+    /// The timed operation.
+    pub run: RunFn,
 }
 
 struct Opts {
