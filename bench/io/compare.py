@@ -3,7 +3,8 @@
 
 Usage: compare.py FERROMOL_OUTPUT PEERS_OUTPUT  (files holding each program's stdout; only the
 lines starting with '{' are read). Prints a Markdown table. For each peer row the ferromol rows
-of the same case with the same `repeat` flag are used (falling back to the single-pass rows);
+of the same case with the same `repeat` flag; when the files hold several rounds, each row's
+fastest round is used are used (falling back to the single-pass rows);
 `file` rows read the file inside the timing as the peers do, `mem` rows parse a buffer.
 """
 
@@ -12,8 +13,20 @@ import sys
 
 
 def load(path):
+    """The JSON rows of a file; of rows measured in several rounds, the fastest round's."""
+    best = {}
     with open(path) as f:
-        return [json.loads(l) for l in f if l.startswith("{")]
+        for line in f:
+            if not line.startswith("{"):
+                continue
+            r = json.loads(line)
+            key = (r["tool"], r["case"], r["source"], r["threads"], r["repeat"], r.get("api"))
+            if key not in best or r["throughput"] > best[key]["throughput"]:
+                r["rounds"] = best.get(key, {}).get("rounds", 0) + 1
+                best[key] = r
+            else:
+                best[key]["rounds"] += 1
+    return list(best.values())
 
 
 def human(x):

@@ -2,7 +2,10 @@
 # Reader benchmark of ferromol-io against gemmi, MDAnalysis and mdtraj (issue #3).
 # Not part of the test suite. Usage: bench/io/run.sh [--runs N] [--min-time S] [--case NAME]...
 # Environment: FERROMOL_BENCH_DATA (default ../shared/data beside the repository),
-#              FERROMOL_BENCH_VENV (default target/bench-venv).
+#              FERROMOL_BENCH_VENV (default target/bench-venv),
+#              FERROMOL_BENCH_ROUNDS (default 2): peers and ferromol run alternately this many
+#              times and the comparison keeps each row's best round, so that a burst of load
+#              from other processes does not bias one side.
 # Output: the three tables on stdout; raw outputs under target/bench-io/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -29,12 +32,16 @@ echo "== machine"
     echo "python: $("$venv/bin/python" --version 2>&1)"
 } | tee "$out/machine.txt"
 
-echo "== peers"
-"$venv/bin/python" bench/io/peers.py --data "$data" "$@" | tee "$out/peers.txt"
-
-echo "== ferromol"
+rounds=${FERROMOL_BENCH_ROUNDS:-2}
 cargo build --release -p ferromol-bench --quiet
-cargo run --release -p ferromol-bench --quiet -- --data "$data" "$@" | tee "$out/ferromol.txt"
+: > "$out/peers.txt"
+: > "$out/ferromol.txt"
+for round in $(seq 1 "$rounds"); do
+    echo "== peers (round $round of $rounds)"
+    "$venv/bin/python" bench/io/peers.py --data "$data" "$@" | tee -a "$out/peers.txt"
+    echo "== ferromol (round $round of $rounds)"
+    cargo run --release -p ferromol-bench --quiet -- --data "$data" "$@" | tee -a "$out/ferromol.txt"
+done
 
 echo "== comparison"
 "$venv/bin/python" bench/io/compare.py "$out/ferromol.txt" "$out/peers.txt" | tee "$out/compare.md"
