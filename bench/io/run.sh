@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Reader benchmark of ferromol-io against gemmi, MDAnalysis and mdtraj (issue #3).
-# Not part of the test suite. Usage: bench/io/run.sh [--runs N] [--min-time S] [--case NAME]...
+# Not part of the test suite. Usage: bench/io/run.sh [--runs N] [--min-time S]
 # Environment: FERROMOL_BENCH_DATA (default ../shared/data beside the repository),
 #              FERROMOL_BENCH_VENV (default target/bench-venv),
+#              FERROMOL_BENCH_CASES (default "pdb mmcif gro xtc dcd trr"),
 #              FERROMOL_BENCH_ROUNDS (default 2): peers and ferromol run alternately this many
 #              times and the comparison keeps each row's best round, so that a burst of load
 #              from other processes does not bias one side.
@@ -36,11 +37,16 @@ rounds=${FERROMOL_BENCH_ROUNDS:-2}
 cargo build --release -p ferromol-bench --quiet
 : > "$out/peers.txt"
 : > "$out/ferromol.txt"
+# Case by case, so that the two sides of a ratio are measured seconds apart, not minutes.
+cases=${FERROMOL_BENCH_CASES:-pdb mmcif gro xtc dcd trr}
 for round in $(seq 1 "$rounds"); do
-    echo "== peers (round $round of $rounds)"
-    "$venv/bin/python" bench/io/peers.py --data "$data" "$@" | tee -a "$out/peers.txt"
-    echo "== ferromol (round $round of $rounds)"
-    cargo run --release -p ferromol-bench --quiet -- --data "$data" "$@" | tee -a "$out/ferromol.txt"
+    for case in $cases; do
+        echo "== $case: peers (round $round of $rounds)"
+        "$venv/bin/python" bench/io/peers.py --data "$data" --case "$case" "$@" | tee -a "$out/peers.txt"
+        echo "== $case: ferromol (round $round of $rounds)"
+        cargo run --release -p ferromol-bench --quiet -- --data "$data" --case "$case" "$@" |
+            tee -a "$out/ferromol.txt"
+    done
 done
 
 echo "== comparison"
