@@ -59,18 +59,28 @@ def main(argv):
     print("|" + "---|" * len(head))
     for p in peers:
         unit = "atoms/s" if p["unit"] == "atoms/s" else "af/s"
+        peer = human(p["throughput"])
+        if p["repeat"] and p.get("cpu_throughput"):
+            peer = f"{peer} (cpu {human(p['cpu_throughput'])})"
         cells = [p["case"], f"{p['tool']} {p['version']}", "yes" if p["repeat"] else "no",
-                 f"{human(p['throughput'])} {unit}"]
+                 f"{peer} {unit}"]
         for src, thr in cols:
             r = pick(p["case"], p["repeat"], src, thr)
             if r is None:
                 cells += ["–", "–"]
+            elif p["repeat"] and r.get("cpu_throughput") and p.get("cpu_throughput"):
+                # Long runs: CPU time, free of the time other processes held the core.
+                ratio = r["cpu_throughput"] / p["cpu_throughput"]
+                cells += [human(r["cpu_throughput"]) + " (cpu)", f"**{ratio:.2f}×**"]
             else:
                 cells += [human(r["throughput"]), f"**{r['throughput'] / p['throughput']:.2f}×**"]
         print("| " + " | ".join(cells) + " |")
     print()
     print("Units: atoms/s for structures, atom-frames/s (af/s) for trajectories; "
-          "ratio = ferromol throughput / peer throughput (> 1: ferromol faster).")
+          "ratio = ferromol throughput / peer throughput (> 1: ferromol faster). "
+          "Single-pass rows (repeat = no) compare best wall times. Repeat rows compare "
+          "thread CPU times where both sides have one (marked cpu: single-threaded ferromol "
+          "rows), wall times otherwise (parallel rows).")
     return 0
 
 

@@ -28,20 +28,26 @@ TRR = "md/gromacs/cobrotoxin.trr"
 
 
 def measure(fn, runs, repeat, min_time):
-    """Best seconds per call of fn over `runs` runs, after a warm-up; fn returns (atoms, frames)."""
+    """Best wall and thread-CPU seconds per call of fn over `runs` runs, after a warm-up.
+
+    fn returns (atoms, frames). The peers' readers run on the calling thread, so its CPU time
+    is their work without the time other processes held the core.
+    """
     t0 = time.perf_counter()
     work = fn()
     warm = max(time.perf_counter() - t0, 1e-9)
     reps = max(1, int(-(-min_time // warm))) if repeat else 1
-    best = float("inf")
+    best = best_cpu = float("inf")
     for _ in range(runs):
+        c = time.thread_time()
         t = time.perf_counter()
         for _ in range(reps):
             w = fn()
         best = min(best, (time.perf_counter() - t) / reps)
+        best_cpu = min(best_cpu, (time.thread_time() - c) / reps)
         if w != work:
             raise RuntimeError(f"work differs between runs: {w} vs {work}")
-    return work, reps, best
+    return work, reps, best, best_cpu
 
 
 def cases(data):
@@ -131,7 +137,7 @@ def main():
 
     print(f"peers.py: best of {a.runs} runs after warm-up; repeat rows last >= {a.min_time} s per run")
     print(f"{'tool':<11} {'version':<13} {'case':<6} {'repeat':>6} {'atoms':>8} {'frames':>6} "
-          f"{'reps':>6} {'ms/op':>11} {'throughput':>16}  api")
+          f"{'reps':>6} {'ms/op':>11} {'throughput':>16} {'cpu ms/op':>11}  api")
     lines = []
     for tool, ver, case, rel, api, repeatable, fn in cases(a.data):
         # Imports reset filters; MDAnalysis warns it cannot cache offsets next to read-only data.
@@ -139,15 +145,16 @@ def main():
         if a.case and case not in a.case:
             continue
         for repeat in ((False, True) if repeatable else (False,)):
-            (atoms, frames), reps, secs = measure(fn, a.runs, repeat, a.min_time)
+            (atoms, frames), reps, secs, cpu = measure(fn, a.runs, repeat, a.min_time)
             unit = "atoms/s" if case in ("pdb", "mmcif", "gro") else "atom-frames/s"
             tp = atoms * frames / secs
             print(f"{tool:<11} {ver:<13} {case:<6} {'yes' if repeat else 'no':>6} {atoms:>8} "
                   f"{frames:>6} {reps:>6} {secs * 1e3:>11.3f} {human(tp):>14}"
-                  f"{'/s' if unit == 'atoms/s' else 'af/s'}  {api}", flush=True)
+                  f"{'/s' if unit == 'atoms/s' else 'af/s'} {cpu * 1e3:>11.3f}  {api}", flush=True)
             lines.append(dict(tool=tool, version=ver, case=case, source="file", threads=1,
                               repeat=repeat, file=rel, atoms=atoms, frames=frames, reps=reps,
-                              runs=a.runs, seconds=secs, throughput=tp, unit=unit, api=api))
+                              runs=a.runs, seconds=secs, throughput=tp, cpu_seconds=cpu,
+                              cpu_throughput=atoms * frames / cpu, unit=unit, api=api))
     for l in lines:
         print(json.dumps(l))
     return 0

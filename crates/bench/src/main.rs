@@ -6,6 +6,8 @@
 //! the operation `reps` times and reports the time per operation. Rows marked `repeat` choose
 //! `reps` so that one run lasts at least `--min-time` seconds, because the sample
 //! trajectories decode in milliseconds and the machine is shared (timer and scheduler noise).
+//! Single-threaded repeat rows also report the calling thread's CPU time, which leaves out the time
+//! other processes held the core (wall time of long runs on a busy machine includes it).
 
 mod cases;
 
@@ -111,8 +113,27 @@ fn parse_args() -> Result<Opts, String> {
     Ok(o)
 }
 
+/// CPU time the calling thread has run, from `/proc/thread-self/schedstat` (Linux), in seconds.
+/// Unlike wall time it leaves out the time other processes hold the core, which on a shared
+/// machine dominates runs that last longer than a scheduler time slice.
+fn thread_cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 * 1e-9)
+}
+
+/// The result of measuring one case.
+struct Measured {
+    work: Work,
+    reps: usize,
+    /// Best wall time per operation.
+    seconds: f64,
+    /// Best CPU time of the calling thread per operation; only for single-threaded repeat rows.
+    cpu_seconds: Option<f64>,
+}
+
 /// Best time per operation over `runs` runs of `reps` operations each, after a warm-up.
-fn measure(case: &Case, path: &std::path::Path, bytes: &[u8], o: &Opts) -> (Work, usize, f64) {
+fn measure(case: &Case, path: &std::path::Path, bytes: &[u8], o: &Opts) -> Measured {
     let t0 = Instant::now();
     let work = (case.run)(path, bytes);
     let warm = t0.elapsed().max(Duration::from_nanos(1));
@@ -122,15 +143,28 @@ fn measure(case: &Case, path: &std::path::Path, bytes: &[u8], o: &Opts) -> (Work
         1
     };
     let mut best = f64::INFINITY;
+    let mut best_cpu: Option<f64> = None;
     for _ in 0..o.runs {
+        let c = thread_cpu_seconds();
         let t = Instant::now();
         for _ in 0..reps {
             let w = (case.run)(path, std::hint::black_box(bytes));
             assert_eq!(w, work, "{}: work differs between runs", case.file);
         }
         best = best.min(t.elapsed().as_secs_f64() / reps as f64);
+        // schedstat advances at scheduler ticks (a few ms), so only long runs get a CPU time.
+        if let (Some(c0), Some(c1), 1, true) = (c, thread_cpu_seconds(), case.threads, case.repeat)
+        {
+            let per = (c1 - c0) / reps as f64;
+            best_cpu = Some(best_cpu.map_or(per, |b| b.min(per)));
+        }
     }
-    (work, reps, best)
+    Measured {
+        work,
+        reps,
+        seconds: best,
+        cpu_seconds: best_cpu,
+    }
 }
 
 fn human(x: f64) -> String {
@@ -169,8 +203,17 @@ fn main() {
         o.runs, o.min_time
     );
     println!(
-        "{:<6} {:<6} {:>3} {:>6} {:>8} {:>6} {:>7} {:>11} {:>16}  file",
-        "case", "source", "thr", "repeat", "atoms", "frames", "reps", "ms/op", "throughput"
+        "{:<6} {:<6} {:>3} {:>6} {:>8} {:>6} {:>7} {:>11} {:>16} {:>11}  file",
+        "case",
+        "source",
+        "thr",
+        "repeat",
+        "atoms",
+        "frames",
+        "reps",
+        "ms/op",
+        "throughput",
+        "cpu ms/op"
     );
     let mut json = Vec::new();
     let mut cached: Option<(PathBuf, Vec<u8>)> = None;
@@ -190,7 +233,8 @@ fn main() {
             cached = Some((path.clone(), bytes));
         }
         let bytes = &cached.as_ref().expect("just filled").1;
-        let (work, reps, secs) = measure(c, &path, bytes, &o);
+        let m = measure(c, &path, bytes, &o);
+        let (work, reps, secs) = (m.work, m.reps, m.seconds);
         let items = (work.atoms * work.frames) as f64;
         let unit = if work.frames == 1 && matches!(c.case, "pdb" | "mmcif" | "gro") {
             "atoms/s"
@@ -199,7 +243,7 @@ fn main() {
         };
         let tp = items / secs;
         println!(
-            "{:<6} {:<6} {:>3} {:>6} {:>8} {:>6} {:>7} {:>11.3} {:>14}{}  {}",
+            "{:<6} {:<6} {:>3} {:>6} {:>8} {:>6} {:>7} {:>11.3} {:>14}{} {:>11}  {}",
             c.case,
             c.source.name(),
             c.threads,
@@ -210,6 +254,8 @@ fn main() {
             secs * 1e3,
             human(tp),
             if unit == "atoms/s" { "/s" } else { "af/s" },
+            m.cpu_seconds
+                .map_or("–".to_string(), |c| format!("{:.3}", c * 1e3)),
             c.file
         );
         json.push(serde_json::json!({
@@ -226,6 +272,8 @@ fn main() {
             "runs": o.runs,
             "seconds": secs,
             "throughput": tp,
+            "cpu_seconds": m.cpu_seconds,
+            "cpu_throughput": m.cpu_seconds.map(|c| items / c),
             "unit": unit,
         }));
     }
