@@ -5,7 +5,8 @@ Usage: compare.py FERROMOL_OUTPUT PEERS_OUTPUT  (files holding each program's st
 lines starting with '{' are read). Prints a Markdown table. For each peer row the ferromol rows
 of the same case with the same `repeat` flag; when the files hold several rounds, each row's
 fastest round is used are used (falling back to the single-pass rows);
-`file` rows read the file inside the timing as the peers do, `mem` rows parse a buffer.
+`file` rows read the whole file inside the timing, `stream` rows run the streaming reader on the
+open file (trajectories), `mem` rows parse a buffer read before timing.
 """
 
 import json
@@ -42,7 +43,9 @@ def main(argv):
         return 2
     ours, peers = load(argv[1]), load(argv[2])
     # Column order: the ferromol variants a peer is compared with.
-    cols = [("file", 1), ("file", "par"), ("mem", 1), ("mem", "par")]
+    # `stream` is what `open_trajectory` does for XTC, TRR and DCD (a reader on the open file).
+    cols = [("file", 1), ("file", "par"), ("stream", 1), ("stream", "par"), ("mem", 1),
+            ("mem", "par")]
 
     def pick(case, repeat, source, threads):
         rows = [r for r in ours if r["case"] == case and r["source"] == source]
