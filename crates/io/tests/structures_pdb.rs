@@ -317,32 +317,6 @@ fn robustness() {
 }
 
 #[test]
-#[ignore = "timing print only: cargo test --release -- --ignored --nocapture"]
-fn timing() {
-    let p = shared("rho.pdb");
-    let data = bytes(&p);
-    for _ in 0..5 {
-        let t = std::time::Instant::now();
-        let s = pdb::read(&data, &p).unwrap();
-        println!("rho.pdb {} atoms: {:?}", s.atom_count(), t.elapsed());
-    }
-    let p = shared("mmcif_6zu5.cif");
-    let data = bytes(&p);
-    for _ in 0..3 {
-        let t = std::time::Instant::now();
-        let d = ferromol_io::cif::parse(&data, &p).unwrap();
-        println!(
-            "6zu5 tokenized: {:?} ({} blocks)",
-            t.elapsed(),
-            d.blocks.len()
-        );
-        let t = std::time::Instant::now();
-        let s = ferromol_io::cif::read_mmcif(&data, &p).unwrap();
-        println!("6zu5 {} atoms: {:?}", s.atom_count(), t.elapsed());
-    }
-}
-
-#[test]
 fn hybrid36_round_trip() {
     use ferromol_data::{NewAtom, StructureBuilder};
     let mut b = StructureBuilder::new();

@@ -86,39 +86,6 @@ fn truncated_and_corrupt_xtc_never_panics() {
     });
 }
 
-/// Throughput check: `cargo test --release -p ferromol-io --test trajectories_xtc -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn xtc_throughput() {
-    let p = shared("md/gromacs/adk_oplsaa.xtc");
-    let data = bytes(&p);
-    let (natoms, spans) = xtc::index(&data, &p).unwrap();
-    // Warm up the allocator and the thread pool so both loops start equal.
-    xtc::decode_spans_parallel(&data, &spans, &p).unwrap();
-    let t = std::time::Instant::now();
-    let reps = 20;
-    for _ in 0..reps {
-        let f = xtc::decode_spans_parallel(&data, &spans, &p).unwrap();
-        assert_eq!(f.len(), 10);
-    }
-    let s = t.elapsed().as_secs_f64();
-    let rate = (natoms * spans.len() * reps) as f64 / s / 1e6;
-    println!(
-        "XTC decode: {rate:.1} M atom-frames/s on {} threads",
-        rayon::current_num_threads()
-    );
-    let t = std::time::Instant::now();
-    for _ in 0..reps {
-        for sp in &spans {
-            let (a, b) = (sp.offset as usize, (sp.offset + sp.len) as usize);
-            xtc::decode_frame(&data[a..b], sp.offset, &p).unwrap();
-        }
-    }
-    let s = t.elapsed().as_secs_f64();
-    let rate = (natoms * spans.len() * reps) as f64 / s / 1e6;
-    println!("XTC decode: {rate:.1} M atom-frames/s on 1 thread");
-}
-
 #[test]
 fn encoder_reproduces_gromacs_bytes() {
     // Re-encoding decoded frames must give GROMACS's compressed block bit for bit.
