@@ -12,3 +12,4 @@ pub use axes::principal_axes;
 pub use bonds::{compute_bonds, compute_bonds_with, BondOptions};
 pub use grid::NeighbourGrid;
 pub mod repr;
+pub mod surface;

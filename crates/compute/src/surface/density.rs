@@ -1,0 +1,284 @@
+//! Gaussian molecular density on a grid, with Mol*'s parameters and formula.
+//!
+//! Each atom `a` of radius `r = vdW + radius_offset` contributes
+//! `exp(-α · d² / r²)` with `α = smoothness` to every grid point within `d ≤ 2r` of its centre
+//! (Mol*'s `GaussianDensityCPU`). The grid spacing is `resolution`; the grid covers the atom
+//! bounds padded by `2 · r_max + resolution` on every side, with `ceil(extent / resolution)`
+//! points per axis, point `i` at `min + i · resolution`. Mol*'s surface is the isosurface at
+//! `exp(-α)`, which for a lone atom is exactly its sphere of radius `r`.
+//!
+//! The grid is filled in parallel z-slabs: each task owns a slab of planes and adds the atoms
+//! overlapping it, so no two tasks write the same voxel. The Gaussian is separable, so each
+//! atom's contribution is a product of three precomputed 1-D factors and the inner loop runs
+//! along x (the memory order) without evaluating `exp`.
+
+use ferromol_data::{Structure, Volume, VolumeStats};
+use rayon::prelude::*;
+
+/// Parameters of the Gaussian density and surface (Mol*'s defaults).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaussianParams {
+    /// Grid spacing in Å.
+    pub resolution: f32,
+    /// Added to every atom's van der Waals radius, in Å.
+    pub radius_offset: f32,
+    /// The Gaussian's sharpness α; larger is tighter (Mol*: "lower is smoother").
+    pub smoothness: f32,
+}
+
+impl Default for GaussianParams {
+    fn default() -> Self {
+        GaussianParams {
+            resolution: 1.0,
+            radius_offset: 0.0,
+            smoothness: 1.5,
+        }
+    }
+}
+
+impl GaussianParams {
+    /// The iso level of the surface, `exp(-smoothness)` (≈ 0.2231 at the default).
+    pub fn iso_level(&self) -> f32 {
+        (-self.smoothness).exp()
+    }
+
+    /// Mol*'s automatic resolution for a structure of `atoms` atoms (its "auto" quality).
+    pub fn auto_resolution(atoms: usize) -> f32 {
+        match atoms {
+            0..=2_000 => 0.3,
+            2_001..=20_000 => 0.5,
+            20_001..=100_000 => 0.8,
+            100_001..=500_000 => 1.3,
+            500_001..=1_000_000 => 3.0,
+            _ => 8.0,
+        }
+    }
+}
+
+/// Id stored for voxels no atom reaches.
+pub const NO_ATOM: u32 = u32::MAX;
+
+/// Gaussian density of a structure's atoms (vdW radii); see [`gaussian_density`].
+pub fn structure_density(s: &Structure, p: &GaussianParams) -> (Volume, Vec<u32>) {
+    let radii: Vec<f32> = s.atoms.element.iter().map(|e| e.vdw_radius()).collect();
+    gaussian_density(&s.atoms.position, &radii, p)
+}
+
+/// Per-atom grid footprint, precomputed once.
+#[derive(Clone, Copy)]
+struct Footprint {
+    atom: u32,
+    /// First grid index touched along x, y, z (inclusive).
+    lo: [usize; 3],
+    /// One past the last grid index touched.
+    hi: [usize; 3],
+}
+
+/// Gaussian density of spheres `(positions[i], radii[i] + radius_offset)`, and per voxel the
+/// index of the atom contributing most (or [`NO_ATOM`]).
+///
+/// Panics when `positions` and `radii` differ in length.
+pub fn gaussian_density(
+    positions: &[[f32; 3]],
+    radii: &[f32],
+    p: &GaussianParams,
+) -> (Volume, Vec<u32>) {
+    assert_eq!(positions.len(), radii.len(), "one radius per position");
+    let res = p.resolution.max(1e-3);
+    let rad: Vec<f32> = radii
+        .iter()
+        .map(|r| (r + p.radius_offset).max(1e-3))
+        .collect();
+    let Some((lo, hi)) = ferromol_data::structure::bounds_of(positions) else {
+        return (Volume::default(), Vec::new());
+    };
+    let rmax = rad.iter().copied().fold(0.0f32, f32::max);
+    let pad = 2.0 * rmax + res;
+    let min = lo.map(|v| v - pad);
+    let dims: [usize; 3] =
+        std::array::from_fn(|k| (((hi[k] - lo[k] + 2.0 * pad) / res).ceil() as usize).max(1));
+    let [nx, ny, nz] = dims;
+    let inv = 1.0 / res;
+
+    // Footprints, sorted by first z plane so each slab finds its atoms by binary search.
+    let mut fp: Vec<Footprint> = positions
+        .iter()
+        .zip(&rad)
+        .enumerate()
+        .map(|(a, (x, &r))| {
+            let reach = 2.0 * r;
+            let lo = std::array::from_fn(|k| {
+                (((x[k] - reach - min[k]) * inv).ceil().max(0.0) as usize).min(dims[k])
+            });
+            let hi = std::array::from_fn(|k| {
+                ((((x[k] + reach - min[k]) * inv).floor() + 1.0).max(0.0) as usize).min(dims[k])
+            });
+            Footprint {
+                atom: a as u32,
+                lo,
+                hi,
+            }
+        })
+        .collect();
+    fp.sort_unstable_by_key(|f| (f.lo[2], f.lo[1]));
+    let max_depth = fp.iter().map(|f| f.hi[2] - f.lo[2]).max().unwrap_or(0);
+
+    let plane = nx * ny;
+    let mut data = vec![0.0f32; plane * nz];
+    let mut ids = vec![NO_ATOM; plane * nz];
+    // A few slabs per thread for balance, but thick enough that atoms are not re-read often.
+    let threads = rayon::current_num_threads().max(1);
+    let slab = nz.div_ceil(threads * 4).max(4).min(nz.max(1));
+    let alpha = p.smoothness;
+
+    let stats: Vec<(f32, f32, f64, f64)> = data
+        .par_chunks_mut(slab * plane)
+        .zip(ids.par_chunks_mut(slab * plane))
+        .enumerate()
+        .map(|(s, (dslab, islab))| {
+            let z0 = s * slab;
+            let z1 = (z0 + slab).min(nz);
+            // Largest single contribution per voxel, to pick the dominant atom.
+            let mut best = vec![0.0f32; dslab.len()];
+            let (mut fx, mut fy, mut fz) = (Vec::new(), Vec::new(), Vec::new());
+            let first = fp.partition_point(|f| f.lo[2] + max_depth <= z0);
+            for f in &fp[first..] {
+                if f.lo[2] >= z1 {
+                    break;
+                }
+                if f.hi[2] <= z0 {
+                    continue;
+                }
+                let a = f.atom as usize;
+                let c = positions[a];
+                let r = rad[a];
+                let k = -alpha / (r * r);
+                let cut = 4.0 * r * r;
+                let fill = |out: &mut Vec<f32>, ax: usize| {
+                    out.clear();
+                    out.extend((f.lo[ax]..f.hi[ax]).map(|i| {
+                        let d = min[ax] + i as f32 * res - c[ax];
+                        (k * d * d).exp()
+                    }));
+                };
+                fill(&mut fx, 0);
+                fill(&mut fy, 1);
+                fill(&mut fz, 2);
+                let zb = f.lo[2].max(z0);
+                let ze = f.hi[2].min(z1);
+                for z in zb..ze {
+                    let dz = min[2] + z as f32 * res - c[2];
+                    let dz2 = dz * dz;
+                    let ez = fz[z - f.lo[2]];
+                    for y in f.lo[1]..f.hi[1] {
+                        let dy = min[1] + y as f32 * res - c[1];
+                        let rest = cut - dz2 - dy * dy;
+                        if rest < 0.0 {
+                            continue;
+                        }
+                        // The chord of the cutoff sphere along this row.
+                        let h = rest.sqrt();
+                        let xb =
+                            (((c[0] - h - min[0]) * inv).ceil().max(0.0) as usize).max(f.lo[0]);
+                        let xe = ((((c[0] + h - min[0]) * inv).floor() + 1.0).max(0.0) as usize)
+                            .min(f.hi[0]);
+                        if xb >= xe {
+                            continue;
+                        }
+                        let eyz = ez * fy[y - f.lo[1]];
+                        let row = (z - z0) * plane + y * nx;
+                        let ex = &fx[xb - f.lo[0]..xe - f.lo[0]];
+                        let dr = &mut dslab[row + xb..row + xe];
+                        let br = &mut best[row + xb..row + xe];
+                        let ir = &mut islab[row + xb..row + xe];
+                        for (((d, b), id), &e) in dr.iter_mut().zip(br).zip(ir).zip(ex) {
+                            let v = eyz * e;
+                            *d += v;
+                            if v > *b {
+                                *b = v;
+                                *id = f.atom;
+                            }
+                        }
+                    }
+                }
+            }
+            let (mut lo, mut hi, mut sum, mut sq) = (f32::INFINITY, f32::NEG_INFINITY, 0.0, 0.0);
+            for &v in dslab.iter() {
+                lo = lo.min(v);
+                hi = hi.max(v);
+                sum += v as f64;
+                sq += (v as f64) * (v as f64);
+            }
+            (lo, hi, sum, sq)
+        })
+        .collect();
+
+    let n = (plane * nz) as f64;
+    let (mut lo, mut hi, mut sum, mut sq) = (f32::INFINITY, f32::NEG_INFINITY, 0.0, 0.0);
+    for (a, b, c, d) in stats {
+        lo = lo.min(a);
+        hi = hi.max(b);
+        sum += c;
+        sq += d;
+    }
+    let mean = sum / n;
+    let vol = Volume {
+        dims,
+        data,
+        origin: min,
+        axes: [[res, 0.0, 0.0], [0.0, res, 0.0], [0.0, 0.0, res]],
+        cell: None,
+        stats: VolumeStats {
+            min: lo,
+            max: hi,
+            mean: mean as f32,
+            rms: (sq / n - mean * mean).max(0.0).sqrt() as f32,
+        },
+    };
+    (vol, ids)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_the_direct_formula() {
+        let pos = [[0.0, 0.0, 0.0], [1.3, 0.4, -0.2], [2.9, 1.1, 0.7]];
+        let radii = [1.7, 1.52, 1.8];
+        let p = GaussianParams {
+            resolution: 0.37,
+            ..Default::default()
+        };
+        let (v, ids) = gaussian_density(&pos, &radii, &p);
+        assert_eq!(v.origin[0], -(2.0 * 1.8 + 0.37));
+        for (n, &val) in v.data.iter().enumerate() {
+            let (i, j, k) = (
+                n % v.dims[0],
+                n / v.dims[0] % v.dims[1],
+                n / (v.dims[0] * v.dims[1]),
+            );
+            let q = v.voxel_to_cartesian(i as f32, j as f32, k as f32);
+            let (mut want, mut best, mut who) = (0.0f32, 0.0f32, NO_ATOM);
+            for (a, (c, r)) in pos.iter().zip(radii).enumerate() {
+                let d2: f32 = (0..3).map(|t| (q[t] - c[t]).powi(2)).sum();
+                if d2 <= 4.0 * r * r {
+                    let e = (-1.5 * d2 / (r * r)).exp();
+                    want += e;
+                    if e > best {
+                        best = e;
+                        who = a as u32;
+                    }
+                }
+            }
+            assert!((val - want).abs() < 1e-4, "voxel {n}: {val} vs {want}");
+            if best > 0.01 {
+                assert_eq!(ids[n], who, "voxel {n}");
+            }
+        }
+        let direct = VolumeStats::of(&v.data);
+        assert!((direct.mean - v.stats.mean).abs() < 1e-5);
+        assert!((direct.rms - v.stats.rms).abs() < 1e-4);
+        assert_eq!(direct.max, v.stats.max);
+    }
+}

@@ -1,0 +1,426 @@
+//! Marching cubes: the isosurface of a [`Volume`] as an indexed, closed, outward-facing mesh.
+//!
+//! Inside is where the value exceeds the iso level; triangles are counter-clockwise seen from
+//! the lower-valued side and normals are the negated, normalised field gradient (central
+//! differences, interpolated along the edge). Every grid edge's vertex is made once.
+//!
+//! Work is split into slabs of cell layers run in parallel. Each slab scans its planes in
+//! memory order (x innermost), keeping vertex indices of the current and next plane's x/y
+//! edges and the layer's z edges. A slab also makes the vertices of its top plane, which the
+//! next slab owns; since both make them in the same order, the merge maps them onto the next
+//! slab's first vertices. Cells are grouped in 8³ blocks whose value range is precomputed, and
+//! blocks that do not straddle the iso level are skipped.
+
+use ferromol_data::{Mesh, Volume};
+use rayon::prelude::*;
+
+use super::density::NO_ATOM;
+use super::mc_tables::TABLES;
+
+/// Edge length, in cells, of the blocks used to skip empty space.
+const BLOCK: usize = 8;
+
+/// Marks the blocks of cells whose corner values straddle `iso`.
+struct Blocks {
+    n: [usize; 3],
+    active: Vec<bool>,
+}
+
+impl Blocks {
+    fn new(v: &Volume, iso: f32) -> Blocks {
+        let [nx, ny, nz] = v.dims;
+        let n = [nx - 1, ny - 1, nz - 1].map(|c| c.div_ceil(BLOCK));
+        let layer = n[0] * n[1];
+        let mut active = vec![false; layer * n[2]];
+        active
+            .par_chunks_mut(layer)
+            .enumerate()
+            .for_each(|(bz, out)| {
+                // Per block: whether some corner is inside, and whether some is not.
+                let mut any_in = vec![false; layer];
+                let mut any_out = vec![false; layer];
+                let z0 = bz * BLOCK;
+                let z1 = (z0 + BLOCK).min(nz - 1);
+                for z in z0..=z1 {
+                    for y in 0..ny {
+                        let row = &v.data[(z * ny + y) * nx..][..nx];
+                        // A sample on a block border belongs to the blocks on both sides.
+                        let by_hi = (y / BLOCK).min(n[1] - 1);
+                        let by_lo = if y % BLOCK == 0 && y > 0 {
+                            y / BLOCK - 1
+                        } else {
+                            by_hi
+                        };
+                        for bx in 0..n[0] {
+                            let x0 = bx * BLOCK;
+                            let x1 = (x0 + BLOCK).min(nx - 1);
+                            let inside = row[x0..=x1].iter().filter(|&&s| s > iso).count();
+                            let (a, b) = (inside > 0, inside <= x1 - x0);
+                            for by in by_lo..=by_hi {
+                                let c = by * n[0] + bx;
+                                any_in[c] |= a;
+                                any_out[c] |= b;
+                            }
+                        }
+                    }
+                }
+                for (o, (a, b)) in out.iter_mut().zip(any_in.iter().zip(&any_out)) {
+                    *o = *a && *b;
+                }
+            });
+        Blocks { n, active }
+    }
+
+    /// Whether the block holding cell (`bx` block, cell row `cy`, cell layer `cz`) is active.
+    #[inline]
+    fn get(&self, bx: usize, cy: usize, cz: usize) -> bool {
+        self.active[bx + self.n[0] * (cy / BLOCK + self.n[1] * (cz / BLOCK))]
+    }
+}
+
+/// What one slab produced, with local vertex indices.
+#[derive(Default)]
+struct SlabOut {
+    positions: Vec<[f32; 3]>,
+    normals: Vec<[f32; 3]>,
+    groups: Vec<u32>,
+    triangles: Vec<[u32; 3]>,
+    /// Vertices this slab owns; later ones belong to the next slab's first plane.
+    owned: usize,
+    /// How many vertices lie on the slab's first plane (made first).
+    first_plane: usize,
+}
+
+/// Shared, read-only context of one extraction.
+struct Ctx<'a> {
+    v: &'a Volume,
+    ids: Option<&'a [u32]>,
+    iso: f32,
+    nx: usize,
+    ny: usize,
+    nz: usize,
+    blocks: Blocks,
+    /// Inverse transpose of the grid axes: maps an index-space gradient to Cartesian.
+    grad_map: [[f32; 3]; 3],
+}
+
+impl Ctx<'_> {
+    #[inline]
+    fn at(&self, i: usize, j: usize, k: usize) -> f32 {
+        self.v.data[i + self.nx * (j + self.ny * k)]
+    }
+
+    /// Index-space gradient by central differences (one-sided on the grid border).
+    fn gradient(&self, i: usize, j: usize, k: usize) -> [f32; 3] {
+        let d = |c: usize, n: usize, f: &dyn Fn(usize) -> f32| -> f32 {
+            let (a, b) = (c.saturating_sub(1), (c + 1).min(n - 1));
+            (f(b) - f(a)) / (b - a) as f32
+        };
+        [
+            d(i, self.nx, &|x| self.at(x, j, k)),
+            d(j, self.ny, &|y| self.at(i, y, k)),
+            d(k, self.nz, &|z| self.at(i, j, z)),
+        ]
+    }
+
+    /// Makes the vertex on the edge from voxel (i, j, k) one step along `axis`.
+    fn vertex(&self, out: &mut SlabOut, i: usize, j: usize, k: usize, axis: usize) -> u32 {
+        let mut b = [i, j, k];
+        b[axis] += 1;
+        let va = self.at(i, j, k);
+        let vb = self.at(b[0], b[1], b[2]);
+        let mut t = (self.iso - va) / (vb - va);
+        if !t.is_finite() {
+            t = 0.5;
+        }
+        let mut q = [i as f32, j as f32, k as f32];
+        q[axis] += t;
+        out.positions
+            .push(self.v.voxel_to_cartesian(q[0], q[1], q[2]));
+        let ga = self.gradient(i, j, k);
+        let gb = self.gradient(b[0], b[1], b[2]);
+        let g: [f32; 3] = std::array::from_fn(|c| ga[c] + t * (gb[c] - ga[c]));
+        let m = &self.grad_map;
+        let mut n: [f32; 3] =
+            std::array::from_fn(|r| -(m[r][0] * g[0] + m[r][1] * g[1] + m[r][2] * g[2]));
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        if len > 0.0 {
+            n = n.map(|c| c / len);
+        }
+        out.normals.push(n);
+        if let Some(ids) = self.ids {
+            let ia = i + self.nx * (j + self.ny * k);
+            let ib = b[0] + self.nx * (b[1] + self.ny * b[2]);
+            let (near, far) = if t < 0.5 {
+                (ids[ia], ids[ib])
+            } else {
+                (ids[ib], ids[ia])
+            };
+            out.groups.push(if near == NO_ATOM { far } else { near });
+        }
+        (out.positions.len() - 1) as u32
+    }
+
+    #[inline]
+    fn crosses(&self, a: f32, b: f32) -> bool {
+        (a > self.iso) != (b > self.iso)
+    }
+
+    /// Cell-index range along x covered by block `bx`, for samples (the last block also
+    /// covers the final sample, whose cells lie in it).
+    #[inline]
+    fn sample_range(&self, bx: usize) -> std::ops::Range<usize> {
+        let x0 = bx * BLOCK;
+        let x1 = if bx + 1 == self.blocks.n[0] {
+            self.nx
+        } else {
+            x0 + BLOCK
+        };
+        x0..x1
+    }
+
+    /// Vertices on the x and y edges of plane `k`.
+    fn plane(&self, out: &mut SlabOut, k: usize, xe: &mut [u32], ye: &mut [u32]) {
+        let (nx, ny) = (self.nx, self.ny);
+        let cz = k.min(self.nz - 2);
+        for j in 0..ny {
+            let cy = j.min(ny - 2);
+            let row = &self.v.data[(k * ny + j) * nx..][..nx];
+            for bx in 0..self.blocks.n[0] {
+                if !self.blocks.get(bx, cy, cz) {
+                    continue;
+                }
+                let x0 = bx * BLOCK;
+                for i in x0..(x0 + BLOCK).min(nx - 1) {
+                    if self.crosses(row[i], row[i + 1]) {
+                        xe[j * nx + i] = self.vertex(out, i, j, k, 0);
+                    }
+                }
+            }
+            if j + 1 < ny {
+                let up = &self.v.data[(k * ny + j + 1) * nx..][..nx];
+                for bx in 0..self.blocks.n[0] {
+                    if !self.blocks.get(bx, j, cz) {
+                        continue;
+                    }
+                    for i in self.sample_range(bx) {
+                        if self.crosses(row[i], up[i]) {
+                            ye[j * nx + i] = self.vertex(out, i, j, k, 1);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Vertices on the z edges between planes `k` and `k + 1`.
+    fn z_edges(&self, out: &mut SlabOut, k: usize, ze: &mut [u32]) {
+        let (nx, ny) = (self.nx, self.ny);
+        for j in 0..ny {
+            let cy = j.min(ny - 2);
+            let lo = &self.v.data[(k * ny + j) * nx..][..nx];
+            let hi = &self.v.data[((k + 1) * ny + j) * nx..][..nx];
+            for bx in 0..self.blocks.n[0] {
+                if !self.blocks.get(bx, cy, k) {
+                    continue;
+                }
+                for i in self.sample_range(bx) {
+                    if self.crosses(lo[i], hi[i]) {
+                        ze[j * nx + i] = self.vertex(out, i, j, k, 2);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Triangles of cell layer `k`, from the edge vertex indices around it.
+    #[allow(clippy::too_many_arguments)]
+    fn cells(&self, out: &mut SlabOut, k: usize, xe: [&[u32]; 2], ye: [&[u32]; 2], ze: &[u32]) {
+        let (nx, ny) = (self.nx, self.ny);
+        let t = &*TABLES;
+        let iso = self.iso;
+        for j in 0..ny - 1 {
+            let r = |dj: usize, dk: usize| &self.v.data[((k + dk) * ny + j + dj) * nx..][..nx];
+            let (r00, r10, r01, r11) = (r(0, 0), r(1, 0), r(0, 1), r(1, 1));
+            for bx in 0..self.blocks.n[0] {
+                if !self.blocks.get(bx, j, k) {
+                    continue;
+                }
+                let x0 = bx * BLOCK;
+                for i in x0..(x0 + BLOCK).min(nx - 1) {
+                    let bit = |v: f32, s: u32| ((v > iso) as usize) << s;
+                    let case = bit(r00[i], 0)
+                        | bit(r00[i + 1], 1)
+                        | bit(r10[i], 2)
+                        | bit(r10[i + 1], 3)
+                        | bit(r01[i], 4)
+                        | bit(r01[i + 1], 5)
+                        | bit(r11[i], 6)
+                        | bit(r11[i + 1], 7);
+                    if case == 0 || case == 255 {
+                        continue;
+                    }
+                    let edge = |e: u8| -> u32 {
+                        let e = e as usize;
+                        let (a, b) = (e & 1, (e >> 1) & 1);
+                        match e >> 2 {
+                            0 => xe[b][(j + a) * nx + i],
+                            1 => ye[b][j * nx + i + a],
+                            _ => ze[(j + b) * nx + i + a],
+                        }
+                    };
+                    for tri in &t.tris[t.offsets[case] as usize..t.offsets[case + 1] as usize] {
+                        out.triangles.push(tri.map(edge));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Runs cell layers `k0..k1`; `last` says whether plane `k1` is owned here.
+    fn slab(&self, k0: usize, k1: usize, last: bool) -> SlabOut {
+        let plane = self.nx * self.ny;
+        let mut out = SlabOut::default();
+        let mut xe = [vec![0u32; plane], vec![0u32; plane]];
+        let mut ye = [vec![0u32; plane], vec![0u32; plane]];
+        let mut ze = vec![0u32; plane];
+        {
+            let [x0, _] = &mut xe;
+            let [y0, _] = &mut ye;
+            self.plane(&mut out, k0, x0, y0);
+        }
+        out.first_plane = out.positions.len();
+        out.owned = usize::MAX;
+        for k in k0..k1 {
+            self.z_edges(&mut out, k, &mut ze);
+            if k + 1 == k1 && !last {
+                out.owned = out.positions.len();
+            }
+            let [xa, xb] = &mut xe;
+            let [ya, yb] = &mut ye;
+            self.plane(&mut out, k + 1, xb, yb);
+            self.cells(&mut out, k, [xa, xb], [ya, yb], &ze);
+            xe.swap(0, 1);
+            ye.swap(0, 1);
+        }
+        if out.owned == usize::MAX {
+            out.owned = out.positions.len();
+        }
+        out
+    }
+}
+
+/// Inverse transpose of the matrix whose columns are the grid axes (identity if singular).
+fn inverse_transpose(axes: &[[f32; 3]; 3]) -> [[f32; 3]; 3] {
+    // m[r][c] = axes[c][r]: columns are the axis vectors.
+    let m: [[f64; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|c| axes[c][r] as f64));
+    let cof = |r: usize, c: usize| {
+        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+        let (c1, c2) = ((c + 1) % 3, (c + 2) % 3);
+        m[r1][c1] * m[r2][c2] - m[r1][c2] * m[r2][c1]
+    };
+    let det = m[0][0] * cof(0, 0) + m[0][1] * cof(0, 1) + m[0][2] * cof(0, 2);
+    if det.abs() < 1e-30 {
+        return [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    }
+    // inverse = adjugate / det = cofᵀ / det, so its transpose is cof / det.
+    std::array::from_fn(|r| std::array::from_fn(|c| (cof(r, c) / det) as f32))
+}
+
+/// The isosurface of `v` at `iso` (inside = values above `iso`), with gradient normals and,
+/// when `ids` (one per voxel, e.g. from [`super::gaussian_density`]) is given, per-vertex
+/// groups from the edge's nearer voxel. `ids` of the wrong length are ignored.
+pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
+    let [nx, ny, nz] = v.dims;
+    if nx < 2 || ny < 2 || nz < 2 || v.data.len() != v.len() {
+        return Mesh::default();
+    }
+    let ids = ids.filter(|ids| ids.len() == v.len());
+    let ctx = Ctx {
+        v,
+        ids,
+        iso,
+        nx,
+        ny,
+        nz,
+        blocks: Blocks::new(v, iso),
+        grad_map: inverse_transpose(&v.axes),
+    };
+    let layers = nz - 1;
+    let threads = rayon::current_num_threads().max(1);
+    let blocks_z = layers.div_ceil(BLOCK);
+    let slab = BLOCK * blocks_z.div_ceil(threads * 4).max(1);
+    let count = layers.div_ceil(slab);
+    let slabs: Vec<SlabOut> = (0..count)
+        .into_par_iter()
+        .map(|s| {
+            let k0 = s * slab;
+            let k1 = (k0 + slab).min(layers);
+            ctx.slab(k0, k1, s + 1 == count)
+        })
+        .collect();
+    merge(slabs, ids.is_some())
+}
+
+/// Concatenates slabs, mapping each slab's borrowed top-plane vertices onto the next slab's.
+fn merge(slabs: Vec<SlabOut>, groups: bool) -> Mesh {
+    let mut base = Vec::with_capacity(slabs.len() + 1);
+    let mut tri_base = Vec::with_capacity(slabs.len() + 1);
+    let (mut nv, mut nt) = (0usize, 0usize);
+    for s in &slabs {
+        base.push(nv);
+        tri_base.push(nt);
+        nv += s.owned;
+        nt += s.triangles.len();
+    }
+    base.push(nv);
+    tri_base.push(nt);
+    for w in slabs.windows(2) {
+        debug_assert_eq!(w[0].positions.len() - w[0].owned, w[1].first_plane);
+    }
+    let mut positions = vec![[0.0f32; 3]; nv];
+    let mut normals = vec![[0.0f32; 3]; nv];
+    let mut group = vec![0u32; if groups { nv } else { 0 }];
+    let mut triangles = vec![[0u32; 3]; nt];
+    // Disjoint output pieces per slab, filled in parallel.
+    let mut pieces = Vec::with_capacity(slabs.len());
+    {
+        let (mut p, mut n, mut g, mut t) = (
+            positions.as_mut_slice(),
+            normals.as_mut_slice(),
+            group.as_mut_slice(),
+            triangles.as_mut_slice(),
+        );
+        for s in &slabs {
+            let (pa, pr) = std::mem::take(&mut p).split_at_mut(s.owned);
+            let (na, nr) = std::mem::take(&mut n).split_at_mut(s.owned);
+            let (ga, gr) = std::mem::take(&mut g).split_at_mut(if groups { s.owned } else { 0 });
+            let (ta, tr) = std::mem::take(&mut t).split_at_mut(s.triangles.len());
+            pieces.push((pa, na, ga, ta));
+            (p, n, g, t) = (pr, nr, gr, tr);
+        }
+    }
+    pieces
+        .into_par_iter()
+        .zip(slabs.par_iter())
+        .enumerate()
+        .for_each(|(i, ((pa, na, ga, ta), s))| {
+            pa.copy_from_slice(&s.positions[..s.owned]);
+            na.copy_from_slice(&s.normals[..s.owned]);
+            if groups {
+                ga.copy_from_slice(&s.groups[..s.owned]);
+            }
+            let (own, next) = (s.owned as u32, base[i + 1] as u32);
+            let b = base[i] as u32;
+            for (o, tri) in ta.iter_mut().zip(&s.triangles) {
+                *o = tri.map(|x| if x < own { b + x } else { next + (x - own) });
+            }
+        });
+    Mesh {
+        positions,
+        normals: Some(normals),
+        triangles,
+        groups: groups.then_some(group),
+        colors: None,
+    }
+}
