@@ -141,9 +141,14 @@ fn build() -> Tables {
             }
             debug_assert_eq!(e, start, "loop closes");
             // Inside lies left of each face segment seen from outside the cube, so the loop
-            // turns counter-clockwise seen from the inside region: fan it the other way round.
-            for i in 1..lp.len() - 1 {
-                tris.push([lp[0], lp[i + 1], lp[i]]);
+            // turns counter-clockwise seen from the inside region: reverse it.
+            lp.reverse();
+            let before = tris.len();
+            if !triangulate(&lp, &mut tris) {
+                tris.truncate(before);
+                for i in 1..lp.len() - 1 {
+                    tris.push([lp[0], lp[i], lp[i + 1]]);
+                }
             }
         }
         offsets[case + 1] = tris.len() as u16;
@@ -153,6 +158,47 @@ fn build() -> Tables {
         offsets,
         tris,
     }
+}
+
+/// Whether two edges lie on a common face of the cube.
+fn share_face(a: u8, b: u8) -> bool {
+    let (pa, pb) = (edge_midpoint(a), edge_midpoint(b));
+    (0..3).any(|k| pa[k] == pb[k] && pa[k] != 0.5)
+}
+
+/// Triangulates a loop so that no inner diagonal joins two crossings of one face.
+///
+/// Such a diagonal could also be chosen by the cell across that face, and the edge would then
+/// carry four triangles; diagonals between edges without a common face belong to one cell
+/// only. Returns false when no such triangulation exists.
+fn triangulate(lp: &[u8], out: &mut Vec<[u8; 3]>) -> bool {
+    let n = lp.len();
+    if n < 3 {
+        return n == 0;
+    }
+    if n == 3 {
+        out.push([lp[0], lp[1], lp[2]]);
+        return true;
+    }
+    // The triangle on side (0, 1) has some apex k; both pieces must triangulate.
+    for k in 2..n {
+        let ok = (k == 2 || !share_face(lp[1], lp[k])) && (k == n - 1 || !share_face(lp[k], lp[0]));
+        if !ok {
+            continue;
+        }
+        let mark = out.len();
+        out.push([lp[0], lp[1], lp[k]]);
+        let right: Vec<u8> = lp[1..=k].to_vec();
+        let mut left: Vec<u8> = lp[k..].to_vec();
+        left.push(lp[0]);
+        let r_ok = right.len() < 3 || triangulate(&right, out);
+        let l_ok = r_ok && (left.len() < 3 || triangulate(&left, out));
+        if l_ok {
+            return true;
+        }
+        out.truncate(mark);
+    }
+    false
 }
 
 /// Position of an edge's midpoint in cell units (for tests and diagnostics).
@@ -190,7 +236,12 @@ mod tests {
             );
             for (&(a, b), &n) in &seg {
                 assert!(n.abs() <= 1, "case {case}: segment {a}-{b} counted {n}");
-                if n != 0 {
+                if n == 0 {
+                    assert!(
+                        !share_face(a, b),
+                        "case {case}: inner diagonal {a}-{b} on a face"
+                    );
+                } else {
                     // A boundary segment joins two crossings of one face.
                     let (pa, pb) = (edge_midpoint(a), edge_midpoint(b));
                     let same_face = (0..3).any(|k| pa[k] == pb[k] && pa[k] != 0.5);
