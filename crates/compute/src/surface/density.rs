@@ -55,6 +55,23 @@ impl GaussianParams {
     }
 }
 
+/// `floor` without a libm call (the default x86-64 target lacks a rounding instruction).
+#[inline]
+fn floor(x: f32) -> f32 {
+    let t = x as i64 as f32;
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
+/// `ceil` without a libm call.
+#[inline]
+fn ceil(x: f32) -> f32 {
+    -floor(-x)
+}
+
 /// Id stored for voxels no atom reaches.
 pub const NO_ATOM: u32 = u32::MAX;
 
@@ -96,7 +113,7 @@ pub fn gaussian_density(
     let pad = 2.0 * rmax + res;
     let min = lo.map(|v| v - pad);
     let dims: [usize; 3] =
-        std::array::from_fn(|k| (((hi[k] - lo[k] + 2.0 * pad) / res).ceil() as usize).max(1));
+        std::array::from_fn(|k| (ceil((hi[k] - lo[k] + 2.0 * pad) / res) as usize).max(1));
     let [nx, ny, nz] = dims;
     let inv = 1.0 / res;
 
@@ -108,10 +125,10 @@ pub fn gaussian_density(
         .map(|(a, (x, &r))| {
             let reach = 2.0 * r;
             let lo = std::array::from_fn(|k| {
-                (((x[k] - reach - min[k]) * inv).ceil().max(0.0) as usize).min(dims[k])
+                (ceil((x[k] - reach - min[k]) * inv).max(0.0) as usize).min(dims[k])
             });
             let hi = std::array::from_fn(|k| {
-                ((((x[k] + reach - min[k]) * inv).floor() + 1.0).max(0.0) as usize).min(dims[k])
+                ((floor((x[k] + reach - min[k]) * inv) + 1.0).max(0.0) as usize).min(dims[k])
             });
             Footprint {
                 atom: a as u32,
@@ -178,9 +195,8 @@ pub fn gaussian_density(
                         }
                         // The chord of the cutoff sphere along this row.
                         let h = rest.sqrt();
-                        let xb =
-                            (((c[0] - h - min[0]) * inv).ceil().max(0.0) as usize).max(f.lo[0]);
-                        let xe = ((((c[0] + h - min[0]) * inv).floor() + 1.0).max(0.0) as usize)
+                        let xb = (ceil((c[0] - h - min[0]) * inv).max(0.0) as usize).max(f.lo[0]);
+                        let xe = ((floor((c[0] + h - min[0]) * inv) + 1.0).max(0.0) as usize)
                             .min(f.hi[0]);
                         if xb >= xe {
                             continue;
@@ -191,25 +207,18 @@ pub fn gaussian_density(
                         let dr = &mut dslab[row + xb..row + xe];
                         let br = &mut best[row + xb..row + xe];
                         let ir = &mut islab[row + xb..row + xe];
+                        // Branch-free so the row vectorises; overlaps make the test random.
                         for (((d, b), id), &e) in dr.iter_mut().zip(br).zip(ir).zip(ex) {
                             let v = eyz * e;
                             *d += v;
-                            if v > *b {
-                                *b = v;
-                                *id = f.atom;
-                            }
+                            let take = v > *b;
+                            *b = if take { v } else { *b };
+                            *id = if take { f.atom } else { *id };
                         }
                     }
                 }
             }
-            let (mut lo, mut hi, mut sum, mut sq) = (f32::INFINITY, f32::NEG_INFINITY, 0.0, 0.0);
-            for &v in dslab.iter() {
-                lo = lo.min(v);
-                hi = hi.max(v);
-                sum += v as f64;
-                sq += (v as f64) * (v as f64);
-            }
-            (lo, hi, sum, sq)
+            slab_stats(dslab)
         })
         .collect();
 
@@ -236,6 +245,42 @@ pub fn gaussian_density(
         },
     };
     (vol, ids)
+}
+
+/// (min, max, sum, sum of squares) of a slab, in eight lanes so it vectorises; partial sums
+/// are flushed to f64 every few thousand values to keep f32 rounding small.
+fn slab_stats(v: &[f32]) -> (f32, f32, f64, f64) {
+    let (mut lo, mut hi, mut sum, mut sq) = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
+    for block in v.chunks(4096) {
+        let (mut l, mut h, mut s, mut q) = (
+            [f32::INFINITY; 8],
+            [f32::NEG_INFINITY; 8],
+            [0.0f32; 8],
+            [0.0f32; 8],
+        );
+        let mut it = block.chunks_exact(8);
+        for c in &mut it {
+            for k in 0..8 {
+                l[k] = l[k].min(c[k]);
+                h[k] = h[k].max(c[k]);
+                s[k] += c[k];
+                q[k] += c[k] * c[k];
+            }
+        }
+        for &x in it.remainder() {
+            l[0] = l[0].min(x);
+            h[0] = h[0].max(x);
+            s[0] += x;
+            q[0] += x * x;
+        }
+        for k in 0..8 {
+            lo = lo.min(l[k]);
+            hi = hi.max(h[k]);
+            sum += s[k] as f64;
+            sq += q[k] as f64;
+        }
+    }
+    (lo, hi, sum, sq)
 }
 
 #[cfg(test)]
