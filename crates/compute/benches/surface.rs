@@ -12,18 +12,34 @@ use std::time::Instant;
 use ferromol_compute::surface::{marching_cubes, structure_density, GaussianParams};
 use ferromol_data::Volume;
 
-/// Median wall time in ms of `runs` calls.
-fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
-    let mut ms = Vec::with_capacity(runs);
+/// CPU time of all threads of this process in ns (Linux `schedstat`; 0 elsewhere), so
+/// single-thread figures stay meaningful on a loaded machine.
+fn cpu_ns() -> u64 {
+    let Ok(dir) = std::fs::read_dir("/proc/self/task") else {
+        return 0;
+    };
+    dir.filter_map(|e| std::fs::read_to_string(e.ok()?.path().join("schedstat")).ok())
+        .filter_map(|t| t.split_whitespace().next()?.parse::<u64>().ok())
+        .sum()
+}
+
+/// Median wall time and median CPU time in ms of `runs` calls, and the last result.
+fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> ((f64, f64), T) {
+    let (mut wall, mut cpu) = (Vec::with_capacity(runs), Vec::with_capacity(runs));
     let mut last = None;
     for _ in 0..runs {
-        let t = Instant::now();
+        let (t, c) = (Instant::now(), cpu_ns());
         let out = f();
-        ms.push(t.elapsed().as_secs_f64() * 1e3);
+        wall.push(t.elapsed().as_secs_f64() * 1e3);
+        cpu.push(cpu_ns().saturating_sub(c) as f64 * 1e-6);
         last = Some(out);
     }
-    ms.sort_by(|a, b| a.total_cmp(b));
-    (ms[runs / 2], last.expect("at least one run"))
+    wall.sort_by(|a, b| a.total_cmp(b));
+    cpu.sort_by(|a, b| a.total_cmp(b));
+    (
+        (wall[runs / 2], cpu[runs / 2]),
+        last.expect("at least one run"),
+    )
 }
 
 fn gyroid(n: usize, periods: f32) -> Volume {
@@ -45,11 +61,13 @@ fn gyroid(n: usize, periods: f32) -> Volume {
     }
 }
 
-fn ratio(ours: f64, molstar: Option<f64>) -> String {
-    match molstar {
-        Some(m) => format!("{m:>7.0} ms  {:>6.1}x faster", m / ours),
-        None => "      —".to_string(),
-    }
+/// "wall ms (cpu ms)  Mol* ms  ratio" for one row; the ratio uses wall time.
+fn row(name: String, (wall, cpu): (f64, f64), molstar: Option<f64>) {
+    let theirs = match molstar {
+        Some(m) => format!("{m:>6.0} ms  {:>5.1}x", m / wall),
+        None => "     —".to_string(),
+    };
+    println!("{name:<36} {wall:>7.1} ms ({cpu:>6.1} cpu)  {theirs}");
 }
 
 /// The test structure; `FERROMOL_ADK` overrides its path (for running the binary elsewhere).
@@ -75,7 +93,10 @@ fn run(label: &str) {
         "\n[{label}: {} rayon threads]",
         rayon::current_num_threads()
     );
-    println!("{:<34} {:>9}  {:>10}", "case", "ferromol", "Mol*");
+    println!(
+        "{:<36} {:>22}  {:>9}  Mol*/ours",
+        "case", "ferromol wall (cpu)", "Mol*"
+    );
     for (res, molstar_density, molstar_mc) in
         [(0.5f32, Some(200.0), Some(210.0)), (1.0, None, None)]
     {
@@ -86,21 +107,13 @@ fn run(label: &str) {
         let runs = |phase| if wanted(phase) { 9 } else { 1 };
         let (td, (v, ids)) = time(runs("density"), || structure_density(&s, &p));
         let (tm, m) = time(runs("mc"), || marching_cubes(&v, p.iso_level(), Some(&ids)));
-        println!(
-            "{:<34} {td:>6.1} ms  {}",
-            format!(
-                "adk density {res} Å ({}x{}x{})",
-                v.dims[0], v.dims[1], v.dims[2]
-            ),
-            ratio(td, molstar_density)
-        );
-        println!(
-            "{:<34} {tm:>6.1} ms  {}",
-            format!(
-                "adk marching cubes {res} Å ({}k tri)",
-                m.triangles.len() / 1000
-            ),
-            ratio(tm, molstar_mc)
+        let dims = format!("{}x{}x{}", v.dims[0], v.dims[1], v.dims[2]);
+        row(format!("adk density {res} Å ({dims})"), td, molstar_density);
+        let tri = m.triangles.len() / 1000;
+        row(
+            format!("adk marching cubes {res} Å ({tri}k tri)"),
+            tm,
+            molstar_mc,
         );
     }
     if !wanted("gyroid") {
@@ -108,11 +121,9 @@ fn run(label: &str) {
     }
     let g = gyroid(128, 4.0);
     let (tg, m) = time(7, || marching_cubes(&g, 0.0, None));
-    println!(
-        "{:<34} {tg:>6.1} ms  {}  (Mol* 750-900 ms)",
-        format!("gyroid 128³ MC ({}k tri)", m.triangles.len() / 1000),
-        ratio(tg, Some(825.0))
-    );
+    let tri = m.triangles.len() / 1000;
+    // Mol*: 750-900 ms; the middle is used for the ratio.
+    row(format!("gyroid 128³ MC ({tri}k tri)"), tg, Some(825.0));
 }
 
 fn main() {
