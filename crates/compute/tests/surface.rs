@@ -410,3 +410,45 @@ fn colour_smoothing_blends_and_preserves_constants() {
     }
     assert!(blended > 0, "some vertices blend");
 }
+
+#[test]
+fn only_the_first_model_is_surfaced() {
+    let atom = |serial: usize, x: f32| {
+        format!(
+            "ATOM  {serial:>5}  CA  ALA A   1    {x:>8.3}{:>8.3}{:>8.3}  1.00  0.00           C\n",
+            0.0, 0.0
+        )
+    };
+    let text = format!(
+        "MODEL        1\n{}ENDMDL\nMODEL        2\n{}ENDMDL\n",
+        atom(1, 0.0),
+        atom(2, 20.0)
+    );
+    let s = pdbmini::parse(&text);
+    assert_eq!((s.model_count(), s.atom_count()), (2, 2));
+    let m = gaussian_surface(
+        &s,
+        &GaussianParams {
+            resolution: 0.2,
+            ..Default::default()
+        },
+    );
+    assert_closed(&m, "first model");
+    assert!(
+        m.positions.iter().all(|p| p[0].abs() < 2.0),
+        "only the atom at the origin"
+    );
+    assert!(m.groups.as_ref().unwrap().iter().all(|&g| g == 0));
+    // Surfacing the second model alone: ids are shifted to structure atom indices.
+    let mut second = s.clone();
+    second.models.chains.remove(0);
+    let m2 = gaussian_surface(
+        &second,
+        &GaussianParams {
+            resolution: 0.2,
+            ..Default::default()
+        },
+    );
+    assert!(m2.groups.as_ref().unwrap().iter().all(|&g| g == 1));
+    assert!(m2.positions.iter().all(|p| (p[0] - 20.0).abs() < 2.0));
+}

@@ -75,10 +75,50 @@ fn ceil(x: f32) -> f32 {
 /// Id stored for voxels no atom reaches.
 pub const NO_ATOM: u32 = u32::MAX;
 
-/// Gaussian density of a structure's atoms (vdW radii); see [`gaussian_density`].
+/// Atom index range of a structure's first model (all atoms when it lists no models).
+pub fn first_model_atoms(s: &Structure) -> std::ops::Range<usize> {
+    let all = 0..s.atom_count();
+    let Some(chains) = s.models.chains.first() else {
+        return all;
+    };
+    let (c0, c1) = (chains.start as usize, chains.end as usize);
+    if c0 >= c1 || c1 > s.chains.residues.len() {
+        return all;
+    }
+    let (r0, r1) = (
+        s.chains.residues[c0].start as usize,
+        s.chains.residues[c1 - 1].end as usize,
+    );
+    if r0 >= r1 || r1 > s.residues.atoms.len() {
+        return all;
+    }
+    let (a0, a1) = (
+        s.residues.atoms[r0].start as usize,
+        s.residues.atoms[r1 - 1].end as usize,
+    );
+    if a0 < a1 && a1 <= s.atom_count() {
+        a0..a1
+    } else {
+        all
+    }
+}
+
+/// Gaussian density of a structure's first model (vdW radii, as Mol* shows one model); ids
+/// are atom indices into the structure. See [`gaussian_density`].
 pub fn structure_density(s: &Structure, p: &GaussianParams) -> (Volume, Vec<u32>) {
-    let radii: Vec<f32> = s.atoms.element.iter().map(|e| e.vdw_radius()).collect();
-    gaussian_density(&s.atoms.position, &radii, p)
+    let atoms = first_model_atoms(s);
+    let radii: Vec<f32> = s.atoms.element[atoms.clone()]
+        .iter()
+        .map(|e| e.vdw_radius())
+        .collect();
+    let (v, mut ids) = gaussian_density(&s.atoms.position[atoms.clone()], &radii, p);
+    if atoms.start > 0 {
+        let off = atoms.start as u32;
+        ids.par_iter_mut()
+            .filter(|i| **i != NO_ATOM)
+            .for_each(|i| *i += off);
+    }
+    (v, ids)
 }
 
 /// Per-atom grid footprint, precomputed once.
