@@ -197,7 +197,7 @@ pub fn gaussian_density(
             let z1 = (z0 + slab).min(nz);
             // Largest single contribution per voxel, to pick the dominant atom.
             let mut best = vec![0.0f32; dslab.len()];
-            let (mut fx, mut fy, mut fz) = (Vec::new(), Vec::new(), Vec::new());
+            let (mut fx, mut fy, mut fz, mut gx) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
             let first = fp.partition_point(|f| f.lo[2] + max_depth <= z0);
             for f in &fp[first..] {
                 if f.lo[2] >= z1 {
@@ -219,6 +219,11 @@ pub fn gaussian_density(
                     }));
                 };
                 fill(&mut fx, 0);
+                gx.clear();
+                gx.extend((f.lo[0]..f.hi[0]).map(|i| {
+                    let d = min[0] + i as f32 * res - c[0];
+                    d * d
+                }));
                 fill(&mut fy, 1);
                 fill(&mut fz, 2);
                 let zb = f.lo[2].max(z0);
@@ -233,23 +238,21 @@ pub fn gaussian_density(
                         if rest < 0.0 {
                             continue;
                         }
-                        // The chord of the cutoff sphere along this row.
-                        let h = rest.sqrt();
-                        let xb = (ceil((c[0] - h - min[0]) * inv).max(0.0) as usize).max(f.lo[0]);
-                        let xe = ((floor((c[0] + h - min[0]) * inv) + 1.0).max(0.0) as usize)
-                            .min(f.hi[0]);
-                        if xb >= xe {
-                            continue;
-                        }
+                        let (xb, xe) = (f.lo[0], f.hi[0]);
                         let eyz = ez * fy[y - f.lo[1]];
+                        let dyz2 = dz2 + dy * dy;
                         let row = (z - z0) * plane + y * nx;
-                        let ex = &fx[xb - f.lo[0]..xe - f.lo[0]];
+                        let ex = &fx[..xe - xb];
+                        let dx2 = &gx[..xe - xb];
                         let dr = &mut dslab[row + xb..row + xe];
                         let br = &mut best[row + xb..row + xe];
                         let ir = &mut islab[row + xb..row + xe];
                         // Branch-free so the row vectorises; overlaps make the test random.
-                        for (((d, b), id), &e) in dr.iter_mut().zip(br).zip(ir).zip(ex) {
-                            let v = eyz * e;
+                        for ((((d, b), id), &e), &q) in
+                            dr.iter_mut().zip(br).zip(ir).zip(ex).zip(dx2)
+                        {
+                            // Mol*'s spherical cutoff d ≤ 2r, as a mask.
+                            let v = if dyz2 + q <= cut { eyz * e } else { 0.0 };
                             *d += v;
                             let take = v > *b;
                             *b = if take { v } else { *b };
