@@ -72,6 +72,10 @@ fn ceil(x: f32) -> f32 {
     -floor(-x)
 }
 
+/// Largest grid [`gaussian_density`] builds (about 1.6 GB with ids and scratch); a finer
+/// requested resolution is coarsened to fit.
+pub const MAX_VOXELS: usize = 1 << 27;
+
 /// Id stored for voxels no atom reaches.
 pub const NO_ATOM: u32 = u32::MAX;
 
@@ -132,7 +136,8 @@ struct Footprint {
 }
 
 /// Gaussian density of spheres `(positions[i], radii[i] + radius_offset)`, and per voxel the
-/// index of the atom contributing most (or [`NO_ATOM`]).
+/// index of the atom contributing most (or [`NO_ATOM`]). The grid spacing is the requested
+/// resolution unless the grid would exceed [`MAX_VOXELS`] (see `Volume::axes` for the one used).
 ///
 /// Panics when `positions` and `radii` differ in length.
 pub fn gaussian_density(
@@ -140,20 +145,41 @@ pub fn gaussian_density(
     radii: &[f32],
     p: &GaussianParams,
 ) -> (Volume, Vec<u32>) {
+    density_within(positions, radii, p, MAX_VOXELS)
+}
+
+/// [`gaussian_density`] with the grid limited to `max_voxels`.
+fn density_within(
+    positions: &[[f32; 3]],
+    radii: &[f32],
+    p: &GaussianParams,
+    max_voxels: usize,
+) -> (Volume, Vec<u32>) {
     assert_eq!(positions.len(), radii.len(), "one radius per position");
-    let res = p.resolution.max(1e-3);
-    let rad: Vec<f32> = radii
-        .iter()
-        .map(|r| (r + p.radius_offset).max(1e-3))
-        .collect();
     let Some((lo, hi)) = ferromol_data::structure::bounds_of(positions) else {
         return (Volume::default(), Vec::new());
     };
+    let rad: Vec<f32> = radii
+        .iter()
+        .map(|r| (r + p.radius_offset).clamp(1e-3, 1e3))
+        .collect();
     let rmax = rad.iter().copied().fold(0.0f32, f32::max);
+    let extent = |res: f32| std::array::from_fn(|k| hi[k] - lo[k] + 2.0 * (2.0 * rmax + res));
+    // Like Mol*'s `ensureReasonableResolution`: coarsen the grid rather than fail to
+    // allocate it when the atoms are spread far apart.
+    let mut res = p.resolution.max(1e-3);
+    let cells = |e: [f32; 3], res: f32| {
+        e.iter()
+            .map(|v| (*v as f64 / res as f64).ceil().max(1.0))
+            .product::<f64>()
+    };
+    while cells(extent(res), res) > max_voxels as f64 {
+        res *= 1.25;
+    }
     let pad = 2.0 * rmax + res;
     let min = lo.map(|v| v - pad);
-    let dims: [usize; 3] =
-        std::array::from_fn(|k| (ceil((hi[k] - lo[k] + 2.0 * pad) / res) as usize).max(1));
+    let ext: [f32; 3] = extent(res);
+    let dims: [usize; 3] = std::array::from_fn(|k| (ceil(ext[k] / res) as usize).max(1));
     let [nx, ny, nz] = dims;
     let inv = 1.0 / res;
 
@@ -329,6 +355,20 @@ fn slab_stats(v: &[f32]) -> (f32, f32, f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn far_apart_atoms_coarsen_the_grid() {
+        let p = GaussianParams {
+            resolution: 0.1,
+            ..Default::default()
+        };
+        let far = [[-5000.0, 0.0, 0.0], [5000.0, 0.0, 0.0]];
+        let (v, ids) = density_within(&far, &[1.7, 1.7], &p, 1 << 20);
+        assert!(v.len() <= 1 << 20 && v.len() == ids.len());
+        assert!(v.axes[0][0] > 0.1);
+        let (e, _) = gaussian_density(&[], &[], &p);
+        assert!(e.is_empty());
+    }
 
     #[test]
     fn matches_the_direct_formula() {
