@@ -111,15 +111,21 @@ impl Ctx<'_> {
     }
 
     /// Index-space gradient by central differences (one-sided on the grid border).
+    #[inline]
     fn gradient(&self, i: usize, j: usize, k: usize) -> [f32; 3] {
-        let d = |c: usize, n: usize, f: &dyn Fn(usize) -> f32| -> f32 {
-            let (a, b) = (c.saturating_sub(1), (c + 1).min(n - 1));
-            (f(b) - f(a)) / (b - a) as f32
+        let (sx, sy, sz) = (1, self.nx, self.nx * self.ny);
+        let at = i + self.nx * (j + self.ny * k);
+        let d = &self.v.data;
+        let diff = |c: usize, n: usize, step: usize| -> f32 {
+            let lo = if c > 0 { at - step } else { at };
+            let hi = if c + 1 < n { at + step } else { at };
+            let span = (c + 1 < n) as u32 + (c > 0) as u32;
+            (d[hi] - d[lo]) / span.max(1) as f32
         };
         [
-            d(i, self.nx, &|x| self.at(x, j, k)),
-            d(j, self.ny, &|y| self.at(i, y, k)),
-            d(k, self.nz, &|z| self.at(i, j, z)),
+            diff(i, self.nx, sx),
+            diff(j, self.ny, sy),
+            diff(k, self.nz, sz),
         ]
     }
 
