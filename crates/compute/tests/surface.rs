@@ -409,6 +409,8 @@ fn colour_smoothing_blends_and_preserves_constants() {
         }
     }
     assert!(blended > 0, "some vertices blend");
+    // An absurdly fine grid is coarsened rather than allocated.
+    assert_eq!(smooth_colors(&m, &flat, 1e-4, 1).len(), flat.len());
 }
 
 #[test]

@@ -141,7 +141,8 @@ pub fn recompute_normals(mesh: &mut Mesh) {
 /// each vertex then reads the weighted mean back by trilinear interpolation.
 ///
 /// `colors` has one RGBA per vertex (any range); a vertex whose neighbourhood got no weight
-/// keeps its own colour. Returns one colour per vertex.
+/// keeps its own colour. Returns one colour per entry of `colors`. A resolution so fine that
+/// the grid would exceed about four million cells is coarsened.
 pub fn smooth_colors(
     mesh: &Mesh,
     colors: &[[f32; 4]],
@@ -152,13 +153,21 @@ pub fn smooth_colors(
     let Some((lo, hi)) = ferromol_data::structure::bounds_of(&mesh.positions[..n]) else {
         return colors.to_vec();
     };
-    let res = resolution.max(1e-3);
     let stride = stride.max(1);
     const REACH: i64 = 2;
+    // Each worker holds a grid: keep it to a few million cells by coarsening if needed.
+    const MAX_CELLS: f64 = (1 << 22) as f64;
+    let size = |res: f32| -> [usize; 3] {
+        let pad = (REACH + 1) as f32 * res;
+        std::array::from_fn(|k| ((hi[k] - lo[k] + 2.0 * pad) / res).ceil() as usize + 1)
+    };
+    let mut res = resolution.max(1e-3);
+    while size(res).iter().map(|&d| d as f64).product::<f64>() > MAX_CELLS {
+        res *= 1.25;
+    }
     let pad = (REACH + 1) as f32 * res;
     let min = lo.map(|v| v - pad);
-    let dims: [usize; 3] =
-        std::array::from_fn(|k| ((hi[k] - lo[k] + 2.0 * pad) / res).ceil() as usize + 1);
+    let dims = size(res);
     let cells = dims[0] * dims[1] * dims[2];
     let inv = 1.0 / res;
     // Accumulated (r, g, b, a, weight), one grid per worker, summed afterwards.
