@@ -142,7 +142,7 @@ pub fn recompute_normals(mesh: &mut Mesh) {
 ///
 /// `colors` has one RGBA per vertex (any range); a vertex whose neighbourhood got no weight
 /// keeps its own colour. Returns one colour per entry of `colors`. A resolution so fine that
-/// the grid would exceed about four million cells is coarsened.
+/// the grid would exceed about two million cells is coarsened.
 pub fn smooth_colors(
     mesh: &Mesh,
     colors: &[[f32; 4]],
@@ -156,7 +156,7 @@ pub fn smooth_colors(
     let stride = stride.max(1);
     const REACH: i64 = 2;
     // Each worker holds a grid: keep it to a few million cells by coarsening if needed.
-    const MAX_CELLS: f64 = (1 << 22) as f64;
+    const MAX_CELLS: f64 = (1 << 21) as f64;
     let size = |res: f32| -> [usize; 3] {
         let pad = (REACH + 1) as f32 * res;
         std::array::from_fn(|k| ((hi[k] - lo[k] + 2.0 * pad) / res).ceil() as usize + 1)
@@ -171,9 +171,13 @@ pub fn smooth_colors(
     let cells = dims[0] * dims[1] * dims[2];
     let inv = 1.0 / res;
     // Accumulated (r, g, b, a, weight), one grid per worker, summed afterwards.
-    let grid = (0..n)
+    // One grid per worker at most: split the samples into as many runs as there are threads.
+    let samples = n.div_ceil(stride);
+    let per_task = samples.div_ceil(rayon::current_num_threads().max(1)).max(1);
+    let grid = (0..samples)
         .into_par_iter()
-        .step_by(stride)
+        .with_min_len(per_task)
+        .map(|s| s * stride)
         .fold(
             || vec![[0.0f32; 5]; cells],
             |mut g, v| {
