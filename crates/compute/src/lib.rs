@@ -1,5 +1,6 @@
 //! ferromol's geometric computations on structures: neighbour search, bond perception,
-//! secondary structure (DSSP) and solvent-accessible surface area.
+//! secondary structure (DSSP), solvent-accessible surface area, Gaussian surfaces with
+//! marching cubes, and representations (render objects for the engines).
 //!
 //! Everything here works on `ferromol-data` types and is parallelised with rayon where the
 //! input is large enough to pay for it.
@@ -17,3 +18,4 @@ pub use grid::NeighbourGrid;
 pub use sasa::{sasa, sasa_with, SasaOptions, SasaResult};
 pub mod repr;
 pub mod sasa;
+pub mod surface;
