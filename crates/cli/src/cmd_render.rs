@@ -25,7 +25,7 @@ pub struct RenderArgs {
     #[arg(long)]
     height: Option<u32>,
     /// Representation of structures.
-    #[arg(long, value_parser = ["spacefill", "ball-and-stick"], default_value = "spacefill")]
+    #[arg(long, value_parser = ["spacefill", "ball-and-stick", "gaussian-surface"], default_value = "spacefill")]
     repr: String,
     /// Colour theme of structures: auto (Mol*-like), element, chain, uniform.
     #[arg(long, value_parser = ["auto", "element", "chain", "uniform"])]
@@ -103,13 +103,31 @@ fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
         connect(&mut g, "ParticleCall", "::repr::input", "::loader::output")?;
     } else {
         create(&mut g, "StructureLoader", "loader")?;
-        let renderer = if args.repr == "ball-and-stick" {
-            "BallAndStickRenderer"
-        } else {
-            "SpacefillRenderer"
+        let renderer = match args.repr.as_str() {
+            "ball-and-stick" => "BallAndStickRenderer",
+            "gaussian-surface" => "GaussianSurfaceRenderer",
+            _ => "SpacefillRenderer",
         };
         create(&mut g, renderer, "repr")?;
-        connect(&mut g, "StructureCall", "::repr::input", "::loader::output")?;
+        if args.repr == "gaussian-surface" {
+            // Like Mol*'s surface preset: the polymer only, no water or ligands.
+            create(&mut g, "AtomSelection", "polymer")?;
+            connect(
+                &mut g,
+                "StructureCall",
+                "::polymer::input",
+                "::loader::output",
+            )?;
+            connect(
+                &mut g,
+                "StructureCall",
+                "::repr::input",
+                "::polymer::output",
+            )?;
+            set(&mut g, "::polymer::selection", "protein or nucleic")?;
+        } else {
+            connect(&mut g, "StructureCall", "::repr::input", "::loader::output")?;
+        }
         if let Some(theme) = &args.color {
             set(&mut g, "::repr::color::theme", theme)?;
         }

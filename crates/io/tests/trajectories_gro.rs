@@ -131,4 +131,3 @@ fn truncated_and_corrupt_gro_never_panics() {
         let _ = gro::read(b, &m);
     });
 }
-

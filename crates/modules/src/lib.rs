@@ -13,7 +13,9 @@ mod volume_loader;
 
 pub use calls::{ParticleCall, SceneCall, StructureCall, ViewCall, VolumeCall};
 pub use particle_loader::ParticleLoader;
-pub use renderers::{BallAndStickRenderer, ParticleSphereRenderer, SpacefillRenderer};
+pub use renderers::{
+    BallAndStickRenderer, GaussianSurfaceRenderer, ParticleSphereRenderer, SpacefillRenderer,
+};
 pub use selection::AtomSelection;
 pub use structure_loader::{load_structure, BondMode, StructureLoader};
 pub use trajectory_loader::TrajectoryLoader;
@@ -38,6 +40,7 @@ pub fn registry() -> Registry {
     r.register_module::<SpacefillRenderer>();
     r.register_module::<BallAndStickRenderer>();
     r.register_module::<ParticleSphereRenderer>();
+    r.register_module::<GaussianSurfaceRenderer>();
     r.register_module::<View3D>();
     r
 }

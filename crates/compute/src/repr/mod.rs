@@ -5,8 +5,10 @@ mod ball_and_stick;
 pub mod color;
 mod particles;
 mod spacefill;
+mod surface;
 
 pub use ball_and_stick::{ball_and_stick, BallAndStickParams};
 pub use color::ColorTheme;
 pub use particles::particle_spheres;
 pub use spacefill::{spacefill, SpacefillParams};
+pub use surface::{gaussian_surface_object, mesh_object, surface_mesh, SurfaceParams};
