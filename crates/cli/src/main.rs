@@ -5,6 +5,7 @@ mod cmd_info;
 mod cmd_modules;
 mod cmd_render;
 mod cmd_run;
+mod cmd_surface;
 mod failure;
 mod frontend;
 mod project;
@@ -39,6 +40,8 @@ enum Command {
     Info(cmd_info::InfoArgs),
     /// Convert between formats, optionally keeping a selection and a range of frames.
     Convert(cmd_convert::ConvertArgs),
+    /// Compute a molecular surface and write it as a mesh (PLY, OBJ, STL, GLB).
+    Surface(cmd_surface::SurfaceArgs),
 }
 
 fn init_logging(verbose: u8, quiet: bool) {
@@ -92,6 +95,7 @@ fn main() -> ExitCode {
         Command::Modules(args) => cmd_modules::run(args),
         Command::Info(args) => cmd_info::run(args),
         Command::Convert(args) => cmd_convert::run(args),
+        Command::Surface(args) => cmd_surface::run(args),
     });
     match outcome {
         Ok(Ok(())) => ExitCode::SUCCESS,

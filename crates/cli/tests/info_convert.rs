@@ -342,3 +342,46 @@ fn convert_errors_are_user_errors() {
     assert_eq!(code, 1);
     assert!(err.contains("--topology"), "{err}");
 }
+
+#[test]
+fn surface_writes_every_mesh_format() {
+    let dir = scratch("surface");
+    for ext in ["ply", "obj", "stl", "glb"] {
+        let out = dir.join(format!("adk.{ext}"));
+        let (code, stdout, err) = ferromol(&[
+            "surface",
+            "testdata/structures/adk_open.pdb",
+            "-o",
+            out.to_str().unwrap(),
+            "--resolution",
+            "1",
+        ]);
+        assert_eq!(code, 0, "{ext}: {err}");
+        let get = |key: &str| -> f64 {
+            let line = stdout
+                .lines()
+                .find(|l| l.starts_with(key))
+                .unwrap_or_else(|| panic!("{key}: {stdout}"));
+            line.split_whitespace().nth(1).unwrap().parse().unwrap()
+        };
+        assert_eq!(get("atoms"), 3341.0);
+        let (triangles, area, volume) = (get("triangles"), get("area"), get("volume"));
+        assert!(triangles > 20_000.0, "{stdout}");
+        // A 214-residue protein: ~12,000 Å² and ~29,000 Å³ for Mol*'s Gaussian surface at 1 Å.
+        assert!(
+            (10_000.0..15_000.0).contains(&area) && (24_000.0..34_000.0).contains(&volume),
+            "{stdout}"
+        );
+        assert!(std::fs::metadata(&out).unwrap().len() > 100_000);
+    }
+    let (code, _, err) = ferromol(&[
+        "surface",
+        "testdata/structures/adk_open.pdb",
+        "-o",
+        "x.ply",
+        "--kind",
+        "ses",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("SES"), "{err}");
+}

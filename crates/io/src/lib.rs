@@ -13,6 +13,7 @@ pub mod dx;
 pub mod error;
 pub mod gro;
 pub mod lammps;
+pub mod mesh_out;
 pub mod mmpld;
 pub mod mol2;
 pub(crate) mod molcommon;
