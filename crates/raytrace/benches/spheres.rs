@@ -1,0 +1,110 @@
+//! Benchmark: BVH build, memory per sphere and 1920×1080 frame times (shaded, AO 8) for
+//! random sphere clouds. Run `cargo bench -p ferromol-raytrace --bench spheres -- [N...]`
+//! (default 1 000 000 and 10 000 000 spheres).
+
+use ferromol_data::scene::{ColorSource, Primitive, RenderObject, Scene, Style};
+use ferromol_raytrace::{Mode, RenderOptions, Tracer};
+use std::time::Instant;
+
+fn cloud(n: usize) -> Scene {
+    // A cube with about one sphere per 8 Å^3 (protein-like packing) of radii 0.8–1.6.
+    let side = (n as f32 * 8.0).cbrt();
+    let mut s = 0x2545_f491_4f6c_dd1du64;
+    let mut rnd = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 40) as f32 / (1u64 << 24) as f32
+    };
+    let mut centers = Vec::with_capacity(n);
+    let mut radii = Vec::with_capacity(n);
+    for _ in 0..n {
+        centers.push([rnd() * side, rnd() * side, rnd() * side]);
+        radii.push(0.8 + 0.8 * rnd());
+    }
+    let colors = (0..64)
+        .map(|i| {
+            [
+                0.3 + (i % 4) as f32 * 0.2,
+                0.3 + (i / 4 % 4) as f32 * 0.2,
+                0.4,
+                1.0,
+            ]
+        })
+        .collect();
+    let obj = RenderObject::new(Primitive::Spheres {
+        centers,
+        radii,
+        groups: None,
+    })
+    .with_style(Style {
+        color: ColorSource::PerGroup(colors),
+        ..Style::default()
+    });
+    let mut scene = Scene {
+        objects: vec![obj],
+        ..Scene::default()
+    };
+    scene.fit_camera(1920.0 / 1080.0);
+    scene
+}
+
+fn main() {
+    let sizes: Vec<usize> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.replace('_', "").parse().ok())
+        .collect();
+    let sizes = if sizes.is_empty() {
+        vec![1_000_000, 10_000_000]
+    } else {
+        sizes
+    };
+    let (w, h) = (1920u32, 1080u32);
+    println!("threads: {}", rayon::current_num_threads());
+    for n in sizes {
+        let scene = cloud(n);
+        let t0 = Instant::now();
+        let tracer = Tracer::new(&scene);
+        let build = t0.elapsed().as_secs_f64();
+        let bytes = tracer.bytes();
+        let nodes = match &tracer.geometry[0] {
+            ferromol_raytrace::geom::Geometry::Spheres(s) => s.bvh.nodes.len(),
+            _ => 0,
+        };
+        println!(
+            "{n} spheres: BVH build {build:.2} s ({:.1} M spheres/s), {nodes} nodes, {:.1} bytes/sphere (BVH + data)",
+            n as f64 / build / 1e6,
+            bytes as f64 / n as f64
+        );
+        for (name, mode, rays_per_px) in [
+            ("shaded", Mode::Shaded, 1.0),
+            (
+                "AO 8",
+                Mode::AmbientOcclusion {
+                    samples: 8,
+                    distance: 0.0,
+                },
+                9.0,
+            ),
+        ] {
+            let opts = RenderOptions {
+                mode,
+                ..RenderOptions::default()
+            };
+            let t = Instant::now();
+            let img = tracer.render(w, h, &opts, None);
+            let dt = t.elapsed().as_secs_f64();
+            let fg = img
+                .pixels
+                .chunks(4)
+                .filter(|p| p[..3] != [255, 255, 255])
+                .count();
+            println!(
+                "  {w}x{h} {name}: {:.3} s/frame, {:.2} M rays/s (≤ {rays_per_px} rays/px), {:.0}% foreground",
+                dt,
+                w as f64 * h as f64 * rays_per_px / dt / 1e6,
+                100.0 * fg as f64 / (w * h) as f64
+            );
+        }
+    }
+}

@@ -1,0 +1,74 @@
+//! Deterministic random numbers (a hash of pixel, sample and seed) and the direction
+//! samplers the shading needs.
+
+use crate::vec3::{basis, V3};
+use std::f32::consts::PI;
+
+/// SplitMix64 finaliser: a strong 64-bit mix.
+#[inline]
+pub fn mix64(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// A small per-sample generator (SplitMix64 stream).
+#[derive(Clone, Debug)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// The generator of pixel `(x, y)`, sample `sample`, for `seed`: the same inputs give
+    /// the same numbers on any thread and tiling.
+    #[inline]
+    pub fn new(seed: u64, x: u32, y: u32, sample: u32) -> Rng {
+        let p = ((y as u64) << 32) | x as u64;
+        Rng(mix64(
+            mix64(seed ^ 0x9e37_79b9_7f4a_7c15)
+                ^ mix64(p)
+                ^ mix64(sample as u64 ^ 0xd1b5_4a32_d192_ed03),
+        ))
+    }
+
+    /// The next uniform number in `[0, 1)`.
+    #[inline]
+    pub fn next(&mut self) -> f32 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        (mix64(self.0) >> 40) as f32 * (1.0 / (1u64 << 24) as f32)
+    }
+}
+
+/// A cosine-weighted direction about the unit normal `n`.
+#[inline]
+pub fn cosine_hemisphere(n: V3, u1: f32, u2: f32) -> V3 {
+    let r = u1.sqrt();
+    let phi = 2.0 * PI * u2;
+    let (t, b) = basis(n);
+    let z = (1.0 - u1).max(0.0).sqrt();
+    t * (r * phi.cos()) + b * (r * phi.sin()) + n * z
+}
+
+/// A direction uniformly inside the cone of half-angle with cosine `cos_max` about `axis`.
+#[inline]
+pub fn cone(axis: V3, cos_max: f32, u1: f32, u2: f32) -> V3 {
+    let c = 1.0 - u1 * (1.0 - cos_max);
+    let s = (1.0 - c * c).max(0.0).sqrt();
+    let phi = 2.0 * PI * u2;
+    let (t, b) = basis(axis);
+    t * (s * phi.cos()) + b * (s * phi.sin()) + axis * c
+}
+
+/// A direction about `axis` with density ∝ cos^`power` (a Phong lobe).
+#[inline]
+pub fn power_cosine(axis: V3, power: f32, u1: f32, u2: f32) -> V3 {
+    let c = u1.powf(1.0 / (power + 1.0));
+    let s = (1.0 - c * c).max(0.0).sqrt();
+    let phi = 2.0 * PI * u2;
+    let (t, b) = basis(axis);
+    t * (s * phi.cos()) + b * (s * phi.sin()) + axis * c
+}
+
+/// `v` mirrored about the unit normal `n`.
+#[inline]
+pub fn reflect(v: V3, n: V3) -> V3 {
+    v - n * (2.0 * v.dot(n))
+}

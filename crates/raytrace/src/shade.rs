@@ -1,0 +1,345 @@
+//! Per-pixel shading: the raster engine's Blinn-Phong (camera-fixed lights, emissive mix,
+//! linear fog) with optional ambient occlusion and shadows, simple front-to-back
+//! transparency, and a path tracer.
+
+use crate::options::{Mode, RenderOptions, Shadows};
+use crate::sample::{cone, cosine_hemisphere, power_cosine, reflect, Rng};
+use crate::tracer::{CameraRays, Hit, Tracer};
+use crate::vec3::{v3, V3};
+use ferromol_data::scene::math;
+
+/// Layers a ray may pass through transparent surfaces before it stops.
+const MAX_LAYERS: u32 = 32;
+
+/// Everything fixed for one image: camera, world-space lights, fog, options.
+pub struct Frame<'a> {
+    /// The scene.
+    pub tracer: &'a Tracer,
+    /// Primary rays.
+    pub cam: CameraRays,
+    /// Unit vectors towards each light (world space) and colour × intensity.
+    lights: Vec<(V3, V3)>,
+    ambient: f32,
+    fog: Option<(f32, f32, V3)>,
+    background: [f32; 4],
+    opts: RenderOptions,
+    ao_distance: f32,
+    eps: f32,
+}
+
+impl<'a> Frame<'a> {
+    /// Prepares a `width × height` image of `tracer` with `opts`.
+    pub fn new(tracer: &'a Tracer, width: u32, height: u32, opts: &RenderOptions) -> Frame<'a> {
+        let s = &tracer.settings;
+        let view = s.camera.view_matrix();
+        let inv_view = math::invert(&view).unwrap_or(math::IDENTITY);
+        // The raster engine uses the first four lights.
+        let lights = s
+            .lights
+            .directional
+            .iter()
+            .take(4)
+            .map(|l| {
+                let towards = math::normalize(math::scale(l.direction, -1.0));
+                let w = V3::from(math::transform_vector(&inv_view, towards)).normalize();
+                (w, V3::from(l.color) * l.intensity)
+            })
+            .collect();
+        let bg = s.background;
+        let fog = s.fog.map(|f| {
+            let c = f.color.unwrap_or([bg[0], bg[1], bg[2]]);
+            (f.start, f.end, V3::from(c))
+        });
+        let radius = 0.5 * (tracer.bounds.max - tracer.bounds.min).length();
+        let ao_distance = match opts.mode {
+            Mode::AmbientOcclusion { distance, .. } if distance > 0.0 => distance,
+            _ => 0.25 * radius.max(1e-3),
+        };
+        Frame {
+            tracer,
+            cam: tracer.camera_rays(width, height),
+            lights,
+            ambient: s.lights.ambient,
+            fog,
+            background: bg,
+            opts: *opts,
+            ao_distance,
+            eps: tracer.epsilon,
+        }
+    }
+
+    /// The linear RGBA of pixel `(x, y)` for pass `pass` (averaged over its samples).
+    pub fn pixel(&self, x: u32, y: u32, pass: u32) -> [f32; 4] {
+        let (n, jitter) = match self.opts.mode {
+            Mode::PathTrace {
+                samples_per_pass, ..
+            } => (samples_per_pass.max(1), true),
+            _ => {
+                let n = self.opts.samples_per_pixel.max(1);
+                (n, n > 1)
+            }
+        };
+        let mut acc = [0.0f32; 4];
+        for s in 0..n {
+            let mut rng = Rng::new(self.opts.seed, x, y, pass.wrapping_mul(n).wrapping_add(s));
+            let (jx, jy) = if jitter {
+                (rng.next(), rng.next())
+            } else {
+                (0.5, 0.5)
+            };
+            let (o, d, far) = self.cam.ray(x as f32 + jx, y as f32 + jy);
+            let c = match self.opts.mode {
+                Mode::PathTrace { max_bounces, .. } => self.path(o, d, far, max_bounces, &mut rng),
+                _ => self.primary(o, d, far, &mut rng),
+            };
+            for k in 0..4 {
+                acc[k] += c[k];
+            }
+        }
+        acc.map(|v| v / n as f32)
+    }
+
+    /// Window depth of the nearest opaque surface (1 for background), as a depth buffer.
+    pub fn depth(&self, x: u32, y: u32) -> f32 {
+        let (o, d, far) = self.cam.ray(x as f32 + 0.5, y as f32 + 0.5);
+        let mut tmin = 0.0;
+        for _ in 0..MAX_LAYERS {
+            match self.tracer.intersect(o, d, tmin, far, false) {
+                None => return 1.0,
+                Some(h) if self.tracer.styles[h.object as usize].alpha < 1.0 => {
+                    tmin = h.t + self.eps;
+                }
+                Some(h) => return self.cam.depth(h.position),
+            }
+        }
+        1.0
+    }
+
+    fn view_dir(&self, p: V3) -> V3 {
+        if self.cam.ortho {
+            -self.cam.forward
+        } else {
+            (self.cam.eye - p).normalize()
+        }
+    }
+
+    fn fog(&self, c: V3, p: V3) -> V3 {
+        match self.fog {
+            Some((start, end, color)) => {
+                let d = (p - self.cam.eye).dot(self.cam.forward);
+                let f = ((d - start) / (end - start).max(1e-6)).clamp(0.0, 1.0);
+                c.lerp(color, f)
+            }
+            None => c,
+        }
+    }
+
+    /// Fraction of the light seen from `p` (normal `n`) towards the unit direction `l`.
+    fn light_visibility(&self, p: V3, n: V3, l: V3, rng: &mut Rng) -> f32 {
+        let o = p + n * self.eps;
+        match self.opts.shadows {
+            Shadows::Off => 1.0,
+            Shadows::Hard => {
+                if self.tracer.occluded(o, l, 0.0, f32::INFINITY) {
+                    0.0
+                } else {
+                    1.0
+                }
+            }
+            Shadows::Soft { angle_deg, samples } => {
+                let n_s = samples.max(1);
+                let cos_max = (0.5 * angle_deg.to_radians()).cos();
+                let mut seen = 0;
+                for _ in 0..n_s {
+                    let dir = cone(l, cos_max, rng.next(), rng.next());
+                    if !self.tracer.occluded(o, dir, 0.0, f32::INFINITY) {
+                        seen += 1;
+                    }
+                }
+                seen as f32 / n_s as f32
+            }
+        }
+    }
+
+    fn ambient_occlusion(&self, p: V3, n: V3, rng: &mut Rng) -> f32 {
+        let Mode::AmbientOcclusion { samples, .. } = self.opts.mode else {
+            return 1.0;
+        };
+        let ns = samples.max(1);
+        let o = p + n * self.eps;
+        let mut open = 0;
+        for _ in 0..ns {
+            let d = cosine_hemisphere(n, rng.next(), rng.next());
+            if !self.tracer.occluded(o, d, 0.0, self.ao_distance) {
+                open += 1;
+            }
+        }
+        open as f32 / ns as f32
+    }
+
+    /// The surface colour and alpha at a hit, lit like the raster engine's `shade`.
+    fn surface(&self, h: &Hit, rng: &mut Rng) -> (V3, f32) {
+        let style = &self.tracer.styles[h.object as usize];
+        let rgba = style.color(h.instance, h.group);
+        let base = v3(rgba[0], rgba[1], rgba[2]);
+        let mut c = if style.unlit {
+            base
+        } else {
+            let m = &style.material;
+            let v = self.view_dir(h.position);
+            let n = if h.normal.dot(v) < 0.0 {
+                -h.normal
+            } else {
+                h.normal
+            };
+            let ao = self.ambient_occlusion(h.position, n, rng);
+            let mut diffuse = V3::from([self.ambient * m.ambient * ao; 3]);
+            let mut spec = V3::default();
+            for &(l, lc) in &self.lights {
+                let ndl = n.dot(l).max(0.0);
+                if ndl <= 0.0 {
+                    continue;
+                }
+                let vis = self.light_visibility(h.position, n, l, rng);
+                if vis <= 0.0 {
+                    continue;
+                }
+                diffuse = diffuse + lc * (ndl * m.diffuse * vis);
+                let hv = (l + v).normalize();
+                let s = n.dot(hv).max(0.0).powf(m.shininess);
+                spec = spec + lc * (s * m.specular * vis);
+            }
+            base.mul(diffuse) + spec
+        };
+        c = c.lerp(base, style.emissive);
+        (self.fog(c, h.position), rgba[3])
+    }
+
+    /// Shaded / AO primary ray with front-to-back blending through transparent objects.
+    fn primary(&self, o: V3, d: V3, far: f32, rng: &mut Rng) -> [f32; 4] {
+        let mut acc = V3::default();
+        let mut acc_a = 0.0;
+        let mut trans = 1.0f32;
+        let mut tmin = 0.0;
+        for _ in 0..MAX_LAYERS {
+            let Some(h) = self.tracer.intersect(o, d, tmin, far, false) else {
+                break;
+            };
+            let (c, a) = self.surface(&h, rng);
+            let style_alpha = self.tracer.styles[h.object as usize].alpha;
+            if style_alpha >= 1.0 {
+                return finish(acc + c * trans, acc_a + a * trans);
+            }
+            let a = a * style_alpha;
+            acc = acc + c * (trans * a);
+            acc_a += trans * a;
+            trans *= 1.0 - a;
+            if trans < 1.0 / 512.0 {
+                return finish(acc, acc_a);
+            }
+            tmin = h.t + self.eps;
+        }
+        let bg = self.background;
+        finish(acc + v3(bg[0], bg[1], bg[2]) * trans, acc_a + bg[3] * trans)
+    }
+
+    /// One path: directional lights by next-event estimation, emissive surfaces and the
+    /// background (scaled by the ambient intensity) as light sources.
+    fn path(&self, o: V3, d: V3, far: f32, max_bounces: u32, rng: &mut Rng) -> [f32; 4] {
+        let bg = self.background;
+        let env = v3(bg[0], bg[1], bg[2]) * self.ambient;
+        let mut radiance = V3::default();
+        let mut throughput = v3(1.0, 1.0, 1.0);
+        let (mut o, mut d) = (o, d);
+        let mut tmin = 0.0;
+        let mut tmax = far;
+        let mut bounce = 0;
+        let mut first: Option<V3> = None;
+        let mut layers = 0;
+        loop {
+            let Some(h) = self.tracer.intersect(o, d, tmin, tmax, false) else {
+                if first.is_none() {
+                    return [bg[0], bg[1], bg[2], bg[3]];
+                }
+                radiance = radiance + throughput.mul(env);
+                break;
+            };
+            let style = &self.tracer.styles[h.object as usize];
+            // Stochastic transparency: pass through with probability 1 - alpha.
+            if style.alpha < 1.0 && layers < MAX_LAYERS && rng.next() >= style.alpha {
+                layers += 1;
+                tmin = h.t + self.eps;
+                continue;
+            }
+            if first.is_none() {
+                first = Some(h.position);
+            }
+            let rgba = style.color(h.instance, h.group);
+            let base = v3(rgba[0], rgba[1], rgba[2]);
+            if style.unlit {
+                radiance = radiance + throughput.mul(base);
+                break;
+            }
+            radiance = radiance + throughput.mul(base) * style.emissive;
+            let m = &style.material;
+            let n = if h.normal.dot(d) > 0.0 {
+                -h.normal
+            } else {
+                h.normal
+            };
+            let v = -d;
+            let p = h.position + n * self.eps;
+            for &(l, lc) in &self.lights {
+                let ndl = n.dot(l);
+                if ndl <= 0.0 || self.tracer.occluded(p, l, 0.0, f32::INFINITY) {
+                    continue;
+                }
+                let hv = (l + v).normalize();
+                let s = n.dot(hv).max(0.0).powf(m.shininess) * m.specular;
+                let f = base * (m.diffuse * ndl) + v3(s, s, s);
+                radiance = radiance + throughput.mul(f.mul(lc));
+            }
+            if bounce >= max_bounces {
+                break;
+            }
+            bounce += 1;
+            let wd = m.diffuse * base.x.max(base.y).max(base.z);
+            let ws = m.specular.max(0.0);
+            let ps = if wd + ws > 0.0 { ws / (wd + ws) } else { 0.0 };
+            if rng.next() < ps {
+                let r = reflect(d, n);
+                d = power_cosine(r, m.shininess, rng.next(), rng.next());
+                if d.dot(n) <= 0.0 {
+                    break;
+                }
+                throughput = throughput * (m.specular / ps);
+            } else {
+                d = cosine_hemisphere(n, rng.next(), rng.next());
+                throughput = throughput.mul(base * (m.diffuse / (1.0 - ps)));
+            }
+            if bounce >= 3 {
+                let q = throughput
+                    .x
+                    .max(throughput.y)
+                    .max(throughput.z)
+                    .clamp(0.05, 0.95);
+                if rng.next() >= q {
+                    break;
+                }
+                throughput = throughput * (1.0 / q);
+            }
+            o = p;
+            tmin = 0.0;
+            tmax = f32::INFINITY;
+        }
+        let c = match first {
+            Some(p) => self.fog(radiance, p),
+            None => radiance,
+        };
+        [c.x, c.y, c.z, 1.0]
+    }
+}
+
+fn finish(c: V3, a: f32) -> [f32; 4] {
+    [c.x, c.y, c.z, a.min(1.0)]
+}

@@ -1,0 +1,339 @@
+//! The two-level scene: per-object geometry BVHs plus an instance-level BVH over
+//! (object, transform) pairs; camera rays, nearest hits and shadow queries in world space.
+
+use crate::bvh::{self, Bounds, Bvh, Primitives, RayBox};
+use crate::geom::{Geometry, LocalRay};
+use crate::vec3::{v3, V3};
+use ferromol_data::scene::{math, ColorSource, Mat4, Material, Projection, Scene};
+use rayon::prelude::*;
+
+/// What a ray hit, in world space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Distance along the (unit) world ray.
+    pub t: f32,
+    /// World position.
+    pub position: V3,
+    /// Unit world normal (geometric orientation, not yet facing the viewer).
+    pub normal: V3,
+    /// Object index in the scene.
+    pub object: u32,
+    /// Instance index within the object.
+    pub instance: u32,
+    /// Group id of the element hit.
+    pub group: u32,
+}
+
+/// The styling of one object, resolved the way the raster engine resolves it.
+pub struct ObjectStyle {
+    /// 0 uniform, 1 per group, 2 per instance (as the raster engine's colour mode).
+    pub color_mode: u8,
+    /// Colours (per-group and per-instance ones quantised to RGBA8 like its data texture).
+    pub colors: Vec<[f32; 4]>,
+    /// Lighting material (shininess at least 1).
+    pub material: Material,
+    /// Opacity in `[0, 1]`.
+    pub alpha: f32,
+    /// Emissive strength in `[0, 1]`.
+    pub emissive: f32,
+    /// Skip lighting.
+    pub unlit: bool,
+    /// Reported by picking.
+    pub pickable: bool,
+}
+
+impl ObjectStyle {
+    /// The RGBA colour of `group` in `instance`.
+    #[inline]
+    pub fn color(&self, instance: u32, group: u32) -> [f32; 4] {
+        let idx = match self.color_mode {
+            0 => 0,
+            1 => group as usize,
+            _ => instance as usize,
+        };
+        self.colors[idx.min(self.colors.len() - 1)]
+    }
+}
+
+fn quantize(c: [f32; 4]) -> [f32; 4] {
+    c.map(|x| (x.clamp(0.0, 1.0) * 255.0 + 0.5).floor() / 255.0)
+}
+
+/// One placed object: the object index and its transforms.
+#[derive(Clone, Copy, Debug)]
+pub struct Instance {
+    /// Object index.
+    pub object: u32,
+    /// Instance index within the object.
+    pub index: u32,
+    /// Object to world.
+    pub to_world: Mat4,
+    /// World to object.
+    pub to_object: Mat4,
+    /// Inverse transpose of the linear part (normals to world).
+    pub normal_mat: Mat4,
+}
+
+struct InstanceBounds<'a>(&'a [Bounds]);
+
+impl Primitives for InstanceBounds<'_> {
+    fn count(&self) -> usize {
+        self.0.len()
+    }
+    fn bounds(&self, i: usize) -> Bounds {
+        self.0[i]
+    }
+}
+
+/// Camera data for generating primary rays and window depths exactly like the raster engine.
+#[derive(Clone, Copy, Debug)]
+pub struct CameraRays {
+    /// Inverse of `proj · view` for the image aspect.
+    pub inv_view_proj: Mat4,
+    /// `proj · view`.
+    pub view_proj: Mat4,
+    /// Eye position.
+    pub eye: V3,
+    /// Unit view direction.
+    pub forward: V3,
+    /// Orthographic projection.
+    pub ortho: bool,
+    /// Image width and height.
+    pub size: (u32, u32),
+}
+
+impl CameraRays {
+    /// The ray through window position `(fx, fy)` (pixels, top-left origin): origin on the
+    /// near plane, unit direction, and the distance to the far plane.
+    #[inline]
+    pub fn ray(&self, fx: f32, fy: f32) -> (V3, V3, f32) {
+        let nx = fx / self.size.0 as f32 * 2.0 - 1.0;
+        let ny = 1.0 - fy / self.size.1 as f32 * 2.0;
+        let un = |z: f32| {
+            let p = math::transform_vec4(&self.inv_view_proj, [nx, ny, z, 1.0]);
+            v3(p[0] / p[3], p[1] / p[3], p[2] / p[3])
+        };
+        let (a, b) = (un(0.0), un(1.0));
+        let d = b - a;
+        let far = d.length();
+        (a, d * (1.0 / far), far)
+    }
+
+    /// Window depth in `[0, 1]` of a world point (wgpu convention, 0 = near plane).
+    #[inline]
+    pub fn depth(&self, p: V3) -> f32 {
+        let c = math::transform_vec4(&self.view_proj, [p.x, p.y, p.z, 1.0]);
+        c[2] / c[3]
+    }
+}
+
+/// A scene prepared for ray tracing: BVHs built, styles resolved, lights in world space.
+pub struct Tracer {
+    /// Geometry per scene object (`Geometry::Empty` for hidden or untraceable ones).
+    pub geometry: Vec<Geometry>,
+    /// Style per scene object.
+    pub styles: Vec<ObjectStyle>,
+    /// All instances of visible objects.
+    pub instances: Vec<Instance>,
+    /// Hierarchy over `instances` (leaves index `instances` directly).
+    pub top: Bvh,
+    /// The scene without its objects: camera, lights, background, fog.
+    pub settings: Scene,
+    /// World bounds of everything traceable.
+    pub bounds: Bounds,
+    /// Offset for secondary ray origins, relative to the scene size.
+    pub epsilon: f32,
+}
+
+impl Tracer {
+    /// Builds every object's BVH (objects in parallel, each build parallel inside) and the
+    /// instance BVH over them.
+    pub fn new(scene: &Scene) -> Tracer {
+        let geometry: Vec<Geometry> = scene
+            .objects
+            .par_iter()
+            .map(|o| {
+                if o.flags.visible && o.primitive.validate().is_ok() {
+                    Geometry::new(&o.primitive, o.style.size_factor, o.flags.flat_shaded)
+                } else {
+                    Geometry::Empty
+                }
+            })
+            .collect();
+        let styles = scene
+            .objects
+            .iter()
+            .map(|o| {
+                let s = &o.style;
+                let (mode, colors) = match &s.color {
+                    ColorSource::Uniform(c) => (0, vec![*c]),
+                    ColorSource::PerGroup(v) if !v.is_empty() => {
+                        (1, v.iter().map(|&c| quantize(c)).collect())
+                    }
+                    ColorSource::PerInstance(v) if !v.is_empty() => {
+                        (2, v.iter().map(|&c| quantize(c)).collect())
+                    }
+                    _ => (0, vec![[1.0; 4]]),
+                };
+                let mut material = s.material;
+                material.shininess = material.shininess.max(1.0);
+                ObjectStyle {
+                    color_mode: mode,
+                    colors,
+                    material,
+                    alpha: s.alpha.clamp(0.0, 1.0),
+                    emissive: s.emissive.clamp(0.0, 1.0),
+                    unlit: o.flags.unlit,
+                    pickable: o.flags.pickable,
+                }
+            })
+            .collect();
+        let mut instances = Vec::new();
+        let mut inst_bounds = Vec::new();
+        for (oi, o) in scene.objects.iter().enumerate() {
+            let local = geometry[oi].bounds();
+            if local.min.x > local.max.x {
+                continue;
+            }
+            let lb = ferromol_data::scene::Aabb {
+                min: local.min.arr(),
+                max: local.max.arr(),
+            };
+            for (ii, m) in o.instance_transforms().iter().enumerate() {
+                let Some(inv) = math::invert(m) else { continue };
+                let mut normal_mat = math::transpose(&inv);
+                normal_mat[3] = [0.0, 0.0, 0.0, 1.0];
+                for col in normal_mat.iter_mut().take(3) {
+                    col[3] = 0.0;
+                }
+                let wb = lb.transformed(m);
+                inst_bounds.push(Bounds {
+                    min: V3::from(wb.min),
+                    max: V3::from(wb.max),
+                });
+                instances.push(Instance {
+                    object: oi as u32,
+                    index: ii as u32,
+                    to_world: *m,
+                    to_object: inv,
+                    normal_mat,
+                });
+            }
+        }
+        let (top, order) = bvh::build(&InstanceBounds(&inst_bounds));
+        let instances: Vec<Instance> = order.iter().map(|&i| instances[i as usize]).collect();
+        let bounds = top.nodes.first().map_or(Bounds::EMPTY, |n| Bounds {
+            min: V3::from(n.min),
+            max: V3::from(n.max),
+        });
+        let size = if bounds.min.x <= bounds.max.x {
+            (bounds.max - bounds.min).length().max(1e-3)
+        } else {
+            1.0
+        };
+        Tracer {
+            geometry,
+            styles,
+            instances,
+            top,
+            settings: Scene {
+                objects: Vec::new(),
+                ..scene.clone()
+            },
+            bounds,
+            epsilon: size * 2e-5,
+        }
+    }
+
+    /// Bytes held by geometry and hierarchies (the tracer's scene memory).
+    pub fn bytes(&self) -> usize {
+        self.geometry.iter().map(Geometry::bytes).sum::<usize>()
+            + self.top.bytes()
+            + self.instances.len() * std::mem::size_of::<Instance>()
+    }
+
+    /// Primary-ray camera data for a `width × height` image.
+    pub fn camera_rays(&self, width: u32, height: u32) -> CameraRays {
+        let cam = &self.settings.camera;
+        let aspect = width as f32 / height.max(1) as f32;
+        let view_proj = math::mul(&cam.projection_matrix(aspect), &cam.view_matrix());
+        CameraRays {
+            inv_view_proj: math::invert(&view_proj).unwrap_or(math::IDENTITY),
+            view_proj,
+            eye: V3::from(cam.position),
+            forward: V3::from(cam.forward()),
+            ortho: cam.projection == Projection::Orthographic,
+            size: (width, height),
+        }
+    }
+
+    #[inline]
+    fn local_ray(inst: &Instance, o: V3, d: V3) -> (LocalRay, f32) {
+        let lo = V3::from(math::transform_point(&inst.to_object, o.arr()));
+        let ld = V3::from(math::transform_vector(&inst.to_object, d.arr()));
+        let len = ld.length();
+        (
+            LocalRay {
+                o: lo,
+                d: ld * (1.0 / len),
+            },
+            len,
+        )
+    }
+
+    /// Nearest hit of the unit ray `o + t d` with `t` in `(tmin, tmax)`; `pick_only`
+    /// skips objects that are not pickable.
+    pub fn intersect(&self, o: V3, d: V3, tmin: f32, tmax: f32, pick_only: bool) -> Option<Hit> {
+        let rb = RayBox::new(o, d);
+        let mut tmax = tmax;
+        let mut best: Option<(f32, V3, u32, usize)> = None;
+        self.top
+            .traverse(&rb, tmin, &mut tmax, |first, count, tmax| {
+                for k in first as usize..(first + count) as usize {
+                    let inst = &self.instances[k];
+                    if pick_only && !self.styles[inst.object as usize].pickable {
+                        continue;
+                    }
+                    let (lr, len) = Self::local_ray(inst, o, d);
+                    if let Some(h) =
+                        self.geometry[inst.object as usize].intersect(&lr, tmin * len, *tmax * len)
+                    {
+                        *tmax = h.t / len;
+                        best = Some((*tmax, h.normal, h.group, k));
+                    }
+                }
+                false
+            });
+        best.map(|(t, n, group, k)| {
+            let inst = &self.instances[k];
+            let normal = V3::from(math::transform_vector(&inst.normal_mat, n.arr())).normalize();
+            Hit {
+                t,
+                position: o + d * t,
+                normal,
+                object: inst.object,
+                instance: inst.index,
+                group,
+            }
+        })
+    }
+
+    /// Whether anything blocks the unit ray within `(tmin, tmax)`.
+    pub fn occluded(&self, o: V3, d: V3, tmin: f32, tmax: f32) -> bool {
+        let rb = RayBox::new(o, d);
+        let mut tmax = tmax;
+        let mut hit = false;
+        self.top
+            .traverse(&rb, tmin, &mut tmax, |first, count, tmax| {
+                for inst in &self.instances[first as usize..(first + count) as usize] {
+                    let (lr, len) = Self::local_ray(inst, o, d);
+                    if self.geometry[inst.object as usize].occluded(&lr, tmin * len, *tmax * len) {
+                        hit = true;
+                        return true;
+                    }
+                }
+                false
+            });
+        hit
+    }
+}
