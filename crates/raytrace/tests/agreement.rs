@@ -1,0 +1,165 @@
+//! The CPU tracer against the wgpu raster engine on a real protein (1HVR): foreground
+//! masks (IoU), colours on the common foreground, and picking (groups and window depth)
+//! on a pixel grid. Runs on lavapipe in CI; there a missing adapter fails the test.
+
+use ferromol_compute::repr::{ball_and_stick, spacefill, BallAndStickParams, SpacefillParams};
+use ferromol_data::scene::{Fog, Scene};
+use ferromol_raytrace::{RenderOptions, Tracer};
+use ferromol_render::{RenderContext, Renderer};
+use std::path::Path;
+
+const W: u32 = 400;
+const H: u32 = 300;
+/// Smallest accepted foreground intersection-over-union.
+const MIN_IOU: f64 = 0.98;
+/// Largest accepted mean absolute channel difference (0–255) on the common foreground.
+const MAX_MEAN_DIFF: f64 = 2.0;
+/// Largest accepted fraction of common-foreground pixels differing by more than 16.
+const MAX_OUTLIERS: f64 = 0.02;
+/// Smallest accepted fraction of grid pixels picking the same object and group.
+const MIN_PICK_AGREEMENT: f64 = 0.98;
+/// Largest accepted window-depth difference where both pick the same group.
+const MAX_DEPTH_DIFF: f32 = 1e-3;
+
+fn context() -> Option<RenderContext> {
+    match RenderContext::new_headless_with(wgpu_backends()) {
+        Ok(c) => Some(c),
+        Err(e) => {
+            if std::env::var_os("CI").is_some() {
+                panic!("CI is set but no GPU adapter is available: {e}");
+            }
+            eprintln!("\n!!!!!!!! SKIPPING GPU AGREEMENT TEST: {e} !!!!!!!!\n");
+            None
+        }
+    }
+}
+
+fn wgpu_backends() -> wgpu::Backends {
+    wgpu::Backends::VULKAN
+}
+
+fn structure() -> ferromol_data::Structure {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../testdata/structures/1hvr.pdb"
+    );
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("missing {path}: {e}"));
+    ferromol_io::pdb::read(&bytes, Path::new(path)).expect("1hvr.pdb parses")
+}
+
+fn scenes() -> Vec<(&'static str, Scene)> {
+    let mut s = structure();
+    let mut spacefill_scene = Scene {
+        objects: vec![spacefill(&s, &SpacefillParams::default())],
+        ..Scene::default()
+    };
+    spacefill_scene.fit_camera(W as f32 / H as f32);
+    s.bonds = ferromol_compute::compute_bonds(&s);
+    assert!(s.bonds.len() > 1000, "bonds: {}", s.bonds.len());
+    let mut bas = Scene {
+        objects: ball_and_stick(&s, &BallAndStickParams::default()),
+        background: [0.1, 0.1, 0.15, 1.0],
+        ..Scene::default()
+    };
+    bas.fit_camera(W as f32 / H as f32);
+    bas.fog = Some(Fog::for_scene(&bas.camera, &bas.bounds()));
+    vec![("spacefill", spacefill_scene), ("ball-and-stick", bas)]
+}
+
+fn is_fg(p: &[u8], bg: [u8; 3]) -> bool {
+    p[..3] != bg
+}
+
+#[test]
+fn raster_and_ray_traced_images_agree() {
+    let Some(ctx) = context() else { return };
+    let mut gpu = Renderer::new(&ctx).expect("renderer");
+    for (name, scene) in scenes() {
+        let raster = gpu.render_scene(&scene, W, H).expect("raster render");
+        let tracer = Tracer::new(&scene);
+        let traced = tracer.render(W, H, &RenderOptions::default(), None);
+        let bg = ferromol_raytrace::render::to_u8;
+        let bgc = [
+            bg(scene.background[0]),
+            bg(scene.background[1]),
+            bg(scene.background[2]),
+        ];
+        let (mut inter, mut union, mut diff_sum, mut outliers) = (0usize, 0usize, 0f64, 0usize);
+        for (a, b) in raster.pixels.chunks(4).zip(traced.pixels.chunks(4)) {
+            let (fa, fb) = (is_fg(a, bgc), is_fg(b, bgc));
+            union += (fa || fb) as usize;
+            if fa && fb {
+                inter += 1;
+                let d: i32 = (0..3)
+                    .map(|k| (a[k] as i32 - b[k] as i32).abs())
+                    .max()
+                    .unwrap();
+                diff_sum += (0..3)
+                    .map(|k| (a[k] as f64 - b[k] as f64).abs())
+                    .sum::<f64>()
+                    / 3.0;
+                outliers += (d > 16) as usize;
+            }
+        }
+        let iou = inter as f64 / union.max(1) as f64;
+        let mean = diff_sum / inter.max(1) as f64;
+        let out_frac = outliers as f64 / inter.max(1) as f64;
+        // Picking on a grid: same object and group, same window depth.
+        let (mut both, mut same, mut depth_max, mut only_one) = (0usize, 0usize, 0f32, 0usize);
+        for y in (3..H).step_by(6) {
+            for x in (5..W).step_by(6) {
+                let a = gpu.pick_at(x, y, W, H).expect("pick");
+                let b = tracer.pick(x, y, W, H);
+                match (a, b) {
+                    (Some(a), Some(b)) => {
+                        both += 1;
+                        if (a.object, a.group) == (b.object, b.group) {
+                            same += 1;
+                            depth_max = depth_max.max((a.depth - b.depth).abs());
+                        }
+                    }
+                    (None, None) => {}
+                    _ => only_one += 1,
+                }
+            }
+        }
+        let agreement = same as f64 / both.max(1) as f64;
+        eprintln!(
+            "{name}: IoU {iou:.4} ({inter}/{union}), mean |Δ| {mean:.3}/255, >16: {:.3}%, \
+             picks {same}/{both} = {:.2}% same, {only_one} hit by one engine only, max Δdepth {depth_max:.2e}",
+            out_frac * 100.0,
+            agreement * 100.0
+        );
+        if iou < MIN_IOU || mean > MAX_MEAN_DIFF || out_frac > MAX_OUTLIERS {
+            let dir = Path::new(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../target/raytrace-agreement"
+            ));
+            std::fs::create_dir_all(dir).unwrap();
+            ferromol_render::write_png(&dir.join(format!("{name}.raster.png")), &raster, None)
+                .unwrap();
+            let img = ferromol_render::RgbaImage {
+                width: traced.width,
+                height: traced.height,
+                pixels: traced.pixels.clone(),
+            };
+            ferromol_render::write_png(&dir.join(format!("{name}.traced.png")), &img, None)
+                .unwrap();
+        }
+        assert!(iou >= MIN_IOU, "{name}: IoU {iou}");
+        assert!(
+            mean <= MAX_MEAN_DIFF,
+            "{name}: mean colour difference {mean}"
+        );
+        assert!(out_frac <= MAX_OUTLIERS, "{name}: outliers {out_frac}");
+        assert!(both > 200, "{name}: only {both} grid pixels hit");
+        assert!(
+            agreement >= MIN_PICK_AGREEMENT,
+            "{name}: pick agreement {agreement}"
+        );
+        assert!(
+            depth_max <= MAX_DEPTH_DIFF,
+            "{name}: depth difference {depth_max}"
+        );
+    }
+}
