@@ -1,12 +1,14 @@
 //! A bounding volume hierarchy built with binned SAH (in parallel with rayon at the top
 //! levels), stored as compact 32-byte nodes in depth-first order.
 
-use crate::vec3::{v3, V3};
+use crate::vec3::{fmax, fmin, v3, V3};
 
 /// Number of SAH bins per axis.
 pub const BINS: usize = 16;
 /// Largest leaf; larger ranges always split.
 pub const MAX_LEAF: usize = 8;
+/// Ranges at least this large bin along their widest axis only.
+const WIDEST_AXIS_ONLY: usize = 4096;
 /// Ranges this small never split.
 const MIN_SPLIT: usize = 2;
 /// SAH cost of visiting a node relative to intersecting one primitive.
@@ -108,6 +110,29 @@ pub struct Bvh {
     pub nodes: Vec<Node>,
 }
 
+/// A primitive's bounds and index, moved around while building.
+#[derive(Clone, Copy)]
+struct PrimRef {
+    min: [f32; 3],
+    index: u32,
+    max: [f32; 3],
+}
+
+impl PrimRef {
+    #[inline(always)]
+    fn bounds(&self) -> Bounds {
+        Bounds {
+            min: V3::from(self.min),
+            max: V3::from(self.max),
+        }
+    }
+    /// Twice the centroid along axis `k` (the halving cancels in comparisons).
+    #[inline(always)]
+    fn center2(&self, k: usize) -> f32 {
+        self.min[k] + self.max[k]
+    }
+}
+
 #[derive(Clone, Copy)]
 struct Bin {
     b: Bounds,
@@ -146,15 +171,15 @@ struct Split {
 }
 
 #[inline(always)]
-fn bin_of(c: f32, lo: f32, scale: f32) -> usize {
-    (((c - lo) * scale) as usize).min(BINS - 1)
+fn bin_of(c: f32, lo: f32, scale: f32, nb: usize) -> usize {
+    (((c - lo) * scale) as usize).min(nb - 1)
 }
 
-fn range_bounds<P: Primitives>(p: &P, idx: &[u32]) -> (Bounds, Bounds) {
-    let fold = |idx: &[u32]| {
+fn range_bounds(idx: &[PrimRef]) -> (Bounds, Bounds) {
+    let fold = |idx: &[PrimRef]| {
         let (mut b, mut c) = (Bounds::EMPTY, Bounds::EMPTY);
-        for &i in idx {
-            let pb = p.bounds(i as usize);
+        for r in idx {
+            let pb = r.bounds();
             b.union(&pb);
             c.add(pb.center());
         }
@@ -175,22 +200,42 @@ fn range_bounds<P: Primitives>(p: &P, idx: &[u32]) -> (Bounds, Bounds) {
     }
 }
 
-fn bin_prims<P: Primitives>(p: &P, idx: &[u32], cb: &Bounds) -> Binned {
+/// The axes worth binning: all three for small ranges, only the widest centroid axis for
+/// large ones (where the passes are memory-bound and the widest axis nearly always wins).
+fn bin_axes(n: usize, cb: &Bounds) -> [bool; 3] {
+    let ext = cb.max - cb.min;
+    if n < WIDEST_AXIS_ONLY {
+        return std::array::from_fn(|k| ext.at(k) > 0.0);
+    }
+    let k = if ext.x >= ext.y && ext.x >= ext.z {
+        0
+    } else if ext.y >= ext.z {
+        1
+    } else {
+        2
+    };
+    std::array::from_fn(|i| i == k && ext.at(k) > 0.0)
+}
+
+fn bin_prims(idx: &[PrimRef], cb: &Bounds, axes: [bool; 3], nb: usize) -> Binned {
     let ext = cb.max - cb.min;
     let scale: [f32; 3] = std::array::from_fn(|k| {
         if ext.at(k) > 0.0 {
-            BINS as f32 / ext.at(k)
+            nb as f32 / ext.at(k)
         } else {
             0.0
         }
     });
-    let fold = |idx: &[u32]| {
+    let fold = |idx: &[PrimRef]| {
         let mut out = Binned::new();
-        for &i in idx {
-            let pb = p.bounds(i as usize);
+        for r in idx {
+            let pb = r.bounds();
             let c = pb.center();
             for (k, bins) in out.bins.iter_mut().enumerate() {
-                let bin = &mut bins[bin_of(c.at(k), cb.min.at(k), scale[k])];
+                if !axes[k] {
+                    continue;
+                }
+                let bin = &mut bins[bin_of(c.at(k), cb.min.at(k), scale[k], nb)];
                 bin.b.union(&pb);
                 bin.n += 1;
             }
@@ -207,10 +252,10 @@ fn bin_prims<P: Primitives>(p: &P, idx: &[u32], cb: &Bounds) -> Binned {
     }
 }
 
-fn best_split(binned: &Binned, cb: &Bounds) -> Option<Split> {
+fn best_split(binned: &Binned, cb: &Bounds, axes: [bool; 3], nb: usize) -> Option<Split> {
     let mut best: Option<Split> = None;
     for k in 0..3 {
-        if cb.max.at(k) <= cb.min.at(k) {
+        if !axes[k] || cb.max.at(k) <= cb.min.at(k) {
             continue;
         }
         let bins = &binned.bins[k];
@@ -219,7 +264,7 @@ fn best_split(binned: &Binned, cb: &Bounds) -> Option<Split> {
         let mut right_n = [0u32; BINS];
         let mut acc = Bounds::EMPTY;
         let mut n = 0;
-        for i in (1..BINS).rev() {
+        for i in (1..nb).rev() {
             acc.union(&bins[i].b);
             n += bins[i].n;
             right_area[i] = acc.half_area();
@@ -227,7 +272,7 @@ fn best_split(binned: &Binned, cb: &Bounds) -> Option<Split> {
         }
         let mut acc = Bounds::EMPTY;
         let mut n = 0;
-        for i in 0..BINS - 1 {
+        for i in 0..nb - 1 {
             acc.union(&bins[i].b);
             n += bins[i].n;
             if n == 0 || right_n[i + 1] == 0 {
@@ -247,17 +292,32 @@ fn best_split(binned: &Binned, cb: &Bounds) -> Option<Split> {
 }
 
 /// In-place partition: elements with `pred` true first; returns their count.
-fn partition(idx: &mut [u32], mut pred: impl FnMut(u32) -> bool) -> usize {
+/// Primitive bounds and centroid bounds of a range.
+type RangeBounds = (Bounds, Bounds);
+
+/// In-place partition by `pred` (true first), growing each side's bounds on the way so the
+/// children need no extra pass. Returns the left count and both sides' bounds.
+fn partition(
+    idx: &mut [PrimRef],
+    pred: impl Fn(&PrimRef) -> bool,
+) -> (usize, RangeBounds, RangeBounds) {
     let (mut i, mut j) = (0usize, idx.len());
+    let mut l = (Bounds::EMPTY, Bounds::EMPTY);
+    let mut r = (Bounds::EMPTY, Bounds::EMPTY);
     while i < j {
-        if pred(idx[i]) {
+        let b = idx[i].bounds();
+        if pred(&idx[i]) {
+            l.0.union(&b);
+            l.1.add(b.center());
             i += 1;
         } else {
+            r.0.union(&b);
+            r.1.add(b.center());
             j -= 1;
             idx.swap(i, j);
         }
     }
-    i
+    (i, l, r)
 }
 
 fn leaf(b: &Bounds, start: usize, n: usize) -> Node {
@@ -269,99 +329,95 @@ fn leaf(b: &Bounds, start: usize, n: usize) -> Node {
     }
 }
 
-/// Decides how to split `idx`: `None` makes a leaf, `Some(k)` puts the first `k` left.
-fn split_range<P: Primitives>(p: &P, idx: &mut [u32], depth: usize) -> (Bounds, Option<usize>) {
-    let n = idx.len();
-    let (b, cb) = range_bounds(p, idx);
-    if n <= 1 {
-        return (b, None);
-    }
-    let median = |idx: &mut [u32]| {
-        // Median along the widest centroid axis (also the fallback for degenerate bins).
-        let ext = cb.max - cb.min;
-        let k = if ext.x >= ext.y && ext.x >= ext.z {
-            0
-        } else if ext.y >= ext.z {
-            1
-        } else {
-            2
-        };
-        let mid = n / 2;
-        idx.select_nth_unstable_by(mid, |&a, &c| {
-            p.bounds(a as usize)
-                .center()
-                .at(k)
-                .total_cmp(&p.bounds(c as usize).center().at(k))
-        });
-        mid
+/// A split: left count and the bounds of both sides.
+type Cut = (usize, RangeBounds, RangeBounds);
+
+/// Median along the widest centroid axis (deep nodes and degenerate bins).
+fn median(idx: &mut [PrimRef], cb: &Bounds) -> Cut {
+    let ext = cb.max - cb.min;
+    let k = if ext.x >= ext.y && ext.x >= ext.z {
+        0
+    } else if ext.y >= ext.z {
+        1
+    } else {
+        2
     };
-    if depth >= MEDIAN_DEPTH {
-        if n <= MAX_LEAF {
-            return (b, None);
-        }
-        return (b, Some(median(idx)));
+    let mid = idx.len() / 2;
+    idx.select_nth_unstable_by(mid, |a, c| a.center2(k).total_cmp(&c.center2(k)));
+    let (l, r) = idx.split_at(mid);
+    (mid, range_bounds(l), range_bounds(r))
+}
+
+/// Decides how to split `idx` with bounds `rb`: `None` makes a leaf.
+fn split_range(idx: &mut [PrimRef], rb: &RangeBounds, depth: usize) -> Option<Cut> {
+    let n = idx.len();
+    let (b, cb) = rb;
+    if n <= MIN_SPLIT {
+        return None;
     }
-    let binned = bin_prims(p, idx, &cb);
-    let Some(s) = best_split(&binned, &cb) else {
-        if n <= MAX_LEAF {
-            return (b, None);
-        }
-        return (b, Some(median(idx)));
+    if depth >= MEDIAN_DEPTH {
+        return (n > MAX_LEAF).then(|| median(idx, cb));
+    }
+    let axes = bin_axes(n, cb);
+    // Fewer bins than primitives buy nothing; small nodes are most nodes.
+    let nb = n.clamp(4, BINS);
+    let binned = bin_prims(idx, cb, axes, nb);
+    let Some(s) = best_split(&binned, cb, axes, nb) else {
+        return (n > MAX_LEAF).then(|| median(idx, cb));
     };
     // SAH with traversal cost 2 and intersection cost 1 per primitive: leaves of a few
     // primitives keep nodes under one per primitive (memory) at little speed cost.
     let area = b.half_area();
-    if n <= MIN_SPLIT || (n <= MAX_LEAF && s.cost + TRAVERSAL_COST * area >= n as f32 * area) {
-        return (b, None);
+    if n <= MAX_LEAF && s.cost + TRAVERSAL_COST * area >= n as f32 * area {
+        return None;
     }
     let ext = cb.max.at(s.axis) - cb.min.at(s.axis);
-    let scale = BINS as f32 / ext;
+    let scale = nb as f32 / ext;
     let lo = cb.min.at(s.axis);
-    let k = partition(idx, |i| {
-        bin_of(p.bounds(i as usize).center().at(s.axis), lo, scale) < s.bin
+    let cut = partition(idx, |r| {
+        bin_of(r.center2(s.axis) * 0.5, lo, scale, nb) < s.bin
     });
-    if k == 0 || k == n {
-        return (b, Some(median(idx)));
+    if cut.0 == 0 || cut.0 == n {
+        return Some(median(idx, cb));
     }
-    (b, Some(k))
+    Some(cut)
 }
 
-fn build_seq<P: Primitives>(
-    p: &P,
-    idx: &mut [u32],
+fn build_seq(
+    idx: &mut [PrimRef],
+    rb: &RangeBounds,
     start: usize,
     depth: usize,
     nodes: &mut Vec<Node>,
 ) {
-    let (b, split) = split_range(p, idx, depth);
-    match split {
-        None => nodes.push(leaf(&b, start, idx.len())),
-        Some(k) => {
+    match split_range(idx, rb, depth) {
+        None => nodes.push(leaf(&rb.0, start, idx.len())),
+        Some((k, lb, rbb)) => {
             let me = nodes.len();
-            nodes.push(leaf(&b, 0, 0));
+            nodes.push(leaf(&rb.0, 0, 0));
             let (l, r) = idx.split_at_mut(k);
-            build_seq(p, l, start, depth + 1, nodes);
+            build_seq(l, &lb, start, depth + 1, nodes);
             nodes[me].index = nodes.len() as u32;
             nodes[me].count = 0;
-            build_seq(p, r, start + k, depth + 1, nodes);
+            build_seq(r, &rbb, start + k, depth + 1, nodes);
         }
     }
 }
 
-fn build_par<P: Primitives>(p: &P, idx: &mut [u32], start: usize, depth: usize) -> Vec<Node> {
+fn build_par(idx: &mut [PrimRef], rb: &RangeBounds, start: usize, depth: usize) -> Vec<Node> {
     if idx.len() < PAR_THRESHOLD {
         let mut nodes = Vec::with_capacity(idx.len() / 2 + 1);
-        build_seq(p, idx, start, depth, &mut nodes);
+        build_seq(idx, rb, start, depth, &mut nodes);
         return nodes;
     }
-    let (b, split) = split_range(p, idx, depth);
-    let Some(k) = split else {
+    let b = rb.0;
+    let Some((k, lb, rbb)) = split_range(idx, rb, depth) else {
         return vec![leaf(&b, start, idx.len())];
     };
     let (l, r) = idx.split_at_mut(k);
     let (ln, rn) = rayon::join(
-        || build_par(p, l, start, depth + 1),
-        || build_par(p, r, start + k, depth + 1),
+        || build_par(l, &lb, start, depth + 1),
+        || build_par(r, &rbb, start + k, depth + 1),
     );
     let mut nodes = Vec::with_capacity(1 + ln.len() + rn.len());
     let mut root = leaf(&b, 0, 0);
@@ -382,13 +438,28 @@ fn build_par<P: Primitives>(p: &P, idx: &mut [u32], start: usize, depth: usize) 
 
 /// Builds a BVH over `p`; returns it with the primitive order (leaf ranges index into it).
 pub fn build<P: Primitives>(p: &P) -> (Bvh, Vec<u32>) {
+    use rayon::prelude::*;
     let n = p.count();
-    let mut idx: Vec<u32> = (0..n as u32).collect();
     if n == 0 {
-        return (Bvh { nodes: Vec::new() }, idx);
+        return (Bvh { nodes: Vec::new() }, Vec::new());
     }
-    let nodes = build_par(p, &mut idx, 0, 0);
-    (Bvh { nodes }, idx)
+    // Partitioning compact copies of the bounds (not indices into the primitives) keeps
+    // every pass over a range sequential in memory.
+    let mut refs: Vec<PrimRef> = (0..n as u32)
+        .into_par_iter()
+        .map(|i| {
+            let b = p.bounds(i as usize);
+            PrimRef {
+                min: b.min.arr(),
+                index: i,
+                max: b.max.arr(),
+            }
+        })
+        .collect();
+    let rb = range_bounds(&refs);
+    let nodes = build_par(&mut refs, &rb, 0, 0);
+    let order = refs.par_iter().map(|r| r.index).collect();
+    (Bvh { nodes }, order)
 }
 
 /// A ray prepared for box tests.
@@ -426,8 +497,14 @@ impl RayBox {
         let ty1 = (n.max[1] - self.o.y) * self.inv.y;
         let tz0 = (n.min[2] - self.o.z) * self.inv.z;
         let tz1 = (n.max[2] - self.o.z) * self.inv.z;
-        let near = tx0.min(tx1).max(ty0.min(ty1)).max(tz0.min(tz1)).max(tmin);
-        let far = tx0.max(tx1).min(ty0.max(ty1)).min(tz0.max(tz1)).min(tmax);
+        let near = fmax(
+            fmax(fmin(tx0, tx1), fmin(ty0, ty1)),
+            fmax(fmin(tz0, tz1), tmin),
+        );
+        let far = fmin(
+            fmin(fmax(tx0, tx1), fmax(ty0, ty1)),
+            fmin(fmax(tz0, tz1), tmax),
+        );
         (near <= far).then_some(near)
     }
 }

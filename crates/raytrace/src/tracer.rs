@@ -238,7 +238,10 @@ impl Tracer {
             top,
             settings: Scene {
                 objects: Vec::new(),
-                ..scene.clone()
+                camera: scene.camera.clone(),
+                lights: scene.lights.clone(),
+                background: scene.background,
+                fog: scene.fog,
             },
             bounds,
             epsilon: size * 2e-5,

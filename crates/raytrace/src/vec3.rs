@@ -73,20 +73,40 @@ impl V3 {
     pub fn mul(self, o: V3) -> V3 {
         v3(self.x * o.x, self.y * o.y, self.z * o.z)
     }
-    /// Component-wise minimum.
+    /// Component-wise minimum (NaN-oblivious: compiles to `minps`).
     #[inline(always)]
     pub fn min(self, o: V3) -> V3 {
-        v3(self.x.min(o.x), self.y.min(o.y), self.z.min(o.z))
+        v3(fmin(self.x, o.x), fmin(self.y, o.y), fmin(self.z, o.z))
     }
-    /// Component-wise maximum.
+    /// Component-wise maximum (NaN-oblivious: compiles to `maxps`).
     #[inline(always)]
     pub fn max(self, o: V3) -> V3 {
-        v3(self.x.max(o.x), self.y.max(o.y), self.z.max(o.z))
+        v3(fmax(self.x, o.x), fmax(self.y, o.y), fmax(self.z, o.z))
     }
     /// `a + (b - a) * t`.
     #[inline(always)]
     pub fn lerp(self, b: V3, t: f32) -> V3 {
         self + (b - self) * t
+    }
+}
+
+/// `min` without NaN handling (a single instruction); the tracer never feeds it NaN.
+#[inline(always)]
+pub fn fmin(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `max` without NaN handling (a single instruction).
+#[inline(always)]
+pub fn fmax(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
     }
 }
 

@@ -1,6 +1,8 @@
 //! Benchmark: BVH build, memory per sphere and 1920×1080 frame times (shaded, AO 8) for
-//! random sphere clouds. Run `cargo bench -p ferromol-raytrace --bench spheres -- [N...]`
-//! (default 1 000 000 and 10 000 000 spheres).
+//! random sphere clouds. Run
+//! `cargo run --release -p ferromol-raytrace --bin raytrace-bench -- [N...]`
+//! (default 1 000 000 and 10 000 000 spheres). A binary rather than a bench target so the
+//! GPU dev-dependencies of the agreement test stay out of release builds.
 
 use ferromol_data::scene::{ColorSource, Primitive, RenderObject, Scene, Style};
 use ferromol_raytrace::{Mode, RenderOptions, Tracer};
