@@ -21,3 +21,5 @@ pub mod shade;
 pub use options::{Mode, RenderOptions, Shadows};
 pub use png_out::{render_to_png, PROJECT_KEYWORD};
 pub use render::{Accumulator, Image, PickHit, Progress};
+#[cfg(feature = "progress")]
+pub mod progress;
