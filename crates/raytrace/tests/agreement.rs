@@ -3,7 +3,9 @@
 //! on a pixel grid. Runs on lavapipe in CI; there a missing adapter fails the test.
 
 use ferromol_compute::repr::{ball_and_stick, spacefill, BallAndStickParams, SpacefillParams};
-use ferromol_data::scene::{Fog, Scene};
+use ferromol_data::scene::{
+    math, Camera, ColorSource, CylinderCaps, Fog, Primitive, Projection, RenderObject, Scene, Style,
+};
 use ferromol_raytrace::{RenderOptions, Tracer};
 use ferromol_render::{RenderContext, Renderer};
 use std::path::Path;
@@ -63,7 +65,90 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     };
     bas.fit_camera(W as f32 / H as f32);
     bas.fog = Some(Fog::for_scene(&bas.camera, &bas.bounds()));
-    vec![("spacefill", spacefill_scene), ("ball-and-stick", bas)]
+    let mut ortho = spacefill_scene.clone();
+    ortho.camera.projection = Projection::Orthographic;
+    ortho.camera.orbit(0.7, 0.4);
+    ortho.fit_camera(W as f32 / H as f32);
+    vec![
+        ("spacefill", spacefill_scene),
+        ("ball-and-stick", bas),
+        ("spacefill-ortho", ortho),
+        ("instanced-mesh-and-capsules", instanced()),
+    ]
+}
+
+/// A smooth UV-sphere mesh and round-capped cylinders, each placed three times by rotated,
+/// scaled instance transforms, with per-instance and per-group colours.
+fn instanced() -> Scene {
+    let (rings, segs) = (16u32, 24u32);
+    let mut positions = Vec::new();
+    for i in 0..=rings {
+        let th = std::f32::consts::PI * i as f32 / rings as f32;
+        for j in 0..segs {
+            let ph = 2.0 * std::f32::consts::PI * j as f32 / segs as f32;
+            positions.push([th.sin() * ph.cos(), th.cos(), th.sin() * ph.sin()]);
+        }
+    }
+    let mut indices = Vec::new();
+    for i in 0..rings {
+        for j in 0..segs {
+            let a = i * segs + j;
+            let b = i * segs + (j + 1) % segs;
+            indices.extend([a, a + segs, b, b, a + segs, b + segs]);
+        }
+    }
+    let groups = (0..positions.len() as u32).map(|v| v / segs).collect();
+    let transforms = |k: f32| {
+        (0..3)
+            .map(|i| {
+                let t = math::translation([i as f32 * 3.0 - 3.0, k, 0.0]);
+                let r = math::rotation([1.0, 1.0, 0.3], 0.6 * i as f32);
+                math::mul(
+                    &t,
+                    &math::mul(&r, &math::uniform_scale(0.8 + 0.2 * i as f32)),
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    let mut mesh = RenderObject::new(Primitive::Mesh {
+        normals: Some(positions.clone()),
+        positions,
+        indices,
+        groups: Some(groups),
+    })
+    .with_style(Style {
+        color: ColorSource::PerGroup(
+            (0..=rings)
+                .map(|i| [0.2 + 0.04 * i as f32, 0.5, 0.9 - 0.04 * i as f32, 1.0])
+                .collect(),
+        ),
+        ..Style::default()
+    });
+    mesh.instances = transforms(1.2);
+    let mut caps = RenderObject::new(Primitive::Cylinders {
+        starts: vec![[-1.0, 0.0, 0.0], [0.0, -0.5, -0.5]],
+        ends: vec![[1.0, 0.0, 0.0], [0.0, 0.5, 0.5]],
+        radii: vec![0.3, 0.2],
+        caps: CylinderCaps::Round,
+        groups: None,
+    })
+    .with_style(Style {
+        color: ColorSource::PerInstance(vec![
+            [0.9, 0.2, 0.2, 1.0],
+            [0.2, 0.9, 0.2, 1.0],
+            [0.9, 0.9, 0.2, 1.0],
+        ]),
+        ..Style::default()
+    });
+    caps.instances = transforms(-1.2);
+    let mut scene = Scene {
+        objects: vec![mesh, caps],
+        camera: Camera::look_at([2.0, 3.0, 9.0], [0.0; 3], [0.0, 1.0, 0.0]),
+        background: [0.0, 0.0, 0.0, 1.0],
+        ..Scene::default()
+    };
+    scene.fit_camera(W as f32 / H as f32);
+    scene
 }
 
 fn is_fg(p: &[u8], bg: [u8; 3]) -> bool {

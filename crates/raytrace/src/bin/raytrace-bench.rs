@@ -51,7 +51,52 @@ fn cloud(n: usize) -> Scene {
     scene
 }
 
+/// Peak resident memory of this process in MiB (Linux), for the framebuffer-free check.
+fn peak_rss_mib() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
+        })
+        .map_or(0.0, |kib| kib / 1024.0)
+}
+
+/// `raytrace-bench png EDGE`: an AO render of a small cloud streamed to a PNG.
+fn png_run(edge: u32) {
+    let scene = cloud(2000);
+    let tracer = Tracer::new(&scene);
+    let opts = RenderOptions {
+        mode: Mode::AmbientOcclusion {
+            samples: 8,
+            distance: 0.0,
+        },
+        ..RenderOptions::default()
+    };
+    let path = std::env::temp_dir().join(format!("ferromol-raytrace-{edge}.png"));
+    let before = peak_rss_mib();
+    let t = Instant::now();
+    ferromol_raytrace::render_to_png(&tracer, edge, edge, &opts, &path, Some("bench"), None)
+        .expect("write png");
+    let dt = t.elapsed().as_secs_f64();
+    let size = std::fs::metadata(&path).map_or(0, |m| m.len());
+    println!(
+        "{edge}x{edge} AO 8 streamed to {}: {dt:.1} s, {:.1} MiB file, peak RSS {before:.0} -> {:.0} MiB (an RGBA8 framebuffer would be {:.0} MiB)",
+        path.display(),
+        size as f64 / (1 << 20) as f64,
+        peak_rss_mib(),
+        edge as f64 * edge as f64 * 4.0 / (1 << 20) as f64
+    );
+    std::fs::remove_file(&path).ok();
+}
+
 fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.get(1).map(String::as_str) == Some("png") {
+        png_run(args.get(2).and_then(|a| a.parse().ok()).unwrap_or(16384));
+        return;
+    }
     let sizes: Vec<usize> = std::env::args()
         .skip(1)
         .filter_map(|a| a.replace('_', "").parse().ok())
