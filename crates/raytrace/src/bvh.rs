@@ -254,8 +254,8 @@ fn bin_prims(idx: &[PrimRef], cb: &Bounds, axes: [bool; 3], nb: usize) -> Binned
 
 fn best_split(binned: &Binned, cb: &Bounds, axes: [bool; 3], nb: usize) -> Option<Split> {
     let mut best: Option<Split> = None;
-    for k in 0..3 {
-        if !axes[k] || cb.max.at(k) <= cb.min.at(k) {
+    for (k, &on) in axes.iter().enumerate() {
+        if !on || cb.max.at(k) <= cb.min.at(k) {
             continue;
         }
         let bins = &binned.bins[k];

@@ -31,7 +31,7 @@ impl Rng {
 
     /// The next uniform number in `[0, 1)`.
     #[inline]
-    pub fn next(&mut self) -> f32 {
+    pub fn uniform(&mut self) -> f32 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         (mix64(self.0) >> 40) as f32 * (1.0 / (1u64 << 24) as f32)
     }

@@ -83,7 +83,7 @@ impl<'a> Frame<'a> {
         for s in 0..n {
             let mut rng = Rng::new(self.opts.seed, x, y, pass.wrapping_mul(n).wrapping_add(s));
             let (jx, jy) = if jitter {
-                (rng.next(), rng.next())
+                (rng.uniform(), rng.uniform())
             } else {
                 (0.5, 0.5)
             };
@@ -151,7 +151,7 @@ impl<'a> Frame<'a> {
                 let cos_max = (0.5 * angle_deg.to_radians()).cos();
                 let mut seen = 0;
                 for _ in 0..n_s {
-                    let dir = cone(l, cos_max, rng.next(), rng.next());
+                    let dir = cone(l, cos_max, rng.uniform(), rng.uniform());
                     if !self.tracer.occluded(o, dir, 0.0, f32::INFINITY) {
                         seen += 1;
                     }
@@ -169,7 +169,7 @@ impl<'a> Frame<'a> {
         let o = p + n * self.eps;
         let mut open = 0;
         for _ in 0..ns {
-            let d = cosine_hemisphere(n, rng.next(), rng.next());
+            let d = cosine_hemisphere(n, rng.uniform(), rng.uniform());
             if !self.tracer.occluded(o, d, 0.0, self.ao_distance) {
                 open += 1;
             }
@@ -209,7 +209,7 @@ impl<'a> Frame<'a> {
                 let s = n.dot(hv).max(0.0).powf(m.shininess);
                 spec = spec + lc * (s * m.specular * vis);
             }
-            base.mul(diffuse) + spec
+            base.hadamard(diffuse) + spec
         };
         c = c.lerp(base, style.emissive);
         (self.fog(c, h.position), rgba[3])
@@ -261,12 +261,12 @@ impl<'a> Frame<'a> {
                 if first.is_none() {
                     return [bg[0], bg[1], bg[2], bg[3]];
                 }
-                radiance = radiance + throughput.mul(env);
+                radiance = radiance + throughput.hadamard(env);
                 break;
             };
             let style = &self.tracer.styles[h.object as usize];
             // Stochastic transparency: pass through with probability 1 - alpha.
-            if style.alpha < 1.0 && layers < MAX_LAYERS && rng.next() >= style.alpha {
+            if style.alpha < 1.0 && layers < MAX_LAYERS && rng.uniform() >= style.alpha {
                 layers += 1;
                 tmin = h.t + self.eps;
                 continue;
@@ -277,10 +277,10 @@ impl<'a> Frame<'a> {
             let rgba = style.color(h.instance, h.group);
             let base = v3(rgba[0], rgba[1], rgba[2]);
             if style.unlit {
-                radiance = radiance + throughput.mul(base);
+                radiance = radiance + throughput.hadamard(base);
                 break;
             }
-            radiance = radiance + throughput.mul(base) * style.emissive;
+            radiance = radiance + throughput.hadamard(base) * style.emissive;
             let m = &style.material;
             let n = if h.normal.dot(d) > 0.0 {
                 -h.normal
@@ -297,7 +297,7 @@ impl<'a> Frame<'a> {
                 let hv = (l + v).normalize();
                 let s = n.dot(hv).max(0.0).powf(m.shininess) * m.specular;
                 let f = base * (m.diffuse * ndl) + v3(s, s, s);
-                radiance = radiance + throughput.mul(f.mul(lc));
+                radiance = radiance + throughput.hadamard(f.hadamard(lc));
             }
             if bounce >= max_bounces {
                 break;
@@ -306,16 +306,16 @@ impl<'a> Frame<'a> {
             let wd = m.diffuse * base.x.max(base.y).max(base.z);
             let ws = m.specular.max(0.0);
             let ps = if wd + ws > 0.0 { ws / (wd + ws) } else { 0.0 };
-            if rng.next() < ps {
+            if rng.uniform() < ps {
                 let r = reflect(d, n);
-                d = power_cosine(r, m.shininess, rng.next(), rng.next());
+                d = power_cosine(r, m.shininess, rng.uniform(), rng.uniform());
                 if d.dot(n) <= 0.0 {
                     break;
                 }
                 throughput = throughput * (m.specular / ps);
             } else {
-                d = cosine_hemisphere(n, rng.next(), rng.next());
-                throughput = throughput.mul(base * (m.diffuse / (1.0 - ps)));
+                d = cosine_hemisphere(n, rng.uniform(), rng.uniform());
+                throughput = throughput.hadamard(base * (m.diffuse / (1.0 - ps)));
             }
             if bounce >= 3 {
                 let q = throughput
@@ -323,7 +323,7 @@ impl<'a> Frame<'a> {
                     .max(throughput.y)
                     .max(throughput.z)
                     .clamp(0.05, 0.95);
-                if rng.next() >= q {
+                if rng.uniform() >= q {
                     break;
                 }
                 throughput = throughput * (1.0 / q);

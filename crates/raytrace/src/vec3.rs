@@ -70,7 +70,7 @@ impl V3 {
     }
     /// Component-wise product.
     #[inline(always)]
-    pub fn mul(self, o: V3) -> V3 {
+    pub fn hadamard(self, o: V3) -> V3 {
         v3(self.x * o.x, self.y * o.y, self.z * o.z)
     }
     /// Component-wise minimum (NaN-oblivious: compiles to `minps`).
