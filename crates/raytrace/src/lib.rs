@@ -13,6 +13,7 @@ pub mod vec3;
 
 pub use tracer::{Hit, Tracer};
 pub mod options;
+pub mod pixel;
 pub mod png_out;
 pub mod render;
 pub mod sample;

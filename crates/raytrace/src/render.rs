@@ -180,9 +180,10 @@ impl Tracer {
         if x >= width || y >= height {
             return None;
         }
-        let cam = self.camera_rays(width, height);
+        let frame = Frame::new(self, width, height, &RenderOptions::default());
+        let cam = &frame.cam;
         let (o, d, far) = cam.ray(x as f32 + 0.5, y as f32 + 0.5);
-        self.intersect(o, d, 0.0, far, true).map(|h| PickHit {
+        frame.nearest(o, d, 0.0, far, true).map(|h| PickHit {
             object: h.object,
             instance: h.instance,
             group: h.group,

@@ -3,6 +3,7 @@
 //! transparency, and a path tracer.
 
 use crate::options::{Mode, RenderOptions, Shadows};
+use crate::pixel::{nearer, Overlay};
 use crate::sample::{cone, cosine_hemisphere, power_cosine, reflect, Rng};
 use crate::tracer::{CameraRays, Hit, Tracer};
 use crate::vec3::{v3, V3};
@@ -25,6 +26,7 @@ pub struct Frame<'a> {
     opts: RenderOptions,
     ao_distance: f32,
     eps: f32,
+    overlay: Option<Overlay>,
 }
 
 impl<'a> Frame<'a> {
@@ -65,6 +67,25 @@ impl<'a> Frame<'a> {
             opts: *opts,
             ao_distance,
             eps: tracer.epsilon,
+            overlay: None,
+        }
+        .with_overlay(width, height)
+    }
+
+    fn with_overlay(mut self, width: u32, height: u32) -> Self {
+        self.overlay = Overlay::build(self.tracer, &self.cam, width, height);
+        self
+    }
+
+    /// Nearest hit of surfaces and pixel-sized points and lines (those never cast shadows).
+    pub fn nearest(&self, o: V3, d: V3, tmin: f32, tmax: f32, pick_only: bool) -> Option<Hit> {
+        let h = self.tracer.intersect(o, d, tmin, tmax, pick_only);
+        match &self.overlay {
+            Some(ov) => nearer(
+                h,
+                ov.intersect(o, d, tmin, h.map_or(tmax, |h| h.t), pick_only),
+            ),
+            None => h,
         }
     }
 
@@ -104,7 +125,7 @@ impl<'a> Frame<'a> {
         let (o, d, far) = self.cam.ray(x as f32 + 0.5, y as f32 + 0.5);
         let mut tmin = 0.0;
         for _ in 0..MAX_LAYERS {
-            match self.tracer.intersect(o, d, tmin, far, false) {
+            match self.nearest(o, d, tmin, far, false) {
                 None => return 1.0,
                 Some(h) if self.tracer.styles[h.object as usize].alpha < 1.0 => {
                     tmin = h.t + self.eps;
@@ -222,7 +243,7 @@ impl<'a> Frame<'a> {
         let mut trans = 1.0f32;
         let mut tmin = 0.0;
         for _ in 0..MAX_LAYERS {
-            let Some(h) = self.tracer.intersect(o, d, tmin, far, false) else {
+            let Some(h) = self.nearest(o, d, tmin, far, false) else {
                 break;
             };
             let (c, a) = self.surface(&h, rng);
@@ -257,7 +278,7 @@ impl<'a> Frame<'a> {
         let mut first: Option<V3> = None;
         let mut layers = 0;
         loop {
-            let Some(h) = self.tracer.intersect(o, d, tmin, tmax, false) else {
+            let Some(h) = self.nearest(o, d, tmin, tmax, false) else {
                 if first.is_none() {
                     return [bg[0], bg[1], bg[2], bg[3]];
                 }

@@ -3,8 +3,9 @@
 
 use crate::bvh::{self, Bounds, Bvh, Primitives, RayBox};
 use crate::geom::{Geometry, LocalRay};
+use crate::pixel::PixelPrimitive;
 use crate::vec3::{v3, V3};
-use ferromol_data::scene::{math, ColorSource, Mat4, Material, Projection, Scene};
+use ferromol_data::scene::{math, ColorSource, Mat4, Material, Primitive, Projection, Scene};
 use rayon::prelude::*;
 
 /// What a ray hit, in world space.
@@ -143,6 +144,8 @@ pub struct Tracer {
     pub bounds: Bounds,
     /// Offset for secondary ray origins, relative to the scene size.
     pub epsilon: f32,
+    /// Points and lines, turned into quads per image size.
+    pub pixel_primitives: Vec<PixelPrimitive>,
 }
 
 impl Tracer {
@@ -177,13 +180,18 @@ impl Tracer {
                 };
                 let mut material = s.material;
                 material.shininess = material.shininess.max(1.0);
+                // Points and lines are never lit by the raster engine.
+                let pixel_sized = matches!(
+                    o.primitive,
+                    Primitive::Points { .. } | Primitive::Lines { .. }
+                );
                 ObjectStyle {
                     color_mode: mode,
                     colors,
                     material,
                     alpha: s.alpha.clamp(0.0, 1.0),
                     emissive: s.emissive.clamp(0.0, 1.0),
-                    unlit: o.flags.unlit,
+                    unlit: o.flags.unlit || pixel_sized,
                     pickable: o.flags.pickable,
                 }
             })
@@ -231,7 +239,30 @@ impl Tracer {
         } else {
             1.0
         };
+        let pixel_primitives = scene
+            .objects
+            .iter()
+            .enumerate()
+            .filter_map(|(i, o)| {
+                let size = match &o.primitive {
+                    Primitive::Points { size_px, .. } => *size_px,
+                    Primitive::Lines { width_px, .. } => *width_px,
+                    _ => return None,
+                };
+                (o.flags.visible
+                    && o.primitive.validate().is_ok()
+                    && o.primitive.element_count() > 0)
+                    .then(|| PixelPrimitive {
+                        object: i as u32,
+                        primitive: o.primitive.clone(),
+                        size_px: size * o.style.size_factor,
+                        transforms: o.instance_transforms(),
+                        pickable: o.flags.pickable,
+                    })
+            })
+            .collect();
         Tracer {
+            pixel_primitives,
             geometry,
             styles,
             instances,

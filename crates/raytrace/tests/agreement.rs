@@ -74,7 +74,49 @@ fn scenes() -> Vec<(&'static str, Scene)> {
         ("ball-and-stick", bas),
         ("spacefill-ortho", ortho),
         ("instanced-mesh-and-capsules", instanced()),
+        ("points-and-lines", points_and_lines()),
     ]
+}
+
+/// Pixel-sized points and lines (a helix and its axis spokes), two instances each.
+fn points_and_lines() -> Scene {
+    let helix: Vec<[f32; 3]> = (0..120)
+        .map(|i| {
+            let a = i as f32 * 0.2;
+            [a.cos() * 3.0, i as f32 * 0.06 - 3.6, a.sin() * 3.0]
+        })
+        .collect();
+    let mut points = RenderObject::new(Primitive::Points {
+        positions: helix.clone(),
+        size_px: 6.0,
+        groups: None,
+    })
+    .with_style(Style {
+        color: ColorSource::PerInstance(vec![[0.9, 0.3, 0.1, 1.0], [0.1, 0.6, 0.9, 1.0]]),
+        ..Style::default()
+    });
+    let shift = |x: f32| {
+        vec![
+            math::translation([-x, 0.0, 0.0]),
+            math::translation([x, 0.0, 0.0]),
+        ]
+    };
+    points.instances = shift(3.5);
+    let mut lines = RenderObject::new(Primitive::Lines {
+        starts: helix.iter().step_by(3).map(|p| [0.0, p[1], 0.0]).collect(),
+        ends: helix.iter().step_by(3).copied().collect(),
+        width_px: 3.0,
+        groups: None,
+    })
+    .with_style(Style::uniform([0.2, 0.8, 0.3, 1.0]));
+    lines.instances = shift(3.5);
+    let mut scene = Scene {
+        objects: vec![points, lines],
+        camera: Camera::look_at([1.0, 4.0, 12.0], [0.0; 3], [0.0, 1.0, 0.0]),
+        ..Scene::default()
+    };
+    scene.fit_camera(W as f32 / H as f32);
+    scene
 }
 
 /// A smooth UV-sphere mesh and round-capped cylinders, each placed three times by rotated,
