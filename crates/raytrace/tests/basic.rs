@@ -357,3 +357,39 @@ fn png_streams_with_project_chunk() {
     assert_eq!(buf, tr.render(130, 70, &opts, None).pixels);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn large_png_streams_in_bands() {
+    // 32 bands of 64 rows, an odd width, and a progress callback that sees every tile.
+    let mut scene = Scene {
+        objects: vec![RenderObject::new(Primitive::Spheres {
+            centers: vec![[0.0, 0.0, 0.0], [1.5, 0.5, 0.0]],
+            radii: vec![1.0],
+            groups: None,
+        })],
+        ..Scene::default()
+    };
+    scene.fit_camera(1.0);
+    let tr = Tracer::new(&scene);
+    let dir = std::env::temp_dir().join(format!("ferromol-rt-big-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("big.png");
+    let (w, h) = (2047u32, 2048u32);
+    let tiles = std::sync::atomic::AtomicUsize::new(0);
+    let cb = |_: usize, total: usize| {
+        assert_eq!(total, 32 * 32);
+        tiles.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    };
+    render_to_png(&tr, w, h, &RenderOptions::default(), &path, None, Some(&cb)).unwrap();
+    assert_eq!(tiles.into_inner(), 32 * 32);
+    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&path).unwrap()));
+    let mut reader = dec.read_info().unwrap();
+    assert_eq!((reader.info().width, reader.info().height), (w, h));
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    reader.next_frame(&mut buf).unwrap();
+    // The centre pixel shows the sphere; a corner shows the background.
+    let px = |x: usize, y: usize| &buf[(y * w as usize + x) * 4..][..4];
+    assert_ne!(px(w as usize / 2, h as usize / 2), [255, 255, 255, 255]);
+    assert_eq!(px(0, 0), [255, 255, 255, 255]);
+    std::fs::remove_dir_all(&dir).ok();
+}
