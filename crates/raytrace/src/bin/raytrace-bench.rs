@@ -51,6 +51,20 @@ fn cloud(n: usize) -> Scene {
     scene
 }
 
+/// CPU seconds (user + system) this process has used so far (Linux), so timings can be
+/// judged on a machine shared with other work.
+fn cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            // Fields after the parenthesised command name; utime and stime are 14 and 15.
+            let rest = &s[s.rfind(')')? + 2..];
+            let f: Vec<&str> = rest.split_whitespace().collect();
+            Some((f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?) / 100.0)
+        })
+        .unwrap_or(0.0)
+}
+
 /// Peak resident memory of this process in MiB (Linux), for the framebuffer-free check.
 fn peak_rss_mib() -> f64 {
     std::fs::read_to_string("/proc/self/status")
@@ -76,13 +90,14 @@ fn png_run(edge: u32) {
     };
     let path = std::env::temp_dir().join(format!("ferromol-raytrace-{edge}.png"));
     let before = peak_rss_mib();
-    let t = Instant::now();
+    let (t, c) = (Instant::now(), cpu_seconds());
     ferromol_raytrace::render_to_png(&tracer, edge, edge, &opts, &path, Some("bench"), None)
         .expect("write png");
     let dt = t.elapsed().as_secs_f64();
+    let cpu = cpu_seconds() - c;
     let size = std::fs::metadata(&path).map_or(0, |m| m.len());
     println!(
-        "{edge}x{edge} AO 8 streamed to {}: {dt:.1} s, {:.1} MiB file, peak RSS {before:.0} -> {:.0} MiB (an RGBA8 framebuffer would be {:.0} MiB)",
+        "{edge}x{edge} AO 8 streamed to {}: {dt:.1} s wall, {cpu:.1} CPU s, {:.1} MiB file, peak RSS {before:.0} -> {:.0} MiB (an RGBA8 framebuffer would be {:.0} MiB)",
         path.display(),
         size as f64 / (1 << 20) as f64,
         peak_rss_mib(),
@@ -110,16 +125,17 @@ fn main() {
     println!("threads: {}", rayon::current_num_threads());
     for n in sizes {
         let scene = cloud(n);
-        let t0 = Instant::now();
+        let (t0, c0) = (Instant::now(), cpu_seconds());
         let tracer = Tracer::new(&scene);
         let build = t0.elapsed().as_secs_f64();
+        let build_cpu = cpu_seconds() - c0;
         let bytes = tracer.bytes();
         let nodes = match &tracer.geometry[0] {
             ferromol_raytrace::geom::Geometry::Spheres(s) => s.bvh.nodes.len(),
             _ => 0,
         };
         println!(
-            "{n} spheres: BVH build {build:.2} s ({:.1} M spheres/s), {nodes} nodes, {:.1} bytes/sphere (BVH + data)",
+            "{n} spheres: BVH build {build:.2} s wall, {build_cpu:.2} CPU s ({:.1} M spheres/s), {nodes} nodes, {:.1} bytes/sphere (BVH + data)",
             n as f64 / build / 1e6,
             bytes as f64 / n as f64
         );
@@ -138,18 +154,20 @@ fn main() {
                 mode,
                 ..RenderOptions::default()
             };
-            let t = Instant::now();
+            let (t, c) = (Instant::now(), cpu_seconds());
             let img = tracer.render(w, h, &opts, None);
             let dt = t.elapsed().as_secs_f64();
+            let cpu = cpu_seconds() - c;
             let fg = img
                 .pixels
                 .chunks(4)
                 .filter(|p| p[..3] != [255, 255, 255])
                 .count();
             println!(
-                "  {w}x{h} {name}: {:.3} s/frame, {:.2} M rays/s (≤ {rays_per_px} rays/px), {:.0}% foreground",
+                "  {w}x{h} {name}: {:.3} s/frame wall, {cpu:.2} CPU s, {:.2} M rays/s wall, {:.2} M rays/CPU-s (≤ {rays_per_px} rays/px), {:.0}% foreground",
                 dt,
                 w as f64 * h as f64 * rays_per_px / dt / 1e6,
+                w as f64 * h as f64 * rays_per_px / cpu.max(1e-9) / 1e6,
                 100.0 * fg as f64 / (w * h) as f64
             );
         }
