@@ -144,15 +144,19 @@ impl Overlay {
 
     /// Nearest quad hit, reported with the original object and instance.
     pub fn intersect(&self, o: V3, d: V3, tmin: f32, tmax: f32, pick_only: bool) -> Option<Hit> {
-        let mut h = self.tracer.intersect(o, d, tmin, tmax, false)?;
-        let (object, instance, pickable) = self.map[h.object as usize];
-        if pick_only && !pickable {
-            // Look past quads that picking ignores.
-            return self.intersect(o, d, h.t + self.tracer.epsilon, tmax, pick_only);
+        let mut tmin = tmin;
+        loop {
+            let mut h = self.tracer.intersect(o, d, tmin, tmax, false)?;
+            let (object, instance, pickable) = self.map[h.object as usize];
+            if pick_only && !pickable {
+                // Look past quads that picking ignores.
+                tmin = h.t + self.tracer.epsilon;
+                continue;
+            }
+            h.object = object;
+            h.instance = instance;
+            return Some(h);
         }
-        h.object = object;
-        h.instance = instance;
-        Some(h)
     }
 }
 
