@@ -4,6 +4,25 @@
 //! raster engine, ambient occlusion, hard and soft shadows and a progressive path tracer;
 //! tiled, parallel (rayon), deterministic for a seed, and streaming to PNG at any size.
 //!
+//! ```
+//! use ferromol_data::scene::{Primitive, RenderObject, Scene};
+//! use ferromol_raytrace::{Mode, RenderOptions, Shadows, Tracer};
+//!
+//! let sphere = Primitive::Spheres { centers: vec![[0.0; 3]], radii: vec![1.0], groups: None };
+//! let mut scene = Scene { objects: vec![RenderObject::new(sphere)], ..Scene::default() };
+//! scene.fit_camera(4.0 / 3.0);
+//! let tracer = Tracer::new(&scene); // builds the BVHs
+//! let opts = RenderOptions {
+//!     mode: Mode::AmbientOcclusion { samples: 8, distance: 0.0 },
+//!     shadows: Shadows::Hard,
+//!     ..RenderOptions::default()
+//! };
+//! let image = tracer.render(64, 48, &opts, None);
+//! assert_eq!(image.pixels.len(), 64 * 48 * 4);
+//! let depth = tracer.render_depth(64, 48); // wgpu window depth, 1 = background
+//! assert!(depth[24 * 64 + 32] < 1.0);
+//! ```
+//!
 //! [`Scene`]: ferromol_data::scene::Scene
 
 pub mod bvh;
