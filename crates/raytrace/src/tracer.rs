@@ -101,6 +101,10 @@ pub struct CameraRays {
     pub ortho: bool,
     /// Image width and height.
     pub size: (u32, u32),
+    /// World points on the near (`[0]`) and far (`[1]`) planes at NDC (0, 0), and their
+    /// changes per unit NDC x and y: both planes map affinely from NDC, so a ray needs no
+    /// matrix inverse per pixel.
+    planes: [[V3; 3]; 2],
 }
 
 impl CameraRays {
@@ -110,11 +114,11 @@ impl CameraRays {
     pub fn ray(&self, fx: f32, fy: f32) -> (V3, V3, f32) {
         let nx = fx / self.size.0 as f32 * 2.0 - 1.0;
         let ny = 1.0 - fy / self.size.1 as f32 * 2.0;
-        let un = |z: f32| {
-            let p = math::transform_vec4(&self.inv_view_proj, [nx, ny, z, 1.0]);
-            v3(p[0] / p[3], p[1] / p[3], p[2] / p[3])
+        let at = |k: usize| {
+            let [o, dx, dy] = self.planes[k];
+            o + dx * nx + dy * ny
         };
-        let (a, b) = (un(0.0), un(1.0));
+        let (a, b) = (at(0), at(1));
         let d = b - a;
         let far = d.length();
         (a, d * (1.0 / far), far)
@@ -291,8 +295,18 @@ impl Tracer {
         let cam = &self.settings.camera;
         let aspect = width as f32 / height.max(1) as f32;
         let view_proj = math::mul(&cam.projection_matrix(aspect), &cam.view_matrix());
+        let inv_view_proj = math::invert(&view_proj).unwrap_or(math::IDENTITY);
+        let un = |x: f32, y: f32, z: f32| {
+            let p = math::transform_vec4(&inv_view_proj, [x, y, z, 1.0]);
+            v3(p[0] / p[3], p[1] / p[3], p[2] / p[3])
+        };
+        let plane = |z: f32| {
+            let o = un(0.0, 0.0, z);
+            [o, un(1.0, 0.0, z) - o, un(0.0, 1.0, z) - o]
+        };
         CameraRays {
-            inv_view_proj: math::invert(&view_proj).unwrap_or(math::IDENTITY),
+            planes: [plane(0.0), plane(1.0)],
+            inv_view_proj,
             view_proj,
             eye: V3::from(cam.position),
             forward: V3::from(cam.forward()),
