@@ -77,9 +77,10 @@ fn peak_rss_mib() -> f64 {
         .map_or(0.0, |kib| kib / 1024.0)
 }
 
-/// `raytrace-bench png EDGE`: an AO render of a small cloud streamed to a PNG.
-fn png_run(edge: u32) {
-    let scene = cloud(2000);
+/// `raytrace-bench png EDGE [N]`: an AO render of a cloud of N (2000) spheres streamed to
+/// a PNG.
+fn png_run(edge: u32, n: usize) {
+    let scene = cloud(n);
     let tracer = Tracer::new(&scene);
     let opts = RenderOptions {
         mode: Mode::AmbientOcclusion {
@@ -109,7 +110,10 @@ fn png_run(edge: u32) {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.get(1).map(String::as_str) == Some("png") {
-        png_run(args.get(2).and_then(|a| a.parse().ok()).unwrap_or(16384));
+        png_run(
+            args.get(2).and_then(|a| a.parse().ok()).unwrap_or(16384),
+            args.get(3).and_then(|a| a.parse().ok()).unwrap_or(2000),
+        );
         return;
     }
     let sizes: Vec<usize> = std::env::args()
