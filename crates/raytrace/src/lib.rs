@@ -39,7 +39,7 @@ pub mod sample;
 pub mod shade;
 
 pub use options::{Mode, RenderOptions, Shadows};
-pub use png_out::{render_to_png, PROJECT_KEYWORD};
+pub use png_out::{render_scene_to_png, render_to_png, PROJECT_KEYWORD};
 pub use render::{Accumulator, Image, PickHit, Progress};
 #[cfg(feature = "progress")]
 pub mod progress;

@@ -49,3 +49,23 @@ pub fn render_to_png(
     }
     writer.finish().map_err(io_err)
 }
+
+/// Builds a [`Tracer`] for `scene` and streams its render to a PNG (see [`render_to_png`]).
+pub fn render_scene_to_png(
+    scene: &ferromol_data::scene::Scene,
+    width: u32,
+    height: u32,
+    opts: &RenderOptions,
+    path: &Path,
+    project_text: Option<&str>,
+) -> std::io::Result<()> {
+    render_to_png(
+        &Tracer::new(scene),
+        width,
+        height,
+        opts,
+        path,
+        project_text,
+        None,
+    )
+}

@@ -355,6 +355,13 @@ fn png_streams_with_project_chunk() {
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     reader.next_frame(&mut buf).unwrap();
     assert_eq!(buf, tr.render(130, 70, &opts, None).pixels);
+    // The scene-level convenience writes the same file.
+    let again = dir.join("u.png");
+    render_scene_to_png(&scene, 130, 70, &opts, &again, Some("graph = 1")).unwrap();
+    assert_eq!(
+        std::fs::read(&path).unwrap(),
+        std::fs::read(&again).unwrap()
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
