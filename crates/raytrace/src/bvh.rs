@@ -304,18 +304,29 @@ fn partition(
     let (mut i, mut j) = (0usize, idx.len());
     let mut l = (Bounds::EMPTY, Bounds::EMPTY);
     let mut r = (Bounds::EMPTY, Bounds::EMPTY);
-    while i < j {
-        let b = idx[i].bounds();
-        if pred(&idx[i]) {
-            l.0.union(&b);
-            l.1.add(b.center());
+    let grow = |side: &mut RangeBounds, p: &PrimRef| {
+        let b = p.bounds();
+        side.0.union(&b);
+        side.1.add(b.center());
+    };
+    // Hoare-style: only misplaced pairs move, each element is classified once.
+    loop {
+        while i < j && pred(&idx[i]) {
+            grow(&mut l, &idx[i]);
             i += 1;
-        } else {
-            r.0.union(&b);
-            r.1.add(b.center());
-            j -= 1;
-            idx.swap(i, j);
         }
+        while i < j && !pred(&idx[j - 1]) {
+            grow(&mut r, &idx[j - 1]);
+            j -= 1;
+        }
+        if i >= j {
+            break;
+        }
+        idx.swap(i, j - 1);
+        grow(&mut l, &idx[i]);
+        grow(&mut r, &idx[j - 1]);
+        i += 1;
+        j -= 1;
     }
     (i, l, r)
 }
