@@ -33,6 +33,16 @@ pub struct RenderArgs {
     /// Rendering engine.
     #[arg(long, value_parser = ["auto", "gpu", "cpu"], default_value = "auto")]
     engine: String,
+    /// Ambient-occlusion samples per hit (CPU engine).
+    #[arg(long, value_name = "SAMPLES")]
+    ao: Option<u32>,
+    /// Shadows from the lights (CPU engine): hard, or soft (a sampled disc light).
+    #[arg(long, value_name = "KIND", num_args = 0..=1, default_missing_value = "hard",
+          value_parser = ["off", "hard", "soft"])]
+    shadows: Option<String>,
+    /// Samples per pixel (anti-aliasing).
+    #[arg(long, value_name = "N")]
+    samples: Option<u32>,
     /// Background colour (#RRGGBB, #RRGGBBAA, r;g;b or a name).
     #[arg(long, value_name = "COLOR")]
     background: Option<String>,
@@ -172,6 +182,19 @@ pub fn run(args: RenderArgs) -> CmdResult {
         }
         if let Some(bg) = &args.background {
             set(g, &format!("::{view}::background"), bg)?;
+        }
+        if let Some(ao) = args.ao {
+            set(
+                g,
+                &format!("::{view}::quality::ao_samples"),
+                &ao.to_string(),
+            )?;
+        }
+        if let Some(sh) = &args.shadows {
+            set(g, &format!("::{view}::quality::shadows"), sh)?;
+        }
+        if let Some(n) = args.samples {
+            set(g, &format!("::{view}::quality::samples"), &n.to_string())?;
         }
         if args.engine != "auto" {
             set(g, &format!("::{view}::engine"), &args.engine)?;

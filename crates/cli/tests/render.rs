@@ -204,18 +204,74 @@ mmScreenshot("shot.png")
 }
 
 #[test]
-fn cpu_engine_and_missing_views_are_clear_errors() {
+fn cpu_engine_renders_without_a_gpu() {
+    let dir = scratch("cpu");
+    let out = dir.join("cpu.png");
+    // No Vulkan driver at all: `--engine cpu` needs none, and `auto` falls back to it.
+    for engine in ["cpu", "auto"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_ferromol"))
+            .args([
+                "-v",
+                "render",
+                "testdata/structures/1hvr.pdb",
+                "-o",
+                out.to_str().unwrap(),
+            ])
+            .args([
+                "--width",
+                "320",
+                "--height",
+                "180",
+                "--engine",
+                engine,
+                "--ao",
+                "4",
+                "--shadows",
+            ])
+            .env("VK_ICD_FILENAMES", "/nonexistent.json")
+            .env("VK_DRIVER_FILES", "/nonexistent.json")
+            .current_dir(repo())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{engine}: {err}");
+        let img = ferromol_render::read_png(&out).unwrap();
+        assert_eq!((img.width, img.height), (320, 180));
+        let (fraction, bb) = foreground(&img);
+        assert!(
+            fraction > 0.2 && bb[0] > 2 && bb[2] < 317,
+            "{engine}: {fraction} {bb:?}"
+        );
+        let project = ferromol_render::read_png_project(&out).unwrap();
+        assert!(
+            project.contains("quality::ao_samples\", \"4\""),
+            "{project}"
+        );
+    }
+}
+
+#[test]
+fn gpu_engine_without_adapter_and_missing_views_are_clear_errors() {
     let dir = scratch("errors");
-    let (code, err) = ferromol(&[
-        "render",
-        "testdata/structures/1hvr.pdb",
-        "-o",
-        dir.join("x.png").to_str().unwrap(),
-        "--engine",
-        "cpu",
-    ]);
-    assert_eq!(code, 1);
-    assert!(err.contains("CPU engine"), "{err}");
+    let o = Command::new(env!("CARGO_BIN_EXE_ferromol"))
+        .args([
+            "render",
+            "testdata/structures/1hvr.pdb",
+            "-o",
+            dir.join("x.png").to_str().unwrap(),
+        ])
+        .args(["--engine", "gpu"])
+        .env("VK_ICD_FILENAMES", "/nonexistent.json")
+        .env("VK_DRIVER_FILES", "/nonexistent.json")
+        .current_dir(repo())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("mesa-vulkan-drivers") && err.contains("--engine cpu"),
+        "{err}"
+    );
     let p = dir.join("noview.lua");
     std::fs::write(&p, "mmCreateModule('StructureLoader', '::l')\n").unwrap();
     let (code, err) = ferromol(&[

@@ -63,9 +63,26 @@ impl ModuleType for View3D {
             "auto",
         );
         // Image quality, read by the frontends (both engines honour what they can).
-        b.int("quality::samples", "samples per pixel (anti-aliasing)", 1, 1, 256);
-        b.int("quality::ao_samples", "ambient-occlusion samples of the CPU engine (0: off)", 0, 0, 1024);
-        b.enumeration("quality::shadows", "shadows of the CPU engine", &["off", "hard", "soft"], "off");
+        b.int(
+            "quality::samples",
+            "samples per pixel (anti-aliasing)",
+            1,
+            1,
+            256,
+        );
+        b.int(
+            "quality::ao_samples",
+            "ambient-occlusion samples of the CPU engine (0: off)",
+            0,
+            0,
+            1024,
+        );
+        b.enumeration(
+            "quality::shadows",
+            "shadows of the CPU engine",
+            &["off", "hard", "soft"],
+            "off",
+        );
         View3D {
             objects,
             width,
