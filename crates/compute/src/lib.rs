@@ -16,6 +16,7 @@ pub use bonds::{compute_bonds, compute_bonds_with, BondOptions};
 pub use dssp::{assign_secondary, dssp, dssp_codes, DsspOptions};
 pub use grid::NeighbourGrid;
 pub use sasa::{sasa, sasa_with, SasaOptions, SasaResult};
+pub mod cartoon;
 pub mod repr;
 pub mod sasa;
 pub mod surface;
