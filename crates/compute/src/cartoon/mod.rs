@@ -89,7 +89,7 @@ pub struct CartoonInfo {
 
 /// The cartoon of the first model as one mesh (normals and per-vertex groups = trace atoms).
 pub fn cartoon_mesh(s: &Structure, p: &CartoonParams) -> Mesh {
-    cartoon_geometry(s, p).0
+    build(s, p, false).0
 }
 
 /// Profile class of a secondary-structure state.
@@ -104,6 +104,11 @@ pub(crate) fn profile_class(ss: SecondaryStructure) -> profile::Class {
 
 /// The cartoon mesh together with a description of its pieces, arrows and base blocks.
 pub fn cartoon_geometry(s: &Structure, p: &CartoonParams) -> (Mesh, CartoonInfo) {
+    build(s, p, true)
+}
+
+/// The cartoon, with axis samples in the info only when `want_axis` is set.
+fn build(s: &Structure, p: &CartoonParams, want_axis: bool) -> (Mesh, CartoonInfo) {
     let computed;
     let secondary: &[SecondaryStructure] = if s.residues.secondary.len() == s.residue_count()
         && (!p.compute_secondary
@@ -124,8 +129,8 @@ pub fn cartoon_geometry(s: &Structure, p: &CartoonParams) -> (Mesh, CartoonInfo)
         .par_iter()
         .map(|seg| {
             let mut part = match seg.kind {
-                SegmentKind::Protein => profile::build_piece(seg, secondary, p),
-                SegmentKind::Nucleic => profile::build_piece(seg, &[], p),
+                SegmentKind::Protein => profile::build_piece(seg, secondary, p, want_axis),
+                SegmentKind::Nucleic => profile::build_piece(seg, &[], p, want_axis),
             };
             if seg.kind == SegmentKind::Nucleic && p.nucleic_bases {
                 nucleic::add_base_blocks(s, seg, p, &mut part);

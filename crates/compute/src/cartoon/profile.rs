@@ -39,11 +39,17 @@ impl Part {
 
     /// An elliptical ring of `m` vertices around `f`, half-axes `hw` (width) and `ht`
     /// (thickness); `flat` replaces the outward normals by one normal for the whole ring.
-    fn ring(&mut self, f: &Frame, hw: f32, ht: f32, m: usize, group: u32, flat: Option<V3>) -> u32 {
+    fn ring(
+        &mut self,
+        f: &Frame,
+        hw: f32,
+        ht: f32,
+        trig: &[(f32, f32)],
+        group: u32,
+        flat: Option<V3>,
+    ) -> u32 {
         let first = self.positions.len() as u32;
-        for k in 0..m {
-            let a = k as f32 * std::f32::consts::TAU / m as f32;
-            let (sn, cs) = a.sin_cos();
+        for &(sn, cs) in trig {
             let p = add(
                 f.position,
                 add(scale(f.width_dir, hw * cs), scale(f.normal, ht * sn)),
@@ -72,15 +78,15 @@ impl Part {
     }
 
     /// Closes a ring with a fan, facing backwards (`forward = false`) or forwards.
-    fn cap(&mut self, f: &Frame, hw: f32, ht: f32, m: usize, group: u32, forward: bool) {
+    fn cap(&mut self, f: &Frame, hw: f32, ht: f32, trig: &[(f32, f32)], group: u32, forward: bool) {
         let n = if forward {
             f.tangent
         } else {
             scale(f.tangent, -1.0)
         };
-        let ring = self.ring(f, hw, ht, m, group, Some(n));
+        let ring = self.ring(f, hw, ht, trig, group, Some(n));
         let centre = self.vertex(f.position, n, group);
-        let m32 = m as u32;
+        let m32 = trig.len() as u32;
         for k in 0..m32 {
             let k1 = (k + 1) % m32;
             if forward {
@@ -110,14 +116,19 @@ fn half_size(c: Class, p: &CartoonParams) -> (f32, f32) {
     }
 }
 
-/// Builds the swept geometry of one segment; `secondary` is indexed by residue (empty: tubes).
+/// Builds the swept geometry of one segment; `secondary` is indexed by residue (empty: tubes);
+/// axis samples are kept only when `want_axis` is set.
 pub(crate) fn build_piece(
     seg: &Segment,
     secondary: &[SecondaryStructure],
     p: &CartoonParams,
+    want_axis: bool,
 ) -> Part {
     let n = seg.residues.len();
     let m = p.radial_segments.max(3);
+    let trig: Vec<(f32, f32)> = (0..m)
+        .map(|k| (k as f32 * std::f32::consts::TAU / m as f32).sin_cos())
+        .collect();
     let steps_per = p.segments_per_residue.max(1) as f32;
     let class: Vec<Class> = seg
         .residues
@@ -239,35 +250,44 @@ pub(crate) fn build_piece(
         }
         let first = ranges[i].start;
         if i == 0 {
-            part.cap(&frames[first], sizes[0].0, sizes[0].1, m, group, false);
+            part.cap(&frames[first], sizes[0].0, sizes[0].1, &trig, group, false);
         } else if let Some((j, (hw, ht))) = last_ring.filter(|_| arrow[i]) {
             // The arrowhead's back: a flat annulus from the ribbon out to the barbs.
             let back = spline::scale(frames[j].tangent, -1.0);
-            let inner = part.ring(&frames[j], hw, ht, m, group, Some(back));
-            let outer = part.ring(&frames[first], sizes[0].0, sizes[0].1, m, group, Some(back));
+            let inner = part.ring(&frames[j], hw, ht, &trig, group, Some(back));
+            let outer = part.ring(
+                &frames[first],
+                sizes[0].0,
+                sizes[0].1,
+                &trig,
+                group,
+                Some(back),
+            );
             part.strip(inner, outer, m);
         }
         let mut prev: Option<u32> = None;
         for (k, j) in ranges[i].clone().enumerate() {
             let (hw, ht) = sizes[k];
-            let ring = part.ring(&frames[j], hw, ht, m, group, None);
+            let ring = part.ring(&frames[j], hw, ht, &trig, group, None);
             if let Some(a) = prev {
                 part.strip(a, ring, m);
             }
             prev = Some(ring);
-            part.axis.push(AxisSample {
-                frame: frames[j],
-                half_width: hw,
-                half_thickness: ht,
-                residue,
-                piece: 0,
-            });
+            if want_axis {
+                part.axis.push(AxisSample {
+                    frame: frames[j],
+                    half_width: hw,
+                    half_thickness: ht,
+                    residue,
+                    piece: 0,
+                });
+            }
         }
         let last = ranges[i].end - 1;
         last_ring = Some((last, *sizes.last().expect("at least two samples")));
         if i + 1 == n {
             let (hw, ht) = *sizes.last().expect("at least two samples");
-            part.cap(&frames[last], hw, ht, m, group, true);
+            part.cap(&frames[last], hw, ht, &trig, group, true);
         }
     }
     debug_assert!(frames
