@@ -7,7 +7,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use ferromol_compute::cartoon::{cartoon_geometry, CartoonParams};
+use ferromol_compute::cartoon::{cartoon_geometry, cartoon_mesh, polymer_segments, CartoonParams};
 use ferromol_data::SecondaryStructure;
 
 /// Median wall time in ms of `runs` calls, and the last result.
@@ -51,16 +51,22 @@ fn main() {
         s.residue_count()
     );
     let p = CartoonParams::default();
+    let (m, info) = cartoon_geometry(&s, &p);
+    println!(
+        "{} pieces, {} arrows, {} base blocks, {} vertices, {} triangles",
+        info.pieces,
+        info.arrowheads.len(),
+        info.base_blocks.len(),
+        m.positions.len(),
+        m.triangles.len()
+    );
+    drop(m);
     let report = |label: &str| {
-        let (t, (m, info)) = time(7, || cartoon_geometry(&s, &p));
+        let (ts, _) = time(7, || polymer_segments(&s, 0));
+        let (t, m) = time(7, || cartoon_mesh(&s, &p));
         println!(
-            "[{label}] cartoon_geometry {t:>7.1} ms: {} pieces, {} arrows, {} bases, \
-             {} vertices, {} triangles",
-            info.pieces,
-            info.arrowheads.len(),
-            info.base_blocks.len(),
-            m.positions.len(),
-            m.triangles.len()
+            "[{label}] cartoon_mesh {t:>7.1} ms (of which tracing {ts:.1} ms), {} vertices",
+            m.positions.len()
         );
     };
     report(&format!("{} threads", rayon::current_num_threads()));

@@ -421,3 +421,81 @@ fn render_object_and_obj_dump() {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("1hvr_cartoon.obj");
     std::fs::write(&out, ferromol_io::mesh_out::write_obj(&m)).expect("write OBJ");
 }
+
+#[test]
+fn trace_only_chains_and_lone_residues_stay_finite() {
+    let mut s = load("adk_open.pdb");
+    // No carbonyls (a CA trace): frames are carried along the curve instead.
+    for name in &mut s.atoms.name {
+        if matches!(name.trim(), "C" | "O" | "N") {
+            *name = "X".to_string();
+        }
+    }
+    // Residue 50 alone, far from its neighbours: a piece of one residue.
+    for a in s.residues.atoms[50].clone() {
+        s.atoms.position[a as usize][1] += 40.0;
+    }
+    let (m, info) = cartoon_geometry(&s, &CartoonParams::default());
+    let segs = polymer_segments(&s, 0);
+    assert_eq!(segs.len(), 3);
+    assert_eq!(segs[1].residues.len(), 1);
+    assert_eq!(info.pieces, 3);
+    check_mesh("adk trace only", &s, &m);
+    check_pieces("adk trace only", &s, &m, &segs);
+    let groups: HashSet<u32> = m.groups.as_ref().unwrap().iter().copied().collect();
+    assert!(
+        groups.contains(&segs[1].residues[0].atom),
+        "lone residue drawn"
+    );
+    // Frames stay orthonormal without carbonyls.
+    for a in &info.axis {
+        let f = a.frame;
+        assert!(dot(f.tangent, f.width_dir).abs() < 1e-3);
+        assert!((len(f.normal) - 1.0).abs() < 1e-3);
+    }
+}
+
+#[test]
+fn empty_and_ligand_only_structures_give_empty_meshes() {
+    let (m, info) = cartoon_geometry(&Structure::default(), &CartoonParams::default());
+    assert!(m.positions.is_empty() && m.triangles.is_empty() && info.pieces == 0);
+    let mut s = load("1hvr.pdb");
+    // Only the HETATM ligand and waters left as residues that count: rename the polymer away.
+    for r in 0..s.residue_count() {
+        if !s.residues.hetero[r] {
+            s.residues.name[r] = "LIG".to_string();
+            for a in s.residues.atoms[r].clone() {
+                s.atoms.name[a as usize] = format!("Q{a}");
+            }
+        }
+    }
+    let (m, info) = cartoon_geometry(&s, &CartoonParams::default());
+    assert!(m.is_consistent());
+    // The CSO residues (modified amino acids, HETATM) are still polymer residues.
+    let traced: usize = polymer_segments(&s, 0)
+        .iter()
+        .map(|g| g.residues.len())
+        .sum();
+    assert_eq!(
+        info.axis
+            .iter()
+            .map(|a| a.residue)
+            .collect::<HashSet<_>>()
+            .len(),
+        traced
+    );
+}
+
+#[test]
+fn secondary_structure_colours_follow_the_residues() {
+    let s = load("adk_open.pdb");
+    let c = ferromol_compute::repr::secondary_structure_colors(&s);
+    assert_eq!(c.len(), s.atom_count());
+    let helix = (0..s.atom_count())
+        .find(|&a| s.residues.secondary[s.atoms.residue[a] as usize] == SecondaryStructure::Helix)
+        .unwrap();
+    let coil = (0..s.atom_count())
+        .find(|&a| s.residues.secondary[s.atoms.residue[a] as usize] == SecondaryStructure::Coil)
+        .unwrap();
+    assert_ne!(c[helix], c[coil]);
+}
