@@ -125,7 +125,7 @@ fn build(s: &Structure, p: &CartoonParams, want_axis: bool) -> (Mesh, CartoonInf
         &[]
     };
     let segments = polymer_segments(s, 0);
-    let parts: Vec<profile::Part> = segments
+    let mut parts: Vec<profile::Part> = segments
         .par_iter()
         .map(|seg| {
             let mut part = match seg.kind {
@@ -140,32 +140,63 @@ fn build(s: &Structure, p: &CartoonParams, want_axis: bool) -> (Mesh, CartoonInf
         .collect();
     let nv: usize = parts.iter().map(|q| q.positions.len()).sum();
     let nt: usize = parts.iter().map(|q| q.triangles.len()).sum();
-    let mut mesh = Mesh {
-        positions: Vec::with_capacity(nv),
-        normals: Some(Vec::with_capacity(nv)),
-        triangles: Vec::with_capacity(nt),
-        groups: Some(Vec::with_capacity(nv)),
-        colors: None,
-    };
+    let mut positions = vec![[0.0f32; 3]; nv];
+    let mut normals = vec![[0.0f32; 3]; nv];
+    let mut groups = vec![0u32; nv];
+    let mut triangles = vec![[0u32; 3]; nt];
     let mut info = CartoonInfo {
         pieces: parts.len(),
         ..Default::default()
     };
-    let normals = mesh.normals.as_mut().expect("set above");
-    let groups = mesh.groups.as_mut().expect("set above");
-    for (piece, part) in parts.into_iter().enumerate() {
-        let base = mesh.positions.len() as u32;
-        mesh.positions.extend_from_slice(&part.positions);
-        normals.extend_from_slice(&part.normals);
-        groups.extend_from_slice(&part.groups);
-        mesh.triangles
-            .extend(part.triangles.iter().map(|t| t.map(|i| i + base)));
+    for (piece, part) in parts.iter_mut().enumerate() {
         info.arrowheads.extend_from_slice(&part.arrowheads);
         info.base_blocks.extend_from_slice(&part.base_blocks);
-        info.axis.extend(part.axis.into_iter().map(|mut a| {
+        info.axis.extend(part.axis.drain(..).map(|mut a| {
             a.piece = piece as u32;
             a
         }));
     }
+    // Copy the pieces into place in parallel: for large structures the copy (and the first
+    // touch of the output pages) costs as much as building the geometry.
+    let mut slots = Vec::with_capacity(parts.len());
+    {
+        let (mut pos, mut nor, mut grp, mut tri) = (
+            positions.as_mut_slice(),
+            normals.as_mut_slice(),
+            groups.as_mut_slice(),
+            triangles.as_mut_slice(),
+        );
+        let mut base = 0u32;
+        for part in &parts {
+            let (v, k) = (part.positions.len(), part.triangles.len());
+            let (a, rest) = pos.split_at_mut(v);
+            pos = rest;
+            let (b, rest) = nor.split_at_mut(v);
+            nor = rest;
+            let (c, rest) = grp.split_at_mut(v);
+            grp = rest;
+            let (d, rest) = tri.split_at_mut(k);
+            tri = rest;
+            slots.push((base, a, b, c, d));
+            base += v as u32;
+        }
+    }
+    parts.into_par_iter().zip(slots.into_par_iter()).for_each(
+        |(part, (base, pos, nor, grp, tri))| {
+            pos.copy_from_slice(&part.positions);
+            nor.copy_from_slice(&part.normals);
+            grp.copy_from_slice(&part.groups);
+            for (out, t) in tri.iter_mut().zip(&part.triangles) {
+                *out = t.map(|i| i + base);
+            }
+        },
+    );
+    let mesh = Mesh {
+        positions,
+        normals: Some(normals),
+        triangles,
+        groups: Some(groups),
+        colors: None,
+    };
     (mesh, info)
 }
