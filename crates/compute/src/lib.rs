@@ -1,6 +1,7 @@
 //! ferromol's geometric computations on structures: neighbour search, bond perception,
 //! secondary structure (DSSP), solvent-accessible surface area, Gaussian surfaces with
-//! marching cubes, and representations (render objects for the engines).
+//! marching cubes, cartoon geometry (ribbons, arrows, tubes and base blocks), and
+//! representations (render objects for the engines).
 //!
 //! Everything here works on `ferromol-data` types and is parallelised with rayon where the
 //! input is large enough to pay for it.

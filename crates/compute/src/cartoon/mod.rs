@@ -8,7 +8,7 @@
 
 mod nucleic;
 mod profile;
-pub mod spline;
+mod spline;
 mod trace;
 
 use ferromol_data::{Mesh, SecondaryStructure, Structure};
