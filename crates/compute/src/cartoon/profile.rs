@@ -37,28 +37,32 @@ impl Part {
         (self.positions.len() - 1) as u32
     }
 
-    /// An elliptical ring of `m` vertices around `f`, half-axes `hw` (width) and `ht`
-    /// (thickness); `flat` replaces the outward normals by one normal for the whole ring.
+    /// An elliptical ring of `trig.len()` vertices around `f`, half-axes `(hw, ht)` (width,
+    /// thickness) changing by `slope` per Å along the tangent; `flat` replaces the outward
+    /// normals by one normal for the whole ring.
     fn ring(
         &mut self,
         f: &Frame,
-        hw: f32,
-        ht: f32,
+        (hw, ht): (f32, f32),
+        slope: (f32, f32),
         trig: &[(f32, f32)],
         group: u32,
         flat: Option<V3>,
     ) -> u32 {
         let first = self.positions.len() as u32;
+        let (hw_s, ht_s) = (hw.max(1e-4), ht.max(1e-4));
         for &(sn, cs) in trig {
             let p = add(
                 f.position,
                 add(scale(f.width_dir, hw * cs), scale(f.normal, ht * sn)),
             );
-            // The ellipse's normal: the gradient of (x/hw)² + (y/ht)².
+            // The gradient of (x/hw)² + (y/ht)² with hw, ht varying along the tangent: tapers
+            // (the arrowhead) tilt their normals forwards.
             let n = flat.unwrap_or_else(|| {
+                let along = -(cs * cs * slope.0 / hw_s + sn * sn * slope.1 / ht_s);
                 normalize(add(
-                    scale(f.width_dir, cs / hw.max(1e-4)),
-                    scale(f.normal, sn / ht.max(1e-4)),
+                    add(scale(f.width_dir, cs / hw_s), scale(f.normal, sn / ht_s)),
+                    scale(f.tangent, along),
                 ))
                 .unwrap_or(f.width_dir)
             });
@@ -84,7 +88,7 @@ impl Part {
         } else {
             scale(f.tangent, -1.0)
         };
-        let ring = self.ring(f, hw, ht, trig, group, Some(n));
+        let ring = self.ring(f, (hw, ht), (0.0, 0.0), trig, group, Some(n));
         let centre = self.vertex(f.position, n, group);
         let m32 = trig.len() as u32;
         for k in 0..m32 {
@@ -254,11 +258,11 @@ pub(crate) fn build_piece(
         } else if let Some((j, (hw, ht))) = last_ring.filter(|_| arrow[i]) {
             // The arrowhead's back: a flat annulus from the ribbon out to the barbs.
             let back = spline::scale(frames[j].tangent, -1.0);
-            let inner = part.ring(&frames[j], hw, ht, &trig, group, Some(back));
+            let inner = part.ring(&frames[j], (hw, ht), (0.0, 0.0), &trig, group, Some(back));
             let outer = part.ring(
                 &frames[first],
-                sizes[0].0,
-                sizes[0].1,
+                sizes[0],
+                (0.0, 0.0),
                 &trig,
                 group,
                 Some(back),
@@ -266,9 +270,25 @@ pub(crate) fn build_piece(
             part.strip(inner, outer, m);
         }
         let mut prev: Option<u32> = None;
+        let count = sizes.len();
         for (k, j) in ranges[i].clone().enumerate() {
             let (hw, ht) = sizes[k];
-            let ring = part.ring(&frames[j], hw, ht, &trig, group, None);
+            // Size change per Å, from the neighbouring samples of the same residue.
+            let (lo, hi) = (k.saturating_sub(1), (k + 1).min(count - 1));
+            let start = ranges[i].start;
+            let ds = spline::length(spline::sub(
+                frames[start + hi].position,
+                frames[start + lo].position,
+            ));
+            let slope = if ds > 1e-4 {
+                (
+                    (sizes[hi].0 - sizes[lo].0) / ds,
+                    (sizes[hi].1 - sizes[lo].1) / ds,
+                )
+            } else {
+                (0.0, 0.0)
+            };
+            let ring = part.ring(&frames[j], (hw, ht), slope, &trig, group, None);
             if let Some(a) = prev {
                 part.strip(a, ring, m);
             }
