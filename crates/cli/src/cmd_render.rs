@@ -25,7 +25,12 @@ pub struct RenderArgs {
     #[arg(long)]
     height: Option<u32>,
     /// Representation of structures.
-    #[arg(long, value_parser = ["spacefill", "ball-and-stick", "gaussian-surface"], default_value = "spacefill")]
+    /// `default` is Mol*'s preset: cartoon for polymers, ball-and-stick for ligands, no water.
+    #[arg(
+        long,
+        value_parser = ["default", "cartoon", "spacefill", "ball-and-stick", "gaussian-surface"],
+        default_value = "default"
+    )]
     repr: String,
     /// Colour theme of structures: auto (Mol*-like), element, chain, uniform.
     #[arg(long, value_parser = ["auto", "element", "chain", "uniform"])]
@@ -86,6 +91,43 @@ fn create(graph: &mut Graph, ty: &str, name: &str) -> anyhow::Result<()> {
     )
 }
 
+/// A renderer `repr` of kind `kind` fed from `::loader`, through a selection where the kind
+/// wants one (surfaces and cartoons show the polymer; the default preset adds the ligands).
+fn structure_representation(g: &mut Graph, kind: &str) -> anyhow::Result<()> {
+    let select = |g: &mut Graph, name: &str, selection: &str| -> anyhow::Result<String> {
+        create(g, "AtomSelection", name)?;
+        connect(
+            g,
+            "StructureCall",
+            &format!("::{name}::input"),
+            "::loader::output",
+        )?;
+        set(g, &format!("::{name}::selection"), selection)?;
+        Ok(format!("::{name}::output"))
+    };
+    let (renderer, source) = match kind {
+        "ball-and-stick" => ("BallAndStickRenderer", "::loader::output".to_string()),
+        "spacefill" => ("SpacefillRenderer", "::loader::output".to_string()),
+        "gaussian-surface" => (
+            "GaussianSurfaceRenderer",
+            select(g, "polymer", "protein or nucleic")?,
+        ),
+        _ => (
+            "CartoonRenderer",
+            select(g, "polymer", "protein or nucleic")?,
+        ),
+    };
+    create(g, renderer, "repr")?;
+    connect(g, "StructureCall", "::repr::input", &source)?;
+    if kind == "default" {
+        let ligands = select(g, "ligands", "not (protein or nucleic) and not water")?;
+        create(g, "BallAndStickRenderer", "ligand_repr")?;
+        connect(g, "StructureCall", "::ligand_repr::input", &ligands)?;
+        connect(g, "SceneCall", "::repr::chain", "::ligand_repr::objects")?;
+    }
+    Ok(())
+}
+
 /// The graph `ferromol render FILE` runs: loader → renderer → view, as a project would build it.
 fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
     let path = args
@@ -113,31 +155,7 @@ fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
         connect(&mut g, "ParticleCall", "::repr::input", "::loader::output")?;
     } else {
         create(&mut g, "StructureLoader", "loader")?;
-        let renderer = match args.repr.as_str() {
-            "ball-and-stick" => "BallAndStickRenderer",
-            "gaussian-surface" => "GaussianSurfaceRenderer",
-            _ => "SpacefillRenderer",
-        };
-        create(&mut g, renderer, "repr")?;
-        if args.repr == "gaussian-surface" {
-            // Like Mol*'s surface preset: the polymer only, no water or ligands.
-            create(&mut g, "AtomSelection", "polymer")?;
-            connect(
-                &mut g,
-                "StructureCall",
-                "::polymer::input",
-                "::loader::output",
-            )?;
-            connect(
-                &mut g,
-                "StructureCall",
-                "::repr::input",
-                "::polymer::output",
-            )?;
-            set(&mut g, "::polymer::selection", "protein or nucleic")?;
-        } else {
-            connect(&mut g, "StructureCall", "::repr::input", "::loader::output")?;
-        }
+        structure_representation(&mut g, &args.repr)?;
         if let Some(theme) = &args.color {
             set(&mut g, "::repr::color::theme", theme)?;
         }

@@ -72,6 +72,8 @@ fn render_a_real_structure_framed_at_the_requested_size() {
         "640",
         "--height",
         "360",
+        "--repr",
+        "spacefill",
     ]) else {
         return;
     };
@@ -239,7 +241,7 @@ fn cpu_engine_renders_without_a_gpu() {
         assert_eq!((img.width, img.height), (320, 180));
         let (fraction, bb) = foreground(&img);
         assert!(
-            fraction > 0.2 && bb[0] > 2 && bb[2] < 317,
+            fraction > 0.08 && bb[0] > 2 && bb[2] < 317,
             "{engine}: {fraction} {bb:?}"
         );
         let project = ferromol_render::read_png_project(&out).unwrap();

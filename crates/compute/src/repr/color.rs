@@ -15,6 +15,8 @@ pub enum ColorTheme {
     Chain,
     /// One colour for all.
     Uniform([f32; 4]),
+    /// By the residue's secondary structure (Mol*'s palette).
+    SecondaryStructure,
 }
 
 /// A colour-blind-safe qualitative palette (Okabe–Ito, then Paul Tol's muted set) for chains.
@@ -67,6 +69,9 @@ fn chain_colour_index(s: &Structure) -> Vec<usize> {
 
 /// One RGBA colour per atom.
 pub fn atom_colors(s: &Structure, theme: ColorTheme) -> Vec<[f32; 4]> {
+    if theme == ColorTheme::SecondaryStructure {
+        return super::cartoon::secondary_structure_colors(s);
+    }
     let chain_index = chain_colour_index(s);
     let chain_color = |atom: usize| {
         let chain = s.residues.chain[s.atoms.residue[atom] as usize] as usize;
@@ -83,6 +88,7 @@ pub fn atom_colors(s: &Structure, theme: ColorTheme) -> Vec<[f32; 4]> {
     (0..s.atom_count())
         .map(|i| match theme {
             ColorTheme::Uniform(c) => c,
+            ColorTheme::SecondaryStructure => unreachable!("handled above"),
             ColorTheme::Chain => chain_color(i),
             ColorTheme::Element => element_color(i),
             ColorTheme::Auto => {

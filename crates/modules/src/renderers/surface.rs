@@ -1,0 +1,125 @@
+//! The Gaussian surface renderer.
+
+use super::scene_extent;
+use super::{bounds_of, theme, with_chain, THEMES};
+use crate::calls::{SceneCall, StructureCall};
+use ferromol_compute::repr::{self, SurfaceParams};
+use ferromol_compute::surface::GaussianParams;
+use ferromol_core::{
+    key_of, CallerSlot, Color, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder,
+    ModuleError, ModuleType, Param, Versioned,
+};
+use ferromol_data::scene::RenderObject;
+
+/// Gaussian surface: Mol*'s smooth molecular surface, coloured by the atom under each vertex.
+pub struct GaussianSurfaceRenderer {
+    input: CallerSlot<StructureCall>,
+    chain: CallerSlot<SceneCall>,
+    resolution: Param<f64>,
+    smoothness: Param<f64>,
+    radius_offset: Param<f64>,
+    alpha: Param<f64>,
+    theme: Param<String>,
+    color: Param<Color>,
+    frames: u32,
+    /// The mesh, rebuilt only when geometry parameters or the structure change.
+    mesh: Memo<ferromol_data::Mesh>,
+    memo: Memo<Vec<RenderObject>>,
+}
+
+impl Module for GaussianSurfaceRenderer {}
+
+impl ModuleType for GaussianSurfaceRenderer {
+    const NAME: &'static str = "GaussianSurfaceRenderer";
+    const DESCRIPTION: &'static str =
+        "Gaussian molecular surface (Mol*'s parameters), marching cubes";
+
+    fn build(b: &mut ModuleBuilder<Self>) -> Self {
+        let input = b.caller::<StructureCall>("input", "the structure to surface (first model)");
+        let chain =
+            b.optional_caller::<SceneCall>("chain", "objects of another renderer, drawn too");
+        b.data_callee::<SceneCall>("objects", "the surface mesh", Self::extent, Self::data);
+        GaussianSurfaceRenderer {
+            input,
+            chain,
+            resolution: b.float(
+                "resolution",
+                "grid spacing in Å; 0 picks Mol*'s automatic quality by atom count",
+                0.0,
+                0.0,
+                20.0,
+            ),
+            smoothness: b.float(
+                "smoothness",
+                "Gaussian smoothness (Mol*: 1.5)",
+                1.5,
+                0.1,
+                10.0,
+            ),
+            radius_offset: b.float(
+                "radius_offset",
+                "added to every van der Waals radius, in Å",
+                0.0,
+                -1.0,
+                10.0,
+            ),
+            alpha: b.float("alpha", "opacity", 1.0, 0.0, 1.0),
+            theme: b.enumeration("color::theme", "colour theme", THEMES, "chain"),
+            color: b.color(
+                "color::uniform",
+                "the colour of the uniform theme",
+                Color([0.7, 0.7, 0.7, 1.0]),
+            ),
+            frames: 1,
+            mesh: Memo::default(),
+            memo: Memo::default(),
+        }
+    }
+}
+
+impl GaussianSurfaceRenderer {
+    scene_extent!();
+
+    fn data(
+        &mut self,
+        ctx: &Context,
+        r: FrameRequest,
+    ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
+        let s = ctx.data(&self.input, r.frame)?;
+        self.frames = ctx.extent(&self.input, r.frame)?.frame_count;
+        let gaussian = GaussianParams {
+            resolution: ctx.param(&self.resolution) as f32,
+            smoothness: ctx.param(&self.smoothness) as f32,
+            radius_offset: ctx.param(&self.radius_offset) as f32,
+        };
+        let theme = theme(&ctx.param(&self.theme), ctx.param(&self.color));
+        // Geometry depends on the structure and the three grid parameters only: recolouring
+        // or changing opacity reuses the mesh.
+        let geometry_key = key_of((
+            s.version,
+            ctx.changed_at(&self.resolution),
+            ctx.changed_at(&self.smoothness),
+            ctx.changed_at(&self.radius_offset),
+        ));
+        let params = SurfaceParams { gaussian, theme };
+        let mesh = self
+            .mesh
+            .get_or_try::<ModuleError>(geometry_key, s.version.frame, || {
+                Ok(repr::surface_mesh(&s.data, &params))
+            })?;
+        let alpha = ctx.param(&self.alpha) as f32;
+        let key = key_of((mesh.version, ctx.params_generation()));
+        with_chain(
+            ctx,
+            &self.chain,
+            &mut self.memo,
+            key,
+            s.version.frame,
+            || {
+                let mut o = repr::mesh_object(&s.data, (*mesh.data).clone(), theme);
+                o.style.alpha = alpha;
+                Ok(vec![o])
+            },
+        )
+    }
+}
