@@ -20,37 +20,41 @@ pub fn parse_oper_expression(expr: &str) -> Option<Vec<Vec<String>>> {
         return None;
     }
     let mut groups = Vec::new();
+    // Ids listed over all groups: many wide ranges would otherwise allocate without bound
+    // before the product is checked.
+    let mut budget = MAX_OPERATORS;
     if e.contains('(') {
         let mut rest = e.as_str();
         while !rest.is_empty() {
             let body = rest.strip_prefix('(')?;
             let close = body.find(')')?;
-            groups.push(parse_group(&body[..close])?);
+            groups.push(parse_group(&body[..close], &mut budget)?);
             rest = &body[close + 1..];
         }
     } else {
-        groups.push(parse_group(&e)?);
+        groups.push(parse_group(&e, &mut budget)?);
     }
     Some(groups)
 }
 
-fn parse_group(g: &str) -> Option<Vec<String>> {
+fn parse_group(g: &str, budget: &mut usize) -> Option<Vec<String>> {
     let mut out = Vec::new();
     for item in g.split(',') {
         if item.is_empty() {
             return None;
         }
+        let mut take = |n: usize| budget.checked_sub(n).map(|left| *budget = left);
         if let Some((a, b)) = item.split_once('-') {
             if let (Ok(a), Ok(b)) = (a.parse::<i64>(), b.parse::<i64>()) {
-                if b.checked_sub(a)
-                    .is_none_or(|d| !(0..MAX_OPERATORS as i64).contains(&d))
-                {
-                    return None;
-                }
+                let d = b
+                    .checked_sub(a)
+                    .filter(|d| (0..MAX_OPERATORS as i64).contains(d))?;
+                take(d as usize + 1)?;
                 out.extend((a..=b).map(|k| k.to_string()));
                 continue;
             }
         }
+        take(1)?;
         out.push(item.to_string());
     }
     Some(out)
