@@ -30,3 +30,13 @@ fn mmcif_assembly_wide_ranges_fail_fast() {
     assert!(msg.contains("oper_expression"), "{msg}");
     assert!(t.elapsed().as_secs() < 5, "took {:?}", t.elapsed());
 }
+
+/// A 2 KB BinaryCIF whose columns RunLength-expand to 64 M values each: 2.7 GB before the fix.
+#[test]
+fn bcif_runlength_bomb_is_rejected() {
+    let name = "bcif_runlength_bomb.bcif";
+    let e = ferromol_io::cif::read_bcif(&input(name), Path::new(name))
+        .expect_err("a RunLength bomb must be rejected");
+    let msg = e.to_string();
+    assert!(msg.contains(name) && msg.contains("RunLength"), "{msg}");
+}

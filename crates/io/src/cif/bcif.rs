@@ -1,6 +1,7 @@
 //! BinaryCIF: MessagePack-encoded categories with typed, encoded columns, decoded into the same
 //! [`Document`] model as text CIF so the mmCIF conversion is shared.
 
+use std::cell::Cell;
 use std::path::Path;
 
 use ferromol_data::Structure;
@@ -12,6 +13,14 @@ use crate::{IoError, Result};
 
 /// Most values one column may decode to; more is treated as a hostile file.
 const MAX_VALUES: usize = 1 << 26;
+
+/// RunLength values a file may expand to, per byte of input (plus [`MIN_RUN_BUDGET`]). Real files
+/// need a few per byte (a RunLength column per property over coordinates of at least a byte each);
+/// without a bound a 2 KB file could claim 64 M rows in every column.
+const RUNS_PER_BYTE: usize = 32;
+
+/// RunLength values any file may expand to, however small.
+const MIN_RUN_BUDGET: usize = 1 << 20;
 
 /// Reads a BinaryCIF file (its first block with atoms) into a [`Structure`].
 pub fn read_bcif(bytes: &[u8], path: &Path) -> Result<Structure> {
@@ -33,6 +42,12 @@ pub fn parse_bcif(bytes: &[u8], path: &Path) -> Result<Document<'static>> {
         .and_then(Value::as_array)
         .ok_or_else(|| bad("no dataBlocks"))?;
     let mut doc = Document::default();
+    let budget = Cell::new(
+        bytes
+            .len()
+            .saturating_mul(RUNS_PER_BYTE)
+            .max(MIN_RUN_BUDGET),
+    );
     for b in blocks {
         let mut block = Block {
             name: b
@@ -66,7 +81,7 @@ pub fn parse_bcif(bytes: &[u8], path: &Path) -> Result<Document<'static>> {
                     .and_then(Value::as_str)
                     .ok_or_else(|| bad("column without name"))?;
                 let data = col.get("data").ok_or_else(|| bad("column without data"))?;
-                let (values, offset) = decode_encoded(data, path)?;
+                let (values, offset) = decode_encoded(data, path, &budget)?;
                 let data = match values {
                     Arr::I(v) => ColumnData::Int(v),
                     Arr::F(v) => ColumnData::Float(v),
@@ -89,7 +104,7 @@ pub fn parse_bcif(bytes: &[u8], path: &Path) -> Result<Document<'static>> {
                 };
                 let mask = match col.get("mask") {
                     None | Some(Value::Nil) => None,
-                    Some(m) => match decode_encoded(m, path)? {
+                    Some(m) => match decode_encoded(m, path, &budget)? {
                         (Arr::I(v), _) => Some(
                             v.into_iter()
                                 .map(|k| k.clamp(0, 2) as u8)
@@ -152,7 +167,8 @@ enum Arr<'a> {
 }
 
 /// Decodes an `EncodedData` map (`data` + `encoding` list); returns the values and data offset.
-fn decode_encoded<'a>(v: &Value<'a>, path: &Path) -> Result<(Arr<'a>, u64)> {
+/// `budget` is the RunLength output still allowed for the whole document.
+fn decode_encoded<'a>(v: &Value<'a>, path: &Path, budget: &Cell<usize>) -> Result<(Arr<'a>, u64)> {
     let Some(Value::Bin(bytes, at)) = v.get("data") else {
         return Err(IoError::whole(
             path,
@@ -165,7 +181,7 @@ fn decode_encoded<'a>(v: &Value<'a>, path: &Path) -> Result<(Arr<'a>, u64)> {
         .ok_or_else(|| IoError::at_byte(path, *at, "BinaryCIF data without encoding list"))?;
     let mut cur = Arr::Bytes(bytes);
     for enc in encodings.iter().rev() {
-        cur = apply(cur, enc, path, *at)?;
+        cur = apply(cur, enc, path, *at, budget)?;
     }
     Ok((cur, *at))
 }
@@ -181,7 +197,13 @@ fn ints(a: Arr, path: &Path, at: u64, what: &str) -> Result<Vec<i64>> {
     }
 }
 
-fn apply<'a>(cur: Arr<'a>, enc: &Value<'a>, path: &Path, at: u64) -> Result<Arr<'a>> {
+fn apply<'a>(
+    cur: Arr<'a>,
+    enc: &Value<'a>,
+    path: &Path,
+    at: u64,
+    budget: &Cell<usize>,
+) -> Result<Arr<'a>> {
     let err = |m: String| IoError::at_byte(path, at, m);
     let kind = enc
         .get("kind")
@@ -237,6 +259,12 @@ fn apply<'a>(cur: Arr<'a>, enc: &Value<'a>, path: &Path, at: u64) -> Result<Arr<
             if v.len() % 2 != 0 || !(0..=MAX_VALUES as i64).contains(&size) {
                 return Err(err("RunLength data malformed".into()));
             }
+            let left = budget.get().checked_sub(size as usize).ok_or_else(|| {
+                err(format!(
+                    "RunLength expands to {size} values, more than a file of this size can hold"
+                ))
+            })?;
+            budget.set(left);
             let mut out = Vec::with_capacity((size as usize).min(1 << 20));
             for pair in v.chunks_exact(2) {
                 let n = pair[1];
@@ -314,7 +342,7 @@ fn apply<'a>(cur: Arr<'a>, enc: &Value<'a>, path: &Path, at: u64) -> Result<Arr<
             let wrap = |bin: &'a [u8], at: u64, e: &Value<'a>| -> Result<Arr<'a>> {
                 let mut a = Arr::Bytes(bin);
                 for x in e.as_array().unwrap_or(&[]).iter().rev() {
-                    a = apply(a, x, path, at)?;
+                    a = apply(a, x, path, at, budget)?;
                 }
                 Ok(a)
             };
@@ -391,7 +419,7 @@ mod tests {
             (Value::Str("data"), Value::Bin(bytes, 0)),
             (Value::Str("encoding"), Value::Array(encs)),
         ]);
-        decode_encoded(&v, Path::new("t.bcif")).map(|(a, _)| a)
+        decode_encoded(&v, Path::new("t.bcif"), &Cell::new(MIN_RUN_BUDGET)).map(|(a, _)| a)
     }
 
     fn ints_of(a: Arr) -> Vec<i64> {
