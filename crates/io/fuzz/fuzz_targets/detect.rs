@@ -1,10 +1,9 @@
 #![no_main]
-//! Fuzzes ferromol_io::detect::format_from_content: any input must give `Ok` or an `IoError`, never a panic, hang or huge allocation.
+//! Fuzzes ferromol_io::detect::format_from_content: any input must give a format or `None`,
+//! never a panic or a hang.
 
 use libfuzzer_sys::fuzz_target;
-use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {
     let _ = ferromol_io::detect::format_from_content(data);
-    let _ = Path::new("unused");
 });

@@ -8,7 +8,7 @@ use libfuzzer_sys::fuzz_target;
 use std::path::Path;
 use std::sync::OnceLock;
 
-/// A few residues of crambin-like protein plus a water, so every keyword has atoms to match.
+/// The first residues of HIV protease 1HVR and some ligand atoms, so most keywords match atoms.
 const PDB: &[u8] = include_bytes!("../corpus/pdb/1hvr_head.pdb");
 
 fn structure() -> &'static Structure {
