@@ -40,3 +40,38 @@ fn bcif_runlength_bomb_is_rejected() {
     let msg = e.to_string();
     assert!(msg.contains(name) && msg.contains("RunLength"), "{msg}");
 }
+
+/// Reads a selection input as text.
+fn selection(name: &str) -> String {
+    String::from_utf8(input(name)).expect("selection inputs are UTF-8")
+}
+
+/// 5000 nested `not`s or parentheses overflowed the stack in the recursive-descent parser.
+#[test]
+fn select_deep_nesting_is_an_error() {
+    use ferromol_data::select::Selection;
+    for name in ["select_deep_not.txt", "select_deep_parens.txt"] {
+        let e = Selection::parse(&selection(name)).expect_err(name);
+        assert!(e.message.contains("nested deeper"), "{name}: {e}");
+    }
+    // Moderate nesting still parses.
+    let ok = format!("{}all{}", "(not ".repeat(50), ")".repeat(50));
+    assert!(Selection::parse(&ok).is_ok());
+}
+
+/// A long `and` chain used to build a tree as deep as the chain is long, which the evaluator and
+/// `Drop` walk recursively; it is now balanced.
+#[test]
+fn select_long_chains_evaluate() {
+    use ferromol_data::select::Selection;
+    let pdb = format!(
+        "{}/../../testdata/structures/1orc.pdb",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let bytes = std::fs::read(&pdb).unwrap_or_else(|e| panic!("{pdb} missing: {e}"));
+    let s = ferromol_io::pdb::read(&bytes, Path::new(&pdb)).unwrap();
+    let sel = Selection::parse(&selection("select_long_and_chain.txt")).unwrap();
+    assert_eq!(sel.count(&s), s.atom_count());
+    let or = format!("{}none", "none or ".repeat(20_000));
+    assert_eq!(Selection::parse(&or).unwrap().count(&s), 0);
+}

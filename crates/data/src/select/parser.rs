@@ -167,15 +167,40 @@ fn is_keyword(word: &str) -> bool {
         || float_field(word).is_some()
 }
 
+/// Deepest nesting of `not`, parentheses, `within`, `same … as` and `by…` accepted: the parser,
+/// the evaluator and dropping the tree all recurse, so unbounded nesting overflows the stack.
+const MAX_DEPTH: usize = 200;
+
 /// Parser state over a token list.
 pub(crate) struct Parser {
     tokens: Vec<Token>,
     at: usize,
+    depth: usize,
+}
+
+/// Joins operands with `op` as a balanced tree, so long `and`/`or` chains stay shallow.
+fn balanced(mut items: Vec<Node>, op: fn(Box<Node>, Box<Node>) -> Node) -> Node {
+    while items.len() > 1 {
+        let mut next = Vec::with_capacity(items.len().div_ceil(2));
+        let mut it = items.into_iter();
+        while let Some(a) = it.next() {
+            next.push(match it.next() {
+                Some(b) => op(Box::new(a), Box::new(b)),
+                None => a,
+            });
+        }
+        items = next;
+    }
+    items.pop().expect("at least one operand")
 }
 
 impl Parser {
     pub fn new(tokens: Vec<Token>) -> Parser {
-        Parser { tokens, at: 0 }
+        Parser {
+            tokens,
+            at: 0,
+            depth: 0,
+        }
     }
 
     fn peek(&self) -> &Token {
@@ -221,26 +246,35 @@ impl Parser {
     }
 
     fn parse_or(&mut self) -> Result<Node, SelectError> {
-        let mut left = self.parse_and()?;
+        let mut terms = vec![self.parse_and()?];
         while self.peek_word() == Some("or") {
             self.bump();
-            let right = self.parse_and()?;
-            left = Node::Or(Box::new(left), Box::new(right));
+            terms.push(self.parse_and()?);
         }
-        Ok(left)
+        Ok(balanced(terms, Node::Or))
     }
 
     fn parse_and(&mut self) -> Result<Node, SelectError> {
-        let mut left = self.parse_unary()?;
+        let mut terms = vec![self.parse_unary()?];
         while self.peek_word() == Some("and") {
             self.bump();
-            let right = self.parse_unary()?;
-            left = Node::And(Box::new(left), Box::new(right));
+            terms.push(self.parse_unary()?);
         }
-        Ok(left)
+        Ok(balanced(terms, Node::And))
     }
 
     fn parse_unary(&mut self) -> Result<Node, SelectError> {
+        if self.depth >= MAX_DEPTH {
+            let t = self.peek().clone();
+            return Err(self.error(&t, format!("selection nested deeper than {MAX_DEPTH}")));
+        }
+        self.depth += 1;
+        let node = self.parse_term();
+        self.depth -= 1;
+        node
+    }
+
+    fn parse_term(&mut self) -> Result<Node, SelectError> {
         let t = self.peek().clone();
         let word = match &t.kind {
             TokenKind::Word(w) => w.clone(),
