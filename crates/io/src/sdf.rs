@@ -185,7 +185,8 @@ fn v2000(lines: &mut Lines<'_>, counts: &str, path: &Path, mol: &mut Mol) -> Res
             let n = f
                 .first()
                 .map_or(Ok(0), |s| parse_count(s, path, ln, "M  CHG count"))?;
-            if f.len() < 1 + 2 * n {
+            // Compared by division: a huge count must not overflow `1 + 2 * n`.
+            if n > f.len().saturating_sub(1) / 2 {
                 return Err(IoError::at_line(
                     path,
                     ln,

@@ -75,3 +75,12 @@ fn select_long_chains_evaluate() {
     let or = format!("{}none", "none or ".repeat(20_000));
     assert_eq!(Selection::parse(&or).unwrap().count(&s), 0);
 }
+
+/// `M  CHG` with a count near `usize::MAX / 2`: `1 + 2 * n` overflowed (panic in debug builds).
+#[test]
+fn sdf_huge_chg_count_is_an_error() {
+    let name = "sdf_chg_count_overflow.sdf";
+    let e = ferromol_io::sdf::read(&input(name), Path::new(name)).expect_err(name);
+    let msg = e.to_string();
+    assert!(msg.contains(name) && msg.contains("CHG"), "{msg}");
+}
