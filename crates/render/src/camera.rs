@@ -56,9 +56,25 @@ pub fn tile_projection(proj: &Mat4, full_w: u32, full_h: u32, tile: Rect) -> Mat
 impl FrameUniforms {
     /// Uniforms for drawing `tile` of a `full_w × full_h` rendering of `scene`.
     pub fn new(scene: &Scene, full_w: u32, full_h: u32, tile: Rect) -> FrameUniforms {
+        Self::jittered(scene, full_w, full_h, tile, [0.0, 0.0])
+    }
+
+    /// Like [`FrameUniforms::new`] with the image shifted by `jitter` pixels (temporal
+    /// multisampling), the same shift in every tile.
+    pub fn jittered(
+        scene: &Scene,
+        full_w: u32,
+        full_h: u32,
+        tile: Rect,
+        jitter: [f32; 2],
+    ) -> FrameUniforms {
         let cam = &scene.camera;
         let aspect = full_w as f32 / full_h.max(1) as f32;
-        let proj = tile_projection(&cam.projection_matrix(aspect), full_w, full_h, tile);
+        let mut shift = math::IDENTITY;
+        shift[3][0] = 2.0 * jitter[0] / full_w as f32;
+        shift[3][1] = -2.0 * jitter[1] / full_h as f32;
+        let base = math::mul(&shift, &cam.projection_matrix(aspect));
+        let proj = tile_projection(&base, full_w, full_h, tile);
         let inv_proj = math::invert(&proj).unwrap_or(math::IDENTITY);
         let mut light_dir = [[0.0; 4]; 4];
         let mut light_color = [[0.0; 4]; 4];

@@ -13,6 +13,7 @@ pub mod error;
 pub mod objects;
 pub mod picking;
 pub mod png_out;
+pub mod post;
 pub mod renderer;
 pub mod shader;
 pub mod styling;
@@ -23,6 +24,7 @@ pub use context::RenderContext;
 pub use error::{RenderError, Result};
 pub use picking::PickHit;
 pub use png_out::{read_png, read_png_project, write_png, PROJECT_KEYWORD};
+pub use post::{OutlineSettings, PostSettings, SsaoSettings};
 pub use renderer::{Renderer, UploadStats, DEFAULT_TILE_SIZE};
 pub use target::RgbaImage;
 

@@ -5,6 +5,7 @@ use crate::context::RenderContext;
 use crate::error::{RenderError, Result};
 use crate::objects::{self, GpuObject, Layouts, Pipelines, KINDS};
 use crate::picking::{self, PickHit};
+use crate::post::{FrameInputs, Post, PostSettings};
 use crate::target::{self, RgbaImage, Targets};
 use crate::tiles;
 use ferromol_data::scene::{math, Camera, ObjectFlags, Scene, Style};
@@ -41,6 +42,8 @@ pub struct Renderer {
     targets: Option<Targets>,
     pick_targets: Option<Targets>,
     last_size: (u32, u32),
+    post: Post,
+    post_settings: PostSettings,
 }
 
 impl Renderer {
@@ -70,10 +73,13 @@ impl Renderer {
                 resource: frame_buffer.as_entire_binding(),
             }],
         });
+        let post = Post::new(device)?;
         if let Some(e) = pollster_block(scope.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
         }
         Ok(Renderer {
+            post,
+            post_settings: PostSettings::default(),
             ctx: ctx.clone(),
             layouts,
             pipelines,
@@ -110,6 +116,16 @@ impl Renderer {
         self.tile_size
             .unwrap_or(DEFAULT_TILE_SIZE)
             .clamp(1, self.ctx.max_texture_dimension())
+    }
+
+    /// Chooses the post-processing chain (default: [`PostSettings::default`], Mol*'s look).
+    pub fn set_post(&mut self, post: PostSettings) {
+        self.post_settings = post;
+    }
+
+    /// The post-processing settings in use.
+    pub fn post(&self) -> &PostSettings {
+        &self.post_settings
     }
 
     /// Replaces the scene: uploads every object's geometry, styling and instances.
@@ -176,72 +192,13 @@ impl Renderer {
 
     /// Renders the scene at `width × height`, in tiles when larger than the tile size.
     pub fn render(&mut self, width: u32, height: u32) -> Result<RgbaImage> {
-        if width == 0 || height == 0 {
-            return Err(RenderError::InvalidScene(format!(
-                "image size {width}×{height}"
-            )));
-        }
-        self.last_size = (width, height);
-        let tile = self.tile_size();
-        let plan = tiles::plan(width, height, tile);
-        let (tw, th) = (width.min(tile), height.min(tile));
-        Self::ensure_targets(&mut self.targets, &self.ctx.device, tw, th);
-        let single = plan.len() == 1;
-        let mut image = if single {
-            RgbaImage {
-                width,
-                height,
-                pixels: Vec::new(),
-            }
-        } else {
-            RgbaImage::new(width, height)
-        };
-        for rect in plan {
-            let scope = self
-                .ctx
-                .device
-                .push_error_scope(wgpu::ErrorFilter::Validation);
-            self.draw_tile(width, height, rect, false);
-            let targets = self.targets.as_ref().expect("allocated above");
-            let px = target::read_texture(
-                &self.ctx.device,
-                &self.ctx.queue,
-                &targets.color,
-                rect.width,
-                rect.height,
-                4,
-            )?;
-            if let Some(e) = pollster_block(scope.pop()) {
-                return Err(RenderError::Gpu(e.to_string()));
-            }
-            if single {
-                image.pixels = px;
-            } else {
-                tiles::blit(&mut image.pixels, width, rect, &px);
-            }
-        }
-        Ok(image)
+        Ok(self.render_tiles(width, height, true)?.expect("read back"))
     }
 
     /// Draws a full frame (all tiles) without reading it back and waits for the GPU:
     /// what a benchmark or an on-screen frame costs.
     pub fn draw_frame(&mut self, width: u32, height: u32) -> Result<()> {
-        if width == 0 || height == 0 {
-            return Err(RenderError::InvalidScene(format!(
-                "image size {width}×{height}"
-            )));
-        }
-        self.last_size = (width, height);
-        let tile = self.tile_size();
-        Self::ensure_targets(
-            &mut self.targets,
-            &self.ctx.device,
-            width.min(tile),
-            height.min(tile),
-        );
-        for rect in tiles::plan(width, height, tile) {
-            self.draw_tile(width, height, rect, false);
-        }
+        self.render_tiles(width, height, false)?;
         self.ctx
             .device
             .poll(wgpu::PollType::Wait {
@@ -250,6 +207,133 @@ impl Renderer {
             })
             .map_err(|e| RenderError::Gpu(e.to_string()))?;
         Ok(())
+    }
+
+    /// Draws every tile (each grown by the effects' guard band, then cropped) with all
+    /// temporal samples and post passes; reads the image back when `readback`.
+    fn render_tiles(
+        &mut self,
+        width: u32,
+        height: u32,
+        readback: bool,
+    ) -> Result<Option<RgbaImage>> {
+        if width == 0 || height == 0 {
+            return Err(RenderError::InvalidScene(format!(
+                "image size {width}×{height}"
+            )));
+        }
+        self.last_size = (width, height);
+        let tile = self.tile_size();
+        let mut plan = tiles::plan(width, height, tile);
+        let mut guard = 0;
+        if plan.len() > 1 && self.post_settings.any() {
+            guard = self.post_settings.guard_px();
+            // Keep guarded tiles within the tile size (device limit) where it leaves room.
+            if tile > 2 * guard + 32 {
+                plan = tiles::plan(width, height, tile - 2 * guard);
+            }
+        }
+        let inner = plan
+            .iter()
+            .fold((0, 0), |a, r| (a.0.max(r.width), a.1.max(r.height)));
+        let (tw, th) = (
+            width.min(inner.0 + 2 * guard),
+            height.min(inner.1 + 2 * guard),
+        );
+        Self::ensure_targets(&mut self.targets, &self.ctx.device, tw, th);
+        let single = plan.len() == 1;
+        let mut image = if !readback {
+            None
+        } else if single {
+            Some(RgbaImage {
+                width,
+                height,
+                pixels: Vec::new(),
+            })
+        } else {
+            Some(RgbaImage::new(width, height))
+        };
+        for rect in plan {
+            let (x0, y0) = (rect.x.saturating_sub(guard), rect.y.saturating_sub(guard));
+            let ext = Rect {
+                x: x0,
+                y: y0,
+                width: (rect.x + rect.width + guard).min(width) - x0,
+                height: (rect.y + rect.height + guard).min(height) - y0,
+            };
+            let scope = self
+                .ctx
+                .device
+                .push_error_scope(wgpu::ErrorFilter::Validation);
+            let result = self.draw_post_tile(width, height, ext);
+            if let Some(img) = image.as_mut() {
+                let px = target::read_texture_at(
+                    &self.ctx.device,
+                    &self.ctx.queue,
+                    &result,
+                    [rect.x - x0, rect.y - y0],
+                    rect.width,
+                    rect.height,
+                    4,
+                )?;
+                if single {
+                    img.pixels = px;
+                } else {
+                    tiles::blit(&mut img.pixels, width, rect, &px);
+                }
+            }
+            if let Some(e) = pollster_block(scope.pop()) {
+                return Err(RenderError::Gpu(e.to_string()));
+            }
+        }
+        Ok(image)
+    }
+
+    /// Draws `rect` of the full image with every temporal sample and post pass; returns the
+    /// RGBA8 texture holding the result at the origin.
+    fn draw_post_tile(&mut self, full_w: u32, full_h: u32, rect: Rect) -> wgpu::Texture {
+        let settings = self.post_settings.clone();
+        let samples = settings.samples.max(1);
+        let mut out = None;
+        for s in 0..samples {
+            let (mut enc, proj) = self.draw_tile(full_w, full_h, rect, false, settings.jitter(s));
+            let targets = self.targets.as_ref().expect("targets allocated");
+            let frame = FrameInputs {
+                color: &targets.color_view,
+                depth: &targets.depth_view,
+                proj,
+                width: rect.width,
+                height: rect.height,
+                origin: [rect.x, rect.y],
+                sample: s,
+                fog: self.settings.fog.as_ref().map(|f| [f.start, f.end]),
+            };
+            out = self
+                .post
+                .encode(
+                    &self.ctx.device,
+                    &self.ctx.queue,
+                    &mut enc,
+                    &settings,
+                    &frame,
+                )
+                .cloned();
+            if s + 1 == samples && samples > 1 {
+                out = Some(
+                    self.post
+                        .resolve(
+                            &self.ctx.device,
+                            &mut enc,
+                            &targets.depth_view,
+                            rect.width,
+                            rect.height,
+                        )
+                        .clone(),
+                );
+            }
+            self.ctx.queue.submit([enc.finish()]);
+        }
+        out.unwrap_or_else(|| self.targets.as_ref().expect("allocated").color.clone())
     }
 
     /// Uploads the scene and renders it (convenience for one-off images).
@@ -275,7 +359,7 @@ impl Renderer {
             return Ok(None);
         }
         Self::ensure_targets(&mut self.pick_targets, &self.ctx.device, 1, 1);
-        self.draw_tile(
+        let (enc, _) = self.draw_tile(
             width,
             height,
             Rect {
@@ -285,7 +369,9 @@ impl Renderer {
                 height: 1,
             },
             true,
+            [0.0, 0.0],
         );
+        self.ctx.queue.submit([enc.finish()]);
         let t = self.pick_targets.as_ref().expect("allocated above");
         let tex = &t.pick.as_ref().expect("pick target made by draw_tile").0;
         let bytes = target::read_texture(&self.ctx.device, &self.ctx.queue, tex, 1, 1, 16)?;
@@ -295,10 +381,18 @@ impl Renderer {
         Ok(picking::decode(texel))
     }
 
-    /// Encodes and submits one tile of the colour (or id) pass into the cached targets.
-    fn draw_tile(&mut self, full_w: u32, full_h: u32, rect: Rect, pick: bool) {
+    /// Encodes one tile of the colour (or id) pass into the cached targets; returns the
+    /// encoder (to be submitted by the caller) and the projection used.
+    fn draw_tile(
+        &mut self,
+        full_w: u32,
+        full_h: u32,
+        rect: Rect,
+        pick: bool,
+        jitter: [f32; 2],
+    ) -> (wgpu::CommandEncoder, ferromol_data::scene::Mat4) {
         let device = self.ctx.device.clone();
-        let uniforms = FrameUniforms::new(&self.settings, full_w, full_h, rect);
+        let uniforms = FrameUniforms::jittered(&self.settings, full_w, full_h, rect, jitter);
         self.ctx
             .queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
@@ -384,7 +478,7 @@ impl Renderer {
                 o.draw(&mut pass);
             }
         }
-        self.ctx.queue.submit([enc.finish()]);
+        (enc, uniforms.proj)
     }
 }
 

@@ -11,6 +11,14 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("mesh.wgsl", include_str!("shaders/mesh.wgsl")),
     ("points.wgsl", include_str!("shaders/points.wgsl")),
     ("lines.wgsl", include_str!("shaders/lines.wgsl")),
+    ("post_common.wgsl", include_str!("shaders/post_common.wgsl")),
+    ("post_ssao.wgsl", include_str!("shaders/post_ssao.wgsl")),
+    (
+        "post_composite.wgsl",
+        include_str!("shaders/post_composite.wgsl"),
+    ),
+    ("post_fxaa.wgsl", include_str!("shaders/post_fxaa.wgsl")),
+    ("post_accum.wgsl", include_str!("shaders/post_accum.wgsl")),
 ];
 
 /// One shader the renderer builds: a root file plus defines.

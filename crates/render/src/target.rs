@@ -52,7 +52,7 @@ pub struct Targets {
     pub color: wgpu::Texture,
     /// Its view.
     pub color_view: wgpu::TextureView,
-    /// Depth texture view.
+    /// Depth texture view (also read by post-processing).
     pub depth_view: wgpu::TextureView,
     /// Pick-id texture (created on first use).
     pub pick: Option<(wgpu::Texture, wgpu::TextureView)>,
@@ -76,7 +76,9 @@ fn texture(
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::TEXTURE_BINDING,
         view_formats: &[],
     })
 }
@@ -119,6 +121,27 @@ pub fn read_texture(
     height: u32,
     bytes_per_pixel: u32,
 ) -> Result<Vec<u8>> {
+    read_texture_at(
+        device,
+        queue,
+        texture,
+        [0, 0],
+        width,
+        height,
+        bytes_per_pixel,
+    )
+}
+
+/// Like [`read_texture`] for the region starting at `origin` (tiles cropped of their guard band).
+pub fn read_texture_at(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    origin: [u32; 2],
+    width: u32,
+    height: u32,
+    bytes_per_pixel: u32,
+) -> Result<Vec<u8>> {
     let unpadded = width * bytes_per_pixel;
     let padded =
         unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
@@ -134,7 +157,11 @@ pub fn read_texture(
         wgpu::TexelCopyTextureInfo {
             texture,
             mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
+            origin: wgpu::Origin3d {
+                x: origin[0],
+                y: origin[1],
+                z: 0,
+            },
             aspect: wgpu::TextureAspect::All,
         },
         wgpu::TexelCopyBufferInfo {

@@ -5,7 +5,7 @@ mod common;
 use common::raycast::{expected, Shape};
 use common::*;
 use ferromol_data::scene::*;
-use ferromol_render::Renderer;
+use ferromol_render::{PostSettings, Renderer};
 
 const RED: [f32; 4] = [0.9, 0.1, 0.1, 1.0];
 const GREEN: [f32; 4] = [0.1, 0.8, 0.1, 1.0];
@@ -20,6 +20,8 @@ fn compare(scene: &Scene, shapes: &[Shape], colors: &[usize], w: u32, h: u32) ->
         None => return vec![usize::MAX; shapes.len()],
     };
     let mut r = Renderer::new(&ctx).unwrap();
+    // Geometry against the analytic answer: the raw colour pass, no screen-space effects.
+    r.set_post(PostSettings::off());
     let img = r.render_scene(scene, w, h).unwrap();
     let cam = &scene.camera;
     let px_world = 2.0 * cam.half_height_at_target() as f64 / h as f64;
@@ -196,6 +198,8 @@ fn disc_radius(projection: Projection) -> Option<(f64, f64, f64)> {
     cam.fov_y_deg = 30.0;
     let s = scene(vec![spheres(vec![[0.0; 3]], 1.5, RED)], cam.clone());
     let mut r = Renderer::new(&ctx).unwrap();
+    // Geometry against the analytic answer: the raw colour pass, no screen-space effects.
+    r.set_post(PostSettings::off());
     let img = r.render_scene(&s, w, h).unwrap();
     let half_fov = (cam.fov_y_deg as f64 / 2.0).to_radians();
     let expect = match projection {

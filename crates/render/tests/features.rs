@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use ferromol_data::scene::*;
-use ferromol_render::Renderer;
+use ferromol_render::{PostSettings, Renderer};
 
 #[test]
 fn adapter_has_a_name() {
@@ -238,6 +238,9 @@ fn huge_16k_render_in_tiles() {
         front_camera(10.0, Projection::Perspective),
     );
     let mut r = Renderer::new(&ctx).unwrap();
+    // Seams of the raw pass; effects in tiles are checked in tests/post.rs at a size
+    // lavapipe draws in seconds.
+    r.set_post(PostSettings::off());
     let img = r.render_scene(&s, 16384, 16384).unwrap();
     assert_eq!(img.pixels.len(), 16384 * 16384 * 4);
     assert_eq!(dominant(img.pixel(8192, 8192)), 0);
@@ -302,6 +305,8 @@ fn points_and_lines_have_their_pixel_sizes() {
         front_camera(10.0, Projection::Perspective),
     );
     let mut r = Renderer::new(&ctx).unwrap();
+    // Sizes of the raw pass (antialiasing widens edges by design).
+    r.set_post(PostSettings::off());
     let img = r.render_scene(&s, w, h).unwrap();
     let (lx, ly) = project(&s.camera, w, h, [0.0, 0.0, 0.0]);
     let line_px = (0..h)

@@ -1,0 +1,70 @@
+// Shared declarations of the screen-space post-processing passes: one uniform block, the
+// scene's depth and colour, an auxiliary input (occlusion, accumulation) and a sampler.
+
+struct Post {
+    proj: mat4x4<f32>,
+    inv_proj: mat4x4<f32>,
+    // x, y: target size in pixels; z, w: reciprocals.
+    size: vec4<f32>,
+    // x, y: full-image pixel of the target's origin; z: sample index; w: accumulation weight.
+    origin: vec4<f32>,
+    // x: radius (world units), y: bias, z: intensity, w: samples.
+    ssao: vec4<f32>,
+    // x: blur kernel width, y: number of radii, z: largest radius in pixels, w: unused.
+    ssao2: vec4<f32>,
+    // Multi-scale radii (y of ssao2 of them are used).
+    radii: vec4<f32>,
+    // x: outline scale (pixels), y: threshold (world units), z: outline on, w: occlusion on.
+    outline: vec4<f32>,
+    outline_color: vec4<f32>,
+    // x: fog start, y: fog end, z: 1 when fog is on.
+    fog: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> post: Post;
+@group(0) @binding(1) var depth_tex: texture_depth_2d;
+@group(0) @binding(2) var color_tex: texture_2d<f32>;
+@group(0) @binding(3) var aux_tex: texture_2d<f32>;
+@group(0) @binding(4) var lin: sampler;
+
+// One triangle covering the target.
+@vertex
+fn vs_main(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4<f32> {
+    let x = f32((vi << 1u) & 2u) * 2.0 - 1.0;
+    let y = f32(vi & 2u) * 2.0 - 1.0;
+    return vec4<f32>(x, y, 0.0, 1.0);
+}
+
+fn clamp_px(p: vec2<i32>) -> vec2<i32> {
+    return clamp(p, vec2<i32>(0), vec2<i32>(post.size.xy) - vec2<i32>(1));
+}
+
+fn depth_at(p: vec2<i32>) -> f32 {
+    return textureLoad(depth_tex, clamp_px(p), 0);
+}
+
+// View-space position of pixel `p` (centre) at window depth `d`.
+fn view_pos(p: vec2<f32>, d: f32) -> vec3<f32> {
+    let ndc = vec2<f32>(p.x * post.size.z * 2.0 - 1.0, 1.0 - p.y * post.size.w * 2.0);
+    let v = post.inv_proj * vec4<f32>(ndc, d, 1.0);
+    return v.xyz / v.w;
+}
+
+fn view_pos_at(p: vec2<i32>) -> vec3<f32> {
+    let q = clamp_px(p);
+    return view_pos(vec2<f32>(q) + vec2<f32>(0.5), depth_at(q));
+}
+
+// Distance in front of the eye of pixel `p` (background: the far plane).
+fn linear_depth(p: vec2<i32>) -> f32 {
+    return -view_pos_at(p).z;
+}
+
+// How far fog has replaced the surface at view distance `d` (effects fade with it, as the
+// colour pass already mixed the fog in).
+fn fog_amount(d: f32) -> f32 {
+    if post.fog.z < 0.5 {
+        return 0.0;
+    }
+    return clamp((d - post.fog.x) / max(post.fog.y - post.fog.x, 1e-6), 0.0, 1.0);
+}

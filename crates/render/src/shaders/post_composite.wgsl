@@ -1,0 +1,41 @@
+// Applies occlusion (darkening lit surfaces, never the background) and depth-discontinuity
+// outlines to the scene colour.
+#import post_common.wgsl
+
+@fragment
+fn fs_composite(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(pos.xy);
+    var c = textureLoad(color_tex, p, 0);
+    let d = depth_at(p);
+    let fog = fog_amount(linear_depth(p));
+    if post.outline.w > 0.5 && d < 1.0 {
+        let ao = textureLoad(aux_tex, p, 0).r * (1.0 - fog);
+        c = vec4<f32>(c.rgb * (1.0 - clamp(post.ssao.z * ao, 0.0, 1.0)), c.a);
+    }
+    if post.outline.z > 0.5 {
+        let s = i32(max(round(post.outline.x), 1.0));
+        let z0 = linear_depth(p);
+        var edge = 0.0;
+        var near = z0;
+        for (var k = 0; k < 4; k = k + 1) {
+            var o = vec2<i32>(s, 0);
+            if k == 1 { o = vec2<i32>(-s, 0); }
+            if k == 2 { o = vec2<i32>(0, s); }
+            if k == 3 { o = vec2<i32>(0, -s); }
+            let q = p + o;
+            // Beyond the target counts as the same surface, not as background.
+            if any(q < vec2<i32>(0)) || any(q >= vec2<i32>(post.size.xy)) {
+                continue;
+            }
+            let z = linear_depth(q);
+            if abs(z - z0) > post.outline.y {
+                edge = 1.0;
+                near = min(near, z);
+            }
+        }
+        // Fogged like the nearer surface of the edge.
+        let a = edge * post.outline_color.a * (1.0 - fog_amount(near));
+        c = mix(c, vec4<f32>(post.outline_color.rgb, 1.0), a);
+    }
+    return c;
+}
