@@ -36,6 +36,18 @@ pub struct RenderArgs {
     /// Background colour (#RRGGBB, #RRGGBBAA, r;g;b or a name).
     #[arg(long, value_name = "COLOR")]
     background: Option<String>,
+    /// Jittered frames averaged per image (temporal multisampling: 8 gives smooth edges).
+    #[arg(long, value_name = "N")]
+    samples: Option<u32>,
+    /// Turn screen-space ambient occlusion off (on by default, like Mol*).
+    #[arg(long)]
+    no_ssao: bool,
+    /// Draw black outlines at depth edges.
+    #[arg(long)]
+    outline: bool,
+    /// Turn FXAA antialiasing off.
+    #[arg(long)]
+    no_antialias: bool,
     /// Lift the Lua sandbox for project inputs.
     #[arg(long)]
     allow_unsafe_lua: bool,
@@ -172,6 +184,18 @@ pub fn run(args: RenderArgs) -> CmdResult {
         }
         if let Some(bg) = &args.background {
             set(g, &format!("::{view}::background"), bg)?;
+        }
+        if let Some(n) = args.samples {
+            set(g, &format!("::{view}::post::samples"), &n.to_string())?;
+        }
+        if args.no_ssao {
+            set(g, &format!("::{view}::post::ssao"), "false")?;
+        }
+        if args.outline {
+            set(g, &format!("::{view}::post::outline"), "true")?;
+        }
+        if args.no_antialias {
+            set(g, &format!("::{view}::post::antialias"), "false")?;
         }
         if args.engine != "auto" {
             set(g, &format!("::{view}::engine"), &args.engine)?;

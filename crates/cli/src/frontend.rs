@@ -3,7 +3,9 @@
 
 use ferromol_core::{FrameRequest, GetData, Graph, ModuleId};
 use ferromol_modules::ViewCall;
-use ferromol_render::{RenderContext, RenderError, Renderer, RgbaImage};
+use ferromol_render::{
+    OutlineSettings, PostSettings, RenderContext, RenderError, Renderer, RgbaImage, SsaoSettings,
+};
 use ferromol_script::Frontend;
 use std::path::Path;
 use std::time::Instant;
@@ -68,8 +70,18 @@ impl HeadlessFrontend {
             .pull::<GetData<ViewCall>>(&format!("::{name}::view"), FrameRequest::default())
             .map_err(|e| e.to_string())?;
         let built = started.elapsed();
-        let image = self
-            .renderer()?
+        let on = |p: &str| param(p).map(|v| v == "true");
+        let post = PostSettings {
+            ssao: on("post::ssao")?.then(SsaoSettings::default),
+            outline: on("post::outline")?.then(OutlineSettings::default),
+            fxaa: on("post::antialias")?,
+            samples: param("post::samples")?
+                .parse()
+                .map_err(|_| "bad post::samples".to_string())?,
+        };
+        let renderer = self.renderer()?;
+        renderer.set_post(post);
+        let image = renderer
             .render_scene(&scene.data, w, h)
             .map_err(|e| e.to_string())?;
         tracing::info!(

@@ -62,6 +62,25 @@ impl ModuleType for View3D {
             ENGINES,
             "auto",
         );
+        // Screen-space effects, read by frontends (render settings, not scene data).
+        b.bool(
+            "post::ssao",
+            "screen-space ambient occlusion (on in Mol*)",
+            true,
+        );
+        b.bool("post::outline", "outlines at depth edges (off in Mol*)", false);
+        b.bool(
+            "post::antialias",
+            "FXAA antialiasing (standing in for Mol*'s SMAA, on in Mol*)",
+            true,
+        );
+        b.int(
+            "post::samples",
+            "jittered frames averaged per image (temporal multisampling for stills)",
+            1,
+            1,
+            256,
+        );
         View3D {
             objects,
             width,
