@@ -68,7 +68,11 @@ impl ModuleType for View3D {
             "screen-space ambient occlusion (on in Mol*)",
             true,
         );
-        b.bool("post::outline", "outlines at depth edges (off in Mol*)", false);
+        b.bool(
+            "post::outline",
+            "outlines at depth edges (off in Mol*)",
+            false,
+        );
         b.bool(
             "post::antialias",
             "FXAA antialiasing (standing in for Mol*'s SMAA, on in Mol*)",

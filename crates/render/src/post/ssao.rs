@@ -20,12 +20,13 @@ pub struct SsaoSettings {
 }
 
 impl Default for SsaoSettings {
-    /// Mol*'s sample count and blur; radius, bias and the multi-scale radii in Å (Mol*'s
-    /// 2^5 radius and 0.8 bias are in its own scene-scaled units).
+    /// Mol*'s 32 samples and blur 15; an 8 Å radius (about a residue, so crevices between
+    /// atoms and between residues darken) and a 0.05 Å depth bias. Mol*'s radius 2^5 and
+    /// bias 0.8 are in its own units (its bias is a strength), so they are not copied.
     fn default() -> SsaoSettings {
         SsaoSettings {
             samples: 32,
-            radius: 4.0,
+            radius: 8.0,
             bias: 0.05,
             blur_kernel: 15,
             multi_scale: None,
