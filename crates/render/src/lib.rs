@@ -5,7 +5,9 @@
 //! and lines are plain rasterised; every primitive is instanced and carries group ids for
 //! picking and per-group colours. Styling lives apart from geometry (a uniform block and a
 //! colour data texture), so recolouring never re-uploads geometry. Images larger than the
-//! device allows are rendered as off-centre tiles and stitched.
+//! device allows are rendered as off-centre tiles and stitched. A screen-space chain
+//! ([`PostSettings`]: ambient occlusion, outlines, FXAA, jittered temporal samples) runs after
+//! the colour pass; tiles carry a guard band so effects match one-shot renders.
 
 pub mod camera;
 pub mod context;

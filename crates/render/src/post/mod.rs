@@ -566,3 +566,25 @@ fn uniforms(s: &PostSettings, f: &FrameInputs) -> PostUniforms {
     }
     u
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_follow_molstar() {
+        let p = PostSettings::default();
+        let s = p.ssao.as_ref().expect("occlusion on by default");
+        assert_eq!((s.samples, s.blur_kernel), (32, 15));
+        assert!(p.outline.is_none() && p.fxaa && p.samples == 1);
+        let o = OutlineSettings::default();
+        assert_eq!((o.scale, o.threshold), (1.0, 0.33));
+        assert_eq!(
+            SsaoSettings::multi_scale().multi_scale,
+            Some(vec![2.0, 5.0, 8.0, 11.0])
+        );
+        assert!(!PostSettings::off().any() && PostSettings::off().guard_px() == 0);
+        // The guard covers the occlusion radius, blur and FXAA's edge search.
+        assert!(p.guard_px() >= s.max_radius_px as u32 + s.blur_kernel / 2 + fxaa::GUARD_PX);
+    }
+}
