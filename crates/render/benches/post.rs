@@ -57,6 +57,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ctx.adapter_info().backend
     );
     let mut r = Renderer::new(&ctx)?;
+    let timed = r.set_gpu_timing(true);
+    println!(
+        "GPU timestamps: {}",
+        if timed {
+            "yes (per pass, last frame)"
+        } else {
+            "not supported (wall time only)"
+        }
+    );
     r.set_scene(&sphere_scene(n, w as f32 / h as f32))?;
     let cases: Vec<(&str, PostSettings)> = vec![
         ("none (colour pass)", PostSettings::off()),

@@ -48,7 +48,9 @@ impl RenderContext {
         // Ask for the adapter's limits (large textures matter for big renders).
         let limits = adapter.limits();
         // Early depth rejection for impostors where the platform has it (never on the web).
-        let features = adapter.features() & wgpu::Features::SHADER_EARLY_DEPTH_TEST;
+        // Timestamps only serve optional pass timing (benchmarks); taken where offered.
+        let features = adapter.features()
+            & (wgpu::Features::SHADER_EARLY_DEPTH_TEST | wgpu::Features::TIMESTAMP_QUERY);
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("ferromol-render"),

@@ -123,6 +123,18 @@ impl Renderer {
         self.post_settings = post;
     }
 
+    /// Times each post pass on the GPU with timestamp queries (for benchmarks); returns
+    /// false when the device cannot.
+    pub fn set_gpu_timing(&mut self, on: bool) -> bool {
+        self.post.set_timing(&self.ctx.device, &self.ctx.queue, on)
+    }
+
+    /// GPU milliseconds of each of [`crate::post::TIMED_PASSES`] in the last frame (its last
+    /// tile and sample); `None` unless [`Renderer::set_gpu_timing`] is on.
+    pub fn post_gpu_times(&self) -> Option<[f64; 6]> {
+        self.post.gpu_times(&self.ctx.device)
+    }
+
     /// The post-processing settings in use.
     pub fn post(&self) -> &PostSettings {
         &self.post_settings

@@ -326,3 +326,21 @@ fn reference_samples() {
         },
     );
 }
+
+#[test]
+fn gpu_timing_reports_the_passes_that_ran() {
+    let Some(ctx) = context() else { return };
+    let mut r = Renderer::new(&ctx).unwrap();
+    if !r.set_gpu_timing(true) {
+        eprintln!("adapter has no timestamp queries; timing not checked");
+        return;
+    }
+    r.set_post(PostSettings::default());
+    r.render_scene(&showcase_scene(), 96, 64).unwrap();
+    let t = r.post_gpu_times().expect("timing on");
+    // SSAO, both blurs, the composite and FXAA ran; accumulation did not.
+    assert!(t[..5].iter().all(|&ms| ms >= 0.0) && t[0] > 0.0, "{t:?}");
+    assert_eq!(t[5], 0.0);
+    r.set_gpu_timing(false);
+    assert!(r.post_gpu_times().is_none());
+}

@@ -175,6 +175,28 @@ pub struct Post {
     accum: wgpu::RenderPipeline,
     resolve: wgpu::RenderPipeline,
     targets: Option<PostTargets>,
+    timer: Option<Timer>,
+}
+
+/// The passes [`Post::gpu_times`] reports, in order.
+pub const TIMED_PASSES: [&str; 6] = [
+    "ssao",
+    "blur_x",
+    "blur_y",
+    "composite",
+    "fxaa",
+    "accumulate",
+];
+
+/// GPU timestamp queries around each post pass (devices with `TIMESTAMP_QUERY`).
+struct Timer {
+    set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    read: wgpu::Buffer,
+    /// Nanoseconds per tick.
+    period: f64,
+    /// Which passes the last frame ran.
+    ran: [bool; 6],
 }
 
 /// The post shader files (each validated by `tests/shaders.rs`) with their fragment entries.
@@ -296,7 +318,73 @@ impl Post {
             resolve: pipe(&accum, "fs_resolve", COLOR_FORMAT, None),
             layout,
             targets: None,
+            timer: None,
         })
+    }
+
+    /// Switches GPU timing of the post passes on or off; false when the device has no
+    /// timestamp queries.
+    pub fn set_timing(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, on: bool) -> bool {
+        if !on || !device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
+            self.timer = None;
+            return !on;
+        }
+        if self.timer.is_none() {
+            let n = 2 * TIMED_PASSES.len() as u32;
+            let size = n as u64 * 8;
+            let buf = |usage| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("post timing"),
+                    size,
+                    usage,
+                    mapped_at_creation: false,
+                })
+            };
+            self.timer = Some(Timer {
+                set: device.create_query_set(&wgpu::QuerySetDescriptor {
+                    label: Some("post timing"),
+                    ty: wgpu::QueryType::Timestamp,
+                    count: n,
+                }),
+                resolve: buf(wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC),
+                read: buf(wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ),
+                period: queue.get_timestamp_period() as f64,
+                ran: [false; 6],
+            });
+        }
+        true
+    }
+
+    /// GPU milliseconds of each of [`TIMED_PASSES`] in the last frame encoded (`None`: timing
+    /// off; 0 for passes that did not run). Waits for the GPU.
+    pub fn gpu_times(&self, device: &wgpu::Device) -> Option<[f64; 6]> {
+        let t = self.timer.as_ref()?;
+        let slice = t.read.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .ok()?;
+        rx.recv().ok()?.ok()?;
+        let ticks: Vec<u64> = {
+            let data = slice.get_mapped_range();
+            data.chunks(8)
+                .map(|c| u64::from_le_bytes(c.try_into().expect("8 bytes")))
+                .collect()
+        };
+        t.read.unmap();
+        let mut out = [0.0; 6];
+        for (i, o) in out.iter_mut().enumerate() {
+            if t.ran[i] {
+                *o = ticks[2 * i + 1].saturating_sub(ticks[2 * i]) as f64 * t.period * 1e-6;
+            }
+        }
+        Some(out)
     }
 
     fn ensure(&mut self, device: &wgpu::Device, w: u32, h: u32) {
@@ -366,11 +454,14 @@ impl Post {
             })
         };
         let (w, h) = (frame.width, frame.height);
-        let pass = |enc: &mut wgpu::CommandEncoder,
-                    pipe: &wgpu::RenderPipeline,
-                    bg: &wgpu::BindGroup,
-                    out: &wgpu::TextureView,
-                    load: wgpu::LoadOp<wgpu::Color>| {
+        let timer = self.timer.as_ref();
+        let mut ran = [false; 6];
+        let mut pass = |enc: &mut wgpu::CommandEncoder,
+                        slot: usize,
+                        pipe: &wgpu::RenderPipeline,
+                        bg: &wgpu::BindGroup,
+                        out: &wgpu::TextureView,
+                        load: wgpu::LoadOp<wgpu::Color>| {
             let mut p = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("post"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -383,10 +474,15 @@ impl Post {
                     },
                 })],
                 depth_stencil_attachment: None,
-                timestamp_writes: None,
+                timestamp_writes: timer.map(|t| wgpu::RenderPassTimestampWrites {
+                    query_set: &t.set,
+                    beginning_of_pass_write_index: Some(2 * slot as u32),
+                    end_of_pass_write_index: Some(2 * slot as u32 + 1),
+                }),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
+            ran[slot] = true;
             p.set_viewport(0.0, 0.0, w as f32, h as f32, 0.0, 1.0);
             p.set_scissor_rect(0, 0, w, h);
             p.set_pipeline(pipe);
@@ -399,6 +495,7 @@ impl Post {
         if settings.ssao.is_some() {
             pass(
                 enc,
+                0,
                 &self.ao,
                 &bind(frame.color, &t.ao[1].1),
                 &t.ao[0].1,
@@ -406,6 +503,7 @@ impl Post {
             );
             pass(
                 enc,
+                1,
                 &self.blur_x,
                 &bind(frame.color, &t.ao[0].1),
                 &t.ao[1].1,
@@ -413,6 +511,7 @@ impl Post {
             );
             pass(
                 enc,
+                2,
                 &self.blur_y,
                 &bind(frame.color, &t.ao[1].1),
                 &t.ao[0].1,
@@ -422,6 +521,7 @@ impl Post {
         if settings.ssao.is_some() || settings.outline.is_some() {
             pass(
                 enc,
+                3,
                 &self.composite,
                 &bind(frame.color, &t.ao[0].1),
                 &t.color[0].1,
@@ -434,6 +534,7 @@ impl Post {
             let dst = cur.map_or(0, |i| 1 - i);
             pass(
                 enc,
+                4,
                 &self.fxaa,
                 &bind(view(cur), &t.ao[0].1),
                 &t.color[dst].1,
@@ -449,11 +550,21 @@ impl Post {
             };
             pass(
                 enc,
+                5,
                 &self.accum,
                 &bind(view(cur), &t.ao[0].1),
                 &t.accum.1,
                 load,
             );
+        }
+        if let Some(tm) = self.timer.as_mut() {
+            let n = 2 * TIMED_PASSES.len() as u32;
+            enc.resolve_query_set(&tm.set, 0..n, &tm.resolve, 0);
+            enc.copy_buffer_to_buffer(&tm.resolve, 0, &tm.read, 0, n as u64 * 8);
+            tm.ran = ran;
+        }
+        let t = self.targets.as_ref().expect("ensured");
+        if settings.samples > 1 {
             return Some(&t.accum.0);
         }
         cur.map(|i| &t.color[i].0)
