@@ -120,6 +120,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "{name:<38} {ms:9.2} ms/frame  (+{:8.2} ms over the colour pass)",
             ms - b
         );
+        if let Some(t) = r.post_gpu_times() {
+            let parts: Vec<String> = ferromol_render::post::TIMED_PASSES
+                .iter()
+                .zip(t)
+                .filter(|(_, ms)| *ms > 0.0)
+                .map(|(p, ms)| format!("{p} {ms:.2}"))
+                .collect();
+            if !parts.is_empty() {
+                println!("{:<38} GPU ms: {}", "", parts.join(", "));
+            }
+        }
     }
     Ok(())
 }
