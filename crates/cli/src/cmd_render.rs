@@ -45,12 +45,22 @@ pub struct RenderArgs {
     #[arg(long, value_name = "KIND", num_args = 0..=1, default_missing_value = "hard",
           value_parser = ["off", "hard", "soft"])]
     shadows: Option<String>,
-    /// Samples per pixel (anti-aliasing).
+    /// Samples per pixel: jittered frames averaged on the GPU (temporal multisampling: 8 gives
+    /// smooth edges), jittered rays on the CPU.
     #[arg(long, value_name = "N")]
     samples: Option<u32>,
     /// Background colour (#RRGGBB, #RRGGBBAA, r;g;b or a name).
     #[arg(long, value_name = "COLOR")]
     background: Option<String>,
+    /// Turn screen-space ambient occlusion off (on by default, like Mol*).
+    #[arg(long)]
+    no_ssao: bool,
+    /// Draw black outlines at depth edges.
+    #[arg(long)]
+    outline: bool,
+    /// Turn FXAA antialiasing off.
+    #[arg(long)]
+    no_antialias: bool,
     /// Lift the Lua sandbox for project inputs.
     #[arg(long)]
     allow_unsafe_lua: bool,
@@ -213,6 +223,15 @@ pub fn run(args: RenderArgs) -> CmdResult {
         }
         if let Some(n) = args.samples {
             set(g, &format!("::{view}::quality::samples"), &n.to_string())?;
+        }
+        if args.no_ssao {
+            set(g, &format!("::{view}::post::ssao"), "false")?;
+        }
+        if args.outline {
+            set(g, &format!("::{view}::post::outline"), "true")?;
+        }
+        if args.no_antialias {
+            set(g, &format!("::{view}::post::antialias"), "false")?;
         }
         if args.engine != "auto" {
             set(g, &format!("::{view}::engine"), &args.engine)?;

@@ -5,7 +5,9 @@ use ferromol_core::{FrameRequest, GetData, Graph, ModuleId};
 use ferromol_data::scene::Scene;
 use ferromol_modules::ViewCall;
 use ferromol_raytrace::{Mode, RenderOptions, Shadows, Tracer};
-use ferromol_render::{RenderContext, RenderError, Renderer, RgbaImage};
+use ferromol_render::{
+    OutlineSettings, PostSettings, RenderContext, RenderError, Renderer, RgbaImage, SsaoSettings,
+};
 use ferromol_script::Frontend;
 use std::path::Path;
 use std::time::Instant;
@@ -34,6 +36,7 @@ struct ViewJob {
     height: u32,
     engine: String,
     cpu: RenderOptions,
+    gpu: PostSettings,
 }
 
 impl HeadlessFrontend {
@@ -97,6 +100,13 @@ impl HeadlessFrontend {
             .data;
         tracing::info!(view = %name, ms = started.elapsed().as_millis() as u64, "scene built");
         let engine = param("engine")?;
+        let on = |p: &str| param(p).map(|v| v == "true");
+        let gpu = PostSettings {
+            ssao: on("post::ssao")?.then(SsaoSettings::default),
+            outline: on("post::outline")?.then(OutlineSettings::default),
+            fxaa: on("post::antialias")?,
+            samples: int("quality::samples")?.max(1),
+        };
         Ok(ViewJob {
             name: name.clone(),
             scene,
@@ -104,6 +114,7 @@ impl HeadlessFrontend {
             height,
             engine,
             cpu,
+            gpu,
         })
     }
 
@@ -137,7 +148,9 @@ impl HeadlessFrontend {
                 pixels: img.pixels,
             }
         } else {
-            self.gpu()?
+            let renderer = self.gpu()?;
+            renderer.set_post(job.gpu.clone());
+            renderer
                 .render_scene(&job.scene, job.width, job.height)
                 .map_err(|e| e.to_string())?
         };

@@ -62,10 +62,26 @@ impl ModuleType for View3D {
             ENGINES,
             "auto",
         );
+        // Screen-space effects, read by frontends (render settings, not scene data).
+        b.bool(
+            "post::ssao",
+            "screen-space ambient occlusion (on in Mol*)",
+            true,
+        );
+        b.bool(
+            "post::outline",
+            "outlines at depth edges (off in Mol*)",
+            false,
+        );
+        b.bool(
+            "post::antialias",
+            "FXAA antialiasing (standing in for Mol*'s SMAA, on in Mol*)",
+            true,
+        );
         // Image quality, read by the frontends (both engines honour what they can).
         b.int(
             "quality::samples",
-            "samples per pixel (anti-aliasing)",
+            "samples per pixel: jittered frames averaged on the GPU, jittered rays on the CPU",
             1,
             1,
             256,

@@ -5,7 +5,9 @@
 //! and lines are plain rasterised; every primitive is instanced and carries group ids for
 //! picking and per-group colours. Styling lives apart from geometry (a uniform block and a
 //! colour data texture), so recolouring never re-uploads geometry. Images larger than the
-//! device allows are rendered as off-centre tiles and stitched.
+//! device allows are rendered as off-centre tiles and stitched. A screen-space chain
+//! ([`PostSettings`]: ambient occlusion, outlines, FXAA, jittered temporal samples) runs after
+//! the colour pass; tiles carry a guard band so effects match one-shot renders.
 
 pub mod camera;
 pub mod context;
@@ -13,6 +15,7 @@ pub mod error;
 pub mod objects;
 pub mod picking;
 pub mod png_out;
+pub mod post;
 pub mod renderer;
 pub mod shader;
 pub mod styling;
@@ -23,6 +26,7 @@ pub use context::RenderContext;
 pub use error::{RenderError, Result};
 pub use picking::PickHit;
 pub use png_out::{read_png, read_png_project, write_png, PROJECT_KEYWORD};
+pub use post::{OutlineSettings, PostSettings, SsaoSettings};
 pub use renderer::{Renderer, UploadStats, DEFAULT_TILE_SIZE};
 pub use target::RgbaImage;
 
