@@ -201,6 +201,8 @@ fn is_fg(p: &[u8], bg: [u8; 3]) -> bool {
 fn raster_and_ray_traced_images_agree() {
     let Some(ctx) = context() else { return };
     let mut gpu = Renderer::new(&ctx).expect("renderer");
+    // Both engines' plain shading: screen-space effects (SSAO, FXAA) have no CPU twin here.
+    gpu.set_post(ferromol_render::PostSettings::off());
     for (name, scene) in scenes() {
         let raster = gpu.render_scene(&scene, W, H).expect("raster render");
         let tracer = Tracer::new(&scene);
