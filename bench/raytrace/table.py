@@ -35,8 +35,9 @@ for n in ns:
         fs = f"{f['seconds']:.2f}" if f and f["seconds"] else "n/a"
         if tot and p["seconds"]:
             ratio = f"{p['seconds'] / tot:.2f}×"
-        elif tot and p.get("timeout"):
-            ratio = f"> {p['timeout'] / tot:.1f}×"
+        elif p.get("timeout"):
+            # The timeout covers the whole peer process (loading included): no ratio.
+            ratio = "n/a (timeout incl. loading)"
         else:
             ratio = "n/a"
         ts = f"{tot:.2f}" if tot else "n/a"
