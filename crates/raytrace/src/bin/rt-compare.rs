@@ -4,7 +4,8 @@
 //!
 //! `rt-compare SET.sph OUTDIR CASE...`, cases: `plain` (1 spp, Blinn-Phong, no shadows),
 //! `ao12` (1 spp, 12 AO samples, hard shadows), `tachyon` (12 spp × 12 AO samples, hard
-//! shadows: OVITO Tachyon's defaults). Timings exclude PNG encoding.
+//! shadows: OVITO Tachyon's defaults). Timings exclude PNG encoding. `RT_AO_DISTANCE`
+//! sets the AO occluder distance (default 0: ferromol's own, a quarter of the scene radius).
 
 use ferromol_data::scene::{ColorSource, Primitive, RenderObject, Scene, Style};
 use ferromol_raytrace::{Mode, RenderOptions, Shadows, Tracer};
@@ -116,13 +117,18 @@ fn main() {
     );
     let (w, h) = (1920u32, 1080u32);
     let lights = scene.lights.directional.len() as f64;
+    // AO occluder distance; 0 keeps ferromol's default (a quarter of the scene radius).
+    let ao_distance: f32 = std::env::var("RT_AO_DISTANCE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0.0);
     for case in &args[3..] {
         let (mode, spp, shadows, ao) = match case.as_str() {
             "plain" => (Mode::Shaded, 1, Shadows::Off, 0),
             "ao12" => (
                 Mode::AmbientOcclusion {
                     samples: 12,
-                    distance: 0.0,
+                    distance: ao_distance,
                 },
                 1,
                 Shadows::Hard,
@@ -131,7 +137,7 @@ fn main() {
             "tachyon" => (
                 Mode::AmbientOcclusion {
                     samples: 12,
-                    distance: 0.0,
+                    distance: ao_distance,
                 },
                 12,
                 Shadows::Hard,
