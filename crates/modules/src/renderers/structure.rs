@@ -1,25 +1,21 @@
 //! Structure renderers: spacefill, ball-and-stick, cartoon.
 
 use super::scene_extent;
-use super::{bounds_of, theme, with_chain, THEMES};
-use crate::calls::{SceneCall, StructureCall};
+use super::{bounds_of, Ports, ThemeParams};
+use crate::calls::StructureCall;
 use ferromol_compute::cartoon::CartoonParams;
 use ferromol_compute::repr::{self, BallAndStickParams, SpacefillParams};
 use ferromol_core::{
-    key_of, CallerSlot, Color, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder,
-    ModuleError, ModuleType, Param, Versioned,
+    key_of, Context, Extent, FrameRequest, Module, ModuleBuilder, ModuleError, ModuleType, Param,
+    Versioned,
 };
 use ferromol_data::scene::RenderObject;
 
 /// Spacefill: van der Waals spheres for every atom.
 pub struct SpacefillRenderer {
-    input: CallerSlot<StructureCall>,
-    chain: CallerSlot<SceneCall>,
+    ports: Ports<StructureCall>,
     size: Param<f64>,
-    theme: Param<String>,
-    color: Param<Color>,
-    frames: u32,
-    memo: Memo<Vec<RenderObject>>,
+    theme: ThemeParams,
 }
 
 impl Module for SpacefillRenderer {}
@@ -29,13 +25,15 @@ impl ModuleType for SpacefillRenderer {
     const DESCRIPTION: &'static str = "spacefill: one van der Waals sphere per atom";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        let input = b.caller::<StructureCall>("input", "the structure to draw");
-        let chain =
-            b.optional_caller::<SceneCall>("chain", "objects of another renderer, drawn too");
-        b.data_callee::<SceneCall>("objects", "spheres", Self::extent, Self::data);
+        let ports = Ports::declare(
+            b,
+            "the structure to draw",
+            "spheres",
+            Self::extent,
+            Self::data,
+        );
         SpacefillRenderer {
-            input,
-            chain,
+            ports,
             size: b.float(
                 "size_factor",
                 "multiplier on van der Waals radii",
@@ -43,14 +41,7 @@ impl ModuleType for SpacefillRenderer {
                 0.01,
                 10.0,
             ),
-            theme: b.enumeration("color::theme", "colour theme", THEMES, "auto"),
-            color: b.color(
-                "color::uniform",
-                "the colour of the uniform theme",
-                Color([0.7, 0.7, 0.7, 1.0]),
-            ),
-            frames: 1,
-            memo: Memo::default(),
+            theme: ThemeParams::declare(b, "auto"),
         }
     }
 }
@@ -63,34 +54,24 @@ impl SpacefillRenderer {
         ctx: &Context,
         r: FrameRequest,
     ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
-        let s = ctx.data(&self.input, r.frame)?;
-        self.frames = ctx.extent(&self.input, r.frame)?.frame_count;
+        let s = self.ports.input(ctx, r.frame)?;
         let p = SpacefillParams {
             size_factor: ctx.param(&self.size) as f32,
-            theme: theme(&ctx.param(&self.theme), ctx.param(&self.color)),
+            theme: self.theme.get(ctx),
         };
         let key = key_of((s.version, ctx.params_generation()));
-        with_chain(
-            ctx,
-            &self.chain,
-            &mut self.memo,
-            key,
-            s.version.frame,
-            || Ok(vec![repr::spacefill(&s.data, &p)]),
-        )
+        self.ports.output(ctx, key, s.version.frame, || {
+            Ok(vec![repr::spacefill(&s.data, &p)])
+        })
     }
 }
 
 /// Ball-and-stick: atom spheres and bond cylinders.
 pub struct BallAndStickRenderer {
-    input: CallerSlot<StructureCall>,
-    chain: CallerSlot<SceneCall>,
+    ports: Ports<StructureCall>,
     atom_scale: Param<f64>,
     bond_radius: Param<f64>,
-    theme: Param<String>,
-    color: Param<Color>,
-    frames: u32,
-    memo: Memo<Vec<RenderObject>>,
+    theme: ThemeParams,
 }
 
 impl Module for BallAndStickRenderer {}
@@ -100,13 +81,15 @@ impl ModuleType for BallAndStickRenderer {
     const DESCRIPTION: &'static str = "ball-and-stick: atom spheres joined by bond cylinders";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        let input = b.caller::<StructureCall>("input", "the structure to draw");
-        let chain =
-            b.optional_caller::<SceneCall>("chain", "objects of another renderer, drawn too");
-        b.data_callee::<SceneCall>("objects", "spheres and cylinders", Self::extent, Self::data);
+        let ports = Ports::declare(
+            b,
+            "the structure to draw",
+            "spheres and cylinders",
+            Self::extent,
+            Self::data,
+        );
         BallAndStickRenderer {
-            input,
-            chain,
+            ports,
             atom_scale: b.float(
                 "atom_scale",
                 "atom radius as a fraction of the van der Waals radius",
@@ -115,14 +98,7 @@ impl ModuleType for BallAndStickRenderer {
                 2.0,
             ),
             bond_radius: b.float("bond_radius", "bond radius in Å", 0.15, 0.01, 2.0),
-            theme: b.enumeration("color::theme", "colour theme", THEMES, "element"),
-            color: b.color(
-                "color::uniform",
-                "the colour of the uniform theme",
-                Color([0.7, 0.7, 0.7, 1.0]),
-            ),
-            frames: 1,
-            memo: Memo::default(),
+            theme: ThemeParams::declare(b, "element"),
         }
     }
 }
@@ -135,39 +111,29 @@ impl BallAndStickRenderer {
         ctx: &Context,
         r: FrameRequest,
     ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
-        let s = ctx.data(&self.input, r.frame)?;
-        self.frames = ctx.extent(&self.input, r.frame)?.frame_count;
+        let s = self.ports.input(ctx, r.frame)?;
         let p = BallAndStickParams {
             atom_scale: ctx.param(&self.atom_scale) as f32,
             bond_radius: ctx.param(&self.bond_radius) as f32,
-            theme: theme(&ctx.param(&self.theme), ctx.param(&self.color)),
+            theme: self.theme.get(ctx),
         };
         let key = key_of((s.version, ctx.params_generation()));
-        with_chain(
-            ctx,
-            &self.chain,
-            &mut self.memo,
-            key,
-            s.version.frame,
-            || Ok(repr::ball_and_stick(&s.data, &p)),
-        )
+        self.ports.output(ctx, key, s.version.frame, || {
+            Ok(repr::ball_and_stick(&s.data, &p))
+        })
     }
 }
 
 /// Cartoon: ribbons for helices, arrows for strands, tubes for coil, nucleic-acid backbone
 /// tubes with base blocks (Mol*'s default polymer representation).
 pub struct CartoonRenderer {
-    input: CallerSlot<StructureCall>,
-    chain: CallerSlot<SceneCall>,
+    ports: Ports<StructureCall>,
     segments: Param<i64>,
     tube_radius: Param<f64>,
     helix_width: Param<f64>,
     sheet_width: Param<f64>,
     bases: Param<bool>,
-    theme: Param<String>,
-    color: Param<Color>,
-    frames: u32,
-    memo: Memo<Vec<RenderObject>>,
+    theme: ThemeParams,
 }
 
 impl Module for CartoonRenderer {}
@@ -178,13 +144,15 @@ impl ModuleType for CartoonRenderer {
         "cartoon: helix ribbons, strand arrows, coil tubes, nucleic backbone and bases";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        let input = b.caller::<StructureCall>("input", "the structure to draw (first model)");
-        let chain =
-            b.optional_caller::<SceneCall>("chain", "objects of another renderer, drawn too");
-        b.data_callee::<SceneCall>("objects", "the cartoon mesh", Self::extent, Self::data);
+        let ports = Ports::declare(
+            b,
+            "the structure to draw (first model)",
+            "the cartoon mesh",
+            Self::extent,
+            Self::data,
+        );
         CartoonRenderer {
-            input,
-            chain,
+            ports,
             segments: b.int(
                 "segments_per_residue",
                 "spline samples per residue",
@@ -196,14 +164,7 @@ impl ModuleType for CartoonRenderer {
             helix_width: b.float("helix_width", "helix ribbon width in Å", 2.0, 0.2, 6.0),
             sheet_width: b.float("sheet_width", "strand ribbon width in Å", 2.0, 0.2, 6.0),
             bases: b.bool("nucleic_bases", "draw base blocks for nucleotides", true),
-            theme: b.enumeration("color::theme", "colour theme", THEMES, "auto"),
-            color: b.color(
-                "color::uniform",
-                "the colour of the uniform theme",
-                Color([0.7, 0.7, 0.7, 1.0]),
-            ),
-            frames: 1,
-            memo: Memo::default(),
+            theme: ThemeParams::declare(b, "auto"),
         }
     }
 }
@@ -216,8 +177,7 @@ impl CartoonRenderer {
         ctx: &Context,
         r: FrameRequest,
     ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
-        let s = ctx.data(&self.input, r.frame)?;
-        self.frames = ctx.extent(&self.input, r.frame)?.frame_count;
+        let s = self.ports.input(ctx, r.frame)?;
         let p = CartoonParams {
             segments_per_residue: ctx.param(&self.segments) as usize,
             tube_radius: ctx.param(&self.tube_radius) as f32,
@@ -226,15 +186,10 @@ impl CartoonRenderer {
             nucleic_bases: ctx.param(&self.bases),
             ..CartoonParams::default()
         };
-        let theme = theme(&ctx.param(&self.theme), ctx.param(&self.color));
+        let theme = self.theme.get(ctx);
         let key = key_of((s.version, ctx.params_generation()));
-        with_chain(
-            ctx,
-            &self.chain,
-            &mut self.memo,
-            key,
-            s.version.frame,
-            || Ok(vec![repr::cartoon_object(&s.data, &p, theme)]),
-        )
+        self.ports.output(ctx, key, s.version.frame, || {
+            Ok(vec![repr::cartoon_object(&s.data, &p, theme)])
+        })
     }
 }

@@ -1,30 +1,26 @@
 //! The Gaussian surface renderer.
 
 use super::scene_extent;
-use super::{bounds_of, theme, with_chain, THEMES};
-use crate::calls::{SceneCall, StructureCall};
+use super::{bounds_of, Ports, ThemeParams};
+use crate::calls::StructureCall;
 use ferromol_compute::repr::{self, SurfaceParams};
 use ferromol_compute::surface::GaussianParams;
 use ferromol_core::{
-    key_of, CallerSlot, Color, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder,
-    ModuleError, ModuleType, Param, Versioned,
+    key_of, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError, ModuleType,
+    Param, Versioned,
 };
 use ferromol_data::scene::RenderObject;
 
 /// Gaussian surface: Mol*'s smooth molecular surface, coloured by the atom under each vertex.
 pub struct GaussianSurfaceRenderer {
-    input: CallerSlot<StructureCall>,
-    chain: CallerSlot<SceneCall>,
+    ports: Ports<StructureCall>,
     resolution: Param<f64>,
     smoothness: Param<f64>,
     radius_offset: Param<f64>,
     alpha: Param<f64>,
-    theme: Param<String>,
-    color: Param<Color>,
-    frames: u32,
+    theme: ThemeParams,
     /// The mesh, rebuilt only when geometry parameters or the structure change.
     mesh: Memo<ferromol_data::Mesh>,
-    memo: Memo<Vec<RenderObject>>,
 }
 
 impl Module for GaussianSurfaceRenderer {}
@@ -35,13 +31,15 @@ impl ModuleType for GaussianSurfaceRenderer {
         "Gaussian molecular surface (Mol*'s parameters), marching cubes";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        let input = b.caller::<StructureCall>("input", "the structure to surface (first model)");
-        let chain =
-            b.optional_caller::<SceneCall>("chain", "objects of another renderer, drawn too");
-        b.data_callee::<SceneCall>("objects", "the surface mesh", Self::extent, Self::data);
+        let ports = Ports::declare(
+            b,
+            "the structure to surface (first model)",
+            "the surface mesh",
+            Self::extent,
+            Self::data,
+        );
         GaussianSurfaceRenderer {
-            input,
-            chain,
+            ports,
             resolution: b.float(
                 "resolution",
                 "grid spacing in Å; 0 picks Mol*'s automatic quality by atom count",
@@ -64,15 +62,8 @@ impl ModuleType for GaussianSurfaceRenderer {
                 10.0,
             ),
             alpha: b.float("alpha", "opacity", 1.0, 0.0, 1.0),
-            theme: b.enumeration("color::theme", "colour theme", THEMES, "chain"),
-            color: b.color(
-                "color::uniform",
-                "the colour of the uniform theme",
-                Color([0.7, 0.7, 0.7, 1.0]),
-            ),
-            frames: 1,
+            theme: ThemeParams::declare(b, "chain"),
             mesh: Memo::default(),
-            memo: Memo::default(),
         }
     }
 }
@@ -85,14 +76,13 @@ impl GaussianSurfaceRenderer {
         ctx: &Context,
         r: FrameRequest,
     ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
-        let s = ctx.data(&self.input, r.frame)?;
-        self.frames = ctx.extent(&self.input, r.frame)?.frame_count;
+        let s = self.ports.input(ctx, r.frame)?;
         let gaussian = GaussianParams {
             resolution: ctx.param(&self.resolution) as f32,
             smoothness: ctx.param(&self.smoothness) as f32,
             radius_offset: ctx.param(&self.radius_offset) as f32,
         };
-        let theme = theme(&ctx.param(&self.theme), ctx.param(&self.color));
+        let theme = self.theme.get(ctx);
         // Geometry depends on the structure and the three grid parameters only: recolouring
         // or changing opacity reuses the mesh.
         let geometry_key = key_of((
@@ -109,17 +99,10 @@ impl GaussianSurfaceRenderer {
             })?;
         let alpha = ctx.param(&self.alpha) as f32;
         let key = key_of((mesh.version, ctx.params_generation()));
-        with_chain(
-            ctx,
-            &self.chain,
-            &mut self.memo,
-            key,
-            s.version.frame,
-            || {
-                let mut o = repr::mesh_object(&s.data, (*mesh.data).clone(), theme);
-                o.style.alpha = alpha;
-                Ok(vec![o])
-            },
-        )
+        self.ports.output(ctx, key, s.version.frame, || {
+            let mut o = repr::mesh_object(&s.data, (*mesh.data).clone(), theme);
+            o.style.alpha = alpha;
+            Ok(vec![o])
+        })
     }
 }
