@@ -136,8 +136,13 @@ impl HeadlessFrontend {
     /// Renders one view at its own size (or the framebuffer size set by the script).
     pub fn render_view(&mut self, graph: &Graph, view: ModuleId) -> Result<RgbaImage, String> {
         let job = self.job(graph, view)?;
+        self.render_job(&job)
+    }
+
+    /// Renders a view job on the engine it asks for.
+    fn render_job(&mut self, job: &ViewJob) -> Result<RgbaImage, String> {
         let started = Instant::now();
-        let image = if self.use_cpu(&job)? {
+        let image = if self.use_cpu(job)? {
             let tracer = Tracer::new(&job.scene);
             let img = ferromol_raytrace::progress::render_with_bar(
                 &tracer, job.width, job.height, &job.cpu,
@@ -198,7 +203,7 @@ impl HeadlessFrontend {
             );
             return Ok(());
         }
-        let image = self.render_view(graph, view)?;
+        let image = self.render_job(&job)?;
         ferromol_render::write_png(path, &image, Some(project))
             .map_err(|e| format!("{}: {e}", path.display()))
     }

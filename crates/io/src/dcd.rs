@@ -421,8 +421,7 @@ pub struct DcdReader<R> {
 impl DcdReader<std::fs::File> {
     /// Opens a file by path (frames are read on demand).
     pub fn open(path: impl AsRef<Path>) -> Result<Self> {
-        let file = std::fs::File::open(path.as_ref()).map_err(|e| IoError::os(path.as_ref(), e))?;
-        Self::new(file, path)
+        Self::new(crate::error::open_file(path.as_ref())?, path)
     }
 }
 
@@ -430,9 +429,7 @@ impl<R: Read + Seek> DcdReader<R> {
     /// Opens a DCD stream, reading its header.
     pub fn new(mut src: R, path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref().to_path_buf();
-        let file_len = src
-            .seek(SeekFrom::End(0))
-            .map_err(|e| IoError::os(&path, e))?;
+        let file_len = crate::error::stream_len(&mut src, &path)?;
         src.seek(SeekFrom::Start(0))
             .map_err(|e| IoError::os(&path, e))?;
         // Titles are short, but the free-atom list can be long: read what the header needs.

@@ -77,3 +77,14 @@ impl IoError {
 
 /// Result alias for readers and writers.
 pub type Result<T, E = IoError> = std::result::Result<T, E>;
+
+/// Opens a file for a streaming reader, naming it in the error.
+pub(crate) fn open_file(path: &Path) -> Result<std::fs::File> {
+    std::fs::File::open(path).map_err(|e| IoError::os(path, e))
+}
+
+/// The length of a seekable stream (it is left positioned at its end).
+pub(crate) fn stream_len(src: &mut impl std::io::Seek, path: &Path) -> Result<u64> {
+    src.seek(std::io::SeekFrom::End(0))
+        .map_err(|e| IoError::os(path, e))
+}

@@ -208,8 +208,7 @@ pub struct TrrReader<R> {
 impl TrrReader<std::fs::File> {
     /// Opens a file by path (frames are read on demand).
     pub fn open(path: impl AsRef<Path>) -> Result<Self> {
-        let file = std::fs::File::open(path.as_ref()).map_err(|e| IoError::os(path.as_ref(), e))?;
-        Self::new(file, path)
+        Self::new(crate::error::open_file(path.as_ref())?, path)
     }
 }
 
@@ -217,9 +216,7 @@ impl<R: Read + Seek> TrrReader<R> {
     /// Opens a TRR stream, indexing frames by reading only their headers.
     pub fn new(mut src: R, path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref().to_path_buf();
-        let end = src
-            .seek(SeekFrom::End(0))
-            .map_err(|e| IoError::os(&path, e))?;
+        let end = crate::error::stream_len(&mut src, &path)?;
         let mut off = 0u64;
         let mut spans = Vec::new();
         let mut headers = Vec::new();

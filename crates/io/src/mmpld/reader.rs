@@ -357,8 +357,7 @@ pub struct MmpldReader<R> {
 impl MmpldReader<std::fs::File> {
     /// Opens a file by path (frames are read on demand).
     pub fn open(path: impl AsRef<Path>) -> Result<Self> {
-        let file = std::fs::File::open(path.as_ref()).map_err(|e| IoError::os(path.as_ref(), e))?;
-        Self::new(file, path)
+        Self::new(crate::error::open_file(path.as_ref())?, path)
     }
 }
 
@@ -366,9 +365,7 @@ impl<R: Read + Seek> MmpldReader<R> {
     /// Opens an MMPLD stream, reading its header and seek table.
     pub fn new(mut src: R, path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref().to_path_buf();
-        let len = src
-            .seek(SeekFrom::End(0))
-            .map_err(|e| IoError::os(&path, e))?;
+        let len = crate::error::stream_len(&mut src, &path)?;
         src.seek(SeekFrom::Start(0))
             .map_err(|e| IoError::os(&path, e))?;
         let mut head = [0u8; 60];

@@ -247,8 +247,7 @@ pub struct XtcReader<R> {
 impl XtcReader<std::fs::File> {
     /// Opens a file by path (frames are read on demand).
     pub fn open(path: impl AsRef<Path>) -> Result<Self> {
-        let file = std::fs::File::open(path.as_ref()).map_err(|e| IoError::os(path.as_ref(), e))?;
-        Self::new(file, path)
+        Self::new(crate::error::open_file(path.as_ref())?, path)
     }
 }
 
@@ -256,9 +255,7 @@ impl<R: Read + Seek> XtcReader<R> {
     /// Opens an XTC stream and indexes its frames by reading only their headers.
     pub fn new(mut src: R, path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref().to_path_buf();
-        let end = src
-            .seek(SeekFrom::End(0))
-            .map_err(|e| IoError::os(&path, e))?;
+        let end = crate::error::stream_len(&mut src, &path)?;
         let mut off = 0u64;
         let mut spans = Vec::new();
         let mut natoms = None;
