@@ -13,6 +13,7 @@ mod trace;
 
 use ferromol_data::{Mesh, SecondaryStructure, Structure};
 use rayon::prelude::*;
+use std::borrow::Cow;
 
 pub use spline::Frame;
 pub use trace::{polymer_segments, Segment, SegmentKind, TraceResidue};
@@ -107,23 +108,28 @@ pub fn cartoon_geometry(s: &Structure, p: &CartoonParams) -> (Mesh, CartoonInfo)
     build(s, p, true)
 }
 
-/// The cartoon, with axis samples in the info only when `want_axis` is set.
-fn build(s: &Structure, p: &CartoonParams, want_axis: bool) -> (Mesh, CartoonInfo) {
-    let computed;
-    let secondary: &[SecondaryStructure] = if s.residues.secondary.len() == s.residue_count()
-        && (!p.compute_secondary
+/// The secondary structure the cartoon (and the secondary-structure colour theme) uses: the
+/// file's own assignment, or DSSP's when the file carries none (all coil) and `compute` is set.
+pub fn effective_secondary(s: &Structure, compute: bool) -> Cow<'_, [SecondaryStructure]> {
+    if s.residues.secondary.len() == s.residue_count()
+        && (!compute
             || s.residues
                 .secondary
                 .iter()
                 .any(|&c| c != SecondaryStructure::Coil))
     {
-        &s.residues.secondary
-    } else if p.compute_secondary {
-        computed = crate::dssp::dssp(s);
-        &computed
+        Cow::Borrowed(&s.residues.secondary)
+    } else if compute {
+        Cow::Owned(crate::dssp::dssp(s))
     } else {
-        &[]
-    };
+        Cow::Borrowed(&[])
+    }
+}
+
+/// The cartoon, with axis samples in the info only when `want_axis` is set.
+fn build(s: &Structure, p: &CartoonParams, want_axis: bool) -> (Mesh, CartoonInfo) {
+    let secondary = effective_secondary(s, p.compute_secondary);
+    let secondary: &[SecondaryStructure] = &secondary;
     let segments = polymer_segments(s, 0);
     let mut parts: Vec<profile::Part> = segments
         .par_iter()

@@ -1,11 +1,10 @@
 //! Cartoon representation: the ribbon/tube/arrow mesh coloured per residue trace atom.
 
-use super::color::ColorTheme;
+use super::color::{atom_colors, ColorTheme};
 use super::surface::mesh_object;
 use crate::cartoon::{cartoon_mesh, CartoonParams};
-use ferromol_data::residue::is_nucleotide;
-use ferromol_data::scene::RenderObject;
-use ferromol_data::{SecondaryStructure, Structure};
+use ferromol_data::scene::{Primitive, RenderObject};
+use ferromol_data::{Mesh, Structure};
 
 /// The cartoon of the first model as a mesh object; group ids are trace atoms (CA, C4'), so
 /// the per-atom colours of `theme` apply and picking reports the residue.
@@ -13,39 +12,24 @@ pub fn cartoon_object(s: &Structure, p: &CartoonParams, theme: ColorTheme) -> Re
     mesh_object(s, cartoon_mesh(s, p), theme)
 }
 
-fn rgb(hex: u32) -> [f32; 4] {
-    [
-        ((hex >> 16) & 255) as f32 / 255.0,
-        ((hex >> 8) & 255) as f32 / 255.0,
-        (hex & 255) as f32 / 255.0,
-        1.0,
-    ]
+/// A mesh whose vertex groups are atom indices as an unstyled render object.
+pub fn mesh_geometry(mesh: Mesh) -> RenderObject {
+    let indices = mesh.triangles.iter().flatten().copied().collect();
+    RenderObject::new(Primitive::Mesh {
+        positions: mesh.positions,
+        normals: mesh.normals,
+        indices,
+        groups: mesh.groups,
+    })
+}
+
+/// Cartoon geometry of the first model (unstyled; group ids are trace atoms).
+pub fn cartoon_geometry_objects(s: &Structure, p: &CartoonParams) -> Vec<RenderObject> {
+    vec![mesh_geometry(cartoon_mesh(s, p))]
 }
 
 /// One colour per atom by its residue's secondary structure (Mol*'s palette; nucleotides in
 /// Mol*'s DNA/RNA colours), for [`ferromol_data::scene::ColorSource::PerGroup`].
 pub fn secondary_structure_colors(s: &Structure) -> Vec<[f32; 4]> {
-    use SecondaryStructure::*;
-    (0..s.atom_count())
-        .map(|a| {
-            let r = s.atoms.residue[a] as usize;
-            let name = s.residues.name[r].trim();
-            if is_nucleotide(name) {
-                // Deoxy names (DA, DC…) are DNA.
-                return rgb(if name.starts_with('D') {
-                    0xAE00FE
-                } else {
-                    0xFD0162
-                });
-            }
-            match s.residues.secondary.get(r).copied().unwrap_or_default() {
-                Helix => rgb(0xFF0080),
-                Helix310 => rgb(0xA00080),
-                HelixPi => rgb(0x600080),
-                Strand | Bridge => rgb(0xFFC800),
-                Turn => rgb(0x6080FF),
-                Bend | Coil => rgb(0xFFFFFF),
-            }
-        })
-        .collect()
+    atom_colors(s, ColorTheme::SecondaryStructure)
 }

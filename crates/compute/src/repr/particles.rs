@@ -3,30 +3,9 @@
 use ferromol_data::scene::{ColorSource, Primitive, RenderObject, Style};
 use ferromol_data::{Colours, ParticleFrame, Radii};
 
-/// Maps a 0..1 value to a perceptually ordered, colour-blind-safe ramp (viridis' end points
-/// and three stops between), for intensity-coloured particles.
+/// Intensity-coloured particles use the colour-blind-safe viridis ramp.
 fn ramp(t: f32) -> [f32; 4] {
-    const STOPS: [[f32; 3]; 5] = [
-        [0.267, 0.005, 0.329],
-        [0.229, 0.322, 0.546],
-        [0.128, 0.567, 0.551],
-        [0.369, 0.789, 0.383],
-        [0.993, 0.906, 0.144],
-    ];
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    } * 4.0;
-    let i = (t.floor() as usize).min(3);
-    let f = t - i as f32;
-    let (a, b) = (STOPS[i], STOPS[i + 1]);
-    [
-        a[0] + (b[0] - a[0]) * f,
-        a[1] + (b[1] - a[1]) * f,
-        a[2] + (b[2] - a[2]) * f,
-        1.0,
-    ]
+    super::palette::viridis(t)
 }
 
 /// One sphere object per particle list; `radius_scale` multiplies every radius.

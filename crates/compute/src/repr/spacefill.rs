@@ -1,7 +1,9 @@
-//! Spacefill: one van der Waals sphere per atom.
+//! Spacefill: one sphere per atom, van der Waals sized by default.
 
 use super::color::{atom_colors, ColorTheme};
-use ferromol_data::scene::{ColorSource, Primitive, RenderObject, Style};
+use super::paint::{paint, StyleOverrides};
+use super::sticks::atom_spheres;
+use ferromol_data::scene::RenderObject;
 use ferromol_data::Structure;
 
 /// Spacefill options.
@@ -22,7 +24,12 @@ impl Default for SpacefillParams {
     }
 }
 
-/// Spheres at the atoms with their van der Waals radii; group id = atom index.
+/// Spacefill geometry: spheres at the atoms with `radii` (one per atom); group = atom.
+pub fn spacefill_geometry(s: &Structure, radii: Vec<f32>) -> Vec<RenderObject> {
+    vec![atom_spheres(s, radii)]
+}
+
+/// Spheres at the atoms with their van der Waals radii, coloured by the theme.
 pub fn spacefill(s: &Structure, p: &SpacefillParams) -> RenderObject {
     let radii = s
         .atoms
@@ -30,13 +37,11 @@ pub fn spacefill(s: &Structure, p: &SpacefillParams) -> RenderObject {
         .iter()
         .map(|e| e.vdw_radius() * p.size_factor)
         .collect();
-    RenderObject::new(Primitive::Spheres {
-        centers: s.atoms.position.clone(),
-        radii,
-        groups: None,
-    })
-    .with_style(Style {
-        color: ColorSource::PerGroup(atom_colors(s, p.theme)),
-        ..Style::default()
-    })
+    let mut objects = spacefill_geometry(s, radii);
+    paint(
+        &mut objects,
+        &atom_colors(s, p.theme),
+        &StyleOverrides::default(),
+    );
+    objects.pop().expect("one object")
 }
