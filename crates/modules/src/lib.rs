@@ -14,8 +14,9 @@ mod volume_loader;
 pub use calls::{ParticleCall, SceneCall, StructureCall, ViewCall, VolumeCall};
 pub use particle_loader::ParticleLoader;
 pub use renderers::{
-    BallAndStickRenderer, CartoonRenderer, GaussianSurfaceRenderer, ParticleSphereRenderer,
-    SpacefillRenderer,
+    geometry_builds, BackboneRenderer, BallAndStickRenderer, CartoonRenderer,
+    GaussianSurfaceRenderer, LicoriceRenderer, LinesRenderer, ParticleSphereRenderer,
+    PointsRenderer, SpacefillRenderer,
 };
 pub use selection::AtomSelection;
 pub use structure_loader::{load_structure, BondMode, StructureLoader};
@@ -43,6 +44,10 @@ pub fn registry() -> Registry {
     r.register_module::<ParticleSphereRenderer>();
     r.register_module::<GaussianSurfaceRenderer>();
     r.register_module::<CartoonRenderer>();
+    r.register_module::<LicoriceRenderer>();
+    r.register_module::<LinesRenderer>();
+    r.register_module::<PointsRenderer>();
+    r.register_module::<BackboneRenderer>();
     r.register_module::<View3D>();
     r
 }

@@ -1,11 +1,19 @@
 //! Renderer modules: structures and particles turned into render objects, chainable like
 //! MegaMol's renderers (each may append the objects of the renderer behind it).
 
+mod builds;
+mod lines;
 mod particles;
+mod repr;
+mod sticks;
 mod structure;
+mod style;
 mod surface;
 
+pub use builds::geometry_builds;
+pub use lines::{BackboneRenderer, LinesRenderer, PointsRenderer};
 pub use particles::ParticleSphereRenderer;
+pub use sticks::LicoriceRenderer;
 pub use structure::{BallAndStickRenderer, CartoonRenderer, SpacefillRenderer};
 pub use surface::GaussianSurfaceRenderer;
 
@@ -19,17 +27,11 @@ use ferromol_core::{
 use ferromol_data::scene::RenderObject;
 
 /// The colour-theme parameter every structure renderer has.
-const THEMES: &[&str] = &["auto", "element", "chain", "secondary-structure", "uniform"];
+const THEMES: &[&str] = ferromol_compute::repr::THEME_NAMES;
 
 /// The theme a parameter value names.
 fn theme(name: &str, uniform: Color) -> ColorTheme {
-    match name {
-        "element" => ColorTheme::Element,
-        "chain" => ColorTheme::Chain,
-        "secondary-structure" => ColorTheme::SecondaryStructure,
-        "uniform" => ColorTheme::Uniform(uniform.0),
-        _ => ColorTheme::Auto,
-    }
+    ColorTheme::from_name(name, uniform.0).unwrap_or(ColorTheme::Auto)
 }
 
 /// The bounds of render objects, if any has extent.
@@ -135,6 +137,11 @@ impl ThemeParams {
     /// The chosen theme.
     pub(crate) fn get(&self, ctx: &Context) -> ColorTheme {
         theme(&ctx.param(&self.theme), ctx.param(&self.color))
+    }
+
+    /// A key that changes whenever the theme does.
+    pub(crate) fn key(&self, ctx: &Context) -> u64 {
+        key_of((ctx.changed_at(&self.theme), ctx.changed_at(&self.color)))
     }
 }
 

@@ -1,21 +1,20 @@
 //! Structure renderers: spacefill, ball-and-stick, cartoon.
 
-use super::scene_extent;
-use super::{bounds_of, Ports, ThemeParams};
-use crate::calls::StructureCall;
+use super::repr::{repr_extent, StructureRepr};
+use super::style::SizeParams;
 use ferromol_compute::cartoon::CartoonParams;
-use ferromol_compute::repr::{self, BallAndStickParams, SpacefillParams};
+use ferromol_compute::repr;
 use ferromol_core::{
     key_of, Context, Extent, FrameRequest, Module, ModuleBuilder, ModuleError, ModuleType, Param,
     Versioned,
 };
 use ferromol_data::scene::RenderObject;
 
-/// Spacefill: van der Waals spheres for every atom.
+/// Spacefill: one sphere per atom, sized by the size theme (van der Waals by default).
 pub struct SpacefillRenderer {
-    ports: Ports<StructureCall>,
+    repr: StructureRepr,
     size: Param<f64>,
-    theme: ThemeParams,
+    size_theme: SizeParams,
 }
 
 impl Module for SpacefillRenderer {}
@@ -25,53 +24,48 @@ impl ModuleType for SpacefillRenderer {
     const DESCRIPTION: &'static str = "spacefill: one van der Waals sphere per atom";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        let ports = Ports::declare(
-            b,
-            "the structure to draw",
-            "spheres",
-            Self::extent,
-            Self::data,
-        );
+        let repr = StructureRepr::declare(b, "spheres", "auto", "all", Self::extent, Self::data);
         SpacefillRenderer {
-            ports,
+            repr,
             size: b.float(
                 "size_factor",
-                "multiplier on van der Waals radii",
+                "multiplier on the atom sizes",
                 1.0,
                 0.01,
                 10.0,
             ),
-            theme: ThemeParams::declare(b, "auto"),
+            size_theme: SizeParams::declare(b),
         }
     }
 }
 
 impl SpacefillRenderer {
-    scene_extent!();
+    repr_extent!();
 
     fn data(
         &mut self,
         ctx: &Context,
         r: FrameRequest,
     ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
-        let s = self.ports.input(ctx, r.frame)?;
-        let p = SpacefillParams {
-            size_factor: ctx.param(&self.size) as f32,
-            theme: self.theme.get(ctx),
-        };
-        let key = key_of((s.version, ctx.params_generation()));
-        self.ports.output(ctx, key, s.version.frame, || {
-            Ok(vec![repr::spacefill(&s.data, &p)])
+        let factor = ctx.param(&self.size) as f32;
+        let sizes = self.size_theme.get(ctx);
+        let key = key_of((ctx.changed_at(&self.size), self.size_theme.key(ctx)));
+        self.repr.data(ctx, r.frame, key, |s| {
+            let radii = repr::atom_sizes(s, sizes)
+                .into_iter()
+                .map(|r| r * factor)
+                .collect();
+            repr::spacefill_geometry(s, radii)
         })
     }
 }
 
 /// Ball-and-stick: atom spheres and bond cylinders.
 pub struct BallAndStickRenderer {
-    ports: Ports<StructureCall>,
+    repr: StructureRepr,
     atom_scale: Param<f64>,
     bond_radius: Param<f64>,
-    theme: ThemeParams,
+    size_theme: SizeParams,
 }
 
 impl Module for BallAndStickRenderer {}
@@ -81,45 +75,51 @@ impl ModuleType for BallAndStickRenderer {
     const DESCRIPTION: &'static str = "ball-and-stick: atom spheres joined by bond cylinders";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        let ports = Ports::declare(
+        let repr = StructureRepr::declare(
             b,
-            "the structure to draw",
             "spheres and cylinders",
+            "element",
+            "all",
             Self::extent,
             Self::data,
         );
         BallAndStickRenderer {
-            ports,
+            repr,
             atom_scale: b.float(
                 "atom_scale",
-                "atom radius as a fraction of the van der Waals radius",
+                "atom radius as a fraction of the atom size (van der Waals radius)",
                 0.25,
                 0.01,
                 2.0,
             ),
             bond_radius: b.float("bond_radius", "bond radius in Å", 0.15, 0.01, 2.0),
-            theme: ThemeParams::declare(b, "element"),
+            size_theme: SizeParams::declare(b),
         }
     }
 }
 
 impl BallAndStickRenderer {
-    scene_extent!();
+    repr_extent!();
 
     fn data(
         &mut self,
         ctx: &Context,
         r: FrameRequest,
     ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
-        let s = self.ports.input(ctx, r.frame)?;
-        let p = BallAndStickParams {
-            atom_scale: ctx.param(&self.atom_scale) as f32,
-            bond_radius: ctx.param(&self.bond_radius) as f32,
-            theme: self.theme.get(ctx),
-        };
-        let key = key_of((s.version, ctx.params_generation()));
-        self.ports.output(ctx, key, s.version.frame, || {
-            Ok(repr::ball_and_stick(&s.data, &p))
+        let scale = ctx.param(&self.atom_scale) as f32;
+        let bond = ctx.param(&self.bond_radius) as f32;
+        let sizes = self.size_theme.get(ctx);
+        let key = key_of((
+            ctx.changed_at(&self.atom_scale),
+            ctx.changed_at(&self.bond_radius),
+            self.size_theme.key(ctx),
+        ));
+        self.repr.data(ctx, r.frame, key, |s| {
+            let radii = repr::atom_sizes(s, sizes)
+                .into_iter()
+                .map(|r| r * scale)
+                .collect();
+            repr::ball_and_stick_geometry(s, radii, bond)
         })
     }
 }
@@ -127,13 +127,12 @@ impl BallAndStickRenderer {
 /// Cartoon: ribbons for helices, arrows for strands, tubes for coil, nucleic-acid backbone
 /// tubes with base blocks (Mol*'s default polymer representation).
 pub struct CartoonRenderer {
-    ports: Ports<StructureCall>,
+    repr: StructureRepr,
     segments: Param<i64>,
     tube_radius: Param<f64>,
     helix_width: Param<f64>,
     sheet_width: Param<f64>,
     bases: Param<bool>,
-    theme: ThemeParams,
 }
 
 impl Module for CartoonRenderer {}
@@ -144,15 +143,16 @@ impl ModuleType for CartoonRenderer {
         "cartoon: helix ribbons, strand arrows, coil tubes, nucleic backbone and bases";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        let ports = Ports::declare(
+        let repr = StructureRepr::declare(
             b,
-            "the structure to draw (first model)",
-            "the cartoon mesh",
+            "the cartoon mesh (first model)",
+            "auto",
+            "all",
             Self::extent,
             Self::data,
         );
         CartoonRenderer {
-            ports,
+            repr,
             segments: b.int(
                 "segments_per_residue",
                 "spline samples per residue",
@@ -164,20 +164,18 @@ impl ModuleType for CartoonRenderer {
             helix_width: b.float("helix_width", "helix ribbon width in Å", 2.0, 0.2, 6.0),
             sheet_width: b.float("sheet_width", "strand ribbon width in Å", 2.0, 0.2, 6.0),
             bases: b.bool("nucleic_bases", "draw base blocks for nucleotides", true),
-            theme: ThemeParams::declare(b, "auto"),
         }
     }
 }
 
 impl CartoonRenderer {
-    scene_extent!();
+    repr_extent!();
 
     fn data(
         &mut self,
         ctx: &Context,
         r: FrameRequest,
     ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
-        let s = self.ports.input(ctx, r.frame)?;
         let p = CartoonParams {
             segments_per_residue: ctx.param(&self.segments) as usize,
             tube_radius: ctx.param(&self.tube_radius) as f32,
@@ -186,10 +184,14 @@ impl CartoonRenderer {
             nucleic_bases: ctx.param(&self.bases),
             ..CartoonParams::default()
         };
-        let theme = self.theme.get(ctx);
-        let key = key_of((s.version, ctx.params_generation()));
-        self.ports.output(ctx, key, s.version.frame, || {
-            Ok(vec![repr::cartoon_object(&s.data, &p, theme)])
-        })
+        let key = key_of((
+            ctx.changed_at(&self.segments),
+            ctx.changed_at(&self.tube_radius),
+            ctx.changed_at(&self.helix_width),
+            ctx.changed_at(&self.sheet_width),
+            ctx.changed_at(&self.bases),
+        ));
+        self.repr
+            .data(ctx, r.frame, key, |s| repr::cartoon_geometry_objects(s, &p))
     }
 }

@@ -1,0 +1,171 @@
+//! What every structure representation module shares: its own atom selection, geometry cached
+//! apart from style, per-atom colours from the whole structure, and the style overrides.
+//!
+//! Three caches make restyling cheap: the selected atoms (structure version + selection), the
+//! geometry (selected atoms + the module's geometry parameters) and the colours (structure
+//! version + theme). A theme or override change only repaints a copy of the cached geometry;
+//! a selection change rebuilds this representation alone.
+
+use super::builds::count_build;
+use super::style::StyleParams;
+use super::{Ports, ThemeParams};
+use crate::calls::StructureCall;
+use ferromol_compute::repr::paint;
+use ferromol_core::{
+    key_of, Context, Memo, ModuleBuilder, ModuleError, ModuleType, Param, Versioned,
+};
+use ferromol_data::scene::RenderObject;
+use ferromol_data::select::Selection;
+use ferromol_data::Structure;
+use std::sync::Arc;
+
+/// The atoms a representation shows.
+pub(crate) struct Selected {
+    /// The selected atoms as a structure of their own.
+    pub(crate) structure: Arc<Structure>,
+    /// For each selected atom its index in the input; `None` when everything is selected.
+    pub(crate) atoms: Option<Vec<u32>>,
+}
+
+/// The shared part of a structure representation module.
+pub(crate) struct StructureRepr {
+    /// Input, chain and output slots.
+    pub(crate) ports: Ports<StructureCall>,
+    selection: Param<String>,
+    theme: ThemeParams,
+    style: StyleParams,
+    selected: Memo<Selected>,
+    geometry: Memo<Vec<RenderObject>>,
+    colors: Memo<Vec<[f32; 4]>>,
+}
+
+impl StructureRepr {
+    /// Declares the slots and the `selection`, `color::*` and `style::*` parameters.
+    pub(crate) fn declare<M: ModuleType>(
+        b: &mut ModuleBuilder<M>,
+        output: &'static str,
+        default_theme: &str,
+        default_selection: &str,
+        extent: ferromol_core::module::HandlerFn<M, ferromol_core::GetExtent<crate::SceneCall>>,
+        data: ferromol_core::module::HandlerFn<M, ferromol_core::GetData<crate::SceneCall>>,
+    ) -> Self {
+        let ports = Ports::declare(b, "the structure to draw", output, extent, data);
+        StructureRepr {
+            ports,
+            selection: b.string(
+                "selection",
+                "the atoms to show, e.g. `protein`, `hetero and not water`",
+                default_selection,
+            ),
+            theme: ThemeParams::declare(b, default_theme),
+            style: StyleParams::declare(b),
+            selected: Memo::default(),
+            geometry: Memo::default(),
+            colors: Memo::default(),
+        }
+    }
+
+    /// The representation's objects for a frame: geometry from `build` (run only when the
+    /// input, the selection or `geometry_key` changed), painted with the theme and overrides.
+    pub(crate) fn data(
+        &mut self,
+        ctx: &Context,
+        frame: u32,
+        geometry_key: u64,
+        build: impl FnOnce(&Structure) -> Vec<RenderObject>,
+    ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
+        let s = self.ports.input(ctx, frame)?;
+        let text = ctx.param(&self.selection);
+        let sel_key = key_of((s.version, ctx.changed_at(&self.selection)));
+        let selected = self
+            .selected
+            .get_or_try(sel_key, s.version.frame, || select(ctx, &s.data, &text))?;
+        let geometry = self.geometry.get_or_try::<ModuleError>(
+            key_of((selected.version, geometry_key)),
+            s.version.frame,
+            || {
+                count_build(ctx.module_name());
+                Ok(build(&selected.data.structure))
+            },
+        )?;
+        let theme = self.theme.get(ctx);
+        let colors = self.colors.get_or_try::<ModuleError>(
+            key_of((s.version, self.theme.key(ctx))),
+            s.version.frame,
+            || Ok(ferromol_compute::repr::atom_colors(&s.data, theme)),
+        )?;
+        let overrides = self.style.get(ctx);
+        let own_key = key_of((geometry.version, colors.version, self.style.key(ctx)));
+        self.ports.output(ctx, own_key, s.version.frame, || {
+            // Colours come from the whole structure, so every representation of it agrees.
+            let mapped;
+            let table: &[[f32; 4]] = match &selected.data.atoms {
+                None => &colors.data,
+                Some(idx) => {
+                    mapped = idx
+                        .iter()
+                        .map(|&a| colors.data[a as usize])
+                        .collect::<Vec<_>>();
+                    &mapped
+                }
+            };
+            let mut objects = (*geometry.data).clone();
+            paint(&mut objects, table, &overrides);
+            Ok(objects)
+        })
+    }
+}
+
+/// The atoms of `s` that `text` selects.
+fn select(ctx: &Context, s: &Arc<Structure>, text: &str) -> Result<Selected, ModuleError> {
+    if matches!(text.trim(), "" | "all") {
+        return Ok(Selected {
+            structure: s.clone(),
+            atoms: None,
+        });
+    }
+    let sel = Selection::parse(text).map_err(|e| {
+        ctx.error(format!(
+            "selection `{text}`: {} at column {} (`{}`)",
+            e.message,
+            e.column(text),
+            e.token
+        ))
+    })?;
+    let keep = sel.evaluate(s);
+    let sub = s.subset(&keep);
+    // The same walk as `subset` (models → chains → residues → atoms), so index i of the
+    // subset is atoms[i] of the input.
+    let mut atoms = Vec::with_capacity(sub.atom_count());
+    for m in 0..s.model_count() {
+        for c in s.models.chains[m].clone() {
+            for r in s.chains.residues[c as usize].clone() {
+                atoms.extend(
+                    s.residues.atoms[r as usize]
+                        .clone()
+                        .filter(|&a| keep[a as usize]),
+                );
+            }
+        }
+    }
+    debug_assert_eq!(atoms.len(), sub.atom_count());
+    Ok(Selected {
+        structure: Arc::new(sub),
+        atoms: Some(atoms),
+    })
+}
+
+/// The `extent` handler of modules built on [`StructureRepr`] (in a field `repr`).
+macro_rules! repr_extent {
+    () => {
+        fn extent(&mut self, ctx: &Context, r: FrameRequest) -> Result<Extent, ModuleError> {
+            let v = self.data(ctx, r)?;
+            Ok(Extent {
+                frame_count: self.repr.ports.frames.max(1),
+                bounds: super::bounds_of(&v.data),
+            })
+        }
+    };
+}
+
+pub(crate) use repr_extent;
