@@ -2,6 +2,7 @@
 
 use crate::failure::{CmdResult, Failure};
 use crate::frontend::{views, HeadlessFrontend};
+use crate::repr_args::{add_representations, ReprArgs};
 use anyhow::{anyhow, Context as _};
 use ferromol_core::{Command, Graph};
 use ferromol_io::Format;
@@ -24,17 +25,9 @@ pub struct RenderArgs {
     /// Image height in pixels.
     #[arg(long)]
     height: Option<u32>,
-    /// Representation of structures.
-    /// `default` is Mol*'s preset: cartoon for polymers, ball-and-stick for ligands, no water.
-    #[arg(
-        long,
-        value_parser = ["default", "cartoon", "spacefill", "ball-and-stick", "gaussian-surface"],
-        default_value = "default"
-    )]
-    repr: String,
-    /// Colour theme of structures: auto (Mol*-like), element, chain, uniform.
-    #[arg(long, value_parser = ["auto", "element", "chain", "uniform"])]
-    color: Option<String>,
+    /// Representations, colour and size themes.
+    #[command(flatten)]
+    reprs: ReprArgs,
     /// Rendering engine.
     #[arg(long, value_parser = ["auto", "gpu", "cpu"], default_value = "auto")]
     engine: String,
@@ -101,43 +94,6 @@ fn create(graph: &mut Graph, ty: &str, name: &str) -> anyhow::Result<()> {
     )
 }
 
-/// A renderer `repr` of kind `kind` fed from `::loader`, through a selection where the kind
-/// wants one (surfaces and cartoons show the polymer; the default preset adds the ligands).
-fn structure_representation(g: &mut Graph, kind: &str) -> anyhow::Result<()> {
-    let select = |g: &mut Graph, name: &str, selection: &str| -> anyhow::Result<String> {
-        create(g, "AtomSelection", name)?;
-        connect(
-            g,
-            "StructureCall",
-            &format!("::{name}::input"),
-            "::loader::output",
-        )?;
-        set(g, &format!("::{name}::selection"), selection)?;
-        Ok(format!("::{name}::output"))
-    };
-    let (renderer, source) = match kind {
-        "ball-and-stick" => ("BallAndStickRenderer", "::loader::output".to_string()),
-        "spacefill" => ("SpacefillRenderer", "::loader::output".to_string()),
-        "gaussian-surface" => (
-            "GaussianSurfaceRenderer",
-            select(g, "polymer", "protein or nucleic")?,
-        ),
-        _ => (
-            "CartoonRenderer",
-            select(g, "polymer", "protein or nucleic")?,
-        ),
-    };
-    create(g, renderer, "repr")?;
-    connect(g, "StructureCall", "::repr::input", &source)?;
-    if kind == "default" {
-        let ligands = select(g, "ligands", "not (protein or nucleic) and not water")?;
-        create(g, "BallAndStickRenderer", "ligand_repr")?;
-        connect(g, "StructureCall", "::ligand_repr::input", &ligands)?;
-        connect(g, "SceneCall", "::repr::chain", "::ligand_repr::objects")?;
-    }
-    Ok(())
-}
-
 /// The graph `ferromol render FILE` runs: loader → renderer → view, as a project would build it.
 fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
     let path = args
@@ -165,10 +121,8 @@ fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
         connect(&mut g, "ParticleCall", "::repr::input", "::loader::output")?;
     } else {
         create(&mut g, "StructureLoader", "loader")?;
-        structure_representation(&mut g, &args.repr)?;
-        if let Some(theme) = &args.color {
-            set(&mut g, "::repr::color::theme", theme)?;
-        }
+        let specs = args.reprs.specs()?;
+        add_representations(&mut g, "loader", &specs, &args.reprs)?;
     }
     connect(&mut g, "SceneCall", "::view::objects", "::repr::objects")?;
     set(&mut g, "::loader::filename", file)?;
