@@ -58,7 +58,11 @@ fn cases() -> Vec<(&'static str, &'static str, Vec<Repr>)> {
         // One per colour theme.
         ("theme_element", "1hvr.pdb", spacefill("element")),
         ("theme_chain", "pdb3mht.pdb", cartoon("chain")),
-        ("theme_entity", "1GBT.cif", spacefill("entity")),
+        (
+            "theme_entity",
+            "1GBT.cif",
+            vec![Repr::new("BallAndStickRenderer", "all").theme("entity")],
+        ),
         ("theme_residue_name", "1hvr.pdb", spacefill("residue-name")),
         (
             "theme_secondary_structure",
@@ -81,7 +85,7 @@ fn cases() -> Vec<(&'static str, &'static str, Vec<Repr>)> {
         (
             "theme_model_index",
             "nmr_neopetrosiamide.pdb",
-            vec![Repr::new("BackboneRenderer", "all").theme("model-index")],
+            vec![Repr::new("LinesRenderer", "all").theme("model-index")],
         ),
         ("theme_uniform", "1hvr.pdb", cartoon("uniform")),
     ]

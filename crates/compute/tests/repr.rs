@@ -247,3 +247,26 @@ fn painting_recolours_without_touching_geometry() {
         assert!(matches!(&p.style.color, ColorSource::PerGroup(c) if c.len() == s.atom_count()));
     }
 }
+
+#[test]
+fn entity_theme_follows_mmcif_entities() {
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../testdata/structures/1GBT.cif"
+    ));
+    let bytes = std::fs::read(path).unwrap();
+    let s = ferromol_io::cif::read(&bytes, path).unwrap();
+    let c = atom_colors(&s, ColorTheme::Entity);
+    let mut seen: Vec<[f32; 4]> = Vec::new();
+    for (a, col) in c.iter().enumerate() {
+        let e = s.chains.entity[s.atom_chain(a) as usize].expect("mmCIF names entities");
+        assert_eq!(*col, palette::category(e as usize));
+        if !seen.contains(col) {
+            seen.push(*col);
+        }
+    }
+    assert!(
+        seen.len() >= 2,
+        "protein, ligands and water are different entities"
+    );
+}
