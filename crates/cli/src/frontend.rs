@@ -18,6 +18,8 @@ use std::time::Instant;
 pub struct HeadlessFrontend {
     gpu: Option<Result<Renderer, String>>,
     size: Option<(u32, u32)>,
+    /// The scene the GPU renderer holds, so a restyled scene only updates styles.
+    uploaded: Option<std::sync::Arc<Scene>>,
 }
 
 /// Every view module of the graph, in creation order.
@@ -153,10 +155,15 @@ impl HeadlessFrontend {
                 pixels: img.pixels,
             }
         } else {
+            let mut uploaded = self.uploaded.take();
             let renderer = self.gpu()?;
             renderer.set_post(job.gpu.clone());
+            crate::restyle::upload(renderer, &mut uploaded, &job.scene)
+                .map_err(|e| e.to_string())?;
+            self.uploaded = uploaded;
+            let renderer = self.gpu()?;
             renderer
-                .render_scene(&job.scene, job.width, job.height)
+                .render(job.width, job.height)
                 .map_err(|e| e.to_string())?
         };
         tracing::info!(view = %job.name, width = job.width, height = job.height,

@@ -10,6 +10,7 @@ mod failure;
 mod frontend;
 mod project;
 mod repr_args;
+mod restyle;
 
 use clap::{Parser, Subcommand};
 use failure::Failure;
