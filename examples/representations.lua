@@ -14,6 +14,9 @@ mmCreateModule("CartoonRenderer", "::cartoon")
 mmCreateCall("StructureCall", "::cartoon::input", "::loader::output")
 mmSetParamValue("::cartoon::selection", "protein")
 mmSetParamValue("::cartoon::color::theme", "secondary-structure")
+-- The flaps over the active site (residues 43-58 of both chains) painted over the theme.
+mmSetParamValue("::cartoon::overpaint::selection", "resid 43 to 58")
+mmSetParamValue("::cartoon::overpaint::color", "#00A0FF")
 
 -- The inhibitor as ball-and-stick, element colours, slightly glowing.
 mmCreateModule("BallAndStickRenderer", "::ligand")

@@ -228,3 +228,68 @@ fn selected_atoms_keep_the_colours_of_the_whole_structure() {
         "{err}"
     );
 }
+
+#[test]
+fn overpaint_recolours_a_subselection_without_rebuilding() {
+    let h = host();
+    h.run_code(
+        &project(&file("1hvr.pdb"), &[("SpacefillRenderer", "over_sf")]),
+        "p",
+    )
+    .unwrap();
+    let colors = |h: &ScriptHost| {
+        h.with_graph(|g| {
+            let o = g
+                .pull::<GetData<SceneCall>>("::over_sf::objects", FrameRequest::default())
+                .unwrap()
+                .data;
+            let ColorSource::PerGroup(c) = &o[0].style.color else {
+                panic!("per-atom colours")
+            };
+            c.clone()
+        })
+    };
+    let before = colors(&h);
+    h.run_code(
+        "mmSetParamValue('::over_sf::overpaint::selection', 'resname XK2') \
+         mmSetParamValue('::over_sf::overpaint::color', '#00FF00')",
+        "t",
+    )
+    .unwrap();
+    let after = colors(&h);
+    let s = h.with_graph(|g| {
+        g.pull::<GetData<ferromol_modules::StructureCall>>(
+            "::loader::output",
+            FrameRequest::default(),
+        )
+        .unwrap()
+        .data
+    });
+    let mut painted = 0;
+    for a in 0..s.atom_count() {
+        if s.residues.name[s.atoms.residue[a] as usize].trim() == "XK2" {
+            assert_eq!(after[a], [0.0, 1.0, 0.0, 1.0]);
+            painted += 1;
+        } else {
+            assert_eq!(after[a], before[a]);
+        }
+    }
+    assert!(painted > 10);
+    assert_eq!(geometry_builds("over_sf"), 1);
+    h.run_code(
+        "mmSetParamValue('::over_sf::overpaint::selection', 'resname (')",
+        "t",
+    )
+    .unwrap();
+    let err = h
+        .with_graph(|g| {
+            g.pull::<GetData<SceneCall>>("::over_sf::objects", FrameRequest::default())
+                .map(|_| ())
+        })
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("overpaint::selection: selection `resname (`"),
+        "{err}"
+    );
+}

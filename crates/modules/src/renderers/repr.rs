@@ -3,7 +3,7 @@
 //!
 //! Three caches make restyling cheap: the selected atoms (structure version + selection), the
 //! geometry (selected atoms + the module's geometry parameters) and the colours (structure
-//! version + theme). A theme or override change only repaints a copy of the cached geometry;
+//! version + theme + overpaint). A theme or override change only repaints a copy of the cached geometry;
 //! a selection change rebuilds this representation alone.
 
 use super::builds::count_build;
@@ -12,7 +12,7 @@ use super::{Ports, ThemeParams};
 use crate::calls::StructureCall;
 use ferromol_compute::repr::paint;
 use ferromol_core::{
-    key_of, Context, Memo, ModuleBuilder, ModuleError, ModuleType, Param, Versioned,
+    key_of, Color, Context, Memo, ModuleBuilder, ModuleError, ModuleType, Param, Versioned,
 };
 use ferromol_data::scene::RenderObject;
 use ferromol_data::select::Selection;
@@ -33,6 +33,8 @@ pub(crate) struct StructureRepr {
     pub(crate) ports: Ports<StructureCall>,
     selection: Param<String>,
     theme: ThemeParams,
+    overpaint: Param<String>,
+    overpaint_color: Param<Color>,
     style: StyleParams,
     selected: Memo<Selected>,
     geometry: Memo<Vec<RenderObject>>,
@@ -58,6 +60,16 @@ impl StructureRepr {
                 default_selection,
             ),
             theme: ThemeParams::declare(b, default_theme),
+            overpaint: b.string(
+                "overpaint::selection",
+                "atoms painted in `overpaint::color` over the theme (empty: none)",
+                "",
+            ),
+            overpaint_color: b.color(
+                "overpaint::color",
+                "the colour of the overpainted atoms",
+                Color([0.9, 0.1, 0.1, 1.0]),
+            ),
             style: StyleParams::declare(b),
             selected: Memo::default(),
             geometry: Memo::default(),
@@ -89,11 +101,26 @@ impl StructureRepr {
             },
         )?;
         let theme = self.theme.get(ctx);
-        let colors = self.colors.get_or_try::<ModuleError>(
-            key_of((s.version, self.theme.key(ctx))),
-            s.version.frame,
-            || Ok(ferromol_compute::repr::atom_colors(&s.data, theme)),
-        )?;
+        let overpaint = ctx.param(&self.overpaint);
+        let overpaint_color = ctx.param(&self.overpaint_color).0;
+        let color_key = key_of((
+            s.version,
+            self.theme.key(ctx),
+            ctx.changed_at(&self.overpaint),
+            ctx.changed_at(&self.overpaint_color),
+        ));
+        let colors = self
+            .colors
+            .get_or_try::<ModuleError>(color_key, s.version.frame, || {
+                let mut c = ferromol_compute::repr::atom_colors(&s.data, theme);
+                if !overpaint.trim().is_empty() {
+                    let keep = parse(ctx, "overpaint::selection", &overpaint)?.evaluate(&s.data);
+                    for (c, _) in c.iter_mut().zip(keep).filter(|(_, k)| *k) {
+                        *c = overpaint_color;
+                    }
+                }
+                Ok(c)
+            })?;
         let overrides = self.style.get(ctx);
         let own_key = key_of((geometry.version, colors.version, self.style.key(ctx)));
         self.ports.output(ctx, own_key, s.version.frame, || {
@@ -116,6 +143,23 @@ impl StructureRepr {
     }
 }
 
+/// The selection `text` of parameter `param`, or an error naming the column.
+fn parse(ctx: &Context, param: &str, text: &str) -> Result<Selection, ModuleError> {
+    Selection::parse(text).map_err(|e| {
+        let what = if param == "selection" {
+            String::new()
+        } else {
+            format!("{param}: ")
+        };
+        ctx.error(format!(
+            "{what}selection `{text}`: {} at column {} (`{}`)",
+            e.message,
+            e.column(text),
+            e.token
+        ))
+    })
+}
+
 /// The atoms of `s` that `text` selects.
 fn select(ctx: &Context, s: &Arc<Structure>, text: &str) -> Result<Selected, ModuleError> {
     if matches!(text.trim(), "" | "all") {
@@ -124,15 +168,7 @@ fn select(ctx: &Context, s: &Arc<Structure>, text: &str) -> Result<Selected, Mod
             atoms: None,
         });
     }
-    let sel = Selection::parse(text).map_err(|e| {
-        ctx.error(format!(
-            "selection `{text}`: {} at column {} (`{}`)",
-            e.message,
-            e.column(text),
-            e.token
-        ))
-    })?;
-    let keep = sel.evaluate(s);
+    let keep = parse(ctx, "selection", text)?.evaluate(s);
     let sub = s.subset(&keep);
     // The same walk as `subset` (models → chains → residues → atoms), so index i of the
     // subset is atoms[i] of the input.
