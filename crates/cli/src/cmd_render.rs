@@ -116,6 +116,9 @@ fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
         .to_str()
         .ok_or_else(|| anyhow!("{}: the path is not UTF-8", path.display()))?;
     if format == Format::Mmpld {
+        if args.reprs.any() {
+            tracing::warn!("particle files are drawn as spheres; representation options ignored");
+        }
         create(&mut g, "ParticleLoader", "loader")?;
         create(&mut g, "ParticleSphereRenderer", "repr")?;
         connect(&mut g, "ParticleCall", "::repr::input", "::loader::output")?;
@@ -132,6 +135,13 @@ fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
 /// Renders the input and writes the PNG.
 pub fn run(args: RenderArgs) -> CmdResult {
     let host = if crate::project::is_project(&args.input) {
+        if args.reprs.any() {
+            return Err(Failure::User(anyhow!(
+                "{}: --preset, --repr, --color and --size apply to structure files; a project \
+                 sets its renderers' `selection`, `color::theme` and `size::theme` parameters",
+                args.input.display()
+            )));
+        }
         let g = Graph::new(Arc::new(ferromol_modules::registry()));
         let host = ScriptHost::new(
             g,

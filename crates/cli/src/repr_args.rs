@@ -135,6 +135,14 @@ pub fn preset(name: &str) -> anyhow::Result<Vec<ReprSpec>> {
 }
 
 impl ReprArgs {
+    /// Whether any representation option was given.
+    pub fn any(&self) -> bool {
+        self.preset.is_some()
+            || !self.repr.is_empty()
+            || self.color.is_some()
+            || self.size.is_some()
+    }
+
     /// The representations asked for: the `--repr`s, else the preset (`default` when none).
     pub fn specs(&self) -> anyhow::Result<Vec<ReprSpec>> {
         if self.repr.is_empty() {

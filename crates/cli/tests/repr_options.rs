@@ -123,6 +123,16 @@ fn bad_repr_options_are_user_errors() {
         "render", file, "-o", o, "--preset", "cartoon", "--repr", "lines",
     ]);
     assert_eq!(code, 1, "{err}");
+    let (code, err) = ferromol(&[
+        "render",
+        "examples/representations.lua",
+        "-o",
+        o,
+        "--color",
+        "chain",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("apply to structure files"), "{err}");
     let (code, err) = ferromol(&["render", file, "-o", o, "--repr", "lines:resname ("]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("selection `resname (`"), "{err}");
