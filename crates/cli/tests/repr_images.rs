@@ -55,6 +55,28 @@ fn cases() -> Vec<(&'static str, &'static str, Vec<Repr>)> {
             vec![Repr::new("GaussianSurfaceRenderer", "protein")],
         ),
         ("preset_default", "1hvr.pdb", default_preset()),
+        // Per-representation overrides: flat-shaded cartoon, unlit glowing ligand, overpaint.
+        (
+            "style_overrides",
+            "1hvr.pdb",
+            vec![
+                Repr {
+                    params: vec![
+                        ("style::flat_shaded", "true".into()),
+                        ("overpaint::selection", "resid 43 to 58".into()),
+                        ("overpaint::color", "#00A0FF".into()),
+                    ],
+                    ..Repr::new("CartoonRenderer", "protein")
+                },
+                Repr {
+                    params: vec![
+                        ("style::ignore_light", "true".into()),
+                        ("style::emissive", "0.5".into()),
+                    ],
+                    ..Repr::new("BallAndStickRenderer", "resname XK2")
+                },
+            ],
+        ),
         // One per colour theme.
         ("theme_element", "1hvr.pdb", spacefill("element")),
         ("theme_chain", "pdb3mht.pdb", cartoon("chain")),
