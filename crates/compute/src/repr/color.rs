@@ -7,6 +7,7 @@ use super::residue_scales::{kyte_doolittle, residue_name_color};
 use ferromol_data::residue::{classify, is_amino_acid, is_nucleotide, ResidueKind};
 use ferromol_data::{Element, SecondaryStructure, Structure};
 
+/// The chain palette (the colour-blind-safe category palette), under its former name.
 pub use super::palette::CATEGORY_PALETTE as CHAIN_PALETTE;
 
 /// How atoms are coloured.
