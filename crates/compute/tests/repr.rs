@@ -230,6 +230,14 @@ fn nucleic_backbone_and_cartoon_use_nucleotides() {
         })
         .count();
     assert!(nucleic > 20, "{nucleic} nucleotide joints");
+    // Nucleotide joints sit on phosphates where the residue has one.
+    let on_p = groups
+        .as_ref()
+        .unwrap()
+        .iter()
+        .filter(|&&a| s.atoms.name[a as usize].trim() == "P")
+        .count();
+    assert!(on_p + 2 >= nucleic && on_p > 0, "{on_p} of {nucleic} on P");
 }
 
 #[test]

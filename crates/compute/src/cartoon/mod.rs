@@ -16,6 +16,7 @@ use rayon::prelude::*;
 use std::borrow::Cow;
 
 pub use spline::Frame;
+pub(crate) use trace::find_atom;
 pub use trace::{polymer_segments, Segment, SegmentKind, TraceResidue};
 
 /// Cartoon options (lengths in Å).

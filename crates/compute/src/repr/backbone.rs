@@ -1,24 +1,34 @@
-//! Backbone trace: cylinders joining consecutive trace atoms (CA of amino acids, C4' — or P —
-//! of nucleotides) of each continuous polymer segment, with spheres at the joints.
+//! Backbone trace: cylinders joining consecutive backbone atoms (CA of amino acids, P of
+//! nucleotides — C4' where a nucleotide has no phosphate) of each continuous polymer segment,
+//! with spheres at the joints.
 
-use crate::cartoon::polymer_segments;
+use crate::cartoon::{find_atom, polymer_segments, SegmentKind};
 use ferromol_data::scene::{CylinderCaps, Primitive, RenderObject};
 use ferromol_data::Structure;
 
-/// Backbone geometry of the first model: sticks and joint spheres of `radius`, grouped by trace
-/// atom (each stick half by the residue it starts from).
+/// Backbone geometry of the first model: sticks and joint spheres of `radius`, grouped by
+/// backbone atom (each stick half by its end's residue).
 pub fn backbone_geometry(s: &Structure, radius: f32) -> Vec<RenderObject> {
     let (mut centers, mut atoms) = (Vec::new(), Vec::new());
     let (mut starts, mut ends, mut groups) = (Vec::new(), Vec::new(), Vec::new());
     for seg in polymer_segments(s, 0) {
-        for t in &seg.residues {
-            centers.push(t.position);
-            atoms.push(t.atom);
+        let joints: Vec<u32> = seg
+            .residues
+            .iter()
+            .map(|t| match seg.kind {
+                SegmentKind::Protein => t.atom,
+                SegmentKind::Nucleic => find_atom(s, t.residue as usize, &["P"]).unwrap_or(t.atom),
+            })
+            .collect();
+        let pos = |a: u32| s.atoms.position[a as usize];
+        for &a in &joints {
+            centers.push(pos(a));
+            atoms.push(a);
         }
-        for w in seg.residues.windows(2) {
-            starts.push(w[0].position);
-            ends.push(w[1].position);
-            groups.push([w[0].atom, w[1].atom]);
+        for w in joints.windows(2) {
+            starts.push(pos(w[0]));
+            ends.push(pos(w[1]));
+            groups.push([w[0], w[1]]);
         }
     }
     vec![

@@ -80,7 +80,7 @@ impl PointsRenderer {
     }
 }
 
-/// Backbone: sticks between consecutive CA (amino acids) and C4'/P (nucleotides) atoms.
+/// Backbone: sticks between consecutive CA (amino acids) and P (nucleotides) atoms.
 pub struct BackboneRenderer {
     repr: StructureRepr,
     radius: Param<f64>,
@@ -91,7 +91,7 @@ impl Module for BackboneRenderer {}
 impl ModuleType for BackboneRenderer {
     const NAME: &'static str = "BackboneRenderer";
     const DESCRIPTION: &'static str =
-        "backbone trace: sticks through CA of amino acids and C4' (or P) of nucleotides";
+        "backbone trace: sticks through CA of amino acids and P (or C4') of nucleotides";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
         let repr = StructureRepr::declare(
