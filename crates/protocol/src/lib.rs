@@ -1,0 +1,25 @@
+//! ferromol's scene protocol: the binary messages a `ferromol serve` server and its browser
+//! clients exchange over a WebSocket. Pure Rust with no I/O, so the same code runs in the
+//! server and in the wasm32 client. The byte layout is specified in `docs/protocol.md`.
+//!
+//! Every message is one envelope (16-byte header + payload, optionally lz4-compressed).
+//! Positions travel quantized within their array's bounds (16 bits per axis by default,
+//! 8 for previews, or full `f32`), ids as varint deltas, colours as RGBA8.
+
+mod envelope;
+mod error;
+mod message;
+mod object;
+pub mod quant;
+pub mod wire;
+
+pub use envelope::{decode, encode, Compression, EncodeOptions, HEADER_LEN, MAGIC};
+pub use error::{ProtocolError, Result};
+pub use message::{Message, SceneSnapshot};
+pub use quant::Quantization;
+
+/// The protocol version this build speaks; peers with another version are refused.
+pub const VERSION: u16 = 1;
+
+/// The default limit on a decompressed message (bigger messages are refused unread).
+pub const DEFAULT_MAX_MESSAGE: usize = 512 << 20;
