@@ -74,6 +74,15 @@ pub enum Message {
     },
     /// Either way: the shared camera moved.
     Camera(Camera),
+    /// Server → client: lights, background or fog changed (fog follows the camera).
+    Environment {
+        /// Lights.
+        lights: Lights,
+        /// Background RGBA.
+        background: [f32; 4],
+        /// Optional depth fog.
+        fog: Option<Fog>,
+    },
     /// Server → client: the graph's modules and parameters as JSON (schema in the docs).
     Params(String),
     /// Client → server: set a module parameter (`::module::param`, MegaMol's string form).
@@ -126,6 +135,7 @@ impl Message {
             Message::Params(_) => 8,
             Message::Reply { .. } => 9,
             Message::Error(_) => 10,
+            Message::Environment { .. } => 11,
             Message::SetParam { .. } => 20,
             Message::Pick { .. } => 21,
             Message::Lua { .. } => 22,
@@ -196,6 +206,15 @@ impl Message {
                 w.str(text);
             }
             Message::Error(text) => w.str(text),
+            Message::Environment {
+                lights,
+                background,
+                fog,
+            } => {
+                write_lights(w, lights);
+                w.vec4(*background);
+                write_fog(w, fog);
+            }
         }
     }
 
@@ -265,6 +284,11 @@ impl Message {
                 }
             }
             10 => Message::Error(r.str("error text")?),
+            11 => Message::Environment {
+                lights: read_lights(&mut r)?,
+                background: r.vec4("background")?,
+                fog: read_fog(&mut r)?,
+            },
             20 => Message::SetParam {
                 path: r.str("parameter path")?,
                 value: r.str("parameter value")?,

@@ -244,6 +244,15 @@ fn every_message_kind_round_trips() {
             text: "2".into(),
         },
         Message::Error("bye".into()),
+        Message::Environment {
+            lights: Lights::default(),
+            background: [0.0, 0.0, 0.0, 1.0],
+            fog: Some(Fog {
+                start: 1.0,
+                end: 2.0,
+                color: None,
+            }),
+        },
     ];
     for m in msgs {
         let opts = EncodeOptions {

@@ -1,0 +1,387 @@
+//! `ferromol serve` end to end over loopback: real structures, real WebSocket clients.
+
+use ferromol_core::Graph;
+use ferromol_data::scene::{Primitive, Scene};
+use ferromol_protocol::{decode, encode, EncodeOptions, Message, DEFAULT_MAX_MESSAGE};
+use ferromol_script::{ScriptHost, ScriptOptions};
+use ferromol_web::{diff, run_console, serve, start, ServeConfig};
+use futures_util::{SinkExt, StreamExt};
+use std::net::SocketAddr;
+use std::sync::Arc;
+use std::time::Duration;
+use tokio::net::TcpStream;
+use tokio_tungstenite::tungstenite::Message as WsMessage;
+use tokio_tungstenite::{MaybeTlsStream, WebSocketStream};
+
+type Ws = WebSocketStream<MaybeTlsStream<TcpStream>>;
+
+fn testdata(p: &str) -> String {
+    format!("{}/../../testdata/{p}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn shared(p: &str) -> String {
+    let path = format!("{}/../../../shared/data/{p}", env!("CARGO_MANIFEST_DIR"));
+    assert!(
+        std::path::Path::new(&path).exists(),
+        "{path} is missing (../shared/data)"
+    );
+    path
+}
+
+/// Structure → spacefill → view, as `ferromol serve FILE` builds it.
+fn spacefill_project(loader: &str) -> String {
+    format!(
+        "mmCreateView('main', 'View3D', '::view')
+         {loader}
+         mmCreateModule('SpacefillRenderer', '::repr')
+         mmCreateCall('StructureCall', '::repr::input', '::loader::output')
+         mmCreateCall('SceneCall', '::view::objects', '::repr::objects')"
+    )
+}
+
+async fn start_server(project: String, token: Option<&str>) -> SocketAddr {
+    let session = start(
+        Box::new(move || {
+            let g = Graph::new(Arc::new(ferromol_modules::registry()));
+            let host = ScriptHost::new(g, ScriptOptions::default()).map_err(|e| e.to_string())?;
+            host.run_code(&project, "test project")
+                .map_err(|e| e.to_string())?;
+            Ok(host)
+        }),
+        EncodeOptions::default(),
+    )
+    .expect("session starts");
+    let cfg = ServeConfig {
+        bind: ([127, 0, 0, 1], 0).into(),
+        token: token.map(str::to_string),
+        max_client_message: 64 << 10,
+    };
+    let (tx, rx) = tokio::sync::oneshot::channel();
+    tokio::spawn(async move {
+        serve(session, cfg, move |a| {
+            let _ = tx.send(a);
+        })
+        .await
+        .expect("serves")
+    });
+    rx.await.expect("bound")
+}
+
+fn pdb_loader() -> String {
+    format!(
+        "mmCreateModule('StructureLoader', '::loader') mmSetParamValue('::loader::filename', {:?})",
+        testdata("structures/1hvr.pdb")
+    )
+}
+
+async fn connect(addr: SocketAddr, query: &str) -> Ws {
+    let (ws, _) = tokio_tungstenite::connect_async(format!("ws://{addr}/ws{query}"))
+        .await
+        .expect("connects");
+    ws
+}
+
+async fn next(ws: &mut Ws) -> Message {
+    loop {
+        let m = tokio::time::timeout(Duration::from_secs(60), ws.next())
+            .await
+            .expect("a message within 60 s")
+            .expect("stream open")
+            .expect("no error");
+        if let WsMessage::Binary(b) = m {
+            return decode(&b, DEFAULT_MAX_MESSAGE).expect("server frames decode");
+        }
+    }
+}
+
+/// Reads the greeting (Hello, Params, Scene) and returns the scene.
+async fn greeting(ws: &mut Ws) -> Scene {
+    assert!(matches!(next(ws).await, Message::Hello { .. }));
+    assert!(matches!(next(ws).await, Message::Params(_)));
+    let mut scene = Scene::default();
+    let m = next(ws).await;
+    assert!(matches!(m, Message::Scene(_)), "{m:?}");
+    diff::apply(&mut scene, &m).unwrap();
+    scene
+}
+
+async fn send(ws: &mut Ws, m: &Message) {
+    ws.send(WsMessage::Binary(
+        encode(m, EncodeOptions::default()).into(),
+    ))
+    .await
+    .unwrap();
+}
+
+fn sphere_count(s: &Scene) -> usize {
+    s.objects
+        .iter()
+        .filter(|o| matches!(o.primitive, Primitive::Spheres { .. }))
+        .map(|o| o.primitive.element_count())
+        .sum()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn scene_reaches_the_client_and_a_theme_change_sends_style_only() {
+    let addr = start_server(spacefill_project(&pdb_loader()), None).await;
+    let mut ws = connect(addr, "").await;
+    let scene = greeting(&mut ws).await;
+    assert_eq!(sphere_count(&scene), 1890, "1hvr's atoms arrive as spheres");
+    send(
+        &mut ws,
+        &Message::SetParam {
+            path: "::repr::color::theme".into(),
+            value: "uniform".into(),
+        },
+    )
+    .await;
+    let mut saw_style = false;
+    let mut saw_reply = false;
+    while !(saw_style && saw_reply) {
+        match next(&mut ws).await {
+            Message::Reply { ok, text, .. } => {
+                assert!(ok, "{text}");
+                saw_reply = true;
+            }
+            Message::Style { id: 0, .. } => saw_style = true,
+            Message::Params(json) => assert!(json.contains("\"value\":\"uniform\"")),
+            Message::Object { .. } | Message::Scene(_) | Message::Positions { .. } => {
+                panic!("a recolour must not resend geometry")
+            }
+            _ => {}
+        }
+    }
+    // A bad value is refused with the graph's message, and the connection stays up.
+    send(
+        &mut ws,
+        &Message::SetParam {
+            path: "::repr::color::theme".into(),
+            value: "tartan".into(),
+        },
+    )
+    .await;
+    loop {
+        if let Message::Reply { ok, text, .. } = next(&mut ws).await {
+            assert!(!ok && text.contains("tartan"), "{text}");
+            break;
+        }
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn trajectory_frames_travel_as_positions_within_the_16_bit_bound() {
+    let loader = format!(
+        "mmCreateModule('TrajectoryLoader', '::loader')
+         mmSetParamValue('::loader::topology', {:?})
+         mmSetParamValue('::loader::trajectory', {:?})",
+        shared("md/charmm_namd/adk.psf"),
+        shared("md/charmm_namd/adk_dims.dcd")
+    );
+    let addr = start_server(spacefill_project(&loader), None).await;
+    let mut ws = connect(addr, "").await;
+    let mut scene = greeting(&mut ws).await;
+    assert_eq!(sphere_count(&scene), 3341);
+    send(
+        &mut ws,
+        &Message::SetParam {
+            path: "::view::frame".into(),
+            value: "5".into(),
+        },
+    )
+    .await;
+    let positions = loop {
+        match next(&mut ws).await {
+            m @ Message::Positions { .. } => break m,
+            Message::Object { .. } | Message::Scene(_) => {
+                panic!("a frame step must send positions only")
+            }
+            _ => {}
+        }
+    };
+    let Message::Positions { frame, .. } = &positions else {
+        unreachable!()
+    };
+    assert_eq!(*frame, 5);
+    let before = diff::primary_positions(&scene.objects[0].primitive);
+    diff::apply(&mut scene, &positions).unwrap();
+    let after = diff::primary_positions(&scene.objects[0].primitive);
+    assert_ne!(before, after, "atoms moved");
+    // Compare with the trajectory's frame 5 read directly.
+    let (_, mut traj) = ferromol_io::open::open_trajectory(std::path::Path::new(&shared(
+        "md/charmm_namd/adk_dims.dcd",
+    )))
+    .unwrap();
+    let f5 = traj.read_frame(5).unwrap();
+    let extent = (0..3)
+        .map(|k| {
+            let (lo, hi) = f5
+                .positions
+                .iter()
+                .fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p[k]), h.max(p[k])));
+            hi - lo
+        })
+        .fold(0.0, f32::max);
+    let bound = ferromol_protocol::Quantization::Bits16.max_error(extent) * 1.01 + 1e-5;
+    let worst = after
+        .iter()
+        .zip(&f5.positions)
+        .flat_map(|(a, b)| (0..3).map(move |k| (a[k] - b[k]).abs()))
+        .fold(0.0, f32::max);
+    assert!(worst <= bound, "error {worst} > {bound}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_hundred_clients_all_receive_the_scene_and_share_the_camera() {
+    let addr = start_server(spacefill_project(&pdb_loader()), None).await;
+    let tasks: Vec<_> = (0..100)
+        .map(|_| {
+            tokio::spawn(async move {
+                let mut ws = connect(addr, "").await;
+                let s = greeting(&mut ws).await;
+                (ws, sphere_count(&s))
+            })
+        })
+        .collect();
+    let mut sockets = Vec::new();
+    for t in tasks {
+        let (ws, n) = t.await.unwrap();
+        assert_eq!(n, 1890);
+        sockets.push(ws);
+    }
+    let mut cam = ferromol_data::scene::Camera::default();
+    cam.position = [10.0, 20.0, 30.0];
+    send(&mut sockets[0], &Message::Camera(cam.clone())).await;
+    for ws in sockets.iter_mut().skip(95) {
+        loop {
+            if let Message::Camera(c) = next(ws).await {
+                assert_eq!(c.position, cam.position);
+                break;
+            }
+        }
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn wrong_or_missing_tokens_are_refused() {
+    let addr = start_server(spacefill_project(&pdb_loader()), Some("s3cret")).await;
+    for q in ["", "?token=nope", "?token=s3cre", "?token=s3cret2"] {
+        let err = tokio_tungstenite::connect_async(format!("ws://{addr}/ws{q}"))
+            .await
+            .err();
+        let text = format!("{err:?}");
+        assert!(text.contains("401"), "query {q:?}: {text}");
+    }
+    let mut ws = connect(addr, "?token=s3cret").await;
+    greeting(&mut ws).await;
+    let url = format!("ws://{addr}/ws");
+    assert!(run_console(&url, None, "return 1").await.is_err());
+    assert_eq!(
+        run_console(&url, Some("s3cret"), "return 1 + 1")
+            .await
+            .unwrap(),
+        "2"
+    );
+    let open = ServeConfig {
+        bind: ([0, 0, 0, 0], 0).into(),
+        ..ServeConfig::default()
+    };
+    let err = ferromol_web::server::check_config(&open)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("token"), "{err}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn malformed_and_oversized_frames_close_only_that_connection() {
+    let addr = start_server(spacefill_project(&pdb_loader()), None).await;
+    let mut bystander = connect(addr, "").await;
+    greeting(&mut bystander).await;
+
+    let mut garbage = connect(addr, "").await;
+    greeting(&mut garbage).await;
+    garbage
+        .send(WsMessage::Binary(
+            b"FMWPnot a message at all".to_vec().into(),
+        ))
+        .await
+        .unwrap();
+    match next(&mut garbage).await {
+        Message::Error(e) => assert!(e.contains("bad message"), "{e}"),
+        m => panic!("expected an error, got {m:?}"),
+    }
+
+    let mut big = connect(addr, "").await;
+    greeting(&mut big).await;
+    let huge = Message::Lua {
+        request: 1,
+        code: "x".repeat(200 << 10),
+    };
+    let frame = encode(
+        &huge,
+        EncodeOptions {
+            compression: ferromol_protocol::Compression::None,
+            ..Default::default()
+        },
+    );
+    let _ = big.send(WsMessage::Binary(frame.into())).await;
+    let closed = tokio::time::timeout(Duration::from_secs(30), async {
+        loop {
+            match big.next().await {
+                None | Some(Err(_)) | Some(Ok(WsMessage::Close(_))) => break,
+                Some(Ok(_)) => {}
+            }
+        }
+    })
+    .await;
+    assert!(closed.is_ok(), "an oversized frame closes the connection");
+
+    // The server and the other client carry on.
+    let url = format!("ws://{addr}/ws");
+    assert_eq!(
+        run_console(&url, None, "return mmGetParamValue('::repr::color::theme')")
+            .await
+            .unwrap()
+            .is_empty(),
+        false
+    );
+    send(
+        &mut bystander,
+        &Message::Lua {
+            request: 9,
+            code: "return 6 * 7".into(),
+        },
+    )
+    .await;
+    loop {
+        if let Message::Reply {
+            request: 9,
+            ok,
+            text,
+        } = next(&mut bystander).await
+        {
+            assert!(ok);
+            assert_eq!(text, "42");
+            break;
+        }
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_console_reports_lua_errors_and_the_sandbox_holds() {
+    let addr = start_server(spacefill_project(&pdb_loader()), None).await;
+    let url = format!("ws://{addr}/ws");
+    let file = run_console(&url, None, "return mmGetParamValue('::loader::filename')")
+        .await
+        .unwrap();
+    assert!(file.ends_with("1hvr.pdb"), "{file}");
+    let err = run_console(&url, None, "error('boom')")
+        .await
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("boom"), "{err}");
+    let err = run_console(&url, None, "return os.execute('true')")
+        .await
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("execute"), "the sandbox applies: {err}");
+}
