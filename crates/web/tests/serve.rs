@@ -248,8 +248,10 @@ async fn a_hundred_clients_all_receive_the_scene_and_share_the_camera() {
         assert_eq!(n, 1890);
         sockets.push(ws);
     }
-    let mut cam = ferromol_data::scene::Camera::default();
-    cam.position = [10.0, 20.0, 30.0];
+    let cam = ferromol_data::scene::Camera {
+        position: [10.0, 20.0, 30.0],
+        ..Default::default()
+    };
     send(&mut sockets[0], &Message::Camera(cam.clone())).await;
     for ws in sockets.iter_mut().skip(95) {
         loop {
@@ -337,13 +339,10 @@ async fn malformed_and_oversized_frames_close_only_that_connection() {
 
     // The server and the other client carry on.
     let url = format!("ws://{addr}/ws");
-    assert_eq!(
-        run_console(&url, None, "return mmGetParamValue('::repr::color::theme')")
-            .await
-            .unwrap()
-            .is_empty(),
-        false
-    );
+    let theme = run_console(&url, None, "return mmGetParamValue('::repr::color::theme')")
+        .await
+        .unwrap();
+    assert!(!theme.is_empty());
     send(
         &mut bystander,
         &Message::Lua {
