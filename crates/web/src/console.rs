@@ -26,7 +26,8 @@ pub async fn run_console(
     code: &str,
 ) -> Result<String, ConsoleError> {
     let conn = |e: &dyn std::fmt::Display| ConsoleError::Connection(url.to_string(), e.to_string());
-    let mut request = url
+    let sep = if url.contains('?') { '&' } else { '?' };
+    let mut request = format!("{url}{sep}scene=0")
         .into_client_request()
         .map_err(|e| ConsoleError::Url(url.to_string(), e.to_string()))?;
     if let Some(t) = token {

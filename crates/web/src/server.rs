@@ -164,9 +164,11 @@ async fn ws_upgrade(
         return refused();
     }
     let limit = state.max_client_message;
+    // Consoles ask for no scene: they only send Lua and read the reply.
+    let scene = q.get("scene").map(String::as_str) != Some("0");
     ws.max_message_size(limit)
         .max_frame_size(limit)
-        .on_upgrade(move |socket| client(socket, state))
+        .on_upgrade(move |socket| client(socket, state, scene))
 }
 
 fn binary(bytes: &Arc<Vec<u8>>) -> WsMessage {
@@ -181,7 +183,7 @@ async fn close_with(socket: &mut WebSocket, state: &AppState, reason: String) {
     let _ = socket.send(WsMessage::Close(None)).await;
 }
 
-async fn client(mut socket: WebSocket, state: Arc<AppState>) {
+async fn client(mut socket: WebSocket, state: Arc<AppState>, with_scene: bool) {
     let n = state.clients.fetch_add(1, Ordering::AcqRel) + 1;
     tracing::info!(clients = n, "client connected");
     let shared = &state.session.shared;
@@ -217,7 +219,7 @@ async fn client(mut socket: WebSocket, state: Arc<AppState>) {
     }
     loop {
         tokio::select! {
-            update = updates.recv() => match update {
+            update = updates.recv(), if with_scene => match update {
                 Ok(frame) => {
                     if socket.send(binary(&frame)).await.is_err() {
                         break;
