@@ -26,6 +26,9 @@ pub struct ServeConfig {
     pub token: Option<String>,
     /// Largest message a client may send, in bytes.
     pub max_client_message: usize,
+    /// Folder of the browser client's build (`ferromol_webclient.js`, `.wasm`), served
+    /// under `/pkg/`.
+    pub assets: Option<std::path::PathBuf>,
 }
 
 impl Default for ServeConfig {
@@ -34,12 +37,14 @@ impl Default for ServeConfig {
             bind: ([127, 0, 0, 1], 8080).into(),
             token: None,
             max_client_message: 1 << 20,
+            assets: None,
         }
     }
 }
 
 struct AppState {
     session: SessionHandle,
+    assets: Option<std::path::PathBuf>,
     token: Option<String>,
     max_client_message: usize,
     clients: AtomicUsize,
@@ -87,6 +92,7 @@ pub async fn serve(
     check_config(&cfg)?;
     let state = Arc::new(AppState {
         session,
+        assets: cfg.assets.clone(),
         token: cfg.token.clone(),
         max_client_message: cfg.max_client_message,
         clients: AtomicUsize::new(0),
@@ -96,6 +102,7 @@ pub async fn serve(
         .route("/ws", get(ws_upgrade))
         .route("/api/params", get(api_params))
         .route("/api/project", get(api_project))
+        .route("/pkg/{file}", get(asset))
         .with_state(state);
     let listener = tokio::net::TcpListener::bind(cfg.bind)
         .await
@@ -111,6 +118,40 @@ pub async fn serve(
 
 async fn page() -> Html<&'static str> {
     Html(include_str!("../page/index.html"))
+}
+
+/// One file of the client build; only plain names inside the assets folder are served.
+async fn asset(
+    State(state): State<Arc<AppState>>,
+    axum::extract::Path(file): axum::extract::Path<String>,
+) -> Response {
+    let Some(dir) = &state.assets else {
+        return (
+            StatusCode::NOT_FOUND,
+            "this server has no client assets (--assets)\n",
+        )
+            .into_response();
+    };
+    let plain = !file.is_empty()
+        && file
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+        && !file.starts_with('.');
+    if !plain {
+        return (StatusCode::BAD_REQUEST, "bad asset name\n").into_response();
+    }
+    let mime = match file.rsplit('.').next() {
+        Some("js") => "text/javascript",
+        Some("wasm") => "application/wasm",
+        Some("html") => "text/html",
+        Some("css") => "text/css",
+        Some("json") => "application/json",
+        _ => "application/octet-stream",
+    };
+    match tokio::fs::read(dir.join(&file)).await {
+        Ok(bytes) => ([(header::CONTENT_TYPE, mime)], bytes).into_response(),
+        Err(_) => (StatusCode::NOT_FOUND, format!("no asset {file}\n")).into_response(),
+    }
 }
 
 fn refused() -> Response {
