@@ -148,7 +148,7 @@ async fn asset(
         Some("json") => "application/json",
         _ => "application/octet-stream",
     };
-    match tokio::fs::read(dir.join(&file)).await {
+    match std::fs::read(dir.join(&file)) {
         Ok(bytes) => ([(header::CONTENT_TYPE, mime)], bytes).into_response(),
         Err(_) => (StatusCode::NOT_FOUND, format!("no asset {file}\n")).into_response(),
     }
