@@ -55,6 +55,7 @@ async fn start_server(project: String, token: Option<&str>) -> SocketAddr {
         bind: ([127, 0, 0, 1], 0).into(),
         token: token.map(str::to_string),
         max_client_message: 64 << 10,
+        assets: None,
     };
     let (tx, rx) = tokio::sync::oneshot::channel();
     tokio::spawn(async move {
