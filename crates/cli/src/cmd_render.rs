@@ -175,9 +175,10 @@ fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
     Ok(g)
 }
 
-/// Renders the input and writes the PNG.
-pub fn run(args: RenderArgs) -> CmdResult {
-    let host = if crate::project::is_project(&args.input) {
+/// The Lua host holding the graph for `args.input`: a project run, or the default graph of
+/// a data file (shared by `render` and `serve`).
+pub(crate) fn host_for(args: &RenderArgs) -> anyhow::Result<ScriptHost> {
+    Ok(if crate::project::is_project(&args.input) {
         let g = Graph::new(Arc::new(ferromol_modules::registry()));
         let host = ScriptHost::new(
             g,
@@ -189,9 +190,33 @@ pub fn run(args: RenderArgs) -> CmdResult {
         crate::project::run_project(&host, &args.input)?;
         host
     } else {
-        let g = graph_for_file(&args)?;
+        let g = graph_for_file(args)?;
         ScriptHost::new(g, ScriptOptions::default())?
-    };
+    })
+}
+
+/// The render arguments `ferromol serve INPUT` builds its graph with (defaults otherwise).
+pub(crate) fn defaults_for(input: &std::path::Path, allow_unsafe_lua: bool) -> RenderArgs {
+    #[derive(clap::Parser)]
+    struct Wrap {
+        #[command(flatten)]
+        args: RenderArgs,
+    }
+    let mut argv = vec![
+        std::ffi::OsString::from("serve"),
+        input.as_os_str().to_owned(),
+        "-o".into(),
+        "unused.png".into(),
+    ];
+    if allow_unsafe_lua {
+        argv.push("--allow-unsafe-lua".into());
+    }
+    <Wrap as clap::Parser>::parse_from(argv).args
+}
+
+/// Renders the input and writes the PNG.
+pub fn run(args: RenderArgs) -> CmdResult {
+    let host = host_for(&args)?;
     host.with_graph(|g| -> anyhow::Result<()> {
         let view = views(g)
             .first()

@@ -1,10 +1,12 @@
 //! `ferromol`: the command-line frontend. Every subcommand is a thin shell over the libraries.
 
+mod cmd_console;
 mod cmd_convert;
 mod cmd_info;
 mod cmd_modules;
 mod cmd_render;
 mod cmd_run;
+mod cmd_serve;
 mod cmd_surface;
 mod failure;
 mod frontend;
@@ -42,6 +44,10 @@ enum Command {
     Convert(cmd_convert::ConvertArgs),
     /// Compute a molecular surface and write it as a mesh (PLY, OBJ, STL, GLB).
     Surface(cmd_surface::SurfaceArgs),
+    /// Serve a file or project to browsers over a WebSocket (scene streaming, shared camera).
+    Serve(cmd_serve::ServeArgs),
+    /// Send Lua to a running `ferromol serve` (remote console).
+    Console(cmd_console::ConsoleArgs),
 }
 
 fn init_logging(verbose: u8, quiet: bool) {
@@ -96,6 +102,8 @@ fn main() -> ExitCode {
         Command::Info(args) => cmd_info::run(args),
         Command::Convert(args) => cmd_convert::run(args),
         Command::Surface(args) => cmd_surface::run(args),
+        Command::Serve(args) => cmd_serve::run(args),
+        Command::Console(args) => cmd_console::run(args),
     });
     match outcome {
         Ok(Ok(())) => ExitCode::SUCCESS,
