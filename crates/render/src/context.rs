@@ -49,8 +49,11 @@ impl RenderContext {
         let limits = adapter.limits();
         // Early depth rejection for impostors where the platform has it (never on the web).
         // Timestamps only serve optional pass timing (benchmarks); taken where offered.
+        // Blending 32-bit float targets lets dual depth peeling run (else it falls back).
         let features = adapter.features()
-            & (wgpu::Features::SHADER_EARLY_DEPTH_TEST | wgpu::Features::TIMESTAMP_QUERY);
+            & (wgpu::Features::SHADER_EARLY_DEPTH_TEST
+                | wgpu::Features::TIMESTAMP_QUERY
+                | wgpu::Features::FLOAT32_BLENDABLE);
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("ferromol-render"),

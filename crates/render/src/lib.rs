@@ -21,6 +21,7 @@ pub mod shader;
 pub mod styling;
 pub mod target;
 pub mod tiles;
+pub mod transparency;
 
 pub use context::RenderContext;
 pub use error::{RenderError, Result};
@@ -29,6 +30,7 @@ pub use png_out::{read_png, read_png_project, write_png, PROJECT_KEYWORD};
 pub use post::{OutlineSettings, PostSettings, SsaoSettings};
 pub use renderer::{Renderer, UploadStats, DEFAULT_TILE_SIZE};
 pub use target::RgbaImage;
+pub use transparency::{TransparencyMode, TransparencySettings};
 
 /// Renders `scene` at `width × height` on a fresh headless context (native only).
 #[cfg(not(target_arch = "wasm32"))]

@@ -8,7 +8,8 @@ use crate::picking::{self, PickHit};
 use crate::post::{FrameInputs, Post, PostSettings};
 use crate::target::{self, RgbaImage, Targets};
 use crate::tiles;
-use ferromol_data::scene::{math, Camera, ObjectFlags, Scene, Style};
+use crate::transparency::{Transparency, TransparencySettings};
+use ferromol_data::scene::{math, Backfaces, Camera, ObjectFlags, Scene, Style};
 
 /// Default largest tile edge: bounds GPU memory for huge renders (16k and beyond).
 pub const DEFAULT_TILE_SIZE: u32 = 4096;
@@ -44,6 +45,8 @@ pub struct Renderer {
     last_size: (u32, u32),
     post: Post,
     post_settings: PostSettings,
+    transparency: Transparency,
+    transparency_settings: TransparencySettings,
 }
 
 impl Renderer {
@@ -74,11 +77,14 @@ impl Renderer {
             }],
         });
         let post = Post::new(device)?;
+        let transparency = Transparency::new(device, &layouts, conservative)?;
         if let Some(e) = pollster_block(scope.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
         }
         Ok(Renderer {
             post,
+            transparency,
+            transparency_settings: TransparencySettings::default(),
             post_settings: PostSettings::default(),
             ctx: ctx.clone(),
             layouts,
@@ -133,6 +139,16 @@ impl Renderer {
     /// tile and sample); `None` unless [`Renderer::set_gpu_timing`] is on.
     pub fn post_gpu_times(&self) -> Option<[f64; 6]> {
         self.post.gpu_times(&self.ctx.device)
+    }
+
+    /// Chooses how transparent objects are composited (default: WBOIT, as in Mol*).
+    pub fn set_transparency(&mut self, settings: TransparencySettings) {
+        self.transparency_settings = settings;
+    }
+
+    /// The transparency settings in use.
+    pub fn transparency(&self) -> &TransparencySettings {
+        &self.transparency_settings
     }
 
     /// The post-processing settings in use.
@@ -277,7 +293,7 @@ impl Renderer {
                 .ctx
                 .device
                 .push_error_scope(wgpu::ErrorFilter::Validation);
-            let result = self.draw_post_tile(width, height, ext);
+            let result = self.draw_post_tile(width, height, ext)?;
             if let Some(img) = image.as_mut() {
                 let px = target::read_texture_at(
                     &self.ctx.device,
@@ -303,12 +319,13 @@ impl Renderer {
 
     /// Draws `rect` of the full image with every temporal sample and post pass; returns the
     /// RGBA8 texture holding the result at the origin.
-    fn draw_post_tile(&mut self, full_w: u32, full_h: u32, rect: Rect) -> wgpu::Texture {
+    fn draw_post_tile(&mut self, full_w: u32, full_h: u32, rect: Rect) -> Result<wgpu::Texture> {
         let settings = self.post_settings.clone();
         let samples = settings.samples.max(1);
         let mut out = None;
         for s in 0..samples {
-            let (mut enc, proj) = self.draw_tile(full_w, full_h, rect, false, settings.jitter(s));
+            let (mut enc, proj) =
+                self.draw_tile(full_w, full_h, rect, false, settings.jitter(s))?;
             let targets = self.targets.as_ref().expect("targets allocated");
             let frame = FrameInputs {
                 color: &targets.color_view,
@@ -345,7 +362,7 @@ impl Renderer {
             }
             self.ctx.queue.submit([enc.finish()]);
         }
-        out.unwrap_or_else(|| self.targets.as_ref().expect("allocated").color.clone())
+        Ok(out.unwrap_or_else(|| self.targets.as_ref().expect("allocated").color.clone()))
     }
 
     /// Uploads the scene and renders it (convenience for one-off images).
@@ -382,7 +399,7 @@ impl Renderer {
             },
             true,
             [0.0, 0.0],
-        );
+        )?;
         self.ctx.queue.submit([enc.finish()]);
         let t = self.pick_targets.as_ref().expect("allocated above");
         let tex = &t.pick.as_ref().expect("pick target made by draw_tile").0;
@@ -393,8 +410,9 @@ impl Renderer {
         Ok(picking::decode(texel))
     }
 
-    /// Encodes one tile of the colour (or id) pass into the cached targets; returns the
-    /// encoder (to be submitted by the caller) and the projection used.
+    /// Encodes one tile of the colour (or id) pass into the cached targets: opaque objects,
+    /// then the transparent ones in the chosen mode; returns the encoder (to be submitted by
+    /// the caller) and the projection used.
     fn draw_tile(
         &mut self,
         full_w: u32,
@@ -402,7 +420,7 @@ impl Renderer {
         rect: Rect,
         pick: bool,
         jitter: [f32; 2],
-    ) -> (wgpu::CommandEncoder, ferromol_data::scene::Mat4) {
+    ) -> Result<(wgpu::CommandEncoder, ferromol_data::scene::Mat4)> {
         let device = self.ctx.device.clone();
         let uniforms = FrameUniforms::jittered(&self.settings, full_w, full_h, rect, jitter);
         self.ctx
@@ -410,6 +428,27 @@ impl Renderer {
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         let view = self.settings.camera.view_matrix();
         let mut enc = device.create_command_encoder(&Default::default());
+        let visible: Vec<usize> = (0..self.objects.len())
+            .filter(|&i| {
+                let o = &self.objects[i];
+                o.visible && (!pick || o.pickable)
+            })
+            .collect();
+        let (opaque, mut transparent): (Vec<usize>, Vec<usize>) = visible
+            .iter()
+            .partition(|&&i| pick || !self.objects[i].transparent);
+        // Transparent objects back to front (most negative view z first): blending needs
+        // it, and the order-independent modes do not mind.
+        let depth = |i: usize| math::transform_point(&view, self.objects[i].center)[2];
+        transparent.sort_by(|&a, &b| depth(a).total_cmp(&depth(b)));
+        // Back faces drawn opaque (backfaces "opaque") join the opaque pass.
+        let mut opaque_backs = Vec::new();
+        for &i in &transparent {
+            let o = &self.objects[i];
+            if o.backfaces == Backfaces::Opaque {
+                opaque_backs.push((i, self.transparency.opaque_back_pipeline(&device, o.kind)?));
+            }
+        }
         {
             let targets = if pick {
                 self.pick_targets.as_mut()
@@ -455,42 +494,35 @@ impl Renderer {
             pass.set_viewport(0.0, 0.0, rect.width as f32, rect.height as f32, 0.0, 1.0);
             pass.set_scissor_rect(0, 0, rect.width, rect.height);
             pass.set_bind_group(0, &self.frame_bind_group, &[]);
-            let mut order: Vec<usize> = (0..self.objects.len())
-                .filter(|&i| {
-                    let o = &self.objects[i];
-                    o.visible && (!pick || o.pickable)
-                })
-                .collect();
-            // Opaque first; then transparent objects back to front (most negative view z first).
-            let depth = |i: usize| math::transform_point(&view, self.objects[i].center)[2];
-            order.sort_by(|&a, &b| {
-                let (ta, tb) = (
-                    self.objects[a].transparent && !pick,
-                    self.objects[b].transparent && !pick,
-                );
-                ta.cmp(&tb).then_with(|| {
-                    if ta {
-                        depth(a).total_cmp(&depth(b))
-                    } else {
-                        std::cmp::Ordering::Equal
-                    }
-                })
-            });
-            for i in order {
+            for i in opaque {
                 let o = &self.objects[i];
                 let p = &self.pipelines[o.kind as usize];
-                let pipeline = if pick {
-                    &p.pick
-                } else if o.transparent {
-                    &p.blended
-                } else {
-                    &p.opaque
-                };
-                pass.set_pipeline(pipeline);
+                pass.set_pipeline(if pick { &p.pick } else { &p.opaque });
                 o.draw(&mut pass);
             }
+            for (i, pipeline) in &opaque_backs {
+                pass.set_pipeline(pipeline);
+                self.objects[*i].draw(&mut pass);
+            }
         }
-        (enc, uniforms.proj)
+        if !pick {
+            let targets = self.targets.as_ref().expect("targets allocated");
+            let draws: Vec<&objects::GpuObject> =
+                transparent.iter().map(|&i| &self.objects[i]).collect();
+            let layer = self.post_settings.ssao.is_some() || self.post_settings.outline.is_some();
+            self.transparency.encode(
+                &device,
+                &mut enc,
+                &self.frame_bind_group,
+                &self.transparency_settings,
+                &draws,
+                &targets.color_view,
+                (&targets.depth, &targets.depth_view),
+                [rect.width, rect.height],
+                layer,
+            )?;
+        }
+        Ok((enc, uniforms.proj))
     }
 }
 

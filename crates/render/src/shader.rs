@@ -19,6 +19,11 @@ pub const SOURCES: &[(&str, &str)] = &[
     ),
     ("post_fxaa.wgsl", include_str!("shaders/post_fxaa.wgsl")),
     ("post_accum.wgsl", include_str!("shaders/post_accum.wgsl")),
+    ("oit_out.wgsl", include_str!("shaders/oit_out.wgsl")),
+    (
+        "oit_composite.wgsl",
+        include_str!("shaders/oit_composite.wgsl"),
+    ),
 ];
 
 /// One shader the renderer builds: a root file plus defines.
@@ -34,15 +39,15 @@ pub struct ShaderVariant {
 pub const VARIANTS: &[ShaderVariant] = &[
     ShaderVariant {
         file: "spheres.wgsl",
-        defines: &[],
+        defines: &["FRAG_DEPTH"],
     },
     ShaderVariant {
         file: "spheres.wgsl",
-        defines: &["GROUP_BUFFER"],
+        defines: &["FRAG_DEPTH", "GROUP_BUFFER"],
     },
     ShaderVariant {
         file: "cylinders.wgsl",
-        defines: &[],
+        defines: &["FRAG_DEPTH"],
     },
     ShaderVariant {
         file: "mesh.wgsl",
@@ -60,11 +65,11 @@ pub const VARIANTS: &[ShaderVariant] = &[
     // where the device has `SHADER_EARLY_DEPTH_TEST` (native Vulkan/GLES).
     ShaderVariant {
         file: "spheres.wgsl",
-        defines: &["CONSERVATIVE_DEPTH"],
+        defines: &["FRAG_DEPTH", "CONSERVATIVE_DEPTH"],
     },
     ShaderVariant {
         file: "spheres.wgsl",
-        defines: &["GROUP_BUFFER", "CONSERVATIVE_DEPTH"],
+        defines: &["FRAG_DEPTH", "GROUP_BUFFER", "CONSERVATIVE_DEPTH"],
     },
 ];
 
@@ -158,7 +163,18 @@ fn expand(
 
 /// Composes a variant and creates its shader module.
 pub fn create_module(device: &wgpu::Device, variant: &ShaderVariant) -> Result<wgpu::ShaderModule> {
-    let src = compose(variant.file, variant.defines)?;
+    create_module_with(device, variant, &[])
+}
+
+/// Composes a variant with `extra` defines added and creates its shader module.
+pub fn create_module_with(
+    device: &wgpu::Device,
+    variant: &ShaderVariant,
+    extra: &[&str],
+) -> Result<wgpu::ShaderModule> {
+    let mut defines = variant.defines.to_vec();
+    defines.extend_from_slice(extra);
+    let src = compose(variant.file, &defines)?;
     Ok(device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(variant.file),
         source: wgpu::ShaderSource::Wgsl(src.into()),

@@ -1,7 +1,7 @@
 //! Styling kept apart from geometry: a small per-object uniform block and a colour data
 //! texture (RGBA8, WebGL2-safe `textureLoad`) indexed by group or instance.
 
-use ferromol_data::scene::{ColorSource, ObjectFlags, Style};
+use ferromol_data::scene::{ColorSource, ObjectFlags, Style, Xray};
 
 /// Width of the colour data texture; rows grow with the colour count.
 pub const COLOR_TEXTURE_WIDTH: u32 = 2048;
@@ -16,6 +16,10 @@ pub const FLAG_CAP_FLAT: u32 = 4;
 pub const FLAG_CAP_ROUND: u32 = 8;
 /// Shader flag: meshes drop back faces (counter-clockwise triangles face front).
 pub const FLAG_SINGLE_SIDED: u32 = 16;
+/// Shader flag: x-ray shading (faces towards the viewer fade).
+pub const FLAG_XRAY: u32 = 32;
+/// Shader flag: inverted x-ray shading (silhouettes fade).
+pub const FLAG_XRAY_INVERTED: u32 = 64;
 
 /// The `Object` uniform block of `common.wgsl`.
 #[repr(C)]
@@ -62,6 +66,11 @@ pub fn object_uniforms(
     }
     if !flags.double_sided {
         f |= FLAG_SINGLE_SIDED;
+    }
+    match flags.xray {
+        Xray::Off => {}
+        Xray::On => f |= FLAG_XRAY,
+        Xray::Inverted => f |= FLAG_XRAY_INVERTED,
     }
     ObjectUniforms {
         material: [m.ambient, m.diffuse, m.specular, m.shininess.max(1.0)],

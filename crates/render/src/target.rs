@@ -52,6 +52,8 @@ pub struct Targets {
     pub color: wgpu::Texture,
     /// Its view.
     pub color_view: wgpu::TextureView,
+    /// Depth texture (copied for the transparent layer).
+    pub depth: wgpu::Texture,
     /// Depth texture view (also read by post-processing).
     pub depth_view: wgpu::TextureView,
     /// Pick-id texture (created on first use).
@@ -95,6 +97,7 @@ impl Targets {
             height,
             color,
             color_view,
+            depth,
             depth_view,
             pick: None,
         }

@@ -2,6 +2,7 @@
 
 use ferromol_render::post::SHADERS as POST_SHADERS;
 use ferromol_render::shader::{compose, VARIANTS};
+use ferromol_render::transparency::OUTPUT_DEFINES;
 use wgpu::naga;
 
 /// Parses and validates `file` with `defines`, checking it has `entries`.
@@ -50,6 +51,12 @@ fn all_shader_variants_validate() {
             &["vs_main", "fs_main", "fs_pick"],
             &mut failures,
         );
+        // The transparent passes' outputs of the same shader.
+        for out in OUTPUT_DEFINES {
+            let mut defines = v.defines.to_vec();
+            defines.push(out);
+            check(v.file, &defines, &["vs_main", "fs_main"], &mut failures);
+        }
     }
     assert!(
         failures.is_empty(),
@@ -67,6 +74,12 @@ fn all_post_processing_shaders_validate() {
         check(file, &[], &all, &mut failures);
     }
     assert_eq!(POST_SHADERS.len(), 4, "every post shader file is listed");
+    check(
+        "oit_composite.wgsl",
+        &[],
+        &["vs_main", "fs_wboit", "fs_blend_back", "fs_dpoit"],
+        &mut failures,
+    );
     assert!(
         failures.is_empty(),
         "shader errors:\n{}",

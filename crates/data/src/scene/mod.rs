@@ -396,6 +396,78 @@ pub struct ObjectFlags {
     pub flat_shaded: bool,
     /// Skip lighting; show the colour as is.
     pub unlit: bool,
+    /// How the back (interior) faces of a transparent object are drawn (Mol*'s
+    /// `transparentBackfaces`).
+    pub backfaces: Backfaces,
+    /// X-ray shading: opacity from the view angle, so outlines stay and faces fade (Mol*'s
+    /// `xrayShaded`); an x-ray object is always drawn transparent.
+    pub xray: Xray,
+}
+
+/// How back faces of transparent objects are drawn (the exit side of spheres and cylinders,
+/// back-facing triangles of meshes).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Backfaces {
+    /// Not drawn: only the nearest surface of each object shows (Mol*'s default).
+    #[default]
+    Off,
+    /// Drawn transparent like the front faces.
+    On,
+    /// Drawn opaque: the object looks like a solid seen through a transparent skin.
+    Opaque,
+}
+
+impl Backfaces {
+    /// Every mode's name, in the order of the enum.
+    pub const NAMES: [&'static str; 3] = ["off", "on", "opaque"];
+
+    /// The mode called `name` (one of [`Backfaces::NAMES`]).
+    pub fn from_name(name: &str) -> Option<Backfaces> {
+        match name {
+            "off" => Some(Backfaces::Off),
+            "on" => Some(Backfaces::On),
+            "opaque" => Some(Backfaces::Opaque),
+            _ => None,
+        }
+    }
+}
+
+/// X-ray shading of an object: opacity scaled by the angle between normal and view.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Xray {
+    /// Plain opacity.
+    #[default]
+    Off,
+    /// Faces towards the viewer fade, silhouettes stay (`alpha · (1 − |n·v|)`).
+    On,
+    /// Silhouettes fade, faces towards the viewer stay (`alpha · |n·v|`).
+    Inverted,
+}
+
+impl Xray {
+    /// Every mode's name, in the order of the enum.
+    pub const NAMES: [&'static str; 3] = ["off", "on", "inverted"];
+
+    /// The mode called `name` (one of [`Xray::NAMES`]).
+    pub fn from_name(name: &str) -> Option<Xray> {
+        match name {
+            "off" => Some(Xray::Off),
+            "on" => Some(Xray::On),
+            "inverted" => Some(Xray::Inverted),
+            _ => None,
+        }
+    }
+
+    /// Opacity of a surface of opacity `alpha` whose unit normal makes `cos_nv` with the
+    /// view direction (Mol*'s falloff 1, kept inside `[0.001, 0.999]` so it stays transparent).
+    pub fn alpha(self, alpha: f32, cos_nv: f32) -> f32 {
+        let c = cos_nv.abs().min(1.0);
+        match self {
+            Xray::Off => alpha,
+            Xray::On => (alpha * (1.0 - c)).clamp(0.001, 0.999),
+            Xray::Inverted => (alpha * c).clamp(0.001, 0.999),
+        }
+    }
 }
 
 impl Default for ObjectFlags {
@@ -406,6 +478,8 @@ impl Default for ObjectFlags {
             double_sided: true,
             flat_shaded: false,
             unlit: false,
+            backfaces: Backfaces::Off,
+            xray: Xray::Off,
         }
     }
 }
@@ -437,6 +511,17 @@ impl RenderObject {
     /// Builder: sets the style.
     pub fn with_style(mut self, style: Style) -> RenderObject {
         self.style = style;
+        self
+    }
+
+    /// Whether the object is drawn in the transparent passes: opacity below 1 or x-ray.
+    pub fn is_transparent(&self) -> bool {
+        self.style.alpha < 1.0 || self.flags.xray != Xray::Off
+    }
+
+    /// Builder: sets the flags.
+    pub fn with_flags(mut self, flags: ObjectFlags) -> RenderObject {
+        self.flags = flags;
         self
     }
 

@@ -53,7 +53,8 @@ pub const KINDS: [Kind; 6] = [
 ];
 
 impl Kind {
-    fn variant(self, conservative_depth: bool) -> ShaderVariant {
+    /// The shader variant drawing this kind (`conservative_depth`: early-depth spheres).
+    pub fn variant(self, conservative_depth: bool) -> ShaderVariant {
         let i = self as usize;
         match shader::conservative_variant(i) {
             Some(c) if conservative_depth => shader::VARIANTS[c],
@@ -80,14 +81,72 @@ impl Kind {
     }
 }
 
-/// The three pipelines of a kind: opaque, blended (transparent) and pick.
+/// The pipelines every kind needs up front: opaque colour and id; the transparent passes'
+/// pipelines are made on first use (see `crate::transparency`).
 pub struct Pipelines {
     /// Opaque colour pass.
     pub opaque: wgpu::RenderPipeline,
-    /// Blended pass, depth test without writes.
-    pub blended: wgpu::RenderPipeline,
     /// Id pass.
     pub pick: wgpu::RenderPipeline,
+}
+
+/// How one object pipeline differs from the others of its kind.
+pub struct PipelineSpec<'a> {
+    /// The composed shader module of the kind.
+    pub module: &'a wgpu::ShaderModule,
+    /// The pipeline layout (object layouts, plus the peel textures for depth peeling).
+    pub layout: &'a wgpu::PipelineLayout,
+    /// Fragment entry point.
+    pub fs: &'a str,
+    /// Colour targets.
+    pub targets: &'a [Option<wgpu::ColorTargetState>],
+    /// Depth writes on.
+    pub depth_write: bool,
+    /// Override constants (`FACE`, `OPAQUE_OUT`).
+    pub constants: &'a [(&'a str, f64)],
+}
+
+/// Builds one pipeline of `kind` with depth test less-or-equal.
+pub fn object_pipeline(
+    device: &wgpu::Device,
+    kind: Kind,
+    spec: &PipelineSpec,
+) -> wgpu::RenderPipeline {
+    let buffers = kind.layouts();
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(spec.fs),
+        layout: Some(spec.layout),
+        vertex: wgpu::VertexState {
+            module: spec.module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &buffers,
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: kind.topology(),
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(spec.depth_write),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: spec.module,
+            entry_point: Some(spec.fs),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: spec.constants,
+                ..Default::default()
+            },
+            targets: spec.targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 /// Bind group layouts shared by all pipelines.
@@ -167,8 +226,8 @@ impl Layouts {
     }
 }
 
-/// Builds the three pipelines of `kind`; `conservative_depth` picks the early-depth sphere
-/// shaders (the device must have `SHADER_EARLY_DEPTH_TEST`).
+/// Builds the opaque and id pipelines of `kind`; `conservative_depth` picks the early-depth
+/// sphere shaders (the device must have `SHADER_EARLY_DEPTH_TEST`).
 pub fn create_pipelines(
     device: &wgpu::Device,
     layouts: &Layouts,
@@ -176,61 +235,27 @@ pub fn create_pipelines(
     conservative_depth: bool,
 ) -> Result<Pipelines> {
     let module = shader::create_module(device, &kind.variant(conservative_depth))?;
-    let buffers = kind.layouts();
-    let make = |fs: &str, target: wgpu::ColorTargetState, depth_write: bool| {
-        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(fs),
-            layout: Some(&layouts.pipeline),
-            vertex: wgpu::VertexState {
+    let make = |fs: &str, format| {
+        object_pipeline(
+            device,
+            kind,
+            &PipelineSpec {
                 module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &buffers,
+                layout: &layouts.pipeline,
+                fs,
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+                depth_write: true,
+                constants: &[],
             },
-            primitive: wgpu::PrimitiveState {
-                topology: kind.topology(),
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(depth_write),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some(fs),
-                compilation_options: Default::default(),
-                targets: &[Some(target)],
-            }),
-            multiview_mask: None,
-            cache: None,
-        })
-    };
-    let color = |blend| wgpu::ColorTargetState {
-        format: COLOR_FORMAT,
-        blend,
-        write_mask: wgpu::ColorWrites::ALL,
+        )
     };
     Ok(Pipelines {
-        opaque: make("fs_main", color(None), true),
-        blended: make(
-            "fs_main",
-            color(Some(wgpu::BlendState::ALPHA_BLENDING)),
-            false,
-        ),
-        pick: make(
-            "fs_pick",
-            wgpu::ColorTargetState {
-                format: PICK_FORMAT,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            },
-            true,
-        ),
+        opaque: make("fs_main", COLOR_FORMAT),
+        pick: make("fs_pick", PICK_FORMAT),
     })
 }
 
@@ -336,8 +361,10 @@ pub struct GpuObject {
     pub pixel_size: f32,
     /// World-space centre of the bounds (for back-to-front sorting).
     pub center: [f32; 3],
-    /// Drawn in the blended pass.
+    /// Drawn in the transparent passes (opacity below 1 or x-ray).
     pub transparent: bool,
+    /// How its back faces are drawn when transparent.
+    pub backfaces: ferromol_data::scene::Backfaces,
     /// Drawn at all.
     pub visible: bool,
     /// Drawn in the id pass.
@@ -442,7 +469,8 @@ impl GpuObject {
             extra_flags,
             pixel_size,
             center: object.bounds().center(),
-            transparent: object.style.alpha < 1.0,
+            transparent: object.is_transparent(),
+            backfaces: object.flags.backfaces,
             visible: object.flags.visible,
             pickable: object.flags.pickable,
             geometry_bytes,
@@ -508,7 +536,7 @@ impl GpuObject {
             self.colors.0 = tex;
         }
         self.colors.1 = colors.len();
-        self.transparent = style.alpha < 1.0;
+        self.transparent = style.alpha < 1.0 || flags.xray != ferromol_data::scene::Xray::Off;
         (std::mem::size_of::<ObjectUniforms>() + styling::color_bytes(&colors).len()) as u64
     }
 

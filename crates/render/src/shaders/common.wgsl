@@ -47,6 +47,23 @@ struct Instance {
 
 const FLAG_FLAT: u32 = 1u;
 const FLAG_UNLIT: u32 = 2u;
+const FLAG_XRAY: u32 = 32u;
+const FLAG_XRAY_INVERTED: u32 = 64u;
+
+// Which surface a pipeline draws: 0 the nearest (opaque and id passes), 1 front faces only,
+// 2 back faces only (the exit side of impostors, back-facing triangles). Transparent
+// objects are drawn once per face so both sides of a sphere reach the blending.
+override FACE: u32 = 0u;
+// Back faces drawn in the opaque pass (backfaces "opaque"): written at full opacity.
+override OPAQUE_OUT: bool = false;
+
+// What a primitive's fragment shows: colour with opacity, window depth, and whether the
+// fragment exists in this pipeline's face.
+struct Surf {
+    color: vec4<f32>,
+    depth: f32,
+    ok: bool,
+};
 
 // The colour of `group` in this instance, from the style data texture.
 fn group_color(group: u32) -> vec4<f32> {
@@ -144,6 +161,27 @@ fn shade(base: vec3<f32>, n_in: vec3<f32>, view_pos: vec3<f32>) -> vec3<f32> {
 // Final colour output with the object's opacity.
 fn out_color(rgb: vec3<f32>, a: f32) -> vec4<f32> {
     return vec4<f32>(rgb, a * object.params.x);
+}
+
+// Final colour of a lit surface: the object's opacity, scaled by the view angle for x-ray
+// objects (Mol*'s xrayShaded with falloff 1, kept strictly between 0 and 1).
+fn out_color_lit(rgb: vec3<f32>, a: f32, n: vec3<f32>, view_pos: vec3<f32>) -> vec4<f32> {
+    var alpha = a * object.params.x;
+    let f = object.ids.w;
+    if (f & (FLAG_XRAY | FLAG_XRAY_INVERTED)) != 0u {
+        var v = normalize(-view_pos);
+        if frame.proj[3][3] > 0.5 {
+            v = vec3<f32>(0.0, 0.0, 1.0);
+        }
+        let c = min(abs(dot(normalize(n), v)), 1.0);
+        if (f & FLAG_XRAY) != 0u {
+            alpha = alpha * (1.0 - c);
+        } else {
+            alpha = alpha * c;
+        }
+        alpha = clamp(alpha, 0.001, 0.999);
+    }
+    return vec4<f32>(rgb, alpha);
 }
 
 // Id-pass output: object id + 1 (0 is background), instance, group, depth bits.

@@ -69,6 +69,11 @@ struct Hit {
     ok: bool,
 };
 
+// Whether hit distance `t` beats `best`: nearer for front faces, farther for back faces.
+fn better(t: f32, best: f32, back: bool) -> bool {
+    return select((t < best), (t > best), back);
+}
+
 // First hit of a ray with a full sphere, or a huge t.
 fn sphere_t(ro: vec3<f32>, rd: vec3<f32>, c: vec3<f32>, r: f32) -> f32 {
     let oc = ro - c;
@@ -81,7 +86,20 @@ fn sphere_t(ro: vec3<f32>, rd: vec3<f32>, c: vec3<f32>, r: f32) -> f32 {
     return select(1e30, t, t > 0.0);
 }
 
-fn intersect(view_pos: vec3<f32>, a: vec3<f32>, b: vec3<f32>, r: f32) -> Hit {
+// First hit of the eye ray with a full sphere, or its exit when `back`; 1e30 when none.
+fn sphere_t_far(ro: vec3<f32>, rd: vec3<f32>, c: vec3<f32>, r: f32) -> f32 {
+    let oc = ro - c;
+    let b = dot(oc, rd);
+    let h = b * b - (dot(oc, oc) - r * r);
+    if h < 0.0 {
+        return -1e30;
+    }
+    let t = -b + sqrt(h);
+    return select(-1e30, t, t > 0.0);
+}
+
+// The nearest hit of the eye ray with the tube and its caps, or the farthest when `back`.
+fn intersect(view_pos: vec3<f32>, a: vec3<f32>, b: vec3<f32>, r: f32, back: bool) -> Hit {
     var hit: Hit;
     hit.ok = false;
     let ray = view_ray(view_pos);
@@ -92,7 +110,7 @@ fn intersect(view_pos: vec3<f32>, a: vec3<f32>, b: vec3<f32>, r: f32) -> Hit {
     let oc = ro - a;
     let bard = dot(ba, rd);
     let baoc = dot(ba, oc);
-    var best = 1e30;
+    var best = select(1e30, -1e30, back);
     var normal = vec3<f32>(0.0, 0.0, 1.0);
     var side = 0u;
     // The tube: the union's first hit is the minimum of every part's first hit, so the
@@ -107,7 +125,7 @@ fn intersect(view_pos: vec3<f32>, a: vec3<f32>, b: vec3<f32>, r: f32) -> Hit {
             for (var s = 0; s < 2; s = s + 1) {
                 let t = (-k1 + select(-h, h, s == 1)) / k2;
                 let y = baoc + t * bard;
-                if t > 0.0 && t < best && y >= 0.0 && y <= baba {
+                if t > 0.0 && better(t, best, back) && y >= 0.0 && y <= baba {
                     best = t;
                     normal = (oc + t * rd - ba * (y / baba)) / r;
                     side = select(0u, 1u, y > 0.5 * baba);
@@ -125,7 +143,7 @@ fn intersect(view_pos: vec3<f32>, a: vec3<f32>, b: vec3<f32>, r: f32) -> Hit {
             if abs(den) > 1e-8 {
                 let t = dot(p - ro, nn) / den;
                 let q = ro + t * rd - p;
-                if t > 0.0 && t < best && dot(q, q) <= r * r {
+                if t > 0.0 && better(t, best, back) && dot(q, q) <= r * r {
                     best = t;
                     normal = nn;
                     side = e;
@@ -136,15 +154,18 @@ fn intersect(view_pos: vec3<f32>, a: vec3<f32>, b: vec3<f32>, r: f32) -> Hit {
     if (flags & FLAG_CAP_ROUND) != 0u {
         for (var e = 0u; e < 2u; e = e + 1u) {
             let p = select(a, b, e == 1u);
-            let t = sphere_t(ro, rd, p, r);
-            if t < best {
+            var t = sphere_t(ro, rd, p, r);
+            if back {
+                t = sphere_t_far(ro, rd, p, r);
+            }
+            if t < 1e29 && t > -1e29 && better(t, best, back) {
                 best = t;
                 normal = (ro + t * rd - p) / r;
                 side = e;
             }
         }
     }
-    if best >= 1e29 {
+    if abs(best) >= 1e29 {
         return hit;
     }
     hit.pos = ro + best * rd;
@@ -155,23 +176,21 @@ fn intersect(view_pos: vec3<f32>, a: vec3<f32>, b: vec3<f32>, r: f32) -> Hit {
     return hit;
 }
 
-struct FsOut {
-    @location(0) color: vec4<f32>,
-    @builtin(frag_depth) depth: f32,
-};
-
-@fragment
-fn fs_main(in: VsOut) -> FsOut {
-    let hit = intersect(in.view_pos, in.a, in.b, in.radius);
+// This pipeline's face of the cylinder: the nearest hit, or the farthest for back faces.
+fn surface(in: VsOut, front: bool) -> Surf {
+    var s: Surf;
+    let hit = intersect(in.view_pos, in.a, in.b, in.radius, FACE == 2u);
+    s.ok = hit.ok;
     if !hit.ok {
-        discard;
+        return s;
     }
     let base = group_color(select(in.groups.x, in.groups.y, hit.side == 1u));
-    var out: FsOut;
-    out.color = out_color(shade(base.rgb, hit.normal, hit.pos), base.a);
-    out.depth = hit.depth;
-    return out;
+    s.color = out_color_lit(shade(base.rgb, hit.normal, hit.pos), base.a, hit.normal, hit.pos);
+    s.depth = hit.depth;
+    return s;
 }
+
+#import oit_out.wgsl
 
 struct PickOut {
     @location(0) id: vec4<u32>,
@@ -180,7 +199,7 @@ struct PickOut {
 
 @fragment
 fn fs_pick(in: VsOut) -> PickOut {
-    let hit = intersect(in.view_pos, in.a, in.b, in.radius);
+    let hit = intersect(in.view_pos, in.a, in.b, in.radius, false);
     if !hit.ok {
         discard;
     }

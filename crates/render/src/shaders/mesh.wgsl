@@ -28,18 +28,27 @@ fn vs_main(
 
 const FLAG_SINGLE_SIDED: u32 = 16u;
 
-@fragment
-fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    if !front && (object.ids.w & FLAG_SINGLE_SIDED) != 0u {
-        discard;
+// This pipeline's face: all triangles, or only front- or back-facing ones.
+fn surface(in: VsOut, front: bool) -> Surf {
+    var s: Surf;
+    // Derivatives first: they need uniform control flow.
+    let flat_n = cross(dpdx(in.view_pos), dpdy(in.view_pos));
+    s.ok = !(!front && (object.ids.w & FLAG_SINGLE_SIDED) != 0u)
+        && !(FACE == 1u && !front) && !(FACE == 2u && front);
+    if !s.ok {
+        return s;
     }
     var n = in.normal;
     if (object.ids.w & FLAG_FLAT) != 0u || dot(n, n) < 1e-12 {
-        n = cross(dpdx(in.view_pos), dpdy(in.view_pos));
+        n = flat_n;
     }
     let base = in.color;
-    return out_color(shade(base.rgb, n, in.view_pos), base.a);
+    s.color = out_color_lit(shade(base.rgb, n, in.view_pos), base.a, n, in.view_pos);
+    s.depth = in.position.z;
+    return s;
 }
+
+#import oit_out.wgsl
 
 @fragment
 fn fs_pick(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<u32> {

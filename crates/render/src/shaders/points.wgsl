@@ -26,16 +26,26 @@ fn vs_main(
     return out;
 }
 
-@fragment
-fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
+// Flat primitives have a front only.
+fn surface(in: VsOut, front: bool) -> Surf {
+    var s: Surf;
+    s.ok = FACE != 2u;
+    if !s.ok {
+        return s;
+    }
     let base = group_color(in.group);
     var c = base.rgb;
     if frame.fog_color.a > 0.5 {
         let f = clamp((-in.view_pos.z - frame.ambient_fog.z) / max(frame.ambient_fog.w - frame.ambient_fog.z, 1e-6), 0.0, 1.0);
         c = mix(c, frame.fog_color.rgb, f);
     }
-    return out_color(c, base.a);
+    s.color = out_color(c, base.a);
+    s.depth = in.position.z;
+    return s;
 }
+
+#import oit_out.wgsl
+
 
 @fragment
 fn fs_pick(in: VsOut) -> @location(0) vec4<u32> {

@@ -68,7 +68,8 @@ struct Hit {
     ok: bool,
 };
 
-fn intersect(view_pos: vec3<f32>, c: vec3<f32>, r: f32) -> Hit {
+// The entry hit of the eye ray, or the exit hit when `back` (the inside of the far side).
+fn intersect(view_pos: vec3<f32>, c: vec3<f32>, r: f32, back: bool) -> Hit {
     var hit: Hit;
     hit.ok = false;
     let ray = view_ray(view_pos);
@@ -79,7 +80,7 @@ fn intersect(view_pos: vec3<f32>, c: vec3<f32>, r: f32) -> Hit {
     if h < 0.0 {
         return hit;
     }
-    let t = -b - sqrt(h);
+    let t = select(-b - sqrt(h), -b + sqrt(h), back);
     if t < 0.0 {
         return hit;
     }
@@ -90,26 +91,21 @@ fn intersect(view_pos: vec3<f32>, c: vec3<f32>, r: f32) -> Hit {
     return hit;
 }
 
-struct FsOut {
-    @location(0) color: vec4<f32>,
-    @builtin(frag_depth) depth: f32,
-};
-
-#ifdef CONSERVATIVE_DEPTH
-@early_depth_test(greater_equal)
-#endif
-@fragment
-fn fs_main(in: VsOut) -> FsOut {
-    let hit = intersect(in.view_pos, in.center, in.radius);
+// This pipeline's face of the sphere: the entry hit, or the exit hit for back faces.
+fn surface(in: VsOut, front: bool) -> Surf {
+    var s: Surf;
+    let hit = intersect(in.view_pos, in.center, in.radius, FACE == 2u);
+    s.ok = hit.ok;
     if !hit.ok {
-        discard;
+        return s;
     }
     let base = group_color(in.group);
-    var out: FsOut;
-    out.color = out_color(shade(base.rgb, hit.normal, hit.pos), base.a);
-    out.depth = hit.depth;
-    return out;
+    s.color = out_color_lit(shade(base.rgb, hit.normal, hit.pos), base.a, hit.normal, hit.pos);
+    s.depth = hit.depth;
+    return s;
 }
+
+#import oit_out.wgsl
 
 struct PickOut {
     @location(0) id: vec4<u32>,
@@ -121,7 +117,7 @@ struct PickOut {
 #endif
 @fragment
 fn fs_pick(in: VsOut) -> PickOut {
-    let hit = intersect(in.view_pos, in.center, in.radius);
+    let hit = intersect(in.view_pos, in.center, in.radius, false);
     if !hit.ok {
         discard;
     }
