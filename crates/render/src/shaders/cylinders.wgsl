@@ -179,6 +179,12 @@ fn intersect(view_pos: vec3<f32>, a: vec3<f32>, b: vec3<f32>, r: f32, back: bool
 // This pipeline's face of the cylinder: the nearest hit, or the farthest for back faces.
 fn surface(in: VsOut, front: bool) -> Surf {
     var s: Surf;
+    // A pixel lies on a front and a back face of the bounding box: blending passes take the
+    // front one only, so each surface counts once.
+    if FACE != 0u && !front {
+        s.ok = false;
+        return s;
+    }
     let hit = intersect(in.view_pos, in.a, in.b, in.radius, FACE == 2u);
     s.ok = hit.ok;
     if !hit.ok {
