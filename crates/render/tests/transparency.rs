@@ -98,8 +98,8 @@ fn error(img: &RgbaImage, reference: &[[f64; 3]]) -> f64 {
         {
             continue;
         }
-        for k in 0..3 {
-            sum += (img.pixels[i * 4 + k] as f64 - r[k] * 255.0).abs();
+        for (k, v) in r.iter().enumerate() {
+            sum += (img.pixels[i * 4 + k] as f64 - v * 255.0).abs();
         }
         n += 3;
     }
