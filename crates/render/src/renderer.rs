@@ -336,6 +336,7 @@ impl Renderer {
                 origin: [rect.x, rect.y],
                 sample: s,
                 fog: self.settings.fog.as_ref().map(|f| [f.start, f.end]),
+                layer: self.transparency.layer(),
             };
             out = self
                 .post

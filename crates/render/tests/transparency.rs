@@ -248,3 +248,99 @@ fn reference_xray() {
         TransparencyMode::Wboit,
     );
 }
+
+/// An opaque wall facing the camera with a unit sphere of opacity `alpha` just in front.
+fn sphere_on_wall(alpha: Option<f32>) -> Scene {
+    let wall = RenderObject::new(Primitive::Mesh {
+        positions: vec![
+            [-6.0, -6.0, 0.0],
+            [6.0, -6.0, 0.0],
+            [6.0, 6.0, 0.0],
+            [-6.0, 6.0, 0.0],
+        ],
+        normals: None,
+        indices: vec![0, 1, 2, 0, 2, 3],
+        groups: None,
+    })
+    .with_style(Style::uniform([0.9, 0.9, 0.9, 1.0]));
+    let mut objects = vec![wall];
+    if let Some(a) = alpha {
+        objects.push(
+            spheres(vec![[0.0, 0.0, 1.1]], 1.0, [0.9, 0.3, 0.2, 1.0]).with_style(Style {
+                alpha: a,
+                ..Style::uniform([0.9, 0.3, 0.2, 1.0])
+            }),
+        );
+    }
+    scene(objects, front_camera(10.0, Projection::Orthographic))
+}
+
+#[test]
+fn transparent_objects_occlude_by_opacity() {
+    let Some(ctx) = context() else { return };
+    let mut r = Renderer::new(&ctx).unwrap();
+    r.set_post(PostSettings {
+        ssao: Some(ferromol_render::SsaoSettings::default()),
+        ..PostSettings::off()
+    });
+    // Brightness of the wall just outside the sphere's disc.
+    let wall_at_rim = |r: &mut Renderer, alpha: Option<f32>| {
+        let s = sphere_on_wall(alpha);
+        let img = r.render_scene(&s, 120, 120).unwrap();
+        let (x, y) = project(&s.camera, 120, 120, [1.25, 0.0, 0.0]);
+        let p = img.pixel(x, y);
+        p[0] as u32 + p[1] as u32 + p[2] as u32
+    };
+    let none = wall_at_rim(&mut r, None);
+    let faint = wall_at_rim(&mut r, Some(0.2));
+    let dense = wall_at_rim(&mut r, Some(0.8));
+    let opaque = wall_at_rim(&mut r, Some(1.0));
+    eprintln!(
+        "wall brightness by the sphere: none {none}, α 0.2 {faint}, α 0.8 {dense}, opaque {opaque}"
+    );
+    assert!(
+        none > faint && faint > dense && dense >= opaque,
+        "occlusion grows with opacity: {none} > {faint} > {dense} >= {opaque}"
+    );
+}
+
+#[test]
+fn outlines_include_transparent_layers() {
+    let Some(ctx) = context() else { return };
+    let mut r = Renderer::new(&ctx).unwrap();
+    let s = scene(
+        vec![RenderObject::new(Primitive::Spheres {
+            centers: vec![[0.0; 3]],
+            radii: vec![1.0],
+            groups: None,
+        })
+        .with_style(Style {
+            alpha: 0.3,
+            ..Style::uniform([0.9, 0.9, 0.2, 1.0])
+        })],
+        front_camera(10.0, Projection::Orthographic),
+    );
+    let darkest_on_rim = |r: &mut Renderer, outline: bool| {
+        r.set_post(PostSettings {
+            outline: outline.then(ferromol_render::OutlineSettings::default),
+            ..PostSettings::off()
+        });
+        let img = r.render_scene(&s, 100, 100).unwrap();
+        let (cx, _) = project(&s.camera, 100, 100, [0.0; 3]);
+        let (ex, _) = project(&s.camera, 100, 100, [1.0, 0.0, 0.0]);
+        // Along the row through the centre, around the silhouette.
+        (ex.saturating_sub(3)..(ex + 3).min(99))
+            .map(|x| {
+                let p = img.pixel(x, cx);
+                p[0] as u32 + p[1] as u32 + p[2] as u32
+            })
+            .min()
+            .unwrap()
+    };
+    let plain = darkest_on_rim(&mut r, false);
+    let lined = darkest_on_rim(&mut r, true);
+    assert!(
+        lined < 100 && plain > 300,
+        "a black outline at the transparent sphere's edge: {lined} (without outlines {plain})"
+    );
+}

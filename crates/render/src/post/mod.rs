@@ -160,6 +160,9 @@ pub struct FrameInputs<'a> {
     pub sample: u32,
     /// Fog start and end (view distance) when the scene has fog.
     pub fog: Option<[f32; 2]>,
+    /// The nearest transparent layer (depth and opacity), when transparent objects were
+    /// drawn: occlusion and outlines include it.
+    pub layer: Option<crate::transparency::TransparentLayer<'a>>,
 }
 
 /// Pipelines and textures of the post-processing chain.
@@ -176,6 +179,8 @@ pub struct Post {
     resolve: wgpu::RenderPipeline,
     targets: Option<PostTargets>,
     timer: Option<Timer>,
+    /// A 1×1 opacity standing in when a frame has no transparent layer.
+    no_layer: wgpu::TextureView,
 }
 
 /// The passes [`Post::gpu_times`] reports, in order.
@@ -246,6 +251,9 @@ impl Post {
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
+                // The transparent layer: nearest depth and its opacity.
+                tex_entry(5, wgpu::TextureSampleType::Depth),
+                tex_entry(6, float),
             ],
         });
         let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -319,6 +327,7 @@ impl Post {
             layout,
             targets: None,
             timer: None,
+            no_layer: make(device, 1, 1, crate::transparency::OPACITY_FORMAT).1,
         })
     }
 
@@ -449,6 +458,18 @@ impl Post {
                     wgpu::BindGroupEntry {
                         binding: 4,
                         resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 5,
+                        resource: wgpu::BindingResource::TextureView(
+                            frame.layer.as_ref().map_or(frame.depth, |l| l.depth),
+                        ),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 6,
+                        resource: wgpu::BindingResource::TextureView(
+                            frame.layer.as_ref().map_or(&self.no_layer, |l| l.opacity),
+                        ),
                     },
                 ],
             })
@@ -603,6 +624,14 @@ impl Post {
                 wgpu::BindGroupEntry {
                     binding: 4,
                     resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: wgpu::BindingResource::TextureView(depth),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: wgpu::BindingResource::TextureView(&self.no_layer),
                 },
             ],
         });

@@ -26,6 +26,10 @@ struct Post {
 @group(0) @binding(2) var color_tex: texture_2d<f32>;
 @group(0) @binding(3) var aux_tex: texture_2d<f32>;
 @group(0) @binding(4) var lin: sampler;
+// The nearest transparent layer: depth of the nearest surface of any kind, and the opacity
+// of the transparent one there (a 1×1 stand-in when the frame has none).
+@group(0) @binding(5) var layer_depth_tex: texture_depth_2d;
+@group(0) @binding(6) var layer_opacity_tex: texture_2d<f32>;
 
 // One triangle covering the target.
 @vertex
@@ -67,4 +71,31 @@ fn fog_amount(d: f32) -> f32 {
         return 0.0;
     }
     return clamp((d - post.fog.x) / max(post.fog.y - post.fog.x, 1e-6), 0.0, 1.0);
+}
+
+// Whether the frame has a transparent layer.
+fn has_layer() -> bool {
+    return textureDimensions(layer_opacity_tex).x > 1u;
+}
+
+// Opacity of the transparent surface nearest at pixel `p` (0: the opaque one is nearest).
+fn layer_opacity(p: vec2<i32>) -> f32 {
+    if !has_layer() {
+        return 0.0;
+    }
+    return textureLoad(layer_opacity_tex, clamp_px(p), 0).r;
+}
+
+// View-space position of the nearest surface (transparent or not) at pixel `p`.
+fn layer_view_pos_at(p: vec2<i32>) -> vec3<f32> {
+    let q = clamp_px(p);
+    return view_pos(vec2<f32>(q) + vec2<f32>(0.5), textureLoad(layer_depth_tex, q, 0));
+}
+
+// The visible surface at `p` of the opaque image, or of the transparent layer.
+fn surface_pos_at(p: vec2<i32>, layer: bool) -> vec3<f32> {
+    if layer {
+        return layer_view_pos_at(p);
+    }
+    return view_pos_at(p);
 }

@@ -8,13 +8,32 @@ fn fs_composite(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     var c = textureLoad(color_tex, p, 0);
     let d = depth_at(p);
     let fog = fog_amount(linear_depth(p));
-    if post.outline.w > 0.5 && d < 1.0 {
+    if post.outline.w > 0.5 && (d < 1.0 || layer_opacity(p) > 0.0) {
         let ao = textureLoad(aux_tex, p, 0).r * (1.0 - fog);
         c = vec4<f32>(c.rgb * (1.0 - clamp(post.ssao.z * ao, 0.0, 1.0)), c.a);
     }
     if post.outline.z > 0.5 {
+        // Edges of the opaque image, and of the transparent layer over it.
+        var e = outline_edge(p, false);
+        if has_layer() {
+            let t = outline_edge(p, true);
+            if t.x > e.x || (t.x == e.x && t.y < e.y) {
+                e = t;
+            }
+        }
+        // Fogged like the nearer surface of the edge.
+        let a = e.x * post.outline_color.a * (1.0 - fog_amount(e.y));
+        c = mix(c, vec4<f32>(post.outline_color.rgb, 1.0), a);
+    }
+    return c;
+}
+
+// Whether the view depth jumps at `p` (x: 1 or 0) and the nearer depth of the edge (y), in
+// the opaque image or the transparent layer.
+fn outline_edge(p: vec2<i32>, layer: bool) -> vec2<f32> {
+    {
         let s = i32(max(round(post.outline.x), 1.0));
-        let z0 = linear_depth(p);
+        let z0 = -surface_pos_at(p, layer).z;
         var edge = 0.0;
         var near = z0;
         for (var k = 0; k < 4; k = k + 1) {
@@ -27,15 +46,12 @@ fn fs_composite(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
             if any(q < vec2<i32>(0)) || any(q >= vec2<i32>(post.size.xy)) {
                 continue;
             }
-            let z = linear_depth(q);
+            let z = -surface_pos_at(q, layer).z;
             if abs(z - z0) > post.outline.y {
                 edge = 1.0;
                 near = min(near, z);
             }
         }
-        // Fogged like the nearer surface of the edge.
-        let a = edge * post.outline_color.a * (1.0 - fog_amount(near));
-        c = mix(c, vec4<f32>(post.outline_color.rgb, 1.0), a);
+        return vec2<f32>(edge, near);
     }
-    return c;
 }

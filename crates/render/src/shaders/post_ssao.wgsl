@@ -10,11 +10,11 @@ fn hash(p: vec2<f32>) -> f32 {
 }
 
 // Normal from the neighbour on each axis whose depth is closer (avoids silhouettes).
-fn normal_at(p: vec2<i32>, c: vec3<f32>) -> vec3<f32> {
-    let l = view_pos_at(p - vec2<i32>(1, 0));
-    let r = view_pos_at(p + vec2<i32>(1, 0));
-    let u = view_pos_at(p - vec2<i32>(0, 1));
-    let d = view_pos_at(p + vec2<i32>(0, 1));
+fn normal_at(p: vec2<i32>, c: vec3<f32>, layer: bool) -> vec3<f32> {
+    let l = surface_pos_at(p - vec2<i32>(1, 0), layer);
+    let r = surface_pos_at(p + vec2<i32>(1, 0), layer);
+    let u = surface_pos_at(p - vec2<i32>(0, 1), layer);
+    let d = surface_pos_at(p + vec2<i32>(0, 1), layer);
     var dx = r - c;
     if abs(c.z - l.z) < abs(r.z - c.z) {
         dx = c - l;
@@ -67,9 +67,17 @@ fn occlusion(c: vec3<f32>, n: vec3<f32>, radius_in: f32, angle: f32) -> f32 {
         let scene = view_pos_at(q);
         // Occluded when the visible surface there is in front of the sample point.
         let range = smoothstep(0.0, 1.0, radius / max(abs(c.z - scene.z), 1e-6));
-        if scene.z >= sp.z + post.ssao.y {
-            occ = occ + range;
+        var o = select(0.0, range, scene.z >= sp.z + post.ssao.y);
+        // Transparent surfaces occlude by their opacity.
+        let a = layer_opacity(q);
+        if a > 0.0 {
+            let ts = layer_view_pos_at(q);
+            let tr = smoothstep(0.0, 1.0, radius / max(abs(c.z - ts.z), 1e-6));
+            if ts.z >= sp.z + post.ssao.y {
+                o = max(o, tr * a);
+            }
         }
+        occ = occ + o;
     }
     return occ / max(f32(count), 1.0);
 }
@@ -78,13 +86,25 @@ fn occlusion(c: vec3<f32>, n: vec3<f32>, radius_in: f32, angle: f32) -> f32 {
 fn fs_ao(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
     let d = depth_at(p);
-    if d >= 1.0 {
-        return vec4<f32>(0.0);
-    }
-    let c = view_pos(pos.xy, d);
-    let n = normal_at(p, c);
     // Noise keyed on the full image's pixel, so tiles agree with one-shot renders.
     let angle = hash(pos.xy + post.origin.xy + vec2<f32>(post.origin.z * 7.0, 0.0)) * 6.2831853;
+    // A transparent surface in front: its own occlusion, weighted by its opacity.
+    let a = layer_opacity(p);
+    var ao_layer = 0.0;
+    if a > 0.0 {
+        let ct = layer_view_pos_at(p);
+        ao_layer = surface_occlusion(ct, normal_at(p, ct, true), angle);
+    }
+    if d >= 1.0 {
+        return vec4<f32>(a * ao_layer, 0.0, 0.0, 1.0);
+    }
+    let c = view_pos(pos.xy, d);
+    let ao = surface_occlusion(c, normal_at(p, c, false), angle);
+    return vec4<f32>(mix(ao, ao_layer, a), 0.0, 0.0, 1.0);
+}
+
+// Occlusion of the surface point `c` with normal `n`, over one radius or several.
+fn surface_occlusion(c: vec3<f32>, n: vec3<f32>, angle: f32) -> f32 {
     var ao = 0.0;
     let scales = u32(post.ssao2.y);
     if scales == 0u {
@@ -97,7 +117,7 @@ fn fs_ao(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
             ao = max(ao, occlusion(c, n, post.radii[k], angle));
         }
     }
-    return vec4<f32>(ao, 0.0, 0.0, 1.0);
+    return ao;
 }
 
 fn blur(pos: vec2<f32>, axis: vec2<i32>) -> vec4<f32> {
