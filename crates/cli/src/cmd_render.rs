@@ -64,6 +64,8 @@ pub struct RenderArgs {
     /// Lift the Lua sandbox for project inputs.
     #[arg(long)]
     allow_unsafe_lua: bool,
+    #[command(flatten)]
+    transparency: crate::args_transparency::TransparencyArgs,
 }
 
 fn apply(graph: &mut Graph, cmd: Command) -> anyhow::Result<()> {
@@ -235,6 +237,9 @@ pub fn run(args: RenderArgs) -> CmdResult {
         }
         if args.engine != "auto" {
             set(g, &format!("::{view}::engine"), &args.engine)?;
+        }
+        for (p, v) in args.transparency.params() {
+            set(g, &format!("::{view}::{p}"), &v)?;
         }
         g.validate()?;
         Ok(())

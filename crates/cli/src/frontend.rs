@@ -37,6 +37,7 @@ struct ViewJob {
     engine: String,
     cpu: RenderOptions,
     gpu: PostSettings,
+    transparency: ferromol_render::TransparencySettings,
 }
 
 impl HeadlessFrontend {
@@ -107,7 +108,9 @@ impl HeadlessFrontend {
             fxaa: on("post::antialias")?,
             samples: int("quality::samples")?.max(1),
         };
+        let transparency = crate::args_transparency::settings(param)?;
         Ok(ViewJob {
+            transparency,
             name: name.clone(),
             scene,
             width,
@@ -155,6 +158,7 @@ impl HeadlessFrontend {
         } else {
             let renderer = self.gpu()?;
             renderer.set_post(job.gpu.clone());
+            renderer.set_transparency(job.transparency);
             renderer
                 .render_scene(&job.scene, job.width, job.height)
                 .map_err(|e| e.to_string())?

@@ -1,5 +1,6 @@
 //! `ferromol`: the command-line frontend. Every subcommand is a thin shell over the libraries.
 
+mod args_transparency;
 mod cmd_convert;
 mod cmd_info;
 mod cmd_modules;

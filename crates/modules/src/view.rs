@@ -5,10 +5,20 @@ use ferromol_core::{
     key_of, Aabb, CallerSlot, Color, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder,
     ModuleError, ModuleType, Param, ParamKind, ParamSpec, ParamValue, Versioned,
 };
-use ferromol_data::scene::{math, radius_at, Camera, Fog, Lights, Primitive, Projection, Scene};
+use ferromol_data::scene::{
+    math, radius_at, Backfaces, Camera, Fog, Lights, Primitive, Projection, Scene, Xray,
+};
 
 /// Which engine a frontend should draw a view with.
 pub const ENGINES: &[&str] = &["auto", "gpu", "cpu"];
+
+/// How the GPU engine composites transparent objects (`transparency::mode`).
+pub const TRANSPARENCY_MODES: &[&str] = &["wboit", "dpoit", "blended"];
+/// Back faces of transparent objects (`transparency::backfaces`): each object's own
+/// setting, or one mode for all.
+pub const BACKFACE_MODES: &[&str] = &["per-object", "off", "on", "opaque"];
+/// X-ray shading (`transparency::xray`): each object's own setting, or one mode for all.
+pub const XRAY_MODES: &[&str] = &["per-object", "off", "on", "inverted"];
 
 /// A 3D view: composes the objects of its renderers with a camera into a scene.
 pub struct View3D {
@@ -24,6 +34,8 @@ pub struct View3D {
     target: Param<[f32; 3]>,
     up: Param<[f32; 3]>,
     fog: Param<bool>,
+    backfaces: Param<String>,
+    xray: Param<String>,
     frames: u32,
     memo: Memo<Scene>,
 }
@@ -77,6 +89,36 @@ impl ModuleType for View3D {
             "post::antialias",
             "FXAA antialiasing (standing in for Mol*'s SMAA, on in Mol*)",
             true,
+        );
+        // Transparency: the compositing mode is read by the GPU frontend; back faces and
+        // x-ray are applied to the scene's objects, so both engines see them.
+        b.enumeration(
+            "transparency::mode",
+            "how the GPU composites transparent objects: weighted blended OIT (Mol*'s default), \
+             dual depth peeling, or depth-sorted blending",
+            TRANSPARENCY_MODES,
+            "wboit",
+        );
+        b.int(
+            "transparency::dpoit_iterations",
+            "dual depth peeling iterations (each peels the nearest and farthest layer)",
+            2,
+            1,
+            64,
+        );
+        let backfaces = b.enumeration(
+            "transparency::backfaces",
+            "back faces of transparent objects: hidden, transparent or opaque (per-object: as \
+             each renderer sets it, hidden by default as in Mol*)",
+            BACKFACE_MODES,
+            "per-object",
+        );
+        let xray = b.enumeration(
+            "transparency::xray",
+            "x-ray shading: opacity fades towards faces seen head-on (inverted: towards the \
+             silhouette); per-object: as each renderer sets it",
+            XRAY_MODES,
+            "per-object",
         );
         // Image quality, read by the frontends (both engines honour what they can).
         b.int(
@@ -152,6 +194,8 @@ impl ModuleType for View3D {
                 [0.0, 1.0, 0.0],
             ),
             fog: b.bool("fog", "depth fog, as Mol* shows it", true),
+            backfaces,
+            xray,
             frames: 1,
             memo: Memo::default(),
         }
@@ -318,6 +362,16 @@ impl View3D {
             }
             if ctx.param(&self.fog) {
                 scene.fog = Some(Fog::for_scene(&scene.camera, &scene.bounds()));
+            }
+            let backfaces = Backfaces::from_name(&ctx.param(&self.backfaces));
+            let xray = Xray::from_name(&ctx.param(&self.xray));
+            for o in &mut scene.objects {
+                if let Some(b) = backfaces {
+                    o.flags.backfaces = b;
+                }
+                if let Some(x) = xray {
+                    o.flags.xray = x;
+                }
             }
             Ok(scene)
         })

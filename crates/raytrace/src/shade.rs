@@ -127,7 +127,7 @@ impl<'a> Frame<'a> {
         for _ in 0..MAX_LAYERS {
             match self.nearest(o, d, tmin, far, false) {
                 None => return 1.0,
-                Some(h) if self.tracer.styles[h.object as usize].alpha < 1.0 => {
+                Some(h) if self.tracer.styles[h.object as usize].transparent() => {
                     tmin = h.t + self.eps;
                 }
                 Some(h) => return self.cam.depth(h.position),
@@ -246,8 +246,13 @@ impl<'a> Frame<'a> {
             let Some(h) = self.nearest(o, d, tmin, far, false) else {
                 break;
             };
+            let Some(style_alpha) = self.tracer.styles[h.object as usize].hit_alpha(h.normal, d)
+            else {
+                // A hidden back face.
+                tmin = h.t + self.eps;
+                continue;
+            };
             let (c, a) = self.surface(&h, rng);
-            let style_alpha = self.tracer.styles[h.object as usize].alpha;
             if style_alpha >= 1.0 {
                 return finish(acc + c * trans, acc_a + a * trans);
             }
@@ -286,8 +291,10 @@ impl<'a> Frame<'a> {
                 break;
             };
             let style = &self.tracer.styles[h.object as usize];
-            // Stochastic transparency: pass through with probability 1 - alpha.
-            if style.alpha < 1.0 && layers < MAX_LAYERS && rng.uniform() >= style.alpha {
+            // Stochastic transparency: pass through with probability 1 - alpha (always
+            // through hidden back faces).
+            let alpha = style.hit_alpha(h.normal, d).unwrap_or(0.0);
+            if alpha < 1.0 && layers < MAX_LAYERS && rng.uniform() >= alpha {
                 layers += 1;
                 tmin = h.t + self.eps;
                 continue;

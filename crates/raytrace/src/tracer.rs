@@ -5,7 +5,9 @@ use crate::bvh::{self, Bounds, Bvh, Primitives, RayBox};
 use crate::geom::{Geometry, LocalRay};
 use crate::pixel::PixelPrimitive;
 use crate::vec3::{v3, V3};
-use ferromol_data::scene::{math, ColorSource, Mat4, Material, Primitive, Projection, Scene};
+use ferromol_data::scene::{
+    math, Backfaces, ColorSource, Mat4, Material, Primitive, Projection, Scene, Xray,
+};
 use rayon::prelude::*;
 
 /// What a ray hit, in world space.
@@ -41,9 +43,35 @@ pub struct ObjectStyle {
     pub unlit: bool,
     /// Reported by picking.
     pub pickable: bool,
+    /// How back faces show when the object is transparent.
+    pub backfaces: Backfaces,
+    /// X-ray shading.
+    pub xray: Xray,
 }
 
 impl ObjectStyle {
+    /// Whether the object is see-through (opacity below 1 or x-ray), as in the raster engine.
+    pub fn transparent(&self) -> bool {
+        self.alpha < 1.0 || self.xray != Xray::Off
+    }
+
+    /// The opacity of a hit with geometric `normal` on a ray along `dir`, or `None` where
+    /// the object hides its back faces; the raster engine's backface and x-ray rules.
+    pub fn hit_alpha(&self, normal: V3, dir: V3) -> Option<f32> {
+        if !self.transparent() {
+            return Some(1.0);
+        }
+        let cos = normal.dot(dir);
+        if cos > 0.0 {
+            match self.backfaces {
+                Backfaces::Off => return None,
+                Backfaces::Opaque => return Some(1.0),
+                Backfaces::On => {}
+            }
+        }
+        Some(self.xray.alpha(self.alpha, cos))
+    }
+
     /// The RGBA colour of `group` in `instance`.
     #[inline]
     pub fn color(&self, instance: u32, group: u32) -> [f32; 4] {
@@ -197,6 +225,8 @@ impl Tracer {
                     emissive: s.emissive.clamp(0.0, 1.0),
                     unlit: o.flags.unlit || pixel_sized,
                     pickable: o.flags.pickable,
+                    backfaces: o.flags.backfaces,
+                    xray: o.flags.xray,
                 }
             })
             .collect();
