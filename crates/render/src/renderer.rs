@@ -151,6 +151,19 @@ impl Renderer {
         &self.transparency_settings
     }
 
+    /// Times the transparent stage on the GPU with timestamp queries (for benchmarks);
+    /// returns false when the device cannot.
+    pub fn set_transparency_timing(&mut self, on: bool) -> bool {
+        self.transparency
+            .set_timing(&self.ctx.device, &self.ctx.queue, on)
+    }
+
+    /// GPU milliseconds of the transparent stage in the last frame (its last tile and
+    /// sample); `None` unless [`Renderer::set_transparency_timing`] is on.
+    pub fn transparency_gpu_ms(&self) -> Option<f64> {
+        self.transparency.gpu_ms(&self.ctx.device)
+    }
+
     /// The post-processing settings in use.
     pub fn post(&self) -> &PostSettings {
         &self.post_settings

@@ -10,6 +10,7 @@
 mod passes;
 mod pipelines;
 mod targets;
+mod timing;
 
 pub use passes::ObjectDraw;
 pub use targets::{OPACITY_FORMAT, WBOIT_ACCUM_FORMAT, WBOIT_REVEAL_FORMAT};
@@ -99,6 +100,7 @@ pub struct Transparency {
     warned: bool,
     /// Whether the last frame drew a transparent layer for screen-space effects.
     layer_valid: bool,
+    timer: Option<timing::StageTimer>,
 }
 
 impl Transparency {
@@ -113,7 +115,25 @@ impl Transparency {
                 .contains(wgpu::Features::FLOAT32_BLENDABLE),
             warned: false,
             layer_valid: false,
+            timer: None,
         })
+    }
+
+    /// Times the transparent stage on the GPU (for benchmarks); false when the device
+    /// cannot.
+    pub fn set_timing(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, on: bool) -> bool {
+        self.timer = if on {
+            timing::StageTimer::new(device, queue)
+        } else {
+            None
+        };
+        !on || self.timer.is_some()
+    }
+
+    /// GPU milliseconds of the last frame's transparent stage (its last tile and sample;
+    /// 0 when it had no transparent objects); `None` unless timing is on. Waits for the GPU.
+    pub fn gpu_ms(&self, device: &wgpu::Device) -> Option<f64> {
+        self.timer.as_ref()?.ms(device)
     }
 
     /// The mode actually used for `mode`: depth peeling falls back to WBOIT on devices that
@@ -149,7 +169,13 @@ impl Transparency {
     ) -> Result<()> {
         self.layer_valid = false;
         if draws.is_empty() {
+            if let Some(t) = self.timer.as_mut() {
+                t.clear();
+            }
             return Ok(());
+        }
+        if let Some(t) = self.timer.as_mut() {
+            t.mark(enc, color, 0);
         }
         let (dw, dh) = (depth.0.width(), depth.0.height());
         if self
@@ -191,7 +217,11 @@ impl Transparency {
                 settings.dpoit_iterations.clamp(1, MAX_DPOIT_ITERATIONS),
             ),
             TransparencyMode::Blended => passes::blended(&ctx, enc, &mut self.pipelines, color),
+        }?;
+        if let Some(t) = self.timer.as_mut() {
+            t.mark(enc, color, 1);
         }
+        Ok(())
     }
 
     /// The nearest transparent layer of the last frame, when it was asked for and the frame
