@@ -66,8 +66,8 @@ fn transparent_scenes_agree_with_the_raster_engine() {
         mode: TransparencyMode::Dpoit,
         dpoit_iterations: 4,
     });
-    // Back faces stay off: the tracer's spheres and cylinders are entry-only ("not seen
-    // from inside"), so only meshes show back faces there.
+    // Back faces stay off: the tracer's spheres are entry-only ("not seen from inside"),
+    // so it never shows their far side.
     for (backfaces, xray) in [
         (Backfaces::Off, Xray::Off),
         (Backfaces::Off, Xray::On),
