@@ -344,3 +344,29 @@ fn outlines_include_transparent_layers() {
         "a black outline at the transparent sphere's edge: {lined} (without outlines {plain})"
     );
 }
+
+#[test]
+fn every_mode_matches_in_tiles() {
+    let Some(ctx) = context() else { return };
+    let s = mixed_scene(Backfaces::On, Xray::Off);
+    for mode in [
+        TransparencyMode::Wboit,
+        TransparencyMode::Dpoit,
+        TransparencyMode::Blended,
+    ] {
+        let mut r = Renderer::new(&ctx).unwrap();
+        r.set_post(PostSettings::off());
+        r.set_transparency(TransparencySettings {
+            mode,
+            dpoit_iterations: 2,
+        });
+        let one = r.render_scene(&s, 240, 180).unwrap();
+        r.set_tile_size(Some(64));
+        let tiled = r.render(240, 180).unwrap();
+        let (count, _) = diff_images(&one, &tiled, 2);
+        assert!(
+            count * 1000 <= (240 * 180),
+            "{mode:?}: {count} pixels differ between tiled and one-shot renders"
+        );
+    }
+}
