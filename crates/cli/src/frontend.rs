@@ -39,6 +39,7 @@ struct ViewJob {
     engine: String,
     cpu: RenderOptions,
     gpu: PostSettings,
+    transparency: ferromol_render::TransparencySettings,
 }
 
 impl HeadlessFrontend {
@@ -109,7 +110,9 @@ impl HeadlessFrontend {
             fxaa: on("post::antialias")?,
             samples: int("quality::samples")?.max(1),
         };
+        let transparency = crate::args_transparency::settings(param)?;
         Ok(ViewJob {
+            transparency,
             name: name.clone(),
             scene,
             width,
@@ -158,6 +161,7 @@ impl HeadlessFrontend {
             let mut uploaded = self.uploaded.take();
             let renderer = self.gpu()?;
             renderer.set_post(job.gpu.clone());
+            renderer.set_transparency(job.transparency);
             crate::restyle::upload(renderer, &mut uploaded, &job.scene)
                 .map_err(|e| e.to_string())?;
             self.uploaded = uploaded;
