@@ -64,6 +64,8 @@ pub struct RenderArgs {
     /// Lift the Lua sandbox for project inputs.
     #[arg(long)]
     allow_unsafe_lua: bool,
+    #[command(flatten)]
+    extras: crate::scene_args::SceneExtrasArgs,
 }
 
 fn apply(graph: &mut Graph, cmd: Command) -> anyhow::Result<()> {
@@ -171,6 +173,9 @@ fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
         }
     }
     connect(&mut g, "SceneCall", "::view::objects", "::repr::objects")?;
+    if format != Format::Mmpld {
+        args.extras.apply(&mut g)?;
+    }
     set(&mut g, "::loader::filename", file)?;
     Ok(g)
 }

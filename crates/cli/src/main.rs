@@ -9,6 +9,7 @@ mod cmd_surface;
 mod failure;
 mod frontend;
 mod project;
+mod scene_args;
 
 use clap::{Parser, Subcommand};
 use failure::Failure;

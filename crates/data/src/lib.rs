@@ -11,6 +11,7 @@ pub mod scene;
 pub mod select;
 pub mod structure;
 mod subset;
+pub mod symmetry;
 pub mod table;
 pub mod trajectory;
 pub mod volume;

@@ -195,6 +195,12 @@ pub struct Structure {
     pub cell: Option<UnitCell>,
     /// Biological assemblies.
     pub assemblies: Vec<Assembly>,
+    /// Crystal symmetry operators in fractional coordinates, as the file lists them
+    /// (`space_group_symop` / `symmetry_equiv`); empty when it lists none.
+    pub crystal_operators: Vec<Operator>,
+    /// Copies to draw (an assembly or crystal symmetry, see [`crate::symmetry`]); `None`
+    /// draws the coordinates once.
+    pub instancing: Option<crate::symmetry::Instancing>,
 }
 
 impl Structure {

@@ -13,6 +13,8 @@ impl Structure {
             entities: self.entities.clone(),
             cell: self.cell.clone(),
             assemblies: self.assemblies.clone(),
+            crystal_operators: self.crystal_operators.clone(),
+            instancing: self.instancing.clone(),
             ..Structure::default()
         };
         let mut new_index = vec![u32::MAX; keep.len()];

@@ -1,6 +1,7 @@
 //! ferromol's module library: loaders, processors and (later) renderers and views, each a
 //! [`ferromol_core::Module`], plus the call types that join them.
 
+mod assembly;
 pub mod calls;
 mod file_param;
 mod particle_loader;
@@ -11,11 +12,12 @@ mod trajectory_loader;
 mod view;
 mod volume_loader;
 
+pub use assembly::Assembly;
 pub use calls::{ParticleCall, SceneCall, StructureCall, ViewCall, VolumeCall};
 pub use particle_loader::ParticleLoader;
 pub use renderers::{
-    BallAndStickRenderer, CartoonRenderer, GaussianSurfaceRenderer, ParticleSphereRenderer,
-    SpacefillRenderer,
+    label_object, BallAndStickRenderer, CartoonRenderer, GaussianSurfaceRenderer, Labels,
+    ParticleSphereRenderer, SpacefillRenderer, LABEL_LEVELS,
 };
 pub use selection::AtomSelection;
 pub use structure_loader::{load_structure, BondMode, StructureLoader};
@@ -38,11 +40,13 @@ pub fn registry() -> Registry {
     r.register_module::<VolumeLoader>();
     r.register_module::<ParticleLoader>();
     r.register_module::<AtomSelection>();
+    r.register_module::<Assembly>();
     r.register_module::<SpacefillRenderer>();
     r.register_module::<BallAndStickRenderer>();
     r.register_module::<ParticleSphereRenderer>();
     r.register_module::<GaussianSurfaceRenderer>();
     r.register_module::<CartoonRenderer>();
+    r.register_module::<Labels>();
     r.register_module::<View3D>();
     r
 }

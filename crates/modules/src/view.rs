@@ -188,6 +188,7 @@ fn sample_points(scene: &Scene) -> Vec<([f32; 3], f32)> {
             Primitive::Lines { starts, ends, .. } => {
                 starts.iter().chain(ends).map(|p| (*p, 0.0)).collect()
             }
+            Primitive::Text { labels, .. } => labels.iter().map(|l| (l.position, 0.0)).collect(),
         };
         for m in o.instance_transforms() {
             pts.extend(

@@ -37,6 +37,7 @@ pub mod png_out;
 pub mod render;
 pub mod sample;
 pub mod shade;
+pub mod text;
 
 pub use options::{Mode, RenderOptions, Shadows};
 pub use png_out::{render_scene_to_png, render_to_png, PROJECT_KEYWORD};

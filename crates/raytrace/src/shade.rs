@@ -5,6 +5,7 @@
 use crate::options::{Mode, RenderOptions, Shadows};
 use crate::pixel::{nearer, Overlay};
 use crate::sample::{cone, cosine_hemisphere, power_cosine, reflect, Rng};
+use crate::text::TextOverlay;
 use crate::tracer::{CameraRays, Hit, Tracer};
 use crate::vec3::{v3, V3};
 use ferromol_data::scene::math;
@@ -27,6 +28,7 @@ pub struct Frame<'a> {
     ao_distance: f32,
     eps: f32,
     overlay: Option<Overlay>,
+    text: Option<TextOverlay>,
 }
 
 impl<'a> Frame<'a> {
@@ -68,24 +70,42 @@ impl<'a> Frame<'a> {
             ao_distance,
             eps: tracer.epsilon,
             overlay: None,
+            text: None,
         }
         .with_overlay(width, height)
     }
 
     fn with_overlay(mut self, width: u32, height: u32) -> Self {
         self.overlay = Overlay::build(self.tracer, &self.cam, width, height);
+        self.text = TextOverlay::build(self.tracer, &self.cam, width, height);
         self
     }
 
     /// Nearest hit of surfaces and pixel-sized points and lines (those never cast shadows).
     pub fn nearest(&self, o: V3, d: V3, tmin: f32, tmax: f32, pick_only: bool) -> Option<Hit> {
         let h = self.tracer.intersect(o, d, tmin, tmax, pick_only);
-        match &self.overlay {
+        let h = match &self.overlay {
             Some(ov) => nearer(
                 h,
                 ov.intersect(o, d, tmin, h.map_or(tmax, |h| h.t), pick_only),
             ),
             None => h,
+        };
+        match &self.text {
+            Some(t) => nearer(
+                h,
+                t.intersect(o, d, tmin, h.map_or(tmax, |h| h.t), pick_only),
+            ),
+            None => h,
+        }
+    }
+
+    /// The RGBA colour of a hit: the style's, or for labels what their box and glyphs show.
+    fn base_color(&self, h: &Hit) -> [f32; 4] {
+        let rgba = self.tracer.styles[h.object as usize].color(h.instance, h.group);
+        match self.text.as_ref().and_then(|t| t.sample(h)) {
+            Some(s) => s.color(rgba),
+            None => rgba,
         }
     }
 
@@ -201,7 +221,7 @@ impl<'a> Frame<'a> {
     /// The surface colour and alpha at a hit, lit like the raster engine's `shade`.
     fn surface(&self, h: &Hit, rng: &mut Rng) -> (V3, f32) {
         let style = &self.tracer.styles[h.object as usize];
-        let rgba = style.color(h.instance, h.group);
+        let rgba = self.base_color(h);
         let base = v3(rgba[0], rgba[1], rgba[2]);
         let mut c = if style.unlit {
             base
@@ -295,7 +315,7 @@ impl<'a> Frame<'a> {
             if first.is_none() {
                 first = Some(h.position);
             }
-            let rgba = style.color(h.instance, h.group);
+            let rgba = self.base_color(&h);
             let base = v3(rgba[0], rgba[1], rgba[2]);
             if style.unlit {
                 radiance = radiance + throughput.hadamard(base);

@@ -150,6 +150,8 @@ pub struct Tracer {
     pub epsilon: f32,
     /// Points and lines, turned into quads per image size.
     pub pixel_primitives: Vec<PixelPrimitive>,
+    /// Text labels, placed per image size.
+    pub text_primitives: Vec<crate::text::TextPrimitive>,
 }
 
 impl Tracer {
@@ -188,7 +190,7 @@ impl Tracer {
                 let pixel_sized = matches!(
                     o.primitive,
                     Primitive::Points { .. } | Primitive::Lines { .. }
-                );
+                ) || crate::text::is_text(o);
                 ObjectStyle {
                     color_mode: mode,
                     colors,
@@ -266,6 +268,7 @@ impl Tracer {
             })
             .collect();
         Tracer {
+            text_primitives: crate::text::collect(scene),
             pixel_primitives,
             geometry,
             styles,

@@ -11,6 +11,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("mesh.wgsl", include_str!("shaders/mesh.wgsl")),
     ("points.wgsl", include_str!("shaders/points.wgsl")),
     ("lines.wgsl", include_str!("shaders/lines.wgsl")),
+    ("text.wgsl", include_str!("shaders/text.wgsl")),
     ("post_common.wgsl", include_str!("shaders/post_common.wgsl")),
     ("post_ssao.wgsl", include_str!("shaders/post_ssao.wgsl")),
     (
@@ -66,7 +67,14 @@ pub const VARIANTS: &[ShaderVariant] = &[
         file: "spheres.wgsl",
         defines: &["GROUP_BUFFER", "CONSERVATIVE_DEPTH"],
     },
+    ShaderVariant {
+        file: "text.wgsl",
+        defines: &[],
+    },
 ];
+
+/// Index in [`VARIANTS`] of the text shader.
+pub const TEXT_VARIANT: usize = 8;
 
 /// Index in [`VARIANTS`] of the conservative-depth variant of `VARIANTS[i]`, if any.
 pub fn conservative_variant(i: usize) -> Option<usize> {

@@ -4,6 +4,7 @@
 mod ball_and_stick;
 mod cartoon;
 pub mod color;
+pub mod labels;
 mod particles;
 mod spacefill;
 mod surface;
@@ -11,6 +12,7 @@ mod surface;
 pub use ball_and_stick::{ball_and_stick, BallAndStickParams};
 pub use cartoon::{cartoon_object, secondary_structure_colors};
 pub use color::ColorTheme;
+pub use labels::{labels, LabelLevel, LabelParams};
 pub use particles::particle_spheres;
 pub use spacefill::{spacefill, SpacefillParams};
 pub use surface::{gaussian_surface_object, mesh_object, surface_mesh, SurfaceParams};

@@ -6,9 +6,11 @@
 
 mod camera;
 pub mod math;
+pub mod text;
 
 pub use camera::{Camera, Projection};
 pub use math::Mat4;
+pub use text::{Label, TextSize};
 
 /// An axis-aligned bounding box.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -153,6 +155,23 @@ pub enum Primitive {
         /// Group id per segment.
         groups: Option<Vec<u32>>,
     },
+    /// Camera-facing text labels drawn from the signed-distance-field font atlas
+    /// ([`text::atlas`]), unlit, each optionally on a background box.
+    Text {
+        /// Anchors and strings.
+        labels: Vec<Label>,
+        /// Em height (times the style's size factor).
+        size: TextSize,
+        /// Shift of every label: x, y in em on screen, z towards the camera in world units
+        /// (keeps labels in front of the atom they name).
+        offset: [f32; 3],
+        /// Background box colour, if any.
+        background: Option<[f32; 4]>,
+        /// Space between text and box edge, in em.
+        padding: f32,
+        /// Group id per label.
+        groups: Option<Vec<u32>>,
+    },
 }
 
 fn check_len(what: &str, got: usize, want: usize) -> Result<(), String> {
@@ -192,6 +211,7 @@ impl Primitive {
             Primitive::Mesh { indices, .. } => indices.len() / 3,
             Primitive::Points { positions, .. } => positions.len(),
             Primitive::Lines { starts, .. } => starts.len(),
+            Primitive::Text { labels, .. } => labels.len(),
         }
     }
 
@@ -264,6 +284,11 @@ impl Primitive {
                     check_len("groups", g.len(), starts.len())?;
                 }
             }
+            Primitive::Text { labels, groups, .. } => {
+                if let Some(g) = groups {
+                    check_len("groups", g.len(), labels.len())?;
+                }
+            }
         }
         Ok(())
     }
@@ -298,6 +323,13 @@ impl Primitive {
                 for (s, e) in starts.iter().zip(ends) {
                     b.add_sphere(*s, 0.0);
                     b.add_sphere(*e, 0.0);
+                }
+            }
+            // Anchors only: a label's extent depends on the view (and pixel-sized ones on
+            // the image), so framing goes by what the labels name.
+            Primitive::Text { labels, .. } => {
+                for l in labels {
+                    b.add_sphere(l.position, 0.0);
                 }
             }
         }

@@ -194,6 +194,26 @@ pub fn assemblies(block: &Block, path: &Path) -> Result<Vec<Assembly>> {
     Ok(out)
 }
 
+/// The crystal symmetry operators the file lists (fractional), from `space_group_symop`
+/// (mmCIF) or `symmetry_equiv` (core CIF); empty when it lists none.
+pub fn crystal_operators(block: &Block, path: &Path) -> Result<Vec<Operator>> {
+    for (cat, col) in [
+        ("space_group_symop", "operation_xyz"),
+        ("symmetry_equiv", "pos_as_xyz"),
+    ] {
+        let Some(c) = block.category(cat).and_then(|c| c.column(col)) else {
+            continue;
+        };
+        return (0..c.len())
+            .map(|r| {
+                ferromol_data::symmetry::parse_xyz(&c.str(r))
+                    .map_err(|e| c.error(path, r, format!("_{cat}.{col}: {e}")))
+            })
+            .collect();
+    }
+    Ok(Vec::new())
+}
+
 /// An error for a missing required category.
 pub(crate) fn missing(path: &Path, what: &str) -> IoError {
     IoError::whole(path, format!("no _{what} category"))

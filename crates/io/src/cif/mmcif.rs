@@ -8,7 +8,7 @@ use ferromol_data::{
     StructureBuilder, UnitCell,
 };
 
-use super::assembly::{assemblies, missing};
+use super::assembly::{assemblies, crystal_operators, missing};
 use super::doc::{Block, Column};
 use super::num::element_from_symbol;
 use crate::Result;
@@ -150,6 +150,7 @@ pub fn block_to_structure(block: &Block, path: &Path) -> Result<Structure> {
     s.apply_secondary(&secondary(block));
     bonds(block, &mut s);
     s.assemblies = assemblies(block, path)?;
+    s.crystal_operators = crystal_operators(block, path)?;
     Ok(s)
 }
 
@@ -199,7 +200,9 @@ fn cell(block: &Block) -> Option<UnitCell> {
             f("angle_beta").unwrap_or(90.0),
             f("angle_gamma").unwrap_or(90.0),
         ],
-        space_group: single(block, "symmetry", "space_group_name_h-m").unwrap_or_default(),
+        space_group: single(block, "symmetry", "space_group_name_h-m")
+            .or_else(|| single(block, "space_group", "name_h-m_alt"))
+            .unwrap_or_default(),
     })
 }
 

@@ -1,10 +1,12 @@
 //! Renderer modules: structures and particles turned into render objects, chainable like
 //! MegaMol's renderers (each may append the objects of the renderer behind it).
 
+mod labels;
 mod particles;
 mod structure;
 mod surface;
 
+pub use labels::{label_object, Labels, LABEL_LEVELS};
 pub use particles::ParticleSphereRenderer;
 pub use structure::{BallAndStickRenderer, CartoonRenderer, SpacefillRenderer};
 pub use surface::GaussianSurfaceRenderer;
@@ -16,7 +18,9 @@ use ferromol_core::{
     key_of, Aabb, CallerSlot, Color, Context, DataCall, GetData, GetExtent, Memo, ModuleBuilder,
     ModuleError, ModuleType, Param, Versioned,
 };
-use ferromol_data::scene::RenderObject;
+use ferromol_data::scene::{math, ColorSource, RenderObject};
+use ferromol_data::symmetry::{operator_palette, Instancing};
+use ferromol_data::Structure;
 
 /// The colour-theme parameter every structure renderer has.
 const THEMES: &[&str] = &["auto", "element", "chain", "secondary-structure", "uniform"];
@@ -52,6 +56,30 @@ pub(crate) struct Ports<C> {
     /// Frame count of the input, for `extent`.
     pub(crate) frames: u32,
     memo: Memo<Vec<RenderObject>>,
+    /// The copies the last input structure asks for (an assembly, crystal symmetry).
+    instancing: Option<Instancing>,
+}
+
+/// Draws `objects` once per operator of `inst` (after their own instances), coloured by
+/// operator where it asks.
+pub(crate) fn apply_instancing(objects: &mut [RenderObject], inst: &Instancing) {
+    let ops = inst.transforms();
+    for o in objects {
+        let own = o.instance_transforms();
+        o.instances = ops
+            .iter()
+            .flat_map(|m| own.iter().map(move |k| math::mul(m, k)))
+            .collect();
+        if inst.color_by_operator {
+            let colors = operator_palette(ops.len());
+            o.style.color = ColorSource::PerInstance(
+                colors
+                    .iter()
+                    .flat_map(|c| std::iter::repeat_n(*c, own.len()))
+                    .collect(),
+            );
+        }
+    }
 }
 
 impl<C: DataCall> Ports<C> {
@@ -72,6 +100,7 @@ impl<C: DataCall> Ports<C> {
             chain,
             frames: 1,
             memo: Memo::default(),
+            instancing: None,
         }
     }
 
@@ -83,6 +112,9 @@ impl<C: DataCall> Ports<C> {
     ) -> Result<Versioned<C::Data>, ModuleError> {
         let v = ctx.data(&self.input, frame)?;
         self.frames = ctx.extent(&self.input, frame)?.frame_count;
+        self.instancing = (v.data.as_ref() as &dyn std::any::Any)
+            .downcast_ref::<Structure>()
+            .and_then(|s| s.instancing.clone());
         Ok(v)
     }
 
@@ -101,10 +133,14 @@ impl<C: DataCall> Ports<C> {
             None
         };
         let key = key_of((own_key, chained.as_ref().map(|c| c.version)));
+        let instancing = self.instancing.clone();
         self.memo.get_or_try(key, frame, || {
             let mut objects = own()?;
             // An empty selection gives empty objects; engines need not see them.
             objects.retain(|o| o.primitive.element_count() > 0);
+            if let Some(inst) = &instancing {
+                apply_instancing(&mut objects, inst);
+            }
             if let Some(c) = chained {
                 objects.extend(c.data.iter().cloned());
             }

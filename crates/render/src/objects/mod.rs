@@ -5,6 +5,7 @@ pub mod lines;
 pub mod mesh;
 pub mod points;
 pub mod spheres;
+pub mod text;
 
 use crate::error::Result;
 use crate::shader::{self, ShaderVariant};
@@ -40,20 +41,26 @@ pub enum Kind {
     Points,
     /// Lines.
     Lines,
+    /// Text labels.
+    Text,
 }
 
 /// All kinds, in pipeline-table order.
-pub const KINDS: [Kind; 6] = [
+pub const KINDS: [Kind; 7] = [
     Kind::Spheres,
     Kind::SpheresGrouped,
     Kind::Cylinders,
     Kind::Mesh,
     Kind::Points,
     Kind::Lines,
+    Kind::Text,
 ];
 
 impl Kind {
     fn variant(self, conservative_depth: bool) -> ShaderVariant {
+        if self == Kind::Text {
+            return shader::VARIANTS[shader::TEXT_VARIANT];
+        }
         let i = self as usize;
         match shader::conservative_variant(i) {
             Some(c) if conservative_depth => shader::VARIANTS[c],
@@ -69,6 +76,7 @@ impl Kind {
             Kind::Mesh => mesh::layouts(),
             Kind::Points => points::layouts(),
             Kind::Lines => lines::layouts(),
+            Kind::Text => text::layouts(),
         }
     }
 
@@ -98,6 +106,10 @@ pub struct Layouts {
     pub object: wgpu::BindGroupLayout,
     /// The pipeline layout over both.
     pub pipeline: wgpu::PipelineLayout,
+    /// Group 2 of text pipelines: the font atlas.
+    pub atlas: wgpu::BindGroupLayout,
+    /// The pipeline layout of text: both groups plus the atlas.
+    pub text_pipeline: wgpu::PipelineLayout,
 }
 
 /// Stride of one instance's slot in the instance uniform buffer.
@@ -159,10 +171,18 @@ impl Layouts {
             bind_group_layouts: &[Some(&frame), Some(&object)],
             immediate_size: 0,
         });
+        let atlas = text::atlas_layout(device);
+        let text_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("ferromol text"),
+            bind_group_layouts: &[Some(&frame), Some(&object), Some(&atlas)],
+            immediate_size: 0,
+        });
         Layouts {
             frame,
             object,
             pipeline,
+            atlas,
+            text_pipeline,
         }
     }
 }
@@ -177,10 +197,15 @@ pub fn create_pipelines(
 ) -> Result<Pipelines> {
     let module = shader::create_module(device, &kind.variant(conservative_depth))?;
     let buffers = kind.layouts();
+    let layout = if kind == Kind::Text {
+        &layouts.text_pipeline
+    } else {
+        &layouts.pipeline
+    };
     let make = |fs: &str, target: wgpu::ColorTargetState, depth_write: bool| {
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(fs),
-            layout: Some(&layouts.pipeline),
+            layout: Some(layout),
             vertex: wgpu::VertexState {
                 module: &module,
                 entry_point: Some("vs_main"),
@@ -305,6 +330,22 @@ pub fn prepare(primitive: &Primitive) -> (Kind, Geometry, u32, f32) {
             0,
             *width_px,
         ),
+        Primitive::Text {
+            labels,
+            size,
+            offset,
+            background,
+            padding,
+            groups,
+        } => {
+            let (flags, em) = text::size_params(size);
+            (
+                Kind::Text,
+                text::pack(labels, *offset, *background, *padding, groups.as_deref()),
+                flags,
+                em,
+            )
+        }
     }
 }
 
@@ -330,6 +371,8 @@ pub struct GpuObject {
     pub instance_buffer: wgpu::Buffer,
     /// Group 1 bind group.
     pub bind_group: wgpu::BindGroup,
+    /// Group 2 bind group of kinds that have one (text: the font atlas).
+    pub extra_bind_group: Option<wgpu::BindGroup>,
     /// Primitive-specific shader flags.
     pub extra_flags: u32,
     /// Pixel size for points and lines.
@@ -428,8 +471,11 @@ impl GpuObject {
             &color_tex,
             &instance_buffer,
         );
+        let extra_bind_group =
+            (kind == Kind::Text).then(|| text::atlas_bind_group(device, queue, &layouts.atlas));
         GpuObject {
             kind,
+            extra_bind_group,
             vertex_buffers,
             index_buffer,
             vertices: geom.vertices,
@@ -522,6 +568,9 @@ impl GpuObject {
         }
         if let Some(ib) = &self.index_buffer {
             pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
+        }
+        if let Some(g) = &self.extra_bind_group {
+            pass.set_bind_group(2, g, &[]);
         }
         for i in 0..self.instance_count {
             pass.set_bind_group(1, &self.bind_group, &[(i as u64 * INSTANCE_STRIDE) as u32]);

@@ -1,0 +1,196 @@
+//! Biological assemblies and crystal symmetry from real mmCIF files: operator and atom counts
+//! as the files (and RCSB) state them, the built-in space-group table against the files'
+//! own symmetry operators, unit cells, and clear errors.
+
+use ferromol_data::scene::math;
+use ferromol_data::symmetry::{
+    build_assembly, crystal_operators, operator_matrix, space_group_operators, AssemblySpec,
+};
+use ferromol_data::volume::cell_vectors;
+use ferromol_data::Structure;
+use std::path::Path;
+
+fn shared(name: &str) -> String {
+    format!(
+        "{}/../../../shared/data/structures/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+fn read_text(name: &str, text: &str) -> Structure {
+    ferromol_io::cif::read_mmcif(text.as_bytes(), Path::new(name))
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+fn read(name: &str) -> (Structure, String) {
+    let path = shared(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("missing {path}: {e}"));
+    (read_text(name, &text), text)
+}
+
+fn atoms_of_chains(s: &Structure, chains: &[&str]) -> usize {
+    (0..s.chain_count())
+        .filter(|&c| s.chains.model[c] == 0 && chains.contains(&s.chains.label[c].as_str()))
+        .map(|c| {
+            let r = s.chains.residues[c].clone();
+            (s.residues.atoms[r.start as usize].start..s.residues.atoms[r.end as usize - 1].end)
+                .len()
+        })
+        .sum()
+}
+
+/// Each Cartesian operator, taken to fractional coordinates, is one of the space group's
+/// operators up to a whole-cell translation.
+fn assert_operators_in_group(s: &Structure, ops: &[math::Mat4]) {
+    let cell = s.cell.as_ref().unwrap();
+    let v = cell_vectors(cell.lengths, cell.angles);
+    let mut c = math::IDENTITY;
+    for (k, row) in v.iter().enumerate() {
+        c[k] = [row[0], row[1], row[2], 0.0];
+    }
+    let ci = math::invert(&c).unwrap();
+    let group: Vec<math::Mat4> = space_group_operators(&cell.space_group)
+        .unwrap_or_else(|| panic!("{} not in the table", cell.space_group))
+        .iter()
+        .map(operator_matrix)
+        .collect();
+    for m in ops {
+        let f = math::mul(&ci, &math::mul(m, &c));
+        let found = group.iter().any(|g| {
+            (0..3).all(|col| (0..3).all(|row| (f[col][row] - g[col][row]).abs() < 1e-3))
+                && (0..3).all(|row| {
+                    let d = f[3][row] - g[3][row];
+                    (d - d.round()).abs() < 1e-3
+                })
+        });
+        assert!(
+            found,
+            "operator {m:?} (fractional {f:?}) not in {}",
+            cell.space_group
+        );
+    }
+}
+
+#[test]
+fn three_jqh_assembly_is_a_24_mer_of_its_crystal_symmetry() {
+    let (s, _) = read("3JQH.cif");
+    let a = build_assembly(&s, &AssemblySpec::parse("1").unwrap()).unwrap();
+    let inst = a.instancing.as_ref().expect("instanced");
+    // RCSB / the file: 24-meric, operators 1–24 applied to asym ids A, B.
+    assert_eq!(inst.operators.len(), 24);
+    assert_eq!(inst.operators[12].name, "13");
+    assert_eq!(a.atom_count(), atoms_of_chains(&s, &["A", "B"]));
+    assert_eq!(a.atom_count(), 238);
+    assert_eq!(a.atom_count() * inst.operators.len(), 238 * 24);
+    assert_operators_in_group(&s, &inst.transforms());
+}
+
+#[test]
+fn five_i55_and_1yjp_assemblies() {
+    let (s, _) = read("5i55.cif");
+    let a = build_assembly(&s, &AssemblySpec::Id("1".into())).unwrap();
+    let inst = a.instancing.as_ref().unwrap();
+    assert_eq!(inst.operators.len(), 20, "eicosameric");
+    assert_eq!(a.atom_count(), atoms_of_chains(&s, &["A", "B", "C", "D"]));
+    assert_eq!(a.atom_count(), 218);
+    assert_operators_in_group(&s, &inst.transforms());
+    let (s, _) = read("1YJP.cif");
+    let a = build_assembly(&s, &AssemblySpec::Id("1".into())).unwrap();
+    assert_eq!(a.instancing.as_ref().unwrap().operators.len(), 2, "dimeric");
+    assert_eq!(a.atom_count(), 66);
+    assert_operators_in_group(&s, &a.instancing.unwrap().transforms());
+}
+
+#[test]
+fn unit_cell_and_supercell_of_3jqh() {
+    let (s, _) = read("3JQH.cif");
+    let cell = build_assembly(&s, &AssemblySpec::UnitCell).unwrap();
+    let inst = cell.instancing.as_ref().unwrap();
+    // P 4 21 2 has 8 general positions (Z = 8 in the file).
+    assert_eq!(inst.operators.len(), 8);
+    assert_eq!(inst.operators[0].name, "1_555");
+    let c = s.cell.as_ref().unwrap().lengths;
+    let center = {
+        let p = &s.atoms.position;
+        let mut m = [0.0f32; 3];
+        for q in p {
+            for k in 0..3 {
+                m[k] += q[k] / p.len() as f32;
+            }
+        }
+        m
+    };
+    for op in &inst.operators {
+        let q = math::transform_point(&op.matrix, center);
+        for k in 0..3 {
+            assert!(
+                q[k] >= -1e-3 && q[k] < c[k] + 1e-3,
+                "{} centre {q:?}",
+                op.name
+            );
+        }
+    }
+    let sup = build_assembly(&s, &AssemblySpec::Supercell).unwrap();
+    assert_eq!(sup.instancing.unwrap().operators.len(), 8 * 27);
+    let sym = build_assembly(&s, &AssemblySpec::parse("symmetry:5").unwrap()).unwrap();
+    let n = sym.instancing.unwrap().operators.len();
+    assert!(n > 8 && n < 8 * 125, "{n}");
+}
+
+#[test]
+fn file_operators_win_over_the_table_and_bad_ones_name_the_line() {
+    let (s, text) = read("1YJP.cif");
+    assert!(s.crystal_operators.is_empty());
+    assert_eq!(crystal_operators(&s).unwrap().len(), 2);
+    let with_ops = format!(
+        "{text}\nloop_\n_space_group_symop.id\n_space_group_symop.operation_xyz\n1 'x,y,z'\n2 '-x,y+1/2,-z'\n3 'x+1/2,y,z'\n"
+    );
+    let s2 = read_text("1YJP-ops.cif", &with_ops);
+    assert_eq!(s2.crystal_operators.len(), 3);
+    let cell = build_assembly(&s2, &AssemblySpec::UnitCell).unwrap();
+    assert_eq!(cell.instancing.unwrap().operators.len(), 3);
+    let bad = format!(
+        "{text}\nloop_\n_space_group_symop.id\n_space_group_symop.operation_xyz\n1 'x,y,z'\n2 'x,w,z'\n"
+    );
+    let e = ferromol_io::cif::read_mmcif(bad.as_bytes(), Path::new("bad.cif"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bad.cif") && e.contains("operation_xyz"), "{e}");
+}
+
+#[test]
+fn generators_with_different_operators_are_built_into_coordinates() {
+    let (_, text) = read("1YJP.cif");
+    // Chain A once, chain B (its waters) twice.
+    let edited = text.replace(
+        "_pdbx_struct_assembly_gen.assembly_id       1 \n_pdbx_struct_assembly_gen.oper_expression   1,2 \n_pdbx_struct_assembly_gen.asym_id_list      A,B \n",
+        "loop_\n_pdbx_struct_assembly_gen.assembly_id\n_pdbx_struct_assembly_gen.oper_expression\n_pdbx_struct_assembly_gen.asym_id_list\n1 1 A\n1 1,2 B\n",
+    );
+    assert_ne!(edited, text, "the edit applies");
+    let s = read_text("1YJP-gen.cif", &edited);
+    let (a_atoms, b_atoms) = (atoms_of_chains(&s, &["A"]), atoms_of_chains(&s, &["B"]));
+    let out = build_assembly(&s, &AssemblySpec::Id("1".into())).unwrap();
+    assert!(out.instancing.is_none());
+    assert_eq!(out.atom_count(), a_atoms + 2 * b_atoms);
+    assert_eq!(out.model_count(), 1);
+}
+
+#[test]
+fn clear_errors() {
+    let (s, _) = read("3JQH.cif");
+    let e = build_assembly(&s, &AssemblySpec::Id("7".into())).unwrap_err();
+    assert!(
+        e.0.contains("no assembly `7`") && e.0.contains("1"),
+        "{}",
+        e.0
+    );
+    let mut odd = s.clone();
+    odd.cell.as_mut().unwrap().space_group = "P 63 2 2".into();
+    let e = build_assembly(&odd, &AssemblySpec::UnitCell).unwrap_err();
+    assert!(
+        e.0.contains("P 63 2 2") && e.0.contains("P212121"),
+        "{}",
+        e.0
+    );
+    assert!(AssemblySpec::parse("symmetry:-3").is_err());
+}

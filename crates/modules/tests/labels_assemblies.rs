@@ -1,0 +1,100 @@
+//! `Assembly` and `Labels` in a graph: renderers behind an assembly draw one geometry with
+//! the assembly's transforms (coloured by operator when asked), labels chain like any
+//! renderer, bad input is a clear module error.
+
+use ferromol_core::{FrameRequest, GetData, Graph};
+use ferromol_data::scene::{ColorSource, Primitive};
+use ferromol_modules::ViewCall;
+use ferromol_script::{ScriptHost, ScriptOptions};
+use std::sync::Arc;
+
+fn host() -> ScriptHost {
+    ScriptHost::new(
+        Graph::new(Arc::new(ferromol_modules::registry())),
+        ScriptOptions::default(),
+    )
+    .unwrap()
+}
+
+fn project(file: &str, assembly: &str, labels: &str) -> String {
+    format!(
+        r#"
+mmCreateView("main", "View3D", "::view")
+mmCreateModule("StructureLoader", "::loader")
+mmCreateModule("Assembly", "::assembly")
+mmCreateModule("SpacefillRenderer", "::repr")
+mmCreateModule("Labels", "::labels")
+mmCreateCall("StructureCall", "::assembly::input", "::loader::output")
+mmCreateCall("StructureCall", "::repr::input", "::assembly::output")
+mmCreateCall("StructureCall", "::labels::input", "::assembly::output")
+mmCreateCall("SceneCall", "::labels::chain", "::repr::objects")
+mmCreateCall("SceneCall", "::view::objects", "::labels::objects")
+mmSetParamValue("::loader::filename", "{}/../../../shared/data/structures/{file}")
+mmSetParamValue("::assembly::id", "{assembly}")
+mmSetParamValue("::assembly::color", "operator")
+mmSetParamValue("::labels::level", "chain")
+mmSetParamValue("::labels::selection", "{labels}")
+"#,
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+#[test]
+fn assembly_instances_reach_every_renderer() {
+    let h = host();
+    h.run_code(&project("3JQH.cif", "1", "protein"), "p")
+        .unwrap();
+    h.with_graph(|g| {
+        let v = g
+            .pull::<GetData<ViewCall>>("::view::view", FrameRequest::default())
+            .unwrap();
+        let objs = &v.data.objects;
+        assert_eq!(objs.len(), 2, "labels then spacefill");
+        let Primitive::Text { labels, .. } = &objs[0].primitive else {
+            panic!("labels first")
+        };
+        assert_eq!(labels.len(), 1, "one protein chain");
+        assert_eq!(labels[0].text, "A");
+        let Primitive::Spheres { centers, .. } = &objs[1].primitive else {
+            panic!("spheres")
+        };
+        assert_eq!(centers.len(), 238, "one copy of chains A, B");
+        for o in objs {
+            assert_eq!(o.instances.len(), 24);
+            let ColorSource::PerInstance(c) = &o.style.color else {
+                panic!("coloured by operator")
+            };
+            assert_eq!(c.len(), 24);
+            assert_ne!(c[0], c[1]);
+        }
+        // The view frames all 24 copies: far wider than one asymmetric unit.
+        let b = v.data.bounds();
+        assert!(
+            b.radius() > 2.0 * objs[1].primitive.bounds(1.0).radius(),
+            "{b:?}"
+        );
+    });
+}
+
+#[test]
+fn bad_assembly_and_selection_are_module_errors() {
+    let h = host();
+    h.run_code(&project("3JQH.cif", "9", "all"), "p").unwrap();
+    h.with_graph(|g| {
+        let e = g
+            .pull::<GetData<ViewCall>>("::view::view", FrameRequest::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no assembly `9`"), "{e}");
+    });
+    let h = host();
+    h.run_code(&project("3JQH.cif", "asym", "resname ("), "p")
+        .unwrap();
+    h.with_graph(|g| {
+        let e = g
+            .pull::<GetData<ViewCall>>("::view::view", FrameRequest::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("selection `resname (`"), "{e}");
+    });
+}
