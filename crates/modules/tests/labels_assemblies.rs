@@ -61,6 +61,10 @@ fn assembly_instances_reach_every_renderer() {
         assert_eq!(centers.len(), 238, "one copy of chains A, B");
         for o in objs {
             assert_eq!(o.instances.len(), 24);
+            if matches!(o.primitive, Primitive::Text { .. }) {
+                assert!(matches!(o.style.color, ColorSource::Uniform(_)));
+                continue;
+            }
             let ColorSource::PerInstance(c) = &o.style.color else {
                 panic!("coloured by operator")
             };

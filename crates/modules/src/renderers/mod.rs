@@ -70,7 +70,9 @@ pub(crate) fn apply_instancing(objects: &mut [RenderObject], inst: &Instancing) 
             .iter()
             .flat_map(|m| own.iter().map(move |k| math::mul(m, k)))
             .collect();
-        if inst.color_by_operator {
+        // Labels keep their own colour: text in operator colours is hard to read.
+        let text = matches!(o.primitive, ferromol_data::scene::Primitive::Text { .. });
+        if inst.color_by_operator && !text {
             let colors = operator_palette(ops.len());
             o.style.color = ColorSource::PerInstance(
                 colors
