@@ -86,6 +86,18 @@ fn three_jqh_assembly_is_a_24_mer_of_its_crystal_symmetry() {
 }
 
 #[test]
+fn binary_cif_carries_the_same_assembly() {
+    let path = shared("3jqh.bcif.gz");
+    let bytes = ferromol_io::read_bytes(Path::new(&path)).unwrap();
+    let s = ferromol_io::cif::read(&bytes, Path::new(&path)).unwrap();
+    let (text, _) = read("3JQH.cif");
+    let a = build_assembly(&s, &AssemblySpec::Id("1".into())).unwrap();
+    let b = build_assembly(&text, &AssemblySpec::Id("1".into())).unwrap();
+    assert_eq!(a.atom_count(), b.atom_count());
+    assert_eq!(a.instancing, b.instancing);
+}
+
+#[test]
 fn five_i55_and_1yjp_assemblies() {
     let (s, _) = read("5i55.cif");
     let a = build_assembly(&s, &AssemblySpec::Id("1".into())).unwrap();

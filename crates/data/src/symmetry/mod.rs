@@ -50,8 +50,8 @@ pub enum AssemblySpec {
     UnitCell,
     /// The unit cell and its 26 neighbours (3 × 3 × 3 cells).
     Supercell,
-    /// Crystal copies whose centre lies within this many Å of the asymmetric unit's
-    /// bounding sphere (Mol*'s "symmetry" assembly).
+    /// Crystal copies (cells −2…2 around the unit cell) whose bounding sphere comes within
+    /// this many Å of the asymmetric unit's (Mol*'s "symmetry" assembly).
     Symmetry(f32),
 }
 
