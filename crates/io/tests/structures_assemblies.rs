@@ -206,3 +206,85 @@ fn clear_errors() {
     );
     assert!(AssemblySpec::parse("symmetry:-3").is_err());
 }
+
+/// Fraction of protein atoms with an atom of another copy closer than `min` Å (a spatial
+/// hash over every copy): real crystal neighbours touch but never interpenetrate, so wrong
+/// operators show up as clashes.
+fn clash_fraction(s: &Structure, ops: &[math::Mat4], min: f32) -> f64 {
+    use std::collections::HashMap;
+    let protein: Vec<usize> = (0..s.atom_count())
+        .filter(|&a| {
+            !s.residues.hetero[s.atoms.residue[a] as usize]
+                && s.atoms.element[a] != ferromol_data::Element::H
+        })
+        .collect();
+    let cell = |p: [f32; 3]| p.map(|v| (v / min).floor() as i32);
+    let mut grid: HashMap<[i32; 3], Vec<(u32, [f32; 3])>> = HashMap::new();
+    let mut all = Vec::new();
+    for (k, m) in ops.iter().enumerate() {
+        for &a in &protein {
+            let p = math::transform_point(m, s.atoms.position[a]);
+            grid.entry(cell(p)).or_default().push((k as u32, p));
+            all.push((k as u32, p));
+        }
+    }
+    let clashing = all
+        .iter()
+        .filter(|(k, p)| {
+            let c = cell(*p);
+            (-1..=1).any(|dx| {
+                (-1..=1).any(|dy| {
+                    (-1..=1).any(|dz| {
+                        grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz])
+                            .is_some_and(|v| {
+                                v.iter()
+                                    .any(|(j, q)| j != k && math::length(math::sub(*p, *q)) < min)
+                            })
+                    })
+                })
+            })
+        })
+        .count();
+    clashing as f64 / all.len().max(1) as f64
+}
+
+#[test]
+fn crystal_neighbours_from_the_table_touch_without_clashing() {
+    for (file, group, per_cell) in [
+        ("1hvr.pdb", "P 61", 6),
+        ("1orc.pdb", "P 21 21 21", 4),
+        ("4E43.pdb", "P 21 21 2", 4),
+        ("pdb1ejg.pdb", "P 1 21 1", 2),
+    ] {
+        let path = format!(
+            "{}/../../testdata/structures/{file}",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let s = ferromol_io::pdb::read(&bytes, Path::new(&path)).unwrap();
+        assert_eq!(s.cell.as_ref().unwrap().space_group.trim(), group, "{file}");
+        let sup = build_assembly(&s, &AssemblySpec::Supercell).unwrap();
+        let ops = sup.instancing.as_ref().unwrap().transforms();
+        assert_eq!(ops.len(), per_cell * 27, "{file}");
+        let clash = clash_fraction(&sup, &ops, 1.5);
+        // Copies do touch: some atoms of other copies lie within 4 Å.
+        let contact = clash_fraction(&sup, &ops, 4.0);
+        eprintln!("{file}: clashes {clash:.5}, contacts {contact:.4}");
+        assert!(clash < 1e-3, "{file}: {clash} of atoms clash");
+        assert!(contact > 0.01, "{file}: copies do not touch ({contact})");
+    }
+    // The check has teeth: 1HVR (P 61) packed as its enantiomorph P 65 interpenetrates.
+    let path = format!(
+        "{}/../../testdata/structures/1hvr.pdb",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut s = ferromol_io::pdb::read(&std::fs::read(&path).unwrap(), Path::new(&path)).unwrap();
+    s.cell.as_mut().unwrap().space_group = "P 65".into();
+    let wrong = build_assembly(&s, &AssemblySpec::Supercell).unwrap();
+    let clash = clash_fraction(
+        &wrong,
+        &wrong.instancing.as_ref().unwrap().transforms(),
+        1.5,
+    );
+    assert!(clash > 0.01, "P 65 for 1HVR: only {clash} clash");
+}
