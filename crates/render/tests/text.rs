@@ -95,3 +95,18 @@ fn labels_are_drawn_in_front_and_pick_their_group() {
     let hit = r.pick(bx, by).unwrap().expect("box picks");
     assert_eq!((hit.object, hit.group), (2, 7));
 }
+
+#[test]
+fn tiled_labels_match_the_single_pass() {
+    let s = label_scene();
+    let Some((mut r, whole)) = render(&s) else {
+        return;
+    };
+    r.set_tile_size(Some(100));
+    let tiled = r.render_scene(&s, W, H).unwrap();
+    let (count, _) = diff_images(&whole, &tiled, 8);
+    assert!(
+        count < 20,
+        "{count} pixels differ between tiled and whole renders"
+    );
+}
