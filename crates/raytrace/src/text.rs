@@ -126,7 +126,9 @@ impl Placed {
     /// The sample at em position `(x, y)`, or `None` where the raster engine draws nothing.
     fn sample(&self, x: f32, y: f32) -> Option<TextSample> {
         let atlas = text::atlas();
-        let mut coverage = None;
+        // Where glyph quads overlap, the raster engine keeps the last one that draws:
+        // on a box any positive coverage draws, without one half coverage does.
+        let (mut last, mut max) = (None, 0.0f32);
         for g in &self.glyphs {
             let [x0, y0, x1, y1] = g.rect;
             if x < x0 || x > x1 || y < y0 || y > y1 {
@@ -134,15 +136,16 @@ impl Placed {
             }
             let (u, v) = g.atlas_point(x, y);
             let c = text::coverage(atlas.sample(u, v), self.scale);
-            // Later glyphs overwrite earlier ones where they draw anything.
             if c > 0.0 {
-                coverage = Some(c);
+                last = Some(c);
             }
+            max = max.max(c);
         }
-        match (self.background, coverage) {
-            (Some(_), c) => Some(c.unwrap_or(0.0)),
-            (None, Some(c)) if self.blended || c >= 0.5 => Some(c),
-            _ => None,
+        match self.background {
+            Some(_) => Some(last.unwrap_or(0.0)),
+            None if self.blended && max > 0.0 => Some(max),
+            None if !self.blended && max >= 0.5 => Some(max),
+            None => None,
         }
         .map(|coverage| TextSample {
             coverage,
