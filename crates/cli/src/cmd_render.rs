@@ -59,6 +59,8 @@ pub struct RenderArgs {
     allow_unsafe_lua: bool,
     #[command(flatten)]
     transparency: crate::args_transparency::TransparencyArgs,
+    #[command(flatten)]
+    extras: crate::scene_args::SceneExtrasArgs,
 }
 
 fn apply(graph: &mut Graph, cmd: Command) -> anyhow::Result<()> {
@@ -130,6 +132,9 @@ fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
         add_representations(&mut g, "loader", &specs, &args.reprs)?;
     }
     connect(&mut g, "SceneCall", "::view::objects", "::repr::objects")?;
+    if format != Format::Mmpld {
+        args.extras.apply(&mut g)?;
+    }
     set(&mut g, "::loader::filename", file)?;
     Ok(g)
 }

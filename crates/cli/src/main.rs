@@ -14,6 +14,7 @@ mod frontend;
 mod project;
 mod repr_args;
 mod restyle;
+mod scene_args;
 
 use clap::{Parser, Subcommand};
 use failure::Failure;

@@ -171,6 +171,7 @@ fn geometries_group_by_atom_and_cover_the_structure() {
                 } => groups.as_ref().unwrap().iter().copied().max(),
                 Primitive::Points { positions, .. } => Some(positions.len() as u32 - 1),
                 Primitive::Mesh { groups, .. } => groups.as_ref().unwrap().iter().copied().max(),
+                Primitive::Text { groups, .. } => groups.as_ref().unwrap().iter().copied().max(),
             };
             assert!(max.is_none_or(|m| m < n));
         }

@@ -1,6 +1,7 @@
 //! ferromol's module library: loaders, processors and (later) renderers and views, each a
 //! [`ferromol_core::Module`], plus the call types that join them.
 
+mod assembly;
 pub mod calls;
 mod file_param;
 mod particle_loader;
@@ -11,12 +12,13 @@ mod trajectory_loader;
 mod view;
 mod volume_loader;
 
+pub use assembly::Assembly;
 pub use calls::{ParticleCall, SceneCall, StructureCall, ViewCall, VolumeCall};
 pub use particle_loader::ParticleLoader;
 pub use renderers::{
-    geometry_builds, BackboneRenderer, BallAndStickRenderer, CartoonRenderer,
-    GaussianSurfaceRenderer, LicoriceRenderer, LinesRenderer, ParticleSphereRenderer,
-    PointsRenderer, SpacefillRenderer,
+    geometry_builds, label_object, BackboneRenderer, BallAndStickRenderer, CartoonRenderer,
+    GaussianSurfaceRenderer, Labels, LicoriceRenderer, LinesRenderer, ParticleSphereRenderer,
+    PointsRenderer, SpacefillRenderer, LABEL_LEVELS,
 };
 pub use selection::AtomSelection;
 pub use structure_loader::{load_structure, BondMode, StructureLoader};
@@ -39,6 +41,7 @@ pub fn registry() -> Registry {
     r.register_module::<VolumeLoader>();
     r.register_module::<ParticleLoader>();
     r.register_module::<AtomSelection>();
+    r.register_module::<Assembly>();
     r.register_module::<SpacefillRenderer>();
     r.register_module::<BallAndStickRenderer>();
     r.register_module::<ParticleSphereRenderer>();
@@ -48,6 +51,7 @@ pub fn registry() -> Registry {
     r.register_module::<LinesRenderer>();
     r.register_module::<PointsRenderer>();
     r.register_module::<BackboneRenderer>();
+    r.register_module::<Labels>();
     r.register_module::<View3D>();
     r
 }

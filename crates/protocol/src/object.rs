@@ -7,8 +7,8 @@ use crate::quant::{
 };
 use crate::wire::{Reader, Writer};
 use ferromol_data::scene::{
-    Camera, ColorSource, CylinderCaps, DirectionalLight, Fog, Lights, Mat4, Material, ObjectFlags,
-    Primitive, Projection, RenderObject, Style,
+    Backfaces, Camera, ColorSource, CylinderCaps, DirectionalLight, Fog, Label, Lights, Mat4,
+    Material, ObjectFlags, Primitive, Projection, RenderObject, Style, TextSize, Xray,
 };
 
 const SPHERES: u8 = 1;
@@ -16,6 +16,7 @@ const CYLINDERS: u8 = 2;
 const MESH: u8 = 3;
 const POINTS: u8 = 4;
 const LINES: u8 = 5;
+const TEXT: u8 = 6;
 
 fn write_groups(w: &mut Writer, groups: Option<&[u32]>) {
     match groups {
@@ -113,6 +114,39 @@ pub fn write_primitive(w: &mut Writer, p: &Primitive, q: Quantization) {
             w.f32(*width_px);
             write_groups(w, groups.as_deref());
         }
+        Primitive::Text {
+            labels,
+            size,
+            offset,
+            background,
+            padding,
+            groups,
+        } => {
+            w.u8(TEXT);
+            let anchors: Vec<[f32; 3]> = labels.iter().map(|l| l.position).collect();
+            write_vecs(w, &anchors, q);
+            labels.iter().for_each(|l| w.str(&l.text));
+            match size {
+                TextSize::World(v) => {
+                    w.u8(0);
+                    w.f32(*v);
+                }
+                TextSize::Pixels(v) => {
+                    w.u8(1);
+                    w.f32(*v);
+                }
+            }
+            w.vec3(*offset);
+            match background {
+                None => w.u8(0),
+                Some(c) => {
+                    w.u8(1);
+                    w.vec4(*c);
+                }
+            }
+            w.f32(*padding);
+            write_groups(w, groups.as_deref());
+        }
     }
 }
 
@@ -186,6 +220,7 @@ pub fn read_primitive(r: &mut Reader) -> Result<Primitive> {
             width_px: r.f32("line width")?,
             groups: read_groups(r)?,
         },
+        TEXT => read_text(r)?,
         k => {
             return Err(ProtocolError::invalid(
                 at,
@@ -195,6 +230,50 @@ pub fn read_primitive(r: &mut Reader) -> Result<Primitive> {
     };
     p.validate().map_err(|m| ProtocolError::invalid(at, m))?;
     Ok(p)
+}
+
+fn read_text(r: &mut Reader) -> Result<Primitive> {
+    let anchors: Vec<[f32; 3]> = read_vecs(r, "label anchors")?;
+    let labels = anchors
+        .into_iter()
+        .map(|position| {
+            Ok(Label {
+                position,
+                text: r.str("label text")?,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let sat = r.pos();
+    let size = match r.u8("text size unit")? {
+        0 => TextSize::World(r.f32("text size")?),
+        1 => TextSize::Pixels(r.f32("text size")?),
+        u => {
+            return Err(ProtocolError::invalid(
+                sat,
+                format!("unknown text unit {u}"),
+            ))
+        }
+    };
+    let offset = r.vec3("label offset")?;
+    let bat = r.pos();
+    let background = match r.u8("label background tag")? {
+        0 => None,
+        1 => Some(r.vec4("label background")?),
+        t => {
+            return Err(ProtocolError::invalid(
+                bat,
+                format!("unknown background tag {t}"),
+            ))
+        }
+    };
+    Ok(Primitive::Text {
+        labels,
+        size,
+        offset,
+        background,
+        padding: r.f32("label padding")?,
+        groups: read_groups(r)?,
+    })
 }
 
 fn rgba8(c: [f32; 4]) -> [u8; 4] {
@@ -302,12 +381,38 @@ pub fn read_flags(r: &mut Reader) -> Result<ObjectFlags> {
         ));
     }
     let bit = |i: u32| b & (1 << i) != 0;
+    let bat = r.pos();
+    let backfaces = match r.u8("backfaces")? {
+        0 => Backfaces::Off,
+        1 => Backfaces::On,
+        2 => Backfaces::Opaque,
+        m => {
+            return Err(ProtocolError::invalid(
+                bat,
+                format!("unknown backface mode {m}"),
+            ))
+        }
+    };
+    let xat = r.pos();
+    let xray = match r.u8("xray")? {
+        0 => Xray::Off,
+        1 => Xray::On,
+        2 => Xray::Inverted,
+        m => {
+            return Err(ProtocolError::invalid(
+                xat,
+                format!("unknown x-ray mode {m}"),
+            ))
+        }
+    };
     Ok(ObjectFlags {
         visible: bit(0),
         pickable: bit(1),
         double_sided: bit(2),
         flat_shaded: bit(3),
         unlit: bit(4),
+        backfaces,
+        xray,
     })
 }
 

@@ -41,6 +41,11 @@ fn protein_scene() -> Scene {
         size_px: 3.0,
         groups: None,
     }));
+    let mut residue_labels = ferromol_compute::repr::LabelParams::default();
+    residue_labels.background = Some([1.0, 1.0, 1.0, 0.8]);
+    scene
+        .objects
+        .push(ferromol_compute::repr::labels(&s, None, &residue_labels));
     scene.objects[0].instances = vec![ferromol_data::scene::math::translation([1.0, 2.0, 3.0])];
     scene.fit_camera(1.5);
     scene.fog = Some(Fog::for_scene(&scene.camera, &scene.bounds()));
@@ -74,6 +79,7 @@ fn positions(p: &Primitive) -> Vec<[f32; 3]> {
         Primitive::Mesh { positions, .. } | Primitive::Points { positions, .. } => {
             positions.clone()
         }
+        Primitive::Text { labels, .. } => labels.iter().map(|l| l.position).collect(),
     }
 }
 
@@ -182,6 +188,23 @@ fn scene_round_trips_within_the_quantization_bound() {
                     ) => {
                         assert_eq!(ga, gb);
                         assert_eq!(ca, cb);
+                    }
+                    (
+                        Primitive::Text {
+                            labels: la,
+                            size: sa,
+                            background: ba,
+                            ..
+                        },
+                        Primitive::Text {
+                            labels: lb,
+                            size: sb,
+                            background: bb,
+                            ..
+                        },
+                    ) => {
+                        assert!(la.iter().zip(lb).all(|(x, y)| x.text == y.text));
+                        assert_eq!((sa, ba), (sb, bb));
                     }
                     _ => assert_eq!(a.primitive.element_count(), b.primitive.element_count()),
                 }

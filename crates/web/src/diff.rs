@@ -14,6 +14,7 @@ pub fn primary_positions(p: &Primitive) -> Vec<[f32; 3]> {
         Primitive::Mesh { positions, .. } | Primitive::Points { positions, .. } => {
             positions.clone()
         }
+        Primitive::Text { labels, .. } => labels.iter().map(|l| l.position).collect(),
     }
 }
 
@@ -29,6 +30,7 @@ fn without_positions(p: &Primitive) -> Primitive {
         Primitive::Mesh { positions, .. } | Primitive::Points { positions, .. } => {
             positions.clear()
         }
+        Primitive::Text { labels, .. } => labels.iter_mut().for_each(|l| l.position = [0.0; 3]),
     }
     q
 }
@@ -171,6 +173,9 @@ fn set_positions(p: &mut Primitive, v: &[[f32; 3]]) -> Result<(), String> {
         }
         Primitive::Mesh { positions, .. } | Primitive::Points { positions, .. } => {
             positions.copy_from_slice(v)
+        }
+        Primitive::Text { labels, .. } => {
+            labels.iter_mut().zip(v).for_each(|(l, p)| l.position = *p);
         }
     }
     Ok(())

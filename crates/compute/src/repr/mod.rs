@@ -9,6 +9,7 @@ mod backbone;
 mod ball_and_stick;
 mod cartoon;
 pub mod color;
+pub mod labels;
 mod lines;
 mod paint;
 pub mod palette;
@@ -25,6 +26,7 @@ pub use cartoon::{
     cartoon_geometry_objects, cartoon_object, mesh_geometry, secondary_structure_colors,
 };
 pub use color::{atom_colors, secondary_structure_color, ColorTheme, THEME_NAMES};
+pub use labels::{labels, LabelLevel, LabelParams};
 pub use lines::{lines_geometry, points_geometry};
 pub use paint::{paint, StyleOverrides};
 pub use particles::particle_spheres;

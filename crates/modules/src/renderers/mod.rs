@@ -2,6 +2,7 @@
 //! MegaMol's renderers (each may append the objects of the renderer behind it).
 
 mod builds;
+mod labels;
 mod lines;
 mod particles;
 mod repr;
@@ -11,6 +12,7 @@ mod style;
 mod surface;
 
 pub use builds::geometry_builds;
+pub use labels::{label_object, Labels, LABEL_LEVELS};
 pub use lines::{BackboneRenderer, LinesRenderer, PointsRenderer};
 pub use particles::ParticleSphereRenderer;
 pub use sticks::LicoriceRenderer;
@@ -24,7 +26,9 @@ use ferromol_core::{
     key_of, Aabb, CallerSlot, Color, Context, DataCall, GetData, GetExtent, Memo, ModuleBuilder,
     ModuleError, ModuleType, Param, Versioned,
 };
-use ferromol_data::scene::RenderObject;
+use ferromol_data::scene::{math, ColorSource, RenderObject};
+use ferromol_data::symmetry::{operator_palette, Instancing};
+use ferromol_data::Structure;
 
 /// The colour-theme parameter every structure renderer has.
 const THEMES: &[&str] = ferromol_compute::repr::THEME_NAMES;
@@ -54,6 +58,32 @@ pub(crate) struct Ports<C> {
     /// Frame count of the input, for `extent`.
     pub(crate) frames: u32,
     memo: Memo<Vec<RenderObject>>,
+    /// The copies the last input structure asks for (an assembly, crystal symmetry).
+    instancing: Option<Instancing>,
+}
+
+/// Draws `objects` once per operator of `inst` (after their own instances), coloured by
+/// operator where it asks.
+pub(crate) fn apply_instancing(objects: &mut [RenderObject], inst: &Instancing) {
+    let ops = inst.transforms();
+    for o in objects {
+        let own = o.instance_transforms();
+        o.instances = ops
+            .iter()
+            .flat_map(|m| own.iter().map(move |k| math::mul(m, k)))
+            .collect();
+        // Labels keep their own colour: text in operator colours is hard to read.
+        let text = matches!(o.primitive, ferromol_data::scene::Primitive::Text { .. });
+        if inst.color_by_operator && !text {
+            let colors = operator_palette(ops.len());
+            o.style.color = ColorSource::PerInstance(
+                colors
+                    .iter()
+                    .flat_map(|c| std::iter::repeat_n(*c, own.len()))
+                    .collect(),
+            );
+        }
+    }
 }
 
 impl<C: DataCall> Ports<C> {
@@ -74,6 +104,7 @@ impl<C: DataCall> Ports<C> {
             chain,
             frames: 1,
             memo: Memo::default(),
+            instancing: None,
         }
     }
 
@@ -85,6 +116,9 @@ impl<C: DataCall> Ports<C> {
     ) -> Result<Versioned<C::Data>, ModuleError> {
         let v = ctx.data(&self.input, frame)?;
         self.frames = ctx.extent(&self.input, frame)?.frame_count;
+        self.instancing = (v.data.as_ref() as &dyn std::any::Any)
+            .downcast_ref::<Structure>()
+            .and_then(|s| s.instancing.clone());
         Ok(v)
     }
 
@@ -103,10 +137,14 @@ impl<C: DataCall> Ports<C> {
             None
         };
         let key = key_of((own_key, chained.as_ref().map(|c| c.version)));
+        let instancing = self.instancing.clone();
         self.memo.get_or_try(key, frame, || {
             let mut objects = own()?;
             // An empty selection gives empty objects; engines need not see them.
             objects.retain(|o| o.primitive.element_count() > 0);
+            if let Some(inst) = &instancing {
+                apply_instancing(&mut objects, inst);
+            }
             if let Some(c) = chained {
                 objects.extend(c.data.iter().cloned());
             }

@@ -5,6 +5,7 @@ pub mod lines;
 pub mod mesh;
 pub mod points;
 pub mod spheres;
+pub mod text;
 
 use crate::error::Result;
 use crate::shader::{self, ShaderVariant};
@@ -40,21 +41,27 @@ pub enum Kind {
     Points,
     /// Lines.
     Lines,
+    /// Text labels.
+    Text,
 }
 
 /// All kinds, in pipeline-table order.
-pub const KINDS: [Kind; 6] = [
+pub const KINDS: [Kind; 7] = [
     Kind::Spheres,
     Kind::SpheresGrouped,
     Kind::Cylinders,
     Kind::Mesh,
     Kind::Points,
     Kind::Lines,
+    Kind::Text,
 ];
 
 impl Kind {
     /// The shader variant drawing this kind (`conservative_depth`: early-depth spheres).
     pub fn variant(self, conservative_depth: bool) -> ShaderVariant {
+        if self == Kind::Text {
+            return shader::VARIANTS[shader::TEXT_VARIANT];
+        }
         let i = self as usize;
         match shader::conservative_variant(i) {
             Some(c) if conservative_depth => shader::VARIANTS[c],
@@ -70,6 +77,7 @@ impl Kind {
             Kind::Mesh => mesh::layouts(),
             Kind::Points => points::layouts(),
             Kind::Lines => lines::layouts(),
+            Kind::Text => text::layouts(),
         }
     }
 
@@ -157,6 +165,10 @@ pub struct Layouts {
     pub object: wgpu::BindGroupLayout,
     /// The pipeline layout over both.
     pub pipeline: wgpu::PipelineLayout,
+    /// Group 2 of text pipelines: the font atlas.
+    pub atlas: wgpu::BindGroupLayout,
+    /// The pipeline layout of text: both groups plus the atlas.
+    pub text_pipeline: wgpu::PipelineLayout,
 }
 
 /// Stride of one instance's slot in the instance uniform buffer.
@@ -218,10 +230,18 @@ impl Layouts {
             bind_group_layouts: &[Some(&frame), Some(&object)],
             immediate_size: 0,
         });
+        let atlas = text::atlas_layout(device);
+        let text_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("ferromol text"),
+            bind_group_layouts: &[Some(&frame), Some(&object), Some(&atlas)],
+            immediate_size: 0,
+        });
         Layouts {
             frame,
             object,
             pipeline,
+            atlas,
+            text_pipeline,
         }
     }
 }
@@ -235,13 +255,19 @@ pub fn create_pipelines(
     conservative_depth: bool,
 ) -> Result<Pipelines> {
     let module = shader::create_module(device, &kind.variant(conservative_depth))?;
+    // Text samples its glyph atlas from an extra bind group.
+    let layout = if kind == Kind::Text {
+        &layouts.text_pipeline
+    } else {
+        &layouts.pipeline
+    };
     let make = |fs: &str, format| {
         object_pipeline(
             device,
             kind,
             &PipelineSpec {
                 module: &module,
-                layout: &layouts.pipeline,
+                layout,
                 fs,
                 targets: &[Some(wgpu::ColorTargetState {
                     format,
@@ -330,6 +356,22 @@ pub fn prepare(primitive: &Primitive) -> (Kind, Geometry, u32, f32) {
             0,
             *width_px,
         ),
+        Primitive::Text {
+            labels,
+            size,
+            offset,
+            background,
+            padding,
+            groups,
+        } => {
+            let (flags, em) = text::size_params(size);
+            (
+                Kind::Text,
+                text::pack(labels, *offset, *background, *padding, groups.as_deref()),
+                flags,
+                em,
+            )
+        }
     }
 }
 
@@ -355,6 +397,8 @@ pub struct GpuObject {
     pub instance_buffer: wgpu::Buffer,
     /// Group 1 bind group.
     pub bind_group: wgpu::BindGroup,
+    /// Group 2 bind group of kinds that have one (text: the font atlas).
+    pub extra_bind_group: Option<wgpu::BindGroup>,
     /// Primitive-specific shader flags.
     pub extra_flags: u32,
     /// Pixel size for points and lines.
@@ -455,8 +499,11 @@ impl GpuObject {
             &color_tex,
             &instance_buffer,
         );
+        let extra_bind_group =
+            (kind == Kind::Text).then(|| text::atlas_bind_group(device, queue, &layouts.atlas));
         GpuObject {
             kind,
+            extra_bind_group,
             vertex_buffers,
             index_buffer,
             vertices: geom.vertices,
@@ -469,7 +516,8 @@ impl GpuObject {
             extra_flags,
             pixel_size,
             center: object.bounds().center(),
-            transparent: object.is_transparent(),
+            // Labels blend their own edges in the opaque pass; the OIT passes know no atlas.
+            transparent: object.is_transparent() && kind != Kind::Text,
             backfaces: object.flags.backfaces,
             visible: object.flags.visible,
             pickable: object.flags.pickable,
@@ -536,7 +584,8 @@ impl GpuObject {
             self.colors.0 = tex;
         }
         self.colors.1 = colors.len();
-        self.transparent = style.alpha < 1.0 || flags.xray != ferromol_data::scene::Xray::Off;
+        self.transparent = (style.alpha < 1.0 || flags.xray != ferromol_data::scene::Xray::Off)
+            && self.kind != Kind::Text;
         (std::mem::size_of::<ObjectUniforms>() + styling::color_bytes(&colors).len()) as u64
     }
 
@@ -550,6 +599,9 @@ impl GpuObject {
         }
         if let Some(ib) = &self.index_buffer {
             pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
+        }
+        if let Some(g) = &self.extra_bind_group {
+            pass.set_bind_group(2, g, &[]);
         }
         for i in 0..self.instance_count {
             pass.set_bind_group(1, &self.bind_group, &[(i as u64 * INSTANCE_STRIDE) as u32]);
