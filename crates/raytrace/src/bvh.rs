@@ -1,7 +1,8 @@
 //! A bounding volume hierarchy built with binned SAH (in parallel with rayon at the top
-//! levels), stored as compact 32-byte nodes in depth-first order.
+//! levels) as compact 32-byte binary nodes, then collapsed into 8-wide nodes for traversal.
 
-use crate::vec3::{fmax, fmin, v3, V3};
+use crate::vec3::V3;
+pub use crate::wide::{collapse, Bvh, RayBox, WideNode};
 
 /// Number of SAH bins per axis.
 pub const BINS: usize = 16;
@@ -19,8 +20,6 @@ const PAR_THRESHOLD: usize = 32 * 1024;
 const PAR_BIN_THRESHOLD: usize = 256 * 1024;
 /// Past this depth nodes split at the median, bounding the traversal stack.
 const MEDIAN_DEPTH: usize = 32;
-/// Traversal stack size (the median rule keeps trees well below it).
-const STACK: usize = 96;
 
 /// An axis-aligned box.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -78,11 +77,12 @@ impl Bounds {
     }
 }
 
-/// A BVH node: bounds, then either (inner) the right child's index with the left child
-/// right after this node, or (leaf, `count > 0`) the first primitive and their count.
+/// A binary build node: bounds, then either (inner) the right child's index with the left
+/// child right after this node, or (leaf, `count > 0`) the first primitive and their count.
+/// Only the builder keeps these; traversal uses their 8-wide collapse ([`Bvh`]).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Node {
+pub struct BinNode {
     /// Box minimum.
     pub min: [f32; 3],
     /// Box maximum.
@@ -93,7 +93,7 @@ pub struct Node {
     pub count: u32,
 }
 
-const _: () = assert!(std::mem::size_of::<Node>() == 32);
+const _: () = assert!(std::mem::size_of::<BinNode>() == 32);
 
 /// What the builder needs to know about the primitives.
 pub trait Primitives: Sync {
@@ -101,13 +101,6 @@ pub trait Primitives: Sync {
     fn count(&self) -> usize;
     /// Bounds of primitive `i`.
     fn bounds(&self, i: usize) -> Bounds;
-}
-
-/// A built hierarchy: the nodes and the primitive order its leaves refer to.
-#[derive(Clone, Debug, Default)]
-pub struct Bvh {
-    /// Nodes, root first, depth-first order.
-    pub nodes: Vec<Node>,
 }
 
 /// A primitive's bounds and index, moved around while building.
@@ -331,8 +324,8 @@ fn partition(
     (i, l, r)
 }
 
-fn leaf(b: &Bounds, start: usize, n: usize) -> Node {
-    Node {
+fn leaf(b: &Bounds, start: usize, n: usize) -> BinNode {
+    BinNode {
         min: b.min.arr(),
         max: b.max.arr(),
         index: start as u32,
@@ -399,7 +392,7 @@ fn build_seq(
     rb: &RangeBounds,
     start: usize,
     depth: usize,
-    nodes: &mut Vec<Node>,
+    nodes: &mut Vec<BinNode>,
 ) {
     match split_range(idx, rb, depth) {
         None => nodes.push(leaf(&rb.0, start, idx.len())),
@@ -415,7 +408,7 @@ fn build_seq(
     }
 }
 
-fn build_par(idx: &mut [PrimRef], rb: &RangeBounds, start: usize, depth: usize) -> Vec<Node> {
+fn build_par(idx: &mut [PrimRef], rb: &RangeBounds, start: usize, depth: usize) -> Vec<BinNode> {
     if idx.len() < PAR_THRESHOLD {
         let mut nodes = Vec::with_capacity(idx.len() / 2 + 1);
         build_seq(idx, rb, start, depth, &mut nodes);
@@ -434,7 +427,7 @@ fn build_par(idx: &mut [PrimRef], rb: &RangeBounds, start: usize, depth: usize) 
     let mut root = leaf(&b, 0, 0);
     root.index = (1 + ln.len()) as u32;
     nodes.push(root);
-    let shift = |mut n: Node, off: u32| {
+    let shift = |mut n: BinNode, off: u32| {
         if n.count == 0 {
             n.index += off;
         }
@@ -447,12 +440,13 @@ fn build_par(idx: &mut [PrimRef], rb: &RangeBounds, start: usize, depth: usize) 
     nodes
 }
 
-/// Builds a BVH over `p`; returns it with the primitive order (leaf ranges index into it).
+/// Builds a BVH over `p` (binary SAH, then collapsed 8-wide); returns it with the primitive
+/// order (leaf ranges index into it).
 pub fn build<P: Primitives>(p: &P) -> (Bvh, Vec<u32>) {
     use rayon::prelude::*;
     let n = p.count();
     if n == 0 {
-        return (Bvh { nodes: Vec::new() }, Vec::new());
+        return (Bvh::default(), Vec::new());
     }
     // Partitioning compact copies of the bounds (not indices into the primitives) keeps
     // every pass over a range sequential in memory.
@@ -470,127 +464,13 @@ pub fn build<P: Primitives>(p: &P) -> (Bvh, Vec<u32>) {
     let rb = range_bounds(&refs);
     let nodes = build_par(&mut refs, &rb, 0, 0);
     let order = refs.par_iter().map(|r| r.index).collect();
-    (Bvh { nodes }, order)
-}
-
-/// A ray prepared for box tests.
-#[derive(Clone, Copy, Debug)]
-pub struct RayBox {
-    /// Origin.
-    pub o: V3,
-    /// Reciprocal direction (zero components nudged to avoid NaN).
-    pub inv: V3,
-}
-
-impl RayBox {
-    /// Prepares origin `o` and direction `d`.
-    #[inline]
-    pub fn new(o: V3, d: V3) -> RayBox {
-        let nz = |x: f32| {
-            if x.abs() < 1e-30 {
-                1e30
-            } else {
-                1.0 / x
-            }
-        };
-        RayBox {
-            o,
-            inv: v3(nz(d.x), nz(d.y), nz(d.z)),
-        }
-    }
-
-    /// Entry distance into the node's box when it is hit within `[tmin, tmax]`.
-    #[inline(always)]
-    pub fn hit(&self, n: &Node, tmin: f32, tmax: f32) -> Option<f32> {
-        let tx0 = (n.min[0] - self.o.x) * self.inv.x;
-        let tx1 = (n.max[0] - self.o.x) * self.inv.x;
-        let ty0 = (n.min[1] - self.o.y) * self.inv.y;
-        let ty1 = (n.max[1] - self.o.y) * self.inv.y;
-        let tz0 = (n.min[2] - self.o.z) * self.inv.z;
-        let tz1 = (n.max[2] - self.o.z) * self.inv.z;
-        let near = fmax(
-            fmax(fmin(tx0, tx1), fmin(ty0, ty1)),
-            fmax(fmin(tz0, tz1), tmin),
-        );
-        let far = fmin(
-            fmin(fmax(tx0, tx1), fmax(ty0, ty1)),
-            fmin(fmax(tz0, tz1), tmax),
-        );
-        (near <= far).then_some(near)
-    }
-}
-
-impl Bvh {
-    /// Visits the leaves a ray may hit, nearest box first. `leaf(first, count, tmax)` tests
-    /// the primitives, may shrink `tmax`, and returns true to stop (shadow rays).
-    #[inline]
-    pub fn traverse(
-        &self,
-        ray: &RayBox,
-        tmin: f32,
-        tmax: &mut f32,
-        mut leaf: impl FnMut(u32, u32, &mut f32) -> bool,
-    ) {
-        if self.nodes.is_empty() || ray.hit(&self.nodes[0], tmin, *tmax).is_none() {
-            return;
-        }
-        let mut stack = [0u32; STACK];
-        let mut sp = 0usize;
-        let mut cur = 0u32;
-        loop {
-            let n = &self.nodes[cur as usize];
-            if n.count > 0 {
-                if leaf(n.index, n.count, tmax) {
-                    return;
-                }
-            } else {
-                let (a, b) = (cur + 1, n.index);
-                let ha = ray.hit(&self.nodes[a as usize], tmin, *tmax);
-                let hb = ray.hit(&self.nodes[b as usize], tmin, *tmax);
-                match (ha, hb) {
-                    (Some(ta), Some(tb)) => {
-                        let (near, far) = if ta <= tb { (a, b) } else { (b, a) };
-                        if sp < STACK {
-                            stack[sp] = far;
-                            sp += 1;
-                        }
-                        cur = near;
-                        continue;
-                    }
-                    (Some(_), None) => {
-                        cur = a;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        cur = b;
-                        continue;
-                    }
-                    (None, None) => {}
-                }
-            }
-            // Pop the next box still worth visiting.
-            loop {
-                if sp == 0 {
-                    return;
-                }
-                sp -= 1;
-                cur = stack[sp];
-                if ray.hit(&self.nodes[cur as usize], tmin, *tmax).is_some() {
-                    break;
-                }
-            }
-        }
-    }
-
-    /// Bytes held by the nodes.
-    pub fn bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<Node>()
-    }
+    (collapse(&nodes), order)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vec3::v3;
 
     struct Pts(Vec<V3>);
     impl Primitives for Pts {
@@ -606,21 +486,35 @@ mod tests {
         }
     }
 
-    fn check(nodes: &[Node], i: usize, order: &[u32], p: &Pts, seen: &mut Vec<bool>) {
-        let n = nodes[i];
-        let inside = |b: Bounds| {
-            (0..3).all(|k| b.min.at(k) >= n.min[k] - 1e-6 && b.max.at(k) <= n.max[k] + 1e-6)
+    /// Walks wide node `i` inside `outer`, marking every primitive its leaves reach.
+    fn check(
+        nodes: &[WideNode],
+        i: usize,
+        outer: Bounds,
+        order: &[u32],
+        p: &Pts,
+        seen: &mut [bool],
+    ) {
+        let inside = |b: Bounds, o: &Bounds| {
+            (0..3).all(|k| b.min.at(k) >= o.min.at(k) - 1e-6 && b.max.at(k) <= o.max.at(k) + 1e-6)
         };
-        if n.count > 0 {
-            for j in n.index..n.index + n.count {
-                let prim = order[j as usize] as usize;
-                assert!(inside(p.bounds(prim)));
-                assert!(!seen[prim]);
-                seen[prim] = true;
+        let n = &nodes[i];
+        for s in 0..crate::wide::WIDTH {
+            let cb = n.child_bounds(s);
+            if cb.min.x > cb.max.x {
+                continue;
             }
-        } else {
-            check(nodes, i + 1, order, p, seen);
-            check(nodes, n.index as usize, order, p, seen);
+            assert!(inside(cb, &outer));
+            if n.count[s] > 0 {
+                for j in n.child[s]..n.child[s] + n.count[s] {
+                    let prim = order[j as usize] as usize;
+                    assert!(inside(p.bounds(prim), &cb));
+                    assert!(!seen[prim]);
+                    seen[prim] = true;
+                }
+            } else {
+                check(nodes, n.child[s] as usize, cb, order, p, seen);
+            }
         }
     }
 
@@ -641,8 +535,8 @@ mod tests {
         let p = Pts(pts);
         let (bvh, order) = build(&p);
         let mut seen = vec![false; p.0.len()];
-        check(&bvh.nodes, 0, &order, &p, &mut seen);
+        check(&bvh.nodes, 0, bvh.bounds, &order, &p, &mut seen);
         assert!(seen.iter().all(|&s| s));
-        assert!(bvh.nodes.len() < p.0.len());
+        assert!(bvh.nodes.len() * 2 < p.0.len());
     }
 }

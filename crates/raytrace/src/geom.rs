@@ -2,6 +2,7 @@
 //! and triangle meshes, with the exact intersections the raster engine's impostors use.
 
 use crate::bvh::{self, Bounds, Bvh, Primitives, RayBox};
+use crate::simd::{self, avx2_dispatch, SphereLanes};
 use crate::vec3::{v3, V3};
 use ferromol_data::scene::{radius_at, CylinderCaps, Primitive};
 use rayon::prelude::*;
@@ -42,10 +43,11 @@ pub fn sphere_t(r: &LocalRay, c: V3, rad: f32, tmin: f32, tmax: f32) -> Option<f
     (t > tmin && t < tmax).then_some(t)
 }
 
-/// Spheres (radii already scaled by the style's size factor), reordered to BVH leaf order.
+/// Spheres (radii already scaled by the style's size factor), reordered to BVH leaf order
+/// and stored lane-wise so a leaf's spheres are tested together.
 pub struct Spheres {
-    /// Centre and radius per sphere.
-    pub data: Vec<[f32; 4]>,
+    /// Centres and radii, lane-wise.
+    pub data: SphereLanes,
     /// Group id per sphere.
     pub groups: Vec<u32>,
     /// Hierarchy over `data`.
@@ -85,67 +87,71 @@ impl Spheres {
         let (bvh, order) = bvh::build(&SphereBounds(&data));
         let sorted: Vec<[f32; 4]> = order.par_iter().map(|&i| data[i as usize]).collect();
         drop(data);
+        let lanes = SphereLanes::new(&sorted);
+        drop(sorted);
         let groups = match groups {
             Some(g) => order.par_iter().map(|&i| g[i as usize]).collect(),
             None => order,
         };
         Spheres {
-            data: sorted,
+            data: lanes,
             groups,
             bvh,
         }
     }
 
-    fn leaf(
+    #[inline(always)]
+    fn intersect_impl<const AVX: bool>(
         &self,
         r: &LocalRay,
-        first: u32,
-        count: u32,
         tmin: f32,
-        tmax: f32,
-    ) -> Option<(f32, usize)> {
-        let mut best = None;
-        let mut tmax = tmax;
-        for i in first as usize..(first + count) as usize {
-            let s = self.data[i];
-            if let Some(t) = sphere_t(r, v3(s[0], s[1], s[2]), s[3], tmin, tmax) {
-                tmax = t;
-                best = Some((t, i));
-            }
-        }
-        best
-    }
-
-    fn intersect(&self, r: &LocalRay, tmin: f32, mut tmax: f32) -> Option<LocalHit> {
+        mut tmax: f32,
+    ) -> Option<LocalHit> {
         let rb = RayBox::new(r.o, r.d);
         let mut best = None;
-        self.bvh.traverse(&rb, tmin, &mut tmax, |f, c, tmax| {
-            if let Some((t, i)) = self.leaf(r, f, c, tmin, *tmax) {
-                *tmax = t;
-                best = Some((t, i));
-            }
-            false
-        });
+        self.bvh
+            .traverse_with::<AVX>(&rb, tmin, &mut tmax, |f, c, tmax| {
+                let (f, c) = (f as usize, c as usize);
+                let hit = if AVX {
+                    simd::spheres_nearest_avx2(&self.data, r.o, r.d, f, c, tmin, *tmax)
+                } else {
+                    simd::spheres_nearest_scalar(&self.data, r.o, r.d, f, c, tmin, *tmax)
+                };
+                if let Some((t, i)) = hit {
+                    *tmax = t;
+                    best = Some((t, i));
+                }
+                false
+            });
         best.map(|(t, i)| {
-            let s = self.data[i];
+            let (c, rad) = self.data.get(i);
             let p = r.o + r.d * t;
             LocalHit {
                 t,
-                normal: ((p - v3(s[0], s[1], s[2])) * (1.0 / s[3])).normalize(),
+                normal: ((p - c) * (1.0 / rad)).normalize(),
                 group: self.groups[i],
             }
         })
     }
 
-    fn occluded(&self, r: &LocalRay, tmin: f32, mut tmax: f32) -> bool {
+    #[inline(always)]
+    fn occluded_impl<const AVX: bool>(&self, r: &LocalRay, tmin: f32, mut tmax: f32) -> bool {
         let rb = RayBox::new(r.o, r.d);
         let mut hit = false;
-        self.bvh.traverse(&rb, tmin, &mut tmax, |f, c, tmax| {
-            hit = self.leaf(r, f, c, tmin, *tmax).is_some();
-            hit
-        });
+        self.bvh
+            .traverse_with::<AVX>(&rb, tmin, &mut tmax, |f, c, tmax| {
+                hit = simd::spheres_any::<AVX>(
+                    &self.data, r.o, r.d, f as usize, c as usize, tmin, *tmax,
+                );
+                hit
+            });
         hit
     }
+
+    avx2_dispatch!(fn intersect / intersect_avx2 / intersect_impl
+        (&self, r: &LocalRay, tmin: f32, tmax: f32) -> Option<LocalHit>);
+    avx2_dispatch!(fn occluded / occluded_avx2 / occluded_impl
+        (&self, r: &LocalRay, tmin: f32, tmax: f32) -> bool);
 }
 
 /// One cylinder as stored: start, end, radius, the two end groups.
@@ -288,6 +294,7 @@ impl Cylinders {
         Cylinders { data, caps, bvh }
     }
 
+    #[inline(always)]
     fn leaf(
         &self,
         r: &LocalRay,
@@ -310,28 +317,42 @@ impl Cylinders {
         best
     }
 
-    fn intersect(&self, r: &LocalRay, tmin: f32, mut tmax: f32) -> Option<LocalHit> {
+    #[inline(always)]
+    fn intersect_impl<const AVX: bool>(
+        &self,
+        r: &LocalRay,
+        tmin: f32,
+        mut tmax: f32,
+    ) -> Option<LocalHit> {
         let rb = RayBox::new(r.o, r.d);
         let mut best = None;
-        self.bvh.traverse(&rb, tmin, &mut tmax, |f, c, tmax| {
-            if let Some(h) = self.leaf(r, f, c, tmin, *tmax) {
-                *tmax = h.t;
-                best = Some(h);
-            }
-            false
-        });
+        self.bvh
+            .traverse_with::<AVX>(&rb, tmin, &mut tmax, |f, c, tmax| {
+                if let Some(h) = self.leaf(r, f, c, tmin, *tmax) {
+                    *tmax = h.t;
+                    best = Some(h);
+                }
+                false
+            });
         best
     }
 
-    fn occluded(&self, r: &LocalRay, tmin: f32, mut tmax: f32) -> bool {
+    #[inline(always)]
+    fn occluded_impl<const AVX: bool>(&self, r: &LocalRay, tmin: f32, mut tmax: f32) -> bool {
         let rb = RayBox::new(r.o, r.d);
         let mut hit = false;
-        self.bvh.traverse(&rb, tmin, &mut tmax, |f, c, tmax| {
-            hit = self.leaf(r, f, c, tmin, *tmax).is_some();
-            hit
-        });
+        self.bvh
+            .traverse_with::<AVX>(&rb, tmin, &mut tmax, |f, c, tmax| {
+                hit = self.leaf(r, f, c, tmin, *tmax).is_some();
+                hit
+            });
         hit
     }
+
+    avx2_dispatch!(fn intersect / intersect_avx2 / intersect_impl
+        (&self, r: &LocalRay, tmin: f32, tmax: f32) -> Option<LocalHit>);
+    avx2_dispatch!(fn occluded / occluded_avx2 / occluded_impl
+        (&self, r: &LocalRay, tmin: f32, tmax: f32) -> bool);
 }
 
 /// A triangle mesh; triangles reordered to BVH leaf order.
@@ -437,6 +458,7 @@ impl Mesh {
         )
     }
 
+    #[inline(always)]
     fn leaf(
         &self,
         r: &LocalRay,
@@ -456,16 +478,23 @@ impl Mesh {
         best
     }
 
-    fn intersect(&self, r: &LocalRay, tmin: f32, mut tmax: f32) -> Option<LocalHit> {
+    #[inline(always)]
+    fn intersect_impl<const AVX: bool>(
+        &self,
+        r: &LocalRay,
+        tmin: f32,
+        mut tmax: f32,
+    ) -> Option<LocalHit> {
         let rb = RayBox::new(r.o, r.d);
         let mut best = None;
-        self.bvh.traverse(&rb, tmin, &mut tmax, |f, c, tmax| {
-            if let Some(h) = self.leaf(r, f, c, tmin, *tmax) {
-                *tmax = h.0;
-                best = Some(h);
-            }
-            false
-        });
+        self.bvh
+            .traverse_with::<AVX>(&rb, tmin, &mut tmax, |f, c, tmax| {
+                if let Some(h) = self.leaf(r, f, c, tmin, *tmax) {
+                    *tmax = h.0;
+                    best = Some(h);
+                }
+                false
+            });
         best.map(|(t, i, u, v)| {
             let (a, b, c) = self.tri(i);
             let flat = (b - a).cross(c - a).normalize();
@@ -488,15 +517,22 @@ impl Mesh {
         })
     }
 
-    fn occluded(&self, r: &LocalRay, tmin: f32, mut tmax: f32) -> bool {
+    #[inline(always)]
+    fn occluded_impl<const AVX: bool>(&self, r: &LocalRay, tmin: f32, mut tmax: f32) -> bool {
         let rb = RayBox::new(r.o, r.d);
         let mut hit = false;
-        self.bvh.traverse(&rb, tmin, &mut tmax, |f, c, tmax| {
-            hit = self.leaf(r, f, c, tmin, *tmax).is_some();
-            hit
-        });
+        self.bvh
+            .traverse_with::<AVX>(&rb, tmin, &mut tmax, |f, c, tmax| {
+                hit = self.leaf(r, f, c, tmin, *tmax).is_some();
+                hit
+            });
         hit
     }
+
+    avx2_dispatch!(fn intersect / intersect_avx2 / intersect_impl
+        (&self, r: &LocalRay, tmin: f32, tmax: f32) -> Option<LocalHit>);
+    avx2_dispatch!(fn occluded / occluded_avx2 / occluded_impl
+        (&self, r: &LocalRay, tmin: f32, tmax: f32) -> bool);
 }
 
 /// The traceable geometry of one render object.
@@ -563,13 +599,7 @@ impl Geometry {
 
     /// Object-space bounds (empty for nothing traceable).
     pub fn bounds(&self) -> Bounds {
-        match self.bvh().and_then(|b| b.nodes.first()) {
-            Some(n) => Bounds {
-                min: V3::from(n.min),
-                max: V3::from(n.max),
-            },
-            None => Bounds::EMPTY,
-        }
+        self.bvh().map_or(Bounds::EMPTY, |b| b.bounds)
     }
 
     /// Nearest hit in `(tmin, tmax)`.
@@ -597,7 +627,7 @@ impl Geometry {
     /// Bytes held (element data + hierarchy).
     pub fn bytes(&self) -> usize {
         match self {
-            Geometry::Spheres(s) => s.data.len() * 16 + s.groups.len() * 4 + s.bvh.bytes(),
+            Geometry::Spheres(s) => s.data.bytes() + s.groups.len() * 4 + s.bvh.bytes(),
             Geometry::Cylinders(c) => c.data.len() * std::mem::size_of::<Cyl>() + c.bvh.bytes(),
             Geometry::Mesh(m) => {
                 m.positions.len() * 12
@@ -608,5 +638,51 @@ impl Geometry {
             }
             Geometry::Empty => 0,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The scalar and the dispatched (AVX2 here) kernels agree with brute force.
+    #[test]
+    fn sphere_kernels_agree_with_brute_force() {
+        let mut s = 7u64;
+        let mut rnd = || {
+            s = crate::sample::mix64(s.wrapping_add(0x9e37_79b9_7f4a_7c15));
+            (s >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let data: Vec<[f32; 4]> = (0..5000)
+            .map(|_| [rnd() * 40.0, rnd() * 40.0, rnd() * 40.0, 0.2 + rnd()])
+            .collect();
+        let sph = Spheres::from_data(data.clone(), None);
+        let (mut hits, mut blocked) = (0, 0);
+        for _ in 0..4000 {
+            let o = v3(rnd() * 40.0, rnd() * 40.0, rnd() * 40.0);
+            let d = v3(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5).normalize();
+            let r = LocalRay { o, d };
+            let tmax = 3.0 + rnd() * 40.0;
+            let brute = data
+                .iter()
+                .filter_map(|s| sphere_t(&r, v3(s[0], s[1], s[2]), s[3], 0.0, tmax))
+                .fold(None, |b: Option<f32>, t| Some(b.map_or(t, |b| b.min(t))));
+            for h in [
+                sph.intersect_impl::<false>(&r, 0.0, tmax),
+                sph.intersect(&r, 0.0, tmax),
+            ] {
+                match (h, brute) {
+                    (Some(h), Some(t)) => assert!((h.t - t).abs() < 1e-4 * t.max(1.0)),
+                    (None, None) => {}
+                    other => panic!("kernel and brute force disagree: {other:?}"),
+                }
+            }
+            let occ = brute.is_some();
+            assert_eq!(sph.occluded_impl::<false>(&r, 0.0, tmax), occ);
+            assert_eq!(sph.occluded(&r, 0.0, tmax), occ);
+            hits += usize::from(occ);
+            blocked += usize::from(!occ);
+        }
+        assert!(hits > 500 && blocked > 500, "{hits} {blocked}");
     }
 }

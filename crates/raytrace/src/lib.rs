@@ -27,8 +27,10 @@
 
 pub mod bvh;
 pub mod geom;
+pub mod simd;
 pub mod tracer;
 pub mod vec3;
+pub mod wide;
 
 pub use tracer::{Hit, Tracer};
 pub mod options;

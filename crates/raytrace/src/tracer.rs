@@ -73,6 +73,8 @@ pub struct Instance {
     pub to_object: Mat4,
     /// Inverse transpose of the linear part (normals to world).
     pub normal_mat: Mat4,
+    /// Whether `to_world` is the identity (rays need no transform).
+    pub identity: bool,
 }
 
 struct InstanceBounds<'a>(&'a [Bounds]);
@@ -229,15 +231,13 @@ impl Tracer {
                     to_world: *m,
                     to_object: inv,
                     normal_mat,
+                    identity: *m == math::IDENTITY,
                 });
             }
         }
         let (top, order) = bvh::build(&InstanceBounds(&inst_bounds));
         let instances: Vec<Instance> = order.iter().map(|&i| instances[i as usize]).collect();
-        let bounds = top.nodes.first().map_or(Bounds::EMPTY, |n| Bounds {
-            min: V3::from(n.min),
-            max: V3::from(n.max),
-        });
+        let bounds = top.bounds;
         let size = if bounds.min.x <= bounds.max.x {
             (bounds.max - bounds.min).length().max(1e-3)
         } else {
@@ -317,6 +317,9 @@ impl Tracer {
 
     #[inline]
     fn local_ray(inst: &Instance, o: V3, d: V3) -> (LocalRay, f32) {
+        if inst.identity {
+            return (LocalRay { o, d }, 1.0);
+        }
         let lo = V3::from(math::transform_point(&inst.to_object, o.arr()));
         let ld = V3::from(math::transform_vector(&inst.to_object, d.arr()));
         let len = ld.length();
@@ -332,11 +335,23 @@ impl Tracer {
     /// Nearest hit of the unit ray `o + t d` with `t` in `(tmin, tmax)`; `pick_only`
     /// skips objects that are not pickable.
     pub fn intersect(&self, o: V3, d: V3, tmin: f32, tmax: f32, pick_only: bool) -> Option<Hit> {
-        let rb = RayBox::new(o, d);
         let mut tmax = tmax;
         let mut best: Option<(f32, V3, u32, usize)> = None;
+        if let [inst] = self.instances.as_slice() {
+            // One instance (the common case): no instance hierarchy to walk.
+            if !pick_only || self.styles[inst.object as usize].pickable {
+                let (lr, len) = Self::local_ray(inst, o, d);
+                if let Some(h) =
+                    self.geometry[inst.object as usize].intersect(&lr, tmin * len, tmax * len)
+                {
+                    best = Some((h.t / len, h.normal, h.group, 0));
+                }
+            }
+            return best.map(|b| self.world_hit(o, d, b));
+        }
+        let rb = RayBox::new(o, d);
         self.top
-            .traverse(&rb, tmin, &mut tmax, |first, count, tmax| {
+            .traverse_with::<false>(&rb, tmin, &mut tmax, |first, count, tmax| {
                 for k in first as usize..(first + count) as usize {
                     let inst = &self.instances[k];
                     if pick_only && !self.styles[inst.object as usize].pickable {
@@ -352,27 +367,39 @@ impl Tracer {
                 }
                 false
             });
-        best.map(|(t, n, group, k)| {
-            let inst = &self.instances[k];
-            let normal = V3::from(math::transform_vector(&inst.normal_mat, n.arr())).normalize();
-            Hit {
-                t,
-                position: o + d * t,
-                normal,
-                object: inst.object,
-                instance: inst.index,
-                group,
-            }
-        })
+        best.map(|b| self.world_hit(o, d, b))
+    }
+
+    /// The world-space hit from (t, local normal, group, instance slot).
+    #[inline]
+    fn world_hit(&self, o: V3, d: V3, (t, n, group, k): (f32, V3, u32, usize)) -> Hit {
+        let inst = &self.instances[k];
+        let normal = if inst.identity {
+            n
+        } else {
+            V3::from(math::transform_vector(&inst.normal_mat, n.arr())).normalize()
+        };
+        Hit {
+            t,
+            position: o + d * t,
+            normal,
+            object: inst.object,
+            instance: inst.index,
+            group,
+        }
     }
 
     /// Whether anything blocks the unit ray within `(tmin, tmax)`.
     pub fn occluded(&self, o: V3, d: V3, tmin: f32, tmax: f32) -> bool {
+        if let [inst] = self.instances.as_slice() {
+            let (lr, len) = Self::local_ray(inst, o, d);
+            return self.geometry[inst.object as usize].occluded(&lr, tmin * len, tmax * len);
+        }
         let rb = RayBox::new(o, d);
         let mut tmax = tmax;
         let mut hit = false;
         self.top
-            .traverse(&rb, tmin, &mut tmax, |first, count, tmax| {
+            .traverse_with::<false>(&rb, tmin, &mut tmax, |first, count, tmax| {
                 for inst in &self.instances[first as usize..(first + count) as usize] {
                     let (lr, len) = Self::local_ray(inst, o, d);
                     if self.geometry[inst.object as usize].occluded(&lr, tmin * len, *tmax * len) {

@@ -90,6 +90,20 @@ fn load(path: &str) -> (Scene, usize) {
     (scene, n)
 }
 
+/// CPU seconds (user + system) this process has used so far (Linux; 0 elsewhere): on a
+/// shared machine the rate per CPU-second is steadier than the wall-clock one.
+fn cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            // Fields after the parenthesised command name; utime and stime are 14 and 15.
+            let rest = &s[s.rfind(')')? + 2..];
+            let f: Vec<&str> = rest.split_whitespace().collect();
+            Some((f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?) / 100.0)
+        })
+        .unwrap_or(0.0)
+}
+
 fn write_png(path: &std::path::Path, img: &ferromol_raytrace::Image) {
     let file = std::io::BufWriter::new(std::fs::File::create(path).expect("create png"));
     let mut enc = png::Encoder::new(file, img.width, img.height);
@@ -109,11 +123,13 @@ fn main() {
     let out = std::path::Path::new(&args[2]);
     std::fs::create_dir_all(out).expect("outdir");
     let threads = rayon::current_num_threads();
-    let t0 = Instant::now();
+    let (t0, c0) = (Instant::now(), cpu_seconds());
     let tracer = Tracer::new(&scene);
     let build = t0.elapsed().as_secs_f64();
+    let build_cpu = cpu_seconds() - c0;
     println!(
-        "{{\"renderer\": \"ferromol\", \"case\": \"bvh\", \"n\": {n}, \"seconds\": {build:.3}, \"threads\": {threads}}}"
+        "{{\"renderer\": \"ferromol\", \"case\": \"bvh\", \"n\": {n}, \"seconds\": {build:.3}, \"cpu_seconds\": {build_cpu:.2}, \"bytes_per_sphere\": {:.1}, \"threads\": {threads}}}",
+        tracer.bytes() as f64 / n as f64
     );
     let (w, h) = (1920u32, 1080u32);
     let lights = scene.lights.directional.len() as f64;
@@ -154,9 +170,10 @@ fn main() {
             samples_per_pixel: spp,
             ..RenderOptions::default()
         };
-        let t = Instant::now();
+        let (t, c) = (Instant::now(), cpu_seconds());
         let img = tracer.render(w, h, &opts, None);
         let dt = t.elapsed().as_secs_f64();
+        let cpu = cpu_seconds() - c;
         let fg = img
             .pixels
             .chunks(4)
@@ -167,8 +184,9 @@ fn main() {
         let rays = spp as f64 * ((w * h) as f64 + fg * (ao as f64 + shadow_rays));
         write_png(&out.join(format!("ferromol-{case}-{n}.png")), &img);
         println!(
-            "{{\"renderer\": \"ferromol\", \"case\": \"{case}\", \"n\": {n}, \"spp\": {spp}, \"ao_samples\": {ao}, \"seconds\": {dt:.3}, \"mrays_per_s_per_core\": {:.3}, \"threads\": {threads}, \"foreground\": {:.3}}}",
+            "{{\"renderer\": \"ferromol\", \"case\": \"{case}\", \"n\": {n}, \"spp\": {spp}, \"ao_samples\": {ao}, \"seconds\": {dt:.3}, \"cpu_seconds\": {cpu:.2}, \"mrays_per_s_per_core\": {:.3}, \"mrays_per_cpu_s\": {:.3}, \"threads\": {threads}, \"foreground\": {:.3}}}",
             rays / dt / threads as f64 / 1e6,
+            rays / cpu.max(1e-9) / 1e6,
             fg / (w * h) as f64
         );
     }
