@@ -32,6 +32,15 @@ def basis(cam):
     return f, r, u, dist
 
 
+def cpu_seconds():
+    """User + system CPU seconds of this process, all threads (steadier than wall time on
+    a shared machine)."""
+    import resource
+
+    u = resource.getrusage(resource.RUSAGE_SELF)
+    return u.ru_utime + u.ru_stime
+
+
 def report(renderer, case, n, seconds, **extra):
     """Prints the one JSON result line run.sh collects."""
     d = {"renderer": renderer, "case": case, "n": n, "seconds": round(seconds, 3)}

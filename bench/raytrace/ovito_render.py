@@ -47,6 +47,6 @@ elif case == "ospray":
     renderer = OSPRayRenderer()  # defaults (scivis-like: ambient + sky light, AO-ish)
 else:
     sys.exit(f"unknown case {case}")
-t = time.perf_counter()
+t, c = time.perf_counter(), common.cpu_seconds()
 vp.render_image(size=(cam["width"], cam["height"]), filename=out, background=(1, 1, 1), renderer=renderer)
-common.report("ovito", case, n, time.perf_counter() - t)
+common.report("ovito", case, n, time.perf_counter() - t, cpu_seconds=round(common.cpu_seconds() - c, 2))

@@ -81,7 +81,7 @@ impl Bounds {
 /// child right after this node, or (leaf, `count > 0`) the first primitive and their count.
 /// Only the builder keeps these; traversal uses their 8-wide collapse ([`Bvh`]).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BinNode {
     /// Box minimum.
     pub min: [f32; 3],

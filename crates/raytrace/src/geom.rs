@@ -4,6 +4,7 @@
 use crate::bvh::{self, Bounds, Bvh, Primitives, RayBox};
 use crate::simd::{self, avx2_dispatch, SphereLanes};
 use crate::vec3::{v3, V3};
+use crate::wide::WIDTH;
 use ferromol_data::scene::{radius_at, CylinderCaps, Primitive};
 use rayon::prelude::*;
 
@@ -25,7 +26,15 @@ pub struct LocalHit {
     pub normal: V3,
     /// Group id of the element (for cylinders: of the nearer end half).
     pub group: u32,
+    /// Index of the element in this geometry's (BVH leaf) order.
+    pub element: u32,
 }
+
+/// No element hint for [`Geometry::occluded_near`].
+pub const NO_ELEMENT: u32 = u32::MAX;
+
+/// How many spheres each side of a hinted one are tested before the hierarchy.
+const NEAR_WINDOW: usize = 8;
 
 /// Ray–sphere, nearest root only (like the impostor: a sphere containing the origin is
 /// not seen from inside). Returns t in `(tmin, tmax)`.
@@ -130,12 +139,34 @@ impl Spheres {
                 t,
                 normal: ((p - c) * (1.0 / rad)).normalize(),
                 group: self.groups[i],
+                element: i as u32,
             }
         })
     }
 
     #[inline(always)]
-    fn occluded_impl<const AVX: bool>(&self, r: &LocalRay, tmin: f32, mut tmax: f32) -> bool {
+    fn occluded_impl<const AVX: bool>(
+        &self,
+        r: &LocalRay,
+        tmin: f32,
+        mut tmax: f32,
+        near: u32,
+    ) -> bool {
+        // Rays leaving a sphere's surface are mostly blocked by its neighbours, which the
+        // leaf order keeps next to it: testing those first ends most AO and shadow rays
+        // before any traversal. Any-hit, so the answer is the same either way.
+        if near != NO_ELEMENT {
+            let n = self.data.len();
+            let lo = (near as usize).saturating_sub(NEAR_WINDOW);
+            for start in [lo, lo + WIDTH] {
+                let count = WIDTH.min(n.saturating_sub(start));
+                if count > 0
+                    && simd::spheres_any::<AVX>(&self.data, r.o, r.d, start, count, tmin, tmax)
+                {
+                    return true;
+                }
+            }
+        }
         let rb = RayBox::new(r.o, r.d);
         let mut hit = false;
         self.bvh
@@ -151,7 +182,7 @@ impl Spheres {
     avx2_dispatch!(fn intersect / intersect_avx2 / intersect_impl
         (&self, r: &LocalRay, tmin: f32, tmax: f32) -> Option<LocalHit>);
     avx2_dispatch!(fn occluded / occluded_avx2 / occluded_impl
-        (&self, r: &LocalRay, tmin: f32, tmax: f32) -> bool);
+        (&self, r: &LocalRay, tmin: f32, tmax: f32, near: u32) -> bool);
 }
 
 /// One cylinder as stored: start, end, radius, the two end groups.
@@ -304,13 +335,15 @@ impl Cylinders {
         mut tmax: f32,
     ) -> Option<LocalHit> {
         let mut best = None;
-        for c in &self.data[first as usize..(first + count) as usize] {
+        for i in first as usize..(first + count) as usize {
+            let c = &self.data[i];
             if let Some((t, n, side)) = cylinder_hit(r, c, self.caps, tmin, tmax) {
                 tmax = t;
                 best = Some(LocalHit {
                     t,
                     normal: n.normalize(),
                     group: c.groups[side as usize],
+                    element: i as u32,
                 });
             }
         }
@@ -513,7 +546,12 @@ impl Mesh {
             };
             // Flat interpolation takes the first (provoking) vertex's group.
             let group = self.groups.as_ref().map_or(tri[0], |g| g[tri[0] as usize]);
-            LocalHit { t, normal, group }
+            LocalHit {
+                t,
+                normal,
+                group,
+                element: i as u32,
+            }
         })
     }
 
@@ -616,8 +654,15 @@ impl Geometry {
     /// Whether anything lies in `(tmin, tmax)`.
     #[inline]
     pub fn occluded(&self, r: &LocalRay, tmin: f32, tmax: f32) -> bool {
+        self.occluded_near(r, tmin, tmax, NO_ELEMENT)
+    }
+
+    /// [`Geometry::occluded`] for a ray leaving element `near` (or [`NO_ELEMENT`]), whose
+    /// neighbours are tested first.
+    #[inline]
+    pub fn occluded_near(&self, r: &LocalRay, tmin: f32, tmax: f32, near: u32) -> bool {
         match self {
-            Geometry::Spheres(s) => s.occluded(r, tmin, tmax),
+            Geometry::Spheres(s) => s.occluded(r, tmin, tmax, near),
             Geometry::Cylinders(c) => c.occluded(r, tmin, tmax),
             Geometry::Mesh(m) => m.occluded(r, tmin, tmax),
             Geometry::Empty => false,
@@ -678,8 +723,11 @@ mod tests {
                 }
             }
             let occ = brute.is_some();
-            assert_eq!(sph.occluded_impl::<false>(&r, 0.0, tmax), occ);
-            assert_eq!(sph.occluded(&r, 0.0, tmax), occ);
+            assert_eq!(sph.occluded_impl::<false>(&r, 0.0, tmax, NO_ELEMENT), occ);
+            assert_eq!(sph.occluded(&r, 0.0, tmax, NO_ELEMENT), occ);
+            let near = (rnd() * 5000.0) as u32;
+            assert_eq!(sph.occluded_impl::<false>(&r, 0.0, tmax, near), occ);
+            assert_eq!(sph.occluded(&r, 0.0, tmax, near), occ);
             hits += usize::from(occ);
             blocked += usize::from(!occ);
         }

@@ -156,12 +156,12 @@ impl<'a> Frame<'a> {
     }
 
     /// Fraction of the light seen from `p` (normal `n`) towards the unit direction `l`.
-    fn light_visibility(&self, p: V3, n: V3, l: V3, rng: &mut Rng) -> f32 {
-        let o = p + n * self.eps;
+    fn light_visibility(&self, h: &Hit, n: V3, l: V3, rng: &mut Rng) -> f32 {
+        let o = h.position + n * self.eps;
         match self.opts.shadows {
             Shadows::Off => 1.0,
             Shadows::Hard => {
-                if self.tracer.occluded(o, l, 0.0, f32::INFINITY) {
+                if self.tracer.occluded_from(o, l, 0.0, f32::INFINITY, Some(h)) {
                     0.0
                 } else {
                     1.0
@@ -173,7 +173,10 @@ impl<'a> Frame<'a> {
                 let mut seen = 0;
                 for _ in 0..n_s {
                     let dir = cone(l, cos_max, rng.uniform(), rng.uniform());
-                    if !self.tracer.occluded(o, dir, 0.0, f32::INFINITY) {
+                    if !self
+                        .tracer
+                        .occluded_from(o, dir, 0.0, f32::INFINITY, Some(h))
+                    {
                         seen += 1;
                     }
                 }
@@ -182,16 +185,19 @@ impl<'a> Frame<'a> {
         }
     }
 
-    fn ambient_occlusion(&self, p: V3, n: V3, rng: &mut Rng) -> f32 {
+    fn ambient_occlusion(&self, h: &Hit, n: V3, rng: &mut Rng) -> f32 {
         let Mode::AmbientOcclusion { samples, .. } = self.opts.mode else {
             return 1.0;
         };
         let ns = samples.max(1);
-        let o = p + n * self.eps;
+        let o = h.position + n * self.eps;
         let mut open = 0;
         for _ in 0..ns {
             let d = cosine_hemisphere(n, rng.uniform(), rng.uniform());
-            if !self.tracer.occluded(o, d, 0.0, self.ao_distance) {
+            if !self
+                .tracer
+                .occluded_from(o, d, 0.0, self.ao_distance, Some(h))
+            {
                 open += 1;
             }
         }
@@ -213,7 +219,7 @@ impl<'a> Frame<'a> {
             } else {
                 h.normal
             };
-            let ao = self.ambient_occlusion(h.position, n, rng);
+            let ao = self.ambient_occlusion(h, n, rng);
             let mut diffuse = V3::from([self.ambient * m.ambient * ao; 3]);
             let mut spec = V3::default();
             for &(l, lc) in &self.lights {
@@ -221,7 +227,7 @@ impl<'a> Frame<'a> {
                 if ndl <= 0.0 {
                     continue;
                 }
-                let vis = self.light_visibility(h.position, n, l, rng);
+                let vis = self.light_visibility(h, n, l, rng);
                 if vis <= 0.0 {
                     continue;
                 }
@@ -312,7 +318,11 @@ impl<'a> Frame<'a> {
             let p = h.position + n * self.eps;
             for &(l, lc) in &self.lights {
                 let ndl = n.dot(l);
-                if ndl <= 0.0 || self.tracer.occluded(p, l, 0.0, f32::INFINITY) {
+                if ndl <= 0.0
+                    || self
+                        .tracer
+                        .occluded_from(p, l, 0.0, f32::INFINITY, Some(&h))
+                {
                     continue;
                 }
                 let hv = (l + v).normalize();

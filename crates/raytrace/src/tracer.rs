@@ -2,7 +2,7 @@
 //! (object, transform) pairs; camera rays, nearest hits and shadow queries in world space.
 
 use crate::bvh::{self, Bounds, Bvh, Primitives, RayBox};
-use crate::geom::{Geometry, LocalRay};
+use crate::geom::{Geometry, LocalRay, NO_ELEMENT};
 use crate::pixel::PixelPrimitive;
 use crate::vec3::{v3, V3};
 use ferromol_data::scene::{math, ColorSource, Mat4, Material, Primitive, Projection, Scene};
@@ -23,7 +23,12 @@ pub struct Hit {
     pub instance: u32,
     /// Group id of the element hit.
     pub group: u32,
+    /// Index of the element hit in its object's BVH order (a hint for rays leaving it).
+    pub element: u32,
 }
+
+/// The nearest hit while tracing: t, local normal, group, element, instance slot.
+type LocalBest = (f32, V3, u32, u32, usize);
 
 /// The styling of one object, resolved the way the raster engine resolves it.
 pub struct ObjectStyle {
@@ -336,7 +341,7 @@ impl Tracer {
     /// skips objects that are not pickable.
     pub fn intersect(&self, o: V3, d: V3, tmin: f32, tmax: f32, pick_only: bool) -> Option<Hit> {
         let mut tmax = tmax;
-        let mut best: Option<(f32, V3, u32, usize)> = None;
+        let mut best: Option<(f32, V3, u32, u32, usize)> = None;
         if let [inst] = self.instances.as_slice() {
             // One instance (the common case): no instance hierarchy to walk.
             if !pick_only || self.styles[inst.object as usize].pickable {
@@ -344,7 +349,7 @@ impl Tracer {
                 if let Some(h) =
                     self.geometry[inst.object as usize].intersect(&lr, tmin * len, tmax * len)
                 {
-                    best = Some((h.t / len, h.normal, h.group, 0));
+                    best = Some((h.t / len, h.normal, h.group, h.element, 0));
                 }
             }
             return best.map(|b| self.world_hit(o, d, b));
@@ -362,7 +367,7 @@ impl Tracer {
                         self.geometry[inst.object as usize].intersect(&lr, tmin * len, *tmax * len)
                     {
                         *tmax = h.t / len;
-                        best = Some((*tmax, h.normal, h.group, k));
+                        best = Some((*tmax, h.normal, h.group, h.element, k));
                     }
                 }
                 false
@@ -370,9 +375,9 @@ impl Tracer {
         best.map(|b| self.world_hit(o, d, b))
     }
 
-    /// The world-space hit from (t, local normal, group, instance slot).
+    /// The world-space hit from the nearest local one.
     #[inline]
-    fn world_hit(&self, o: V3, d: V3, (t, n, group, k): (f32, V3, u32, usize)) -> Hit {
+    fn world_hit(&self, o: V3, d: V3, (t, n, group, element, k): LocalBest) -> Hit {
         let inst = &self.instances[k];
         let normal = if inst.identity {
             n
@@ -386,14 +391,30 @@ impl Tracer {
             object: inst.object,
             instance: inst.index,
             group,
+            element,
         }
     }
 
     /// Whether anything blocks the unit ray within `(tmin, tmax)`.
     pub fn occluded(&self, o: V3, d: V3, tmin: f32, tmax: f32) -> bool {
+        self.occluded_from(o, d, tmin, tmax, None)
+    }
+
+    /// [`Tracer::occluded`] for a ray leaving the surface at `from`: the neighbours of the
+    /// element hit there are tested first (same answer, usually much sooner).
+    pub fn occluded_from(&self, o: V3, d: V3, tmin: f32, tmax: f32, from: Option<&Hit>) -> bool {
         if let [inst] = self.instances.as_slice() {
+            let near = match from {
+                Some(h) if h.object == inst.object => h.element,
+                _ => NO_ELEMENT,
+            };
             let (lr, len) = Self::local_ray(inst, o, d);
-            return self.geometry[inst.object as usize].occluded(&lr, tmin * len, tmax * len);
+            return self.geometry[inst.object as usize].occluded_near(
+                &lr,
+                tmin * len,
+                tmax * len,
+                near,
+            );
         }
         let rb = RayBox::new(o, d);
         let mut tmax = tmax;

@@ -2,7 +2,7 @@
 //! whose child boxes are stored lane-wise, so one SIMD pass tests a ray against all eight
 //! children (AVX2 when the CPU has it, a scalar loop otherwise).
 
-use crate::bvh::{BinNode, Bounds};
+use crate::bvh::{BinNode, Bounds, MAX_LEAF};
 use crate::simd;
 use crate::vec3::{v3, V3};
 use std::mem::MaybeUninit;
@@ -105,33 +105,65 @@ pub fn collapse(bin: &[BinNode]) -> Bvh {
     Bvh { nodes, bounds }
 }
 
+/// The primitive range `(first, end)` under binary node `i` (leaves are in order).
+fn prim_range(bin: &[BinNode], i: usize) -> (u32, u32) {
+    let mut l = i;
+    while bin[l].count == 0 {
+        l += 1;
+    }
+    let mut r = i;
+    while bin[r].count == 0 {
+        r = bin[r].index as usize;
+    }
+    (bin[l].index, bin[r].index + bin[r].count)
+}
+
+/// Binary node `k` as a wide child: subtrees of at most [`MAX_LEAF`] primitives become
+/// one leaf (a leaf's primitives are tested together, so small subtrees only cost nodes).
+fn as_child(bin: &[BinNode], k: usize) -> BinNode {
+    let mut n = bin[k];
+    if n.count == 0 {
+        let (first, end) = prim_range(bin, k);
+        if (end - first) as usize <= MAX_LEAF {
+            n.index = first;
+            n.count = end - first;
+        }
+    }
+    n
+}
+
 /// Fills wide node `wi` from the children of binary inner node `bi`, then its inner children.
 fn fill(bin: &[BinNode], bi: usize, wi: usize, nodes: &mut Vec<WideNode>) {
-    let mut kids = [0usize; WIDTH];
-    kids[0] = bi + 1;
-    kids[1] = bin[bi].index as usize;
+    let mut kids = [BinNode::default(); WIDTH];
+    let mut at = [0usize; WIDTH];
+    for (s, k) in [bi + 1, bin[bi].index as usize].into_iter().enumerate() {
+        kids[s] = as_child(bin, k);
+        at[s] = k;
+    }
     let mut n = 2;
     while n < WIDTH {
         let mut best = None;
         let mut best_area = -1.0f32;
-        for (s, &k) in kids[..n].iter().enumerate() {
-            if bin[k].count == 0 && half_area(&bin[k]) > best_area {
-                best_area = half_area(&bin[k]);
+        for (s, k) in kids[..n].iter().enumerate() {
+            if k.count == 0 && half_area(k) > best_area {
+                best_area = half_area(k);
                 best = Some(s);
             }
         }
         let Some(s) = best else { break };
-        let k = kids[s];
-        kids[s] = k + 1;
-        kids[n] = bin[k].index as usize;
+        let k = at[s];
+        for (slot, c) in [(s, k + 1), (n, bin[k].index as usize)] {
+            kids[slot] = as_child(bin, c);
+            at[slot] = c;
+        }
         n += 1;
     }
     let first_new = nodes.len();
     let mut inner = [(0usize, 0usize); WIDTH];
     let mut ni = 0;
-    for (s, &k) in kids[..n].iter().enumerate() {
-        nodes[wi].set(s, &bin[k]);
-        if bin[k].count == 0 {
+    for (s, (kid, &k)) in kids[..n].iter().zip(&at).enumerate() {
+        nodes[wi].set(s, kid);
+        if kid.count == 0 {
             let idx = first_new + ni;
             nodes[wi].child[s] = idx as u32;
             inner[ni] = (k, idx);
