@@ -9,7 +9,7 @@ pub const BINS: usize = 16;
 /// Largest leaf; larger ranges always split.
 pub const MAX_LEAF: usize = 8;
 /// Ranges at least this large bin along their widest axis only.
-const WIDEST_AXIS_ONLY: usize = 4096;
+const WIDEST_AXIS_ONLY: usize = 512;
 /// Ranges this small never split.
 const MIN_SPLIT: usize = 2;
 /// SAH cost of visiting a node relative to intersecting one primitive.

@@ -125,17 +125,19 @@ pub fn node_hits_avx2(
         use std::arch::x86_64::*;
         let [nx, ny, nz] = r.near;
         let b = n.b.as_ptr() as *const f32;
-        let row = |k: usize| _mm256_load_ps(b.add(k * WIDTH));
-        let slab = |near: usize, inv: f32, oi: f32| {
+        // A plain function, not a closure: closures do not inherit AVX2, and the intrinsics
+        // in them would become calls.
+        #[inline(always)]
+        unsafe fn slab(b: *const f32, near: usize, inv: f32, oi: f32) -> (__m256, __m256) {
             let (i, o) = (_mm256_set1_ps(inv), _mm256_set1_ps(oi));
             (
-                _mm256_fmsub_ps(row(near), i, o),
-                _mm256_fmsub_ps(row(near ^ 1), i, o),
+                _mm256_fmsub_ps(_mm256_load_ps(b.add(near * WIDTH)), i, o),
+                _mm256_fmsub_ps(_mm256_load_ps(b.add((near ^ 1) * WIDTH)), i, o),
             )
-        };
-        let (x0, x1) = slab(nx, r.inv.x, r.oi.x);
-        let (y0, y1) = slab(ny, r.inv.y, r.oi.y);
-        let (z0, z1) = slab(nz, r.inv.z, r.oi.z);
+        }
+        let (x0, x1) = slab(b, nx, r.inv.x, r.oi.x);
+        let (y0, y1) = slab(b, ny, r.inv.y, r.oi.y);
+        let (z0, z1) = slab(b, nz, r.inv.z, r.oi.z);
         let t0 = _mm256_max_ps(
             _mm256_max_ps(x0, y0),
             _mm256_max_ps(z0, _mm256_set1_ps(tmin)),
@@ -194,10 +196,15 @@ fn sphere_lanes_avx2(
     unsafe {
         use std::arch::x86_64::*;
         debug_assert!(first + WIDTH <= s.x.len());
-        let ld = |v: &Vec<f32>| _mm256_loadu_ps(v.as_ptr().add(first));
-        let ocx = _mm256_sub_ps(_mm256_set1_ps(o.x), ld(&s.x));
-        let ocy = _mm256_sub_ps(_mm256_set1_ps(o.y), ld(&s.y));
-        let ocz = _mm256_sub_ps(_mm256_set1_ps(o.z), ld(&s.z));
+        // A plain function, not a closure: closures do not inherit AVX2, and the intrinsics
+        // in them would become calls.
+        #[inline(always)]
+        unsafe fn ld(v: &[f32], first: usize) -> __m256 {
+            _mm256_loadu_ps(v.as_ptr().add(first))
+        }
+        let ocx = _mm256_sub_ps(_mm256_set1_ps(o.x), ld(&s.x, first));
+        let ocy = _mm256_sub_ps(_mm256_set1_ps(o.y), ld(&s.y, first));
+        let ocz = _mm256_sub_ps(_mm256_set1_ps(o.z), ld(&s.z, first));
         let (dx, dy, dz) = (
             _mm256_set1_ps(d.x),
             _mm256_set1_ps(d.y),
@@ -209,7 +216,7 @@ fn sphere_lanes_avx2(
         let qy = _mm256_fnmadd_ps(dy, b, ocy);
         let qz = _mm256_fnmadd_ps(dz, b, ocz);
         let q2 = _mm256_fmadd_ps(qz, qz, _mm256_fmadd_ps(qy, qy, _mm256_mul_ps(qx, qx)));
-        let rad = ld(&s.r);
+        let rad = ld(&s.r, first);
         let h = _mm256_fmsub_ps(rad, rad, q2);
         let t = _mm256_sub_ps(
             _mm256_sub_ps(_mm256_setzero_ps(), b),
