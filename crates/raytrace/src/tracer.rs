@@ -2,7 +2,7 @@
 //! (object, transform) pairs; camera rays, nearest hits and shadow queries in world space.
 
 use crate::bvh::{self, Bounds, Bvh, Primitives, RayBox};
-use crate::geom::{Geometry, LocalRay};
+use crate::geom::{Geometry, LocalRay, NO_ELEMENT};
 use crate::pixel::PixelPrimitive;
 use crate::vec3::{v3, V3};
 use ferromol_data::scene::{
@@ -25,7 +25,12 @@ pub struct Hit {
     pub instance: u32,
     /// Group id of the element hit.
     pub group: u32,
+    /// Index of the element hit in its object's BVH order (a hint for rays leaving it).
+    pub element: u32,
 }
+
+/// The nearest hit while tracing: t, local normal, group, element, instance slot.
+type LocalBest = (f32, V3, u32, u32, usize);
 
 /// The styling of one object, resolved the way the raster engine resolves it.
 pub struct ObjectStyle {
@@ -101,6 +106,8 @@ pub struct Instance {
     pub to_object: Mat4,
     /// Inverse transpose of the linear part (normals to world).
     pub normal_mat: Mat4,
+    /// Whether `to_world` is the identity (rays need no transform).
+    pub identity: bool,
 }
 
 struct InstanceBounds<'a>(&'a [Bounds]);
@@ -261,15 +268,13 @@ impl Tracer {
                     to_world: *m,
                     to_object: inv,
                     normal_mat,
+                    identity: *m == math::IDENTITY,
                 });
             }
         }
         let (top, order) = bvh::build(&InstanceBounds(&inst_bounds));
         let instances: Vec<Instance> = order.iter().map(|&i| instances[i as usize]).collect();
-        let bounds = top.nodes.first().map_or(Bounds::EMPTY, |n| Bounds {
-            min: V3::from(n.min),
-            max: V3::from(n.max),
-        });
+        let bounds = top.bounds;
         let size = if bounds.min.x <= bounds.max.x {
             (bounds.max - bounds.min).length().max(1e-3)
         } else {
@@ -350,6 +355,9 @@ impl Tracer {
 
     #[inline]
     fn local_ray(inst: &Instance, o: V3, d: V3) -> (LocalRay, f32) {
+        if inst.identity {
+            return (LocalRay { o, d }, 1.0);
+        }
         let lo = V3::from(math::transform_point(&inst.to_object, o.arr()));
         let ld = V3::from(math::transform_vector(&inst.to_object, d.arr()));
         let len = ld.length();
@@ -365,11 +373,23 @@ impl Tracer {
     /// Nearest hit of the unit ray `o + t d` with `t` in `(tmin, tmax)`; `pick_only`
     /// skips objects that are not pickable.
     pub fn intersect(&self, o: V3, d: V3, tmin: f32, tmax: f32, pick_only: bool) -> Option<Hit> {
-        let rb = RayBox::new(o, d);
         let mut tmax = tmax;
-        let mut best: Option<(f32, V3, u32, usize)> = None;
+        let mut best: Option<(f32, V3, u32, u32, usize)> = None;
+        if let [inst] = self.instances.as_slice() {
+            // One instance (the common case): no instance hierarchy to walk.
+            if !pick_only || self.styles[inst.object as usize].pickable {
+                let (lr, len) = Self::local_ray(inst, o, d);
+                if let Some(h) =
+                    self.geometry[inst.object as usize].intersect(&lr, tmin * len, tmax * len)
+                {
+                    best = Some((h.t / len, h.normal, h.group, h.element, 0));
+                }
+            }
+            return best.map(|b| self.world_hit(o, d, b));
+        }
+        let rb = RayBox::new(o, d);
         self.top
-            .traverse(&rb, tmin, &mut tmax, |first, count, tmax| {
+            .traverse_with::<false>(&rb, tmin, &mut tmax, |first, count, tmax| {
                 for k in first as usize..(first + count) as usize {
                     let inst = &self.instances[k];
                     if pick_only && !self.styles[inst.object as usize].pickable {
@@ -380,32 +400,60 @@ impl Tracer {
                         self.geometry[inst.object as usize].intersect(&lr, tmin * len, *tmax * len)
                     {
                         *tmax = h.t / len;
-                        best = Some((*tmax, h.normal, h.group, k));
+                        best = Some((*tmax, h.normal, h.group, h.element, k));
                     }
                 }
                 false
             });
-        best.map(|(t, n, group, k)| {
-            let inst = &self.instances[k];
-            let normal = V3::from(math::transform_vector(&inst.normal_mat, n.arr())).normalize();
-            Hit {
-                t,
-                position: o + d * t,
-                normal,
-                object: inst.object,
-                instance: inst.index,
-                group,
-            }
-        })
+        best.map(|b| self.world_hit(o, d, b))
+    }
+
+    /// The world-space hit from the nearest local one.
+    #[inline]
+    fn world_hit(&self, o: V3, d: V3, (t, n, group, element, k): LocalBest) -> Hit {
+        let inst = &self.instances[k];
+        let normal = if inst.identity {
+            n
+        } else {
+            V3::from(math::transform_vector(&inst.normal_mat, n.arr())).normalize()
+        };
+        Hit {
+            t,
+            position: o + d * t,
+            normal,
+            object: inst.object,
+            instance: inst.index,
+            group,
+            element,
+        }
     }
 
     /// Whether anything blocks the unit ray within `(tmin, tmax)`.
     pub fn occluded(&self, o: V3, d: V3, tmin: f32, tmax: f32) -> bool {
+        self.occluded_from(o, d, tmin, tmax, None)
+    }
+
+    /// [`Tracer::occluded`] for a ray leaving the surface at `from`: the neighbours of the
+    /// element hit there are tested first (same answer, usually much sooner).
+    pub fn occluded_from(&self, o: V3, d: V3, tmin: f32, tmax: f32, from: Option<&Hit>) -> bool {
+        if let [inst] = self.instances.as_slice() {
+            let near = match from {
+                Some(h) if h.object == inst.object => h.element,
+                _ => NO_ELEMENT,
+            };
+            let (lr, len) = Self::local_ray(inst, o, d);
+            return self.geometry[inst.object as usize].occluded_near(
+                &lr,
+                tmin * len,
+                tmax * len,
+                near,
+            );
+        }
         let rb = RayBox::new(o, d);
         let mut tmax = tmax;
         let mut hit = false;
         self.top
-            .traverse(&rb, tmin, &mut tmax, |first, count, tmax| {
+            .traverse_with::<false>(&rb, tmin, &mut tmax, |first, count, tmax| {
                 for inst in &self.instances[first as usize..(first + count) as usize] {
                     let (lr, len) = Self::local_ray(inst, o, d);
                     if self.geometry[inst.object as usize].occluded(&lr, tmin * len, *tmax * len) {
