@@ -355,7 +355,7 @@ pub fn read_style(r: &mut Reader) -> Result<Style> {
     })
 }
 
-/// Writes object flags as one bit field.
+/// Writes object flags: a bit field, then the back-face and x-ray modes.
 pub fn write_flags(w: &mut Writer, f: &ObjectFlags) {
     let bits = [
         f.visible,
@@ -368,6 +368,16 @@ pub fn write_flags(w: &mut Writer, f: &ObjectFlags) {
     .enumerate()
     .fold(0u8, |acc, (i, &b)| acc | (b as u8) << i);
     w.u8(bits);
+    w.u8(match f.backfaces {
+        Backfaces::Off => 0,
+        Backfaces::On => 1,
+        Backfaces::Opaque => 2,
+    });
+    w.u8(match f.xray {
+        Xray::Off => 0,
+        Xray::On => 1,
+        Xray::Inverted => 2,
+    });
 }
 
 /// Reads flags written by [`write_flags`].
