@@ -2,8 +2,11 @@
 
 use crate::failure::{CmdResult, Failure};
 use anyhow::{anyhow, Context as _};
-use ferromol_compute::repr::{color::atom_colors, surface_mesh, ColorTheme, SurfaceParams};
-use ferromol_compute::surface::GaussianParams;
+use ferromol_compute::repr::{
+    color::atom_colors, molecular_surface_mesh, surface_mesh, ColorTheme, MolecularSurfaceRepr,
+    SurfaceParams,
+};
+use ferromol_compute::surface::{GaussianParams, MolecularSurfaceKind, MolecularSurfaceParams};
 use ferromol_data::select::Selection;
 use ferromol_modules::{load_structure, BondMode};
 use std::path::PathBuf;
@@ -17,7 +20,7 @@ pub struct SurfaceArgs {
     /// The mesh to write: .ply, .obj, .stl or .glb.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
-    /// Surface kind (SES and SAS are not built yet).
+    /// Surface kind: Mol*'s Gaussian surface, the solvent-excluded or the solvent-accessible.
     #[arg(long, value_parser = ["gaussian", "ses", "sas"], default_value = "gaussian")]
     kind: String,
     /// Grid spacing in Å (default: Mol*'s automatic quality by atom count).
@@ -33,12 +36,18 @@ pub struct SurfaceArgs {
 
 /// Computes the surface, writes the mesh and prints its figures.
 pub fn run(args: SurfaceArgs) -> CmdResult {
-    if args.kind != "gaussian" {
+    if !(args.probe.is_finite() && (0.0..=10.0).contains(&args.probe)) {
         return Err(Failure::User(anyhow!(
-            "--kind {}: only the Gaussian surface is built so far (SES/SAS with probe {} Å are not)",
-            args.kind,
+            "--probe {}: give a radius between 0 and 10 Å",
             args.probe
         )));
+    }
+    if let Some(r) = args.resolution {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(Failure::User(anyhow!(
+                "--resolution {r}: give a positive spacing in Å"
+            )));
+        }
     }
     let ext = args
         .output
@@ -63,14 +72,35 @@ pub fn run(args: SurfaceArgs) -> CmdResult {
         )));
     }
     let started = Instant::now();
-    let params = SurfaceParams {
-        gaussian: GaussianParams {
-            resolution: args.resolution.unwrap_or(0.0),
-            ..GaussianParams::default()
-        },
-        theme: ColorTheme::Chain,
+    let resolution = args.resolution.unwrap_or(0.0);
+    let mut mesh = match args.kind.as_str() {
+        "gaussian" => surface_mesh(
+            &s,
+            &SurfaceParams {
+                gaussian: GaussianParams {
+                    resolution,
+                    ..GaussianParams::default()
+                },
+                theme: ColorTheme::Chain,
+            },
+        ),
+        kind => molecular_surface_mesh(
+            &s,
+            &MolecularSurfaceRepr {
+                kind: if kind == "sas" {
+                    MolecularSurfaceKind::Sas
+                } else {
+                    MolecularSurfaceKind::Ses
+                },
+                params: MolecularSurfaceParams {
+                    resolution,
+                    probe_radius: args.probe,
+                    ..MolecularSurfaceParams::default()
+                },
+                theme: ColorTheme::Chain,
+            },
+        ),
     };
-    let mut mesh = surface_mesh(&s, &params);
     let elapsed = started.elapsed();
     // Vertex colours from the atom under each vertex, for viewers that show them.
     if let Some(groups) = &mesh.groups {

@@ -374,6 +374,35 @@ fn surface_writes_every_mesh_format() {
         );
         assert!(std::fs::metadata(&out).unwrap().len() > 100_000);
     }
+    // SES and SAS at 1 Å: the SAS (probe centres) encloses the SES, both closed meshes.
+    let mut measures = Vec::new();
+    for kind in ["ses", "sas"] {
+        let out = dir.join(format!("adk-{kind}.ply"));
+        let (code, stdout, err) = ferromol(&[
+            "surface",
+            "testdata/structures/adk_open.pdb",
+            "-o",
+            out.to_str().unwrap(),
+            "--kind",
+            kind,
+            "--probe",
+            "1.4",
+            "--resolution",
+            "1",
+        ]);
+        assert_eq!(code, 0, "{kind}: {err}");
+        let get = |key: &str| -> f64 {
+            let line = stdout.lines().find(|l| l.starts_with(key)).unwrap();
+            line.split_whitespace().nth(1).unwrap().parse().unwrap()
+        };
+        measures.push((get("area"), get("volume")));
+    }
+    let ((ses_a, ses_v), (sas_a, sas_v)) = (measures[0], measures[1]);
+    assert!((20_000.0..35_000.0).contains(&ses_v), "SES volume {ses_v}");
+    assert!(
+        sas_v > 1.3 * ses_v,
+        "SAS {sas_a} {sas_v} vs SES {ses_a} {ses_v}"
+    );
     let (code, _, err) = ferromol(&[
         "surface",
         "testdata/structures/adk_open.pdb",
@@ -381,7 +410,8 @@ fn surface_writes_every_mesh_format() {
         "x.ply",
         "--kind",
         "ses",
+        "--probe=-1",
     ]);
     assert_eq!(code, 1);
-    assert!(err.contains("SES"), "{err}");
+    assert!(err.contains("--probe"), "{err}");
 }

@@ -14,8 +14,8 @@ mod volume_loader;
 pub use calls::{ParticleCall, SceneCall, StructureCall, ViewCall, VolumeCall};
 pub use particle_loader::ParticleLoader;
 pub use renderers::{
-    BallAndStickRenderer, CartoonRenderer, GaussianSurfaceRenderer, ParticleSphereRenderer,
-    SpacefillRenderer,
+    BallAndStickRenderer, CartoonRenderer, GaussianSurfaceRenderer, MolecularSurfaceRenderer,
+    ParticleSphereRenderer, SpacefillRenderer,
 };
 pub use selection::AtomSelection;
 pub use structure_loader::{load_structure, BondMode, StructureLoader};
@@ -42,6 +42,7 @@ pub fn registry() -> Registry {
     r.register_module::<BallAndStickRenderer>();
     r.register_module::<ParticleSphereRenderer>();
     r.register_module::<GaussianSurfaceRenderer>();
+    r.register_module::<MolecularSurfaceRenderer>();
     r.register_module::<CartoonRenderer>();
     r.register_module::<View3D>();
     r

@@ -13,4 +13,7 @@ pub use cartoon::{cartoon_object, secondary_structure_colors};
 pub use color::ColorTheme;
 pub use particles::particle_spheres;
 pub use spacefill::{spacefill, SpacefillParams};
-pub use surface::{gaussian_surface_object, mesh_object, surface_mesh, SurfaceParams};
+pub use surface::{
+    gaussian_surface_object, mesh_object, molecular_surface_mesh, surface_mesh,
+    MolecularSurfaceRepr, SurfaceParams,
+};

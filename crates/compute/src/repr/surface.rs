@@ -1,7 +1,11 @@
-//! Gaussian surface representation: the Mol*-style molecular surface as a mesh object.
+//! Surface representations: Mol*'s Gaussian surface and molecular (SES) surface, and the
+//! solvent-accessible surface, as mesh objects.
 
 use super::color::{atom_colors, ColorTheme};
-use crate::surface::{gaussian_surface, GaussianParams};
+use crate::surface::{
+    gaussian_surface, molecular_surface, GaussianParams, MolecularSurfaceKind,
+    MolecularSurfaceParams,
+};
 use ferromol_data::scene::{ColorSource, Primitive, RenderObject, Style};
 use ferromol_data::{Mesh, Structure};
 
@@ -30,6 +34,37 @@ pub fn surface_mesh(s: &Structure, p: &SurfaceParams) -> Mesh {
         g.resolution = GaussianParams::auto_resolution(s.atom_count());
     }
     gaussian_surface(s, &g)
+}
+
+/// SES / SAS options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MolecularSurfaceRepr {
+    /// Which surface.
+    pub kind: MolecularSurfaceKind,
+    /// Probe, grid and probe positions; a resolution ≤ 0 picks the automatic quality.
+    pub params: MolecularSurfaceParams,
+    /// Colour theme (vertex colours follow the atom that set each vertex's field value).
+    pub theme: ColorTheme,
+}
+
+impl Default for MolecularSurfaceRepr {
+    fn default() -> Self {
+        MolecularSurfaceRepr {
+            kind: MolecularSurfaceKind::Ses,
+            params: MolecularSurfaceParams::default(),
+            theme: ColorTheme::Chain,
+        }
+    }
+}
+
+/// The SES or SAS mesh of the first model; a resolution ≤ 0 uses the same atom-count quality
+/// table as the Gaussian surface.
+pub fn molecular_surface_mesh(s: &Structure, p: &MolecularSurfaceRepr) -> Mesh {
+    let mut q = p.params;
+    if q.resolution <= 0.0 {
+        q.resolution = GaussianParams::auto_resolution(s.atom_count());
+    }
+    molecular_surface(s, p.kind, &q)
 }
 
 /// A mesh object whose vertex groups are atom indices, coloured per atom.

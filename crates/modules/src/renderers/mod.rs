@@ -7,7 +7,7 @@ mod surface;
 
 pub use particles::ParticleSphereRenderer;
 pub use structure::{BallAndStickRenderer, CartoonRenderer, SpacefillRenderer};
-pub use surface::GaussianSurfaceRenderer;
+pub use surface::{GaussianSurfaceRenderer, MolecularSurfaceRenderer};
 
 use crate::calls::SceneCall;
 use ferromol_compute::repr::ColorTheme;

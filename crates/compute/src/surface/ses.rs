@@ -1,0 +1,387 @@
+//! Solvent-excluded surface (SES) as Mol* computes it (`mol-math/geometry/molecular-surface`,
+//! after AstexViewer and NGL): a distance field on a grid, then marching cubes at the probe
+//! radius.
+//!
+//! Every atom is enlarged to `R = vdW + probe` (its solvent-accessible sphere). The field starts
+//! at `-1001` ("outside, unvisited") and is built in two passes:
+//!
+//! 1. For each grid point inside some enlarged sphere the value turns positive, and for each
+//!    sphere containing it whose surface point nearest to it (the projection) is not buried in
+//!    another enlarged sphere, the value becomes at most `R - d`: the distance to the exposed
+//!    part of the solvent-accessible surface, where probe centres can be.
+//! 2. Where two enlarged spheres meet, `probe_positions` probe centres on their circle of
+//!    intersection are tested; each that no third sphere buries lowers the positive values of
+//!    the grid points in a box of `max(5, 2 + ⌊probe / res⌋)` cells around it to their distance
+//!    from it (the re-entrant, toroidal part).
+//!
+//! A point is inside the SES when it is farther than the probe radius from every probe centre:
+//! the surface is the isosurface at `probe`, inside above. Per point the id is the atom whose
+//! projection (pass 1) or the nearer atom of the pair (pass 2) set the value.
+//!
+//! Both passes run over z-slabs in parallel (see `slabs`); the buried-point tests use
+//! per-atom neighbour lists that hold exactly the spheres able to bury a point of that sphere.
+
+use rayon::prelude::*;
+
+use super::density::NO_ATOM;
+use super::slabs::{fill, Grid, Slab};
+use crate::NeighbourGrid;
+use ferromol_data::Volume;
+
+/// Parameters of the SES and SAS (Mol*'s molecular-surface defaults).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MolecularSurfaceParams {
+    /// Grid spacing in Å.
+    pub resolution: f32,
+    /// Solvent probe radius in Å.
+    pub probe_radius: f32,
+    /// Probe positions tested on each circle where two enlarged spheres meet.
+    pub probe_positions: usize,
+}
+
+impl Default for MolecularSurfaceParams {
+    fn default() -> Self {
+        MolecularSurfaceParams {
+            resolution: 0.5,
+            probe_radius: 1.4,
+            probe_positions: 30,
+        }
+    }
+}
+
+/// Value of grid points no enlarged sphere reaches (Mol*'s `-1001`).
+const UNVISITED: f32 = -1001.0;
+
+/// Enlarged spheres and, per sphere, the others that intersect it.
+pub(crate) struct Spheres<'a> {
+    pub centres: &'a [[f32; 3]],
+    /// Enlarged radius of each sphere.
+    pub radii: Vec<f32>,
+    /// `start[i]..start[i + 1]` indexes sphere `i`'s neighbours in `nb`.
+    start: Vec<u32>,
+    /// Neighbour centre and squared enlarged radius, for the buried tests.
+    nb: Vec<[f32; 4]>,
+    /// Neighbour index, parallel to `nb`.
+    nb_index: Vec<u32>,
+}
+
+impl<'a> Spheres<'a> {
+    /// Spheres `(centres[i], radii[i])`; neighbours are the pairs closer than `rᵢ + rⱼ`.
+    pub fn new(centres: &'a [[f32; 3]], radii: Vec<f32>) -> Spheres<'a> {
+        let rmax = radii.iter().copied().fold(0.0f32, f32::max);
+        let grid = NeighbourGrid::new(centres, 2.0 * rmax);
+        let pairs: Vec<(u32, u32)> = grid.pairs_within_map(2.0 * rmax, |i, j, d2| {
+            let r = radii[i as usize] + radii[j as usize];
+            (d2 < r * r).then_some((i, j))
+        });
+        let n = centres.len();
+        let mut count = vec![0u32; n + 1];
+        for &(i, j) in &pairs {
+            count[i as usize + 1] += 1;
+            count[j as usize + 1] += 1;
+        }
+        for i in 0..n {
+            count[i + 1] += count[i];
+        }
+        let mut at = count.clone();
+        let mut nb_index = vec![0u32; pairs.len() * 2];
+        for &(i, j) in &pairs {
+            nb_index[at[i as usize] as usize] = j;
+            at[i as usize] += 1;
+            nb_index[at[j as usize] as usize] = i;
+            at[j as usize] += 1;
+        }
+        // Neighbours in index order per sphere, so every run visits them alike.
+        for i in 0..n {
+            nb_index[count[i] as usize..count[i + 1] as usize].sort_unstable();
+        }
+        let nb = nb_index
+            .iter()
+            .map(|&j| {
+                let c = centres[j as usize];
+                let r = radii[j as usize];
+                [c[0], c[1], c[2], r * r]
+            })
+            .collect();
+        Spheres {
+            centres,
+            radii,
+            start: count,
+            nb,
+            nb_index,
+        }
+    }
+
+    /// Neighbour range of sphere `i`.
+    #[inline]
+    fn range(&self, i: usize) -> std::ops::Range<usize> {
+        self.start[i] as usize..self.start[i + 1] as usize
+    }
+
+    /// Whether `p` lies strictly inside a neighbour of sphere `i` other than sphere `skip`;
+    /// `hint` is the neighbour slot that buried the last point, tried first and updated.
+    #[inline]
+    fn buried(&self, i: usize, p: [f32; 3], skip: u32, hint: &mut usize) -> bool {
+        let r = self.range(i);
+        let inside = |q: &[f32; 4]| {
+            let (dx, dy, dz) = (q[0] - p[0], q[1] - p[1], q[2] - p[2]);
+            dx * dx + dy * dy + dz * dz < q[3]
+        };
+        if r.contains(hint) && self.nb_index[*hint] != skip && inside(&self.nb[*hint]) {
+            return true;
+        }
+        let nbs = &self.nb[r.clone()];
+        // Blocks of eight without an early exit inside vectorise; most points are buried by
+        // one of the first few blocks.
+        for (b, block) in nbs.chunks(8).enumerate() {
+            let mut hit = 0u32;
+            for (k, q) in block.iter().enumerate() {
+                hit |= (inside(q) as u32) << k;
+            }
+            while hit != 0 {
+                let k = hit.trailing_zeros() as usize;
+                let slot = r.start + b * 8 + k;
+                if self.nb_index[slot] != skip {
+                    *hint = slot;
+                    return true;
+                }
+                hit &= hit - 1;
+            }
+        }
+        false
+    }
+}
+
+/// A free probe position on the circle where spheres `a < b` meet.
+struct Probe {
+    p: [f32; 3],
+    /// Unit vector from `a` to `b`, to give each grid point the nearer of the two atoms.
+    axis: [f32; 3],
+    a: u32,
+    b: u32,
+}
+
+/// Mol*'s SES distance field of atoms `positions` with van der Waals radii `vdw`, and per grid
+/// point the atom that set its value (or [`NO_ATOM`]). Its isosurface at `probe_radius` (inside
+/// above) is the SES. The grid is the atom bounds padded by `max(vdW + probe) + resolution`,
+/// coarsened like the Gaussian density's when it would exceed its voxel limit.
+///
+/// Panics when `positions` and `vdw` differ in length.
+pub fn ses_field(
+    positions: &[[f32; 3]],
+    vdw: &[f32],
+    p: &MolecularSurfaceParams,
+) -> (Volume, Vec<u32>) {
+    assert_eq!(positions.len(), vdw.len(), "one radius per position");
+    let Some((lo, hi)) = ferromol_data::structure::bounds_of(positions) else {
+        return (Volume::default(), Vec::new());
+    };
+    let probe = p.probe_radius.max(0.0);
+    let radii: Vec<f32> = vdw.iter().map(|r| r.clamp(1e-3, 1e3) + probe).collect();
+    let rmax = radii.iter().copied().fold(0.0f32, f32::max);
+    let grid = Grid::around(lo, hi, p.resolution, |res| rmax + res);
+    let spheres = Spheres::new(positions, radii);
+    let mut data = vec![UNVISITED; grid.len()];
+    let mut ids = vec![NO_ATOM; grid.len()];
+    project_points(&grid, &spheres, &mut data, &mut ids);
+    let probes = free_probes(&spheres, p.probe_positions.max(1));
+    project_torii(&grid, probe, &probes, &mut data, &mut ids);
+    (grid.into_volume(data), ids)
+}
+
+/// Pass 1: distance to the exposed part of each enlarged sphere.
+fn project_points(grid: &Grid, s: &Spheres, data: &mut [f32], ids: &mut [u32]) {
+    let atoms: Vec<u32> = (0..s.centres.len() as u32).collect();
+    let [nx, ny, _] = grid.dims;
+    fill(
+        grid,
+        &atoms,
+        |&a| grid.span(2, s.centres[a as usize][2], s.radii[a as usize]),
+        data,
+        ids,
+        |&a, slab: &mut Slab| {
+            let i = a as usize;
+            let c = s.centres[i];
+            let rad = s.radii[i];
+            let r2 = rad * rad;
+            let (zb, ze) = grid.span(2, c[2], rad);
+            let (yb, ye) = grid.span(1, c[1], rad);
+            let mut hint = usize::MAX;
+            for z in zb.max(slab.z0)..ze.min(slab.z1) {
+                let dz = grid.coord(2, z) - c[2];
+                for y in yb..ye {
+                    let dy = grid.coord(1, y) - c[1];
+                    let dyz2 = dy * dy + dz * dz;
+                    if dyz2 >= r2 {
+                        continue;
+                    }
+                    let (xb, xe) = grid.span(0, c[0], (r2 - dyz2).sqrt());
+                    let row = ((z - slab.z0) * ny + y) * nx;
+                    for x in xb..xe {
+                        let dx = grid.coord(0, x) - c[0];
+                        let d2 = dx * dx + dyz2;
+                        if d2 >= r2 {
+                            continue;
+                        }
+                        let v = &mut slab.data[row + x];
+                        if *v < 0.0 {
+                            *v = -*v;
+                        }
+                        let d = d2.sqrt();
+                        let dd = rad - d;
+                        if dd >= *v {
+                            continue;
+                        }
+                        // The point's projection onto the sphere; a point at the centre
+                        // projects nowhere and counts as exposed, as in Mol*.
+                        let exposed = d == 0.0 || {
+                            let k = rad / d;
+                            let q = [c[0] + dx * k, c[1] + dy * k, c[2] + dz * k];
+                            !s.buried(i, q, a, &mut hint)
+                        };
+                        if exposed {
+                            *v = dd;
+                            slab.ids[row + x] = a;
+                        }
+                    }
+                }
+            }
+        },
+    );
+}
+
+/// A unit vector perpendicular to `v` (Mol*'s `normalToLine`, normalised).
+fn normal_to(v: [f32; 3]) -> [f32; 3] {
+    let mut n = [1.0f32; 3];
+    if v[0] != 0.0 {
+        n[0] = (v[1] + v[2]) / -v[0];
+    } else if v[1] != 0.0 {
+        n[1] = (v[0] + v[2]) / -v[1];
+    } else if v[2] != 0.0 {
+        n[2] = (v[0] + v[1]) / -v[2];
+    }
+    normalize(n)
+}
+
+fn normalize(v: [f32; 3]) -> [f32; 3] {
+    let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if l > 0.0 {
+        v.map(|c| c / l)
+    } else {
+        v
+    }
+}
+
+fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Probe centres on every intersection circle that no third sphere buries.
+fn free_probes(s: &Spheres, positions: usize) -> Vec<Probe> {
+    let step = 2.0 * std::f64::consts::PI / positions as f64;
+    let (cos, sin): (Vec<f32>, Vec<f32>) = (0..positions)
+        .map(|i| {
+            let t = i as f64 * step;
+            (t.cos() as f32, t.sin() as f32)
+        })
+        .unzip();
+    let per_atom: Vec<Vec<Probe>> = (0..s.centres.len())
+        .into_par_iter()
+        .map(|a| {
+            let mut out = Vec::new();
+            let ca = s.centres[a];
+            let ra = s.radii[a];
+            let mut hint = usize::MAX;
+            for slot in s.range(a) {
+                let b = s.nb_index[slot] as usize;
+                if b <= a {
+                    continue;
+                }
+                let rb = s.radii[b];
+                let cb = s.centres[b];
+                let ab = [cb[0] - ca[0], cb[1] - ca[1], cb[2] - ca[2]];
+                let d2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+                let d = d2.sqrt();
+                if d == 0.0 {
+                    continue;
+                }
+                // Distance from a along a→b to the plane of the circle (cosine rule).
+                let along = (ra * ra + d2 - rb * rb) / (2.0 * d);
+                let r_int2 = ra * ra - along * along;
+                // One sphere inside the other: no circle (Mol*'s NaN radius, nothing drawn).
+                if r_int2.is_nan() || r_int2 < 0.0 {
+                    continue;
+                }
+                let r_int = r_int2.sqrt();
+                let axis = ab.map(|v| v / d);
+                let n1 = normal_to(axis);
+                let n2 = normalize(cross(axis, n1));
+                let mid = std::array::from_fn::<f32, 3, _>(|k| ca[k] + axis[k] * along);
+                for (&co, &si) in cos.iter().zip(&sin) {
+                    let p = std::array::from_fn(|k| mid[k] + r_int * (co * n1[k] + si * n2[k]));
+                    if !s.buried(a, p, b as u32, &mut hint) {
+                        out.push(Probe {
+                            p,
+                            axis,
+                            a: a as u32,
+                            b: b as u32,
+                        });
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    per_atom.into_iter().flatten().collect()
+}
+
+/// Pass 2: distance to the free probe centres near each point.
+fn project_torii(grid: &Grid, probe: f32, probes: &[Probe], data: &mut [f32], ids: &mut [u32]) {
+    let [nx, ny, _] = grid.dims;
+    let inv = 1.0 / grid.res;
+    let ng = 5usize.max(2 + (probe * inv).floor() as usize);
+    // Mol*'s box: from the cell holding the probe, ng cells down and ng + 1 up.
+    let range = |c: f32, k: usize| {
+        let i = ((c - grid.min[k]) * inv).floor() as i64;
+        let b = (i - ng as i64).max(0) as usize;
+        let e = (i + ng as i64 + 2).clamp(0, grid.dims[k] as i64) as usize;
+        (b.min(grid.dims[k]), e)
+    };
+    fill(
+        grid,
+        probes,
+        |pr| range(pr.p[2], 2),
+        data,
+        ids,
+        |pr, slab: &mut Slab| {
+            let p = pr.p;
+            let (zb, ze) = range(p[2], 2);
+            let (yb, ye) = range(p[1], 1);
+            let (xb, xe) = range(p[0], 0);
+            for z in zb.max(slab.z0)..ze.min(slab.z1) {
+                let dz = p[2] - grid.coord(2, z);
+                for y in yb..ye {
+                    let dy = p[1] - grid.coord(1, y);
+                    let dyz2 = dy * dy + dz * dz;
+                    let dyz_axis = dy * pr.axis[1] + dz * pr.axis[2];
+                    let row = ((z - slab.z0) * ny + y) * nx;
+                    for x in xb..xe {
+                        let dx = p[0] - grid.coord(0, x);
+                        let d2 = dx * dx + dyz2;
+                        let v = &mut slab.data[row + x];
+                        if *v > 0.0 && d2 < *v * *v {
+                            *v = d2.sqrt();
+                            // The grid point lies past the probe towards b when (p - g)·(b - a) < 0.
+                            let along = dx * pr.axis[0] + dyz_axis;
+                            slab.ids[row + x] = if along < 0.0 { pr.b } else { pr.a };
+                        }
+                    }
+                }
+            }
+        },
+    );
+}

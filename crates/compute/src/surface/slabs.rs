@@ -1,0 +1,148 @@
+//! The grid shared by the distance-field surfaces (SES, SAS) and the parallel slab driver that
+//! fills it.
+//!
+//! Work items (atoms, probe positions) each touch a box of grid points. Items are sorted by
+//! their first z plane; the grid is cut into z-slabs of fixed thickness and each slab, on its
+//! own thread, applies the items overlapping it in that sorted order. No two threads write the
+//! same voxel and every voxel sees its items in the same order whatever the thread count, so
+//! the field is identical on any number of threads.
+
+use ferromol_data::{Volume, VolumeStats};
+use rayon::prelude::*;
+
+use super::density::MAX_VOXELS;
+
+/// A regular grid: point `i` along axis `k` lies at `min[k] + i · res`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Grid {
+    pub min: [f32; 3],
+    pub res: f32,
+    pub dims: [usize; 3],
+}
+
+impl Grid {
+    /// Mol*'s grid: the atom bounds padded by `pad(res)` on each side, `ceil(extent / res)`
+    /// points per axis; the spacing grows by 25 % steps until the grid fits `MAX_VOXELS`.
+    pub fn around(lo: [f32; 3], hi: [f32; 3], res: f32, pad: impl Fn(f32) -> f32) -> Grid {
+        let mut res = res.max(1e-3);
+        let dims_at = |res: f32| -> [f64; 3] {
+            let p = pad(res) as f64;
+            std::array::from_fn(|k| {
+                (((hi[k] - lo[k]) as f64 + 2.0 * p) / res as f64)
+                    .ceil()
+                    .max(1.0)
+            })
+        };
+        while dims_at(res).iter().product::<f64>() > MAX_VOXELS as f64 {
+            res *= 1.25;
+        }
+        let p = pad(res);
+        let d = dims_at(res);
+        Grid {
+            min: lo.map(|v| v - p),
+            res,
+            dims: d.map(|v| v as usize),
+        }
+    }
+
+    /// Number of grid points.
+    pub fn len(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    /// Coordinate of grid index `i` along axis `k`.
+    #[inline]
+    pub fn coord(&self, k: usize, i: usize) -> f32 {
+        self.min[k] + i as f32 * self.res
+    }
+
+    /// Grid indices `lo..hi` along axis `k` whose points lie within `[c - r, c + r]`.
+    #[inline]
+    pub fn span(&self, k: usize, c: f32, r: f32) -> (usize, usize) {
+        let inv = 1.0 / self.res;
+        let lo = ((c - r - self.min[k]) * inv).ceil().max(0.0) as usize;
+        let hi = ((c + r - self.min[k]) * inv).floor() + 1.0;
+        (
+            lo.min(self.dims[k]),
+            (hi.max(0.0) as usize).min(self.dims[k]),
+        )
+    }
+
+    /// The filled grid as a volume (with its statistics).
+    pub fn into_volume(self, data: Vec<f32>) -> Volume {
+        let stats = VolumeStats::of(&data);
+        Volume {
+            dims: self.dims,
+            data,
+            origin: self.min,
+            axes: [
+                [self.res, 0.0, 0.0],
+                [0.0, self.res, 0.0],
+                [0.0, 0.0, self.res],
+            ],
+            cell: None,
+            stats,
+        }
+    }
+}
+
+/// One slab of the grid handed to an item: planes `z0..z1`, with the field and ids of those
+/// planes only (index `x + nx · (y + ny · (z - z0))`).
+pub(crate) struct Slab<'a> {
+    pub z0: usize,
+    pub z1: usize,
+    pub data: &'a mut [f32],
+    pub ids: &'a mut [u32],
+}
+
+/// Applies `apply(item, slab)` for every item whose z range `z_range(item)` (half-open)
+/// overlaps the slab, slabs in parallel; items are visited in the order given.
+pub(crate) fn fill<T: Sync>(
+    grid: &Grid,
+    items: &[T],
+    z_range: impl Fn(&T) -> (usize, usize) + Sync,
+    data: &mut [f32],
+    ids: &mut [u32],
+    apply: impl Fn(&T, &mut Slab) + Sync,
+) {
+    let [nx, ny, nz] = grid.dims;
+    let plane = nx * ny;
+    // Sorted by first plane so that a slab finds its items by binary search; ties keep the
+    // given order (a stable sort), which fixes each voxel's update order.
+    let mut order: Vec<(u32, u32, u32)> = items
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let (a, b) = z_range(t);
+            (a as u32, b as u32, i as u32)
+        })
+        .filter(|(a, b, _)| a < b)
+        .collect();
+    order.sort_by_key(|o| o.0);
+    let depth = order.iter().map(|o| o.1 - o.0).max().unwrap_or(0) as usize;
+    // Fixed thickness (not per thread count) keeps results independent of the pool size.
+    let slab = 4usize.max(nz.div_ceil(64)).min(nz.max(1));
+    data.par_chunks_mut(slab * plane)
+        .zip(ids.par_chunks_mut(slab * plane))
+        .enumerate()
+        .for_each(|(s, (d, i))| {
+            let z0 = s * slab;
+            let z1 = (z0 + slab).min(nz);
+            let first = order.partition_point(|o| o.0 as usize + depth <= z0);
+            let mut view = Slab {
+                z0,
+                z1,
+                data: d,
+                ids: i,
+            };
+            for &(a, b, idx) in &order[first..] {
+                if a as usize >= z1 {
+                    break;
+                }
+                if (b as usize) <= z0 {
+                    continue;
+                }
+                apply(&items[idx as usize], &mut view);
+            }
+        });
+}
