@@ -163,8 +163,9 @@ struct Probe {
 
 /// Mol*'s SES distance field of atoms `positions` with van der Waals radii `vdw`, and per grid
 /// point the atom that set its value (or [`NO_ATOM`]). Its isosurface at `probe_radius` (inside
-/// above) is the SES. The grid is the atom bounds padded by `max(vdW + probe) + resolution`,
-/// coarsened like the Gaussian density's when it would exceed its voxel limit.
+/// above) is the SES. The grid is Mol*'s: the atom bounds padded by `max(vdW) + resolution`
+/// (the SES never reaches past the vdW spheres' bounds, so the border lies outside it) and
+/// one more point at the top of each axis (Mol*'s `ceil` can leave less there), coarsened like the Gaussian density's when it would exceed its voxel limit.
 ///
 /// Panics when `positions` and `vdw` differ in length.
 pub fn ses_field(
@@ -178,8 +179,8 @@ pub fn ses_field(
     };
     let probe = p.probe_radius.max(0.0);
     let radii: Vec<f32> = vdw.iter().map(|r| r.clamp(1e-3, 1e3) + probe).collect();
-    let rmax = radii.iter().copied().fold(0.0f32, f32::max);
-    let grid = Grid::around(lo, hi, p.resolution, |res| rmax + res);
+    let vdw_max = radii.iter().copied().fold(0.0f32, f32::max) - probe;
+    let grid = Grid::around(lo, hi, p.resolution, |res| vdw_max + res).with_top_layer();
     let spheres = Spheres::new(positions, radii);
     let mut data = vec![UNVISITED; grid.len()];
     let mut ids = vec![NO_ATOM; grid.len()];

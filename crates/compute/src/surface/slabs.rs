@@ -45,6 +45,14 @@ impl Grid {
         }
     }
 
+    /// The same grid with one more point along each axis at the top end: `ceil` may leave the
+    /// top border less than a full spacing beyond `hi + pad`, and one more layer keeps a
+    /// surface that reaches the padding closed without moving any existing point.
+    pub fn with_top_layer(mut self) -> Grid {
+        self.dims = self.dims.map(|d| d + 1);
+        self
+    }
+
     /// Number of grid points.
     pub fn len(&self) -> usize {
         self.dims.iter().product()
