@@ -1,19 +1,35 @@
-//! Gaussian surface timings next to Mol*'s (ARCHITECTURE.md §4, Mol* 5.11 in Node, 2 cores).
+//! Surface and SASA timings next to Mol* (Node), scikit-image and freesasa.
 //!
-//! Run with `cargo bench -p ferromol-compute --bench surface`. Prints the median of several
-//! runs for density and marching cubes separately, on all threads and on one thread (Mol*'s
-//! CPU path is single-threaded).
+//! Run by `bench/surfaces/run.sh`, which measures the peers first and hands their times in
+//! `SURFACE_PEERS` (lines `case<TAB>tool<TAB>cpu ms`); alone,
+//! `cargo bench -p ferromol-compute --bench surface` prints ferromol's side only.
+//! `SURFACE_EXPORT` names a folder to write the fields the peers need (the adk density for
+//! scikit-image, the ~13 k-atom SASA structure for freesasa) and exit.
+//!
+//! Every case reports the median of several runs: wall time on all rayon threads, and CPU
+//! time on one thread. The peers run single-threaded, and on a shared machine CPU time is the
+//! fairer clock, so each ratio is given twice: peer CPU / ferromol one-thread CPU, and peer CPU
+//! / ferromol all-thread wall.
 
 #[path = "../../data/tests/common/pdbmini.rs"]
 mod pdbmini;
 
+use std::collections::HashMap;
+use std::path::Path;
 use std::time::Instant;
 
-use ferromol_compute::surface::{marching_cubes, structure_density, GaussianParams};
-use ferromol_data::Volume;
+use ferromol_compute::sasa::sasa;
+use ferromol_compute::surface::{
+    marching_cubes, ses_field, structure_density, GaussianParams, MolecularSurfaceParams,
+};
+use ferromol_data::{Structure, Volume};
 
-/// CPU time of all threads of this process in ns (Linux `schedstat`; 0 elsewhere), so
-/// single-thread figures stay meaningful on a loaded machine.
+const SHARED: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../../shared/data/structures"
+);
+
+/// CPU time of all threads of this process in ns (Linux `schedstat`; 0 elsewhere).
 fn cpu_ns() -> u64 {
     let Ok(dir) = std::fs::read_dir("/proc/self/task") else {
         return 0;
@@ -23,23 +39,29 @@ fn cpu_ns() -> u64 {
         .sum()
 }
 
-/// Median wall time and median CPU time in ms of `runs` calls, and the last result.
-fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> ((f64, f64), T) {
-    let (mut wall, mut cpu) = (Vec::with_capacity(runs), Vec::with_capacity(runs));
-    let mut last = None;
+/// Median (wall ms, CPU ms) of `runs` calls.
+fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, f64) {
+    let (mut wall, mut cpu) = (Vec::new(), Vec::new());
     for _ in 0..runs {
         let (t, c) = (Instant::now(), cpu_ns());
-        let out = f();
+        std::hint::black_box(f());
         wall.push(t.elapsed().as_secs_f64() * 1e3);
         cpu.push(cpu_ns().saturating_sub(c) as f64 * 1e-6);
-        last = Some(out);
     }
-    wall.sort_by(|a, b| a.total_cmp(b));
-    cpu.sort_by(|a, b| a.total_cmp(b));
-    (
-        (wall[runs / 2], cpu[runs / 2]),
-        last.expect("at least one run"),
-    )
+    wall.sort_by(f64::total_cmp);
+    cpu.sort_by(f64::total_cmp);
+    (wall[runs / 2], cpu[runs / 2])
+}
+
+/// (all-thread wall ms, one-thread CPU ms) of `f`.
+fn both<T>(runs: usize, f: impl Fn() -> T + Sync) -> (f64, f64) {
+    let (wall, _) = time(runs, &f);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool");
+    let (_, cpu1) = one.install(|| time(runs, &f));
+    (wall, cpu1)
 }
 
 fn gyroid(n: usize, periods: f32) -> Volume {
@@ -61,78 +83,159 @@ fn gyroid(n: usize, periods: f32) -> Volume {
     }
 }
 
-/// "wall ms (cpu ms)  Mol* ms  ratio" for one row; the ratio uses wall time.
-fn row(name: String, (wall, cpu): (f64, f64), molstar: Option<f64>) {
-    let theirs = match molstar {
-        Some(m) => format!("{m:>6.0} ms  {:>5.1}x", m / wall),
-        None => "     —".to_string(),
-    };
-    println!("{name:<36} {wall:>7.1} ms ({cpu:>6.1} cpu)  {theirs}");
+fn load(name: &str) -> Structure {
+    let path = Path::new(SHARED).join(name);
+    ferromol_io::read_structure(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// The test structure; `FERROMOL_ADK` overrides its path (for running the binary elsewhere).
-fn load_adk() -> ferromol_data::Structure {
-    match std::env::var("FERROMOL_ADK") {
-        Ok(path) => {
-            let text = std::fs::read_to_string(&path)
-                .unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-            pdbmini::parse(&text)
+/// The ~13 k-atom SASA case: the first protein chains of 6ZU5 up to 13,000 atoms.
+fn sasa_case(big: &Structure) -> Structure {
+    let mut keep = vec![false; big.atom_count()];
+    let mut n = 0;
+    for c in 0..big.chain_count() {
+        let res = big.chains.residues[c].clone();
+        let atoms = big.residues.atoms[res.start as usize].start as usize
+            ..big.residues.atoms[res.end as usize - 1].end as usize;
+        let protein = (res.start..res.end)
+            .any(|r| ferromol_data::residue::is_amino_acid(&big.residues.name[r as usize]));
+        if !protein || n + atoms.len() > 13_000 {
+            continue;
         }
-        Err(_) => pdbmini::load("adk_open.pdb"),
+        n += atoms.len();
+        atoms.for_each(|a| keep[a] = true);
     }
+    big.subset(&keep)
 }
 
-/// Whether the phase is selected by `SURFACE_BENCH` (a comma list; all when unset).
-fn wanted(phase: &str) -> bool {
-    std::env::var("SURFACE_BENCH").map_or(true, |v| v.split(',').any(|p| p == phase))
-}
+struct Peers(HashMap<String, Vec<(String, f64)>>);
 
-fn run(label: &str) {
-    let s = load_adk();
-    println!(
-        "\n[{label}: {} rayon threads]",
-        rayon::current_num_threads()
-    );
-    println!(
-        "{:<36} {:>22}  {:>9}  Mol*/ours",
-        "case", "ferromol wall (cpu)", "Mol*"
-    );
-    for (res, molstar_density, molstar_mc) in
-        [(0.5f32, Some(200.0), Some(210.0)), (1.0, None, None)]
-    {
-        let p = GaussianParams {
-            resolution: res,
-            ..Default::default()
-        };
-        let runs = |phase| if wanted(phase) { 9 } else { 1 };
-        let (td, (v, ids)) = time(runs("density"), || structure_density(&s, &p));
-        let (tm, m) = time(runs("mc"), || marching_cubes(&v, p.iso_level(), Some(&ids)));
-        let dims = format!("{}x{}x{}", v.dims[0], v.dims[1], v.dims[2]);
-        row(format!("adk density {res} Å ({dims})"), td, molstar_density);
-        let tri = m.triangles.len() / 1000;
-        row(
-            format!("adk marching cubes {res} Å ({tri}k tri)"),
-            tm,
-            molstar_mc,
-        );
+impl Peers {
+    fn load() -> Peers {
+        let mut m: HashMap<String, Vec<(String, f64)>> = HashMap::new();
+        if let Ok(path) = std::env::var("SURFACE_PEERS") {
+            let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+            for line in text.lines() {
+                let f: Vec<&str> = line.split('\t').collect();
+                if let [case, tool, ms] = f[..] {
+                    if let Ok(ms) = ms.trim().parse() {
+                        m.entry(case.to_string())
+                            .or_default()
+                            .push((tool.to_string(), ms));
+                    }
+                }
+            }
+        }
+        Peers(m)
     }
-    if !wanted("gyroid") {
-        return;
+
+    fn row(&self, case: &str, what: &str, (wall, cpu1): (f64, f64)) {
+        let peers = self.0.get(case).cloned().unwrap_or_default();
+        let theirs = peers
+            .iter()
+            .map(|(tool, ms)| {
+                format!(
+                    "{tool} {ms:.1} ms: {:.1}x cpu, {:.1}x wall",
+                    ms / cpu1,
+                    ms / wall
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; ");
+        println!("{case:<22} {what:<34} {wall:>8.1} ms {cpu1:>8.1} ms  {theirs}");
     }
-    let g = gyroid(128, 4.0);
-    let (tg, m) = time(7, || marching_cubes(&g, 0.0, None));
-    let tri = m.triangles.len() / 1000;
-    // Mol*: 750-900 ms; the middle is used for the ratio.
-    row(format!("gyroid 128³ MC ({tri}k tri)"), tg, Some(825.0));
 }
 
 fn main() {
-    if std::env::var("SURFACE_BENCH_ONE").is_err() {
-        run("all threads");
+    let adk = pdbmini::load("adk_open.pdb");
+    let g05 = GaussianParams {
+        resolution: 0.5,
+        ..Default::default()
+    };
+    if let Ok(dir) = std::env::var("SURFACE_EXPORT") {
+        let dir = Path::new(&dir);
+        std::fs::create_dir_all(dir).expect("export folder");
+        let (v, _) = structure_density(&adk, &g05);
+        let bytes: Vec<u8> = v.data.iter().flat_map(|x| x.to_le_bytes()).collect();
+        std::fs::write(dir.join("adk_density.f32"), bytes).expect("write density");
+        let [nx, ny, nz] = v.dims;
+        std::fs::write(
+            dir.join("adk_density.txt"),
+            format!("{nx} {ny} {nz} {}\n", g05.iso_level()),
+        )
+        .expect("write dims");
+        let s = sasa_case(&load("mmcif_6zu5.cif"));
+        std::fs::write(dir.join("sasa13k.pdb"), ferromol_io::pdb::write(&s)).expect("write");
+        println!("exported to {}", dir.display());
+        return;
     }
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("thread pool")
-        .install(|| run("one thread"));
+    let peers = Peers::load();
+    let runs: usize = std::env::var("SURFACE_RUNS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(5);
+    println!(
+        "rayon threads: {}; columns: all-thread wall, one-thread CPU; ratios peer CPU / ours",
+        rayon::current_num_threads()
+    );
+
+    let (v, ids) = structure_density(&adk, &g05);
+    let dens = both(runs, || structure_density(&adk, &g05));
+    let mc = both(runs, || marching_cubes(&v, g05.iso_level(), Some(&ids)));
+    let [nx, ny, nz] = v.dims;
+    peers.row("gaussian adk 0.5", &format!("density {nx}x{ny}x{nz}"), dens);
+    peers.row("gaussian adk 0.5 mc", "marching cubes", mc);
+    let total = both(runs, || {
+        let (v, ids) = structure_density(&adk, &g05);
+        marching_cubes(&v, g05.iso_level(), Some(&ids))
+    });
+    peers.row("gaussian adk 0.5 all", "density + marching cubes", total);
+    peers.row("mc adk density", "MC only (vs scikit-image)", mc);
+
+    let ms = MolecularSurfaceParams::default();
+    let radii: Vec<f32> = adk.atoms.element.iter().map(|e| e.vdw_radius()).collect();
+    let (sv, sids) = ses_field(&adk.atoms.position, &radii, &ms);
+    let field = both(runs, || ses_field(&adk.atoms.position, &radii, &ms));
+    let smc = both(runs, || marching_cubes(&sv, ms.probe_radius, Some(&sids)));
+    peers.row("ses adk 0.5", "SES field", field);
+    peers.row("ses adk 0.5 mc", "marching cubes", smc);
+    let total = both(runs, || {
+        let (v, ids) = ses_field(&adk.atoms.position, &radii, &ms);
+        marching_cubes(&v, ms.probe_radius, Some(&ids))
+    });
+    peers.row("ses adk 0.5 all", "SES field + marching cubes", total);
+
+    let g = gyroid(128, 4.0);
+    let tri = marching_cubes(&g, 0.0, None).triangles.len();
+    let gm = both(runs, || marching_cubes(&g, 0.0, None));
+    peers.row(
+        "mc gyroid 128",
+        &format!("MC {}k triangles", tri / 1000),
+        gm,
+    );
+
+    let big = load("mmcif_6zu5.cif");
+    let s13 = sasa_case(&big);
+    let sr = both(runs, || sasa(&s13, 1.4, 100));
+    peers.row(
+        "sasa 13k",
+        &format!("Shrake-Rupley 100, {} atoms", s13.atom_count()),
+        sr,
+    );
+
+    let g1 = GaussianParams {
+        resolution: 1.0,
+        ..Default::default()
+    };
+    let few = runs.min(3);
+    let (bv, bids) = structure_density(&big, &g1);
+    let bd = both(few, || structure_density(&big, &g1));
+    let bm = both(few, || marching_cubes(&bv, g1.iso_level(), Some(&bids)));
+    let [nx, ny, nz] = bv.dims;
+    peers.row("gaussian 6zu5 1", &format!("density {nx}x{ny}x{nz}"), bd);
+    peers.row("gaussian 6zu5 1 mc", "marching cubes", bm);
+    peers.row(
+        "gaussian 6zu5 1 all",
+        "density + MC (sum)",
+        (bd.0 + bm.0, bd.1 + bm.1),
+    );
 }

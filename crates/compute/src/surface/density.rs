@@ -57,7 +57,7 @@ impl GaussianParams {
 
 /// `floor` without a libm call (the default x86-64 target lacks a rounding instruction).
 #[inline]
-fn floor(x: f32) -> f32 {
+pub(crate) fn floor(x: f32) -> f32 {
     let t = x as i64 as f32;
     if t > x {
         t - 1.0
@@ -68,7 +68,7 @@ fn floor(x: f32) -> f32 {
 
 /// `ceil` without a libm call.
 #[inline]
-fn ceil(x: f32) -> f32 {
+pub(crate) fn ceil(x: f32) -> f32 {
     -floor(-x)
 }
 

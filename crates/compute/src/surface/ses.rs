@@ -91,9 +91,17 @@ impl<'a> Spheres<'a> {
             nb_index[at[j as usize] as usize] = i;
             at[j as usize] += 1;
         }
-        // Neighbours in index order per sphere, so every run visits them alike.
+        // Per sphere, neighbours nearest first: they bury the largest caps, so the search for
+        // a burying sphere usually ends in the first block (ties by index, so every run
+        // visits them alike).
         for i in 0..n {
-            nb_index[count[i] as usize..count[i + 1] as usize].sort_unstable();
+            let c = centres[i];
+            let d2 = |j: u32| {
+                let q = centres[j as usize];
+                (q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2) + (q[2] - c[2]).powi(2)
+            };
+            nb_index[count[i] as usize..count[i + 1] as usize]
+                .sort_unstable_by(|&a, &b| d2(a).total_cmp(&d2(b)).then(a.cmp(&b)));
         }
         let nb = nb_index
             .iter()
@@ -149,6 +157,29 @@ impl<'a> Spheres<'a> {
             }
         }
         false
+    }
+}
+
+impl Spheres<'_> {
+    /// Whether one neighbour of sphere `i` (not `skip`) contains the whole circle of centre
+    /// `mid`, unit normal `axis` and radius `r`: then every probe position on it is buried, and
+    /// one test replaces `probe_positions` of them. The farthest point of the circle from a
+    /// centre `q` is at squared distance `h² + (ρ + r)²`, `h` and `ρ` being `q - mid` along
+    /// and across the axis.
+    fn circle_buried(&self, i: usize, mid: [f32; 3], axis: [f32; 3], r: f32, skip: u32) -> bool {
+        let range = self.range(i);
+        self.nb[range.clone()]
+            .iter()
+            .zip(&self.nb_index[range])
+            .any(|(q, &j)| {
+                let w = [q[0] - mid[0], q[1] - mid[1], q[2] - mid[2]];
+                let h = w[0] * axis[0] + w[1] * axis[1] + w[2] * axis[2];
+                let rho2 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - h * h).max(0.0);
+                let far = rho2.sqrt() + r;
+                // A margin keeps the shortcut for circles clearly inside: on the border the
+                // per-point tests decide, exactly as Mol* does.
+                j != skip && h * h + far * far < q[3] * 0.999
+            })
     }
 }
 
@@ -322,6 +353,9 @@ fn free_probes(s: &Spheres, positions: usize) -> Vec<Probe> {
                 let n1 = normal_to(axis);
                 let n2 = normalize(cross(axis, n1));
                 let mid = std::array::from_fn::<f32, 3, _>(|k| ca[k] + axis[k] * along);
+                if s.circle_buried(a, mid, axis, r_int, b as u32) {
+                    continue;
+                }
                 for (&co, &si) in cos.iter().zip(&sin) {
                     let p = std::array::from_fn(|k| mid[k] + r_int * (co * n1[k] + si * n2[k]));
                     if !s.buried(a, p, b as u32, &mut hint) {
@@ -347,11 +381,18 @@ fn project_torii(grid: &Grid, probe: f32, probes: &[Probe], data: &mut [f32], id
     let ng = 5usize.max(2 + (probe * inv).floor() as usize);
     // Mol*'s box: from the cell holding the probe, ng cells down and ng + 1 up.
     let range = |c: f32, k: usize| {
-        let i = ((c - grid.min[k]) * inv).floor() as i64;
+        let i = super::density::floor((c - grid.min[k]) * inv) as i64;
         let b = (i - ng as i64).max(0) as usize;
         let e = (i + ng as i64 + 2).clamp(0, grid.dims[k] as i64) as usize;
         (b.min(grid.dims[k]), e)
     };
+    // Only points within `reach` of a probe are updated, not Mol*'s whole box: a grid point
+    // whose value comes from a probe closer than the probe radius (outside the SES) has its
+    // axis neighbours within `probe + resolution` of that probe, so every value on an edge
+    // the isosurface crosses is kept; points farther than that from every probe are inside
+    // the SES either way. The sphere is a sixth of the box.
+    let reach = (ng as f32 * grid.res).min(probe + 1.05 * grid.res);
+    let reach2 = reach * reach;
     fill(
         grid,
         probes,
@@ -368,18 +409,32 @@ fn project_torii(grid: &Grid, probe: f32, probes: &[Probe], data: &mut [f32], id
                 for y in yb..ye {
                     let dy = p[1] - grid.coord(1, y);
                     let dyz2 = dy * dy + dz * dz;
+                    if dyz2 >= reach2 {
+                        continue;
+                    }
+                    let (sb, se) = grid.span(0, p[0], (reach2 - dyz2).sqrt());
+                    let (sb, se) = (sb.max(xb), se.min(xe));
+                    if sb >= se {
+                        continue;
+                    }
                     let dyz_axis = dy * pr.axis[1] + dz * pr.axis[2];
                     let row = ((z - slab.z0) * ny + y) * nx;
-                    for x in xb..xe {
-                        let dx = p[0] - grid.coord(0, x);
+                    let vals = &mut slab.data[row + sb..row + se];
+                    let who = &mut slab.ids[row + sb..row + se];
+                    // Branch-free so that the row vectorises.
+                    for (k, (v, id)) in vals.iter_mut().zip(who.iter_mut()).enumerate() {
+                        let dx = p[0] - grid.coord(0, sb + k);
                         let d2 = dx * dx + dyz2;
-                        let v = &mut slab.data[row + x];
-                        if *v > 0.0 && d2 < *v * *v {
-                            *v = d2.sqrt();
-                            // The grid point lies past the probe towards b when (p - g)·(b - a) < 0.
-                            let along = dx * pr.axis[0] + dyz_axis;
-                            slab.ids[row + x] = if along < 0.0 { pr.b } else { pr.a };
-                        }
+                        let cur = *v;
+                        let take = cur > 0.0 && d2 < cur * cur;
+                        // The grid point lies past the probe towards b when (p - g)·(b - a) < 0.
+                        let near = if dx * pr.axis[0] + dyz_axis < 0.0 {
+                            pr.b
+                        } else {
+                            pr.a
+                        };
+                        *v = if take { d2.sqrt() } else { cur };
+                        *id = if take { near } else { *id };
                     }
                 }
             }

@@ -10,7 +10,7 @@
 use ferromol_data::{Volume, VolumeStats};
 use rayon::prelude::*;
 
-use super::density::MAX_VOXELS;
+use super::density::{ceil, floor, MAX_VOXELS};
 
 /// A regular grid: point `i` along axis `k` lies at `min[k] + i · res`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,8 +68,10 @@ impl Grid {
     #[inline]
     pub fn span(&self, k: usize, c: f32, r: f32) -> (usize, usize) {
         let inv = 1.0 / self.res;
-        let lo = ((c - r - self.min[k]) * inv).ceil().max(0.0) as usize;
-        let hi = ((c + r - self.min[k]) * inv).floor() + 1.0;
+        // The cast-based roundings: `f32::floor` is a libm call on the baseline x86-64 target,
+        // and this runs once per grid row of every atom and probe.
+        let lo = ceil((c - r - self.min[k]) * inv).max(0.0) as usize;
+        let hi = floor((c + r - self.min[k]) * inv) + 1.0;
         (
             lo.min(self.dims[k]),
             (hi.max(0.0) as usize).min(self.dims[k]),
