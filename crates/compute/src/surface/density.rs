@@ -264,18 +264,12 @@ fn density_within(
                         if rest < 0.0 {
                             continue;
                         }
-                        // Only the chord of the cutoff sphere in this row: near the sphere's
-                        // rim that is a small part of the footprint's x range.
-                        let half = rest.sqrt();
-                        let xb = (ceil((c[0] - half - min[0]) * inv).max(0.0) as usize)
-                            .clamp(f.lo[0], f.hi[0]);
-                        let xe = ((floor((c[0] + half - min[0]) * inv) + 1.0).max(0.0) as usize)
-                            .clamp(xb, f.hi[0]);
+                        let (xb, xe) = (f.lo[0], f.hi[0]);
                         let eyz = ez * fy[y - f.lo[1]];
                         let dyz2 = dz2 + dy * dy;
                         let row = (z - z0) * plane + y * nx;
-                        let ex = &fx[xb - f.lo[0]..xe - f.lo[0]];
-                        let dx2 = &gx[xb - f.lo[0]..xe - f.lo[0]];
+                        let ex = &fx[..xe - xb];
+                        let dx2 = &gx[..xe - xb];
                         let dr = &mut dslab[row + xb..row + xe];
                         let br = &mut best[row + xb..row + xe];
                         let ir = &mut islab[row + xb..row + xe];
