@@ -186,6 +186,13 @@ fn more_proteins_ses() {
 }
 
 #[test]
+fn cif_structures_ses() {
+    for name in ["1AS5.cif", "1YJP.cif", "3JQH.cif", "5i55.cif"] {
+        ses_checks(&shared(name), name);
+    }
+}
+
+#[test]
 fn sas_area_matches_shrake_rupley() {
     // Same spheres on both sides: every atom with freesasa's radii.
     let s = pdbmini::load("adk_open.pdb");
