@@ -145,6 +145,12 @@ impl Peers {
     }
 }
 
+/// Whether case group `name` runs: `SURFACE_CASES` is a comma list of `gaussian`, `ses`, `mc`,
+/// `sasa`, `big` (all when unset), for profiling one kernel.
+fn wanted(name: &str) -> bool {
+    std::env::var("SURFACE_CASES").map_or(true, |v| v.split(',').any(|c| c == name))
+}
+
 fn main() {
     let adk = pdbmini::load("adk_open.pdb");
     let g05 = GaussianParams {
@@ -178,19 +184,56 @@ fn main() {
         rayon::current_num_threads()
     );
 
-    let (v, ids) = structure_density(&adk, &g05);
-    let dens = both(runs, || structure_density(&adk, &g05));
+    if wanted("gaussian") {
+        gaussian_rows(&peers, &adk, &g05, runs);
+    }
+    if wanted("ses") {
+        ses_rows(&peers, &adk, runs);
+    }
+    if wanted("mc") {
+        let g = gyroid(128, 4.0);
+        let tri = marching_cubes(&g, 0.0, None).triangles.len();
+        let gm = both(runs, || marching_cubes(&g, 0.0, None));
+        peers.row(
+            "mc gyroid 128",
+            &format!("MC {}k triangles", tri / 1000),
+            gm,
+        );
+    }
+    if !wanted("sasa") && !wanted("big") {
+        return;
+    }
+    let big = load("mmcif_6zu5.cif");
+    if wanted("sasa") {
+        let s13 = sasa_case(&big);
+        let sr = both(runs, || sasa(&s13, 1.4, 100));
+        peers.row(
+            "sasa 13k",
+            &format!("Shrake-Rupley 100, {} atoms", s13.atom_count()),
+            sr,
+        );
+    }
+    if wanted("big") {
+        big_rows(&peers, &big, runs.min(3));
+    }
+}
+
+fn gaussian_rows(peers: &Peers, adk: &Structure, g05: &GaussianParams, runs: usize) {
+    let (v, ids) = structure_density(adk, g05);
+    let dens = both(runs, || structure_density(adk, g05));
     let mc = both(runs, || marching_cubes(&v, g05.iso_level(), Some(&ids)));
     let [nx, ny, nz] = v.dims;
     peers.row("gaussian adk 0.5", &format!("density {nx}x{ny}x{nz}"), dens);
     peers.row("gaussian adk 0.5 mc", "marching cubes", mc);
     let total = both(runs, || {
-        let (v, ids) = structure_density(&adk, &g05);
+        let (v, ids) = structure_density(adk, g05);
         marching_cubes(&v, g05.iso_level(), Some(&ids))
     });
     peers.row("gaussian adk 0.5 all", "density + marching cubes", total);
     peers.row("mc adk density", "MC only (vs scikit-image)", mc);
+}
 
+fn ses_rows(peers: &Peers, adk: &Structure, runs: usize) {
     let ms = MolecularSurfaceParams::default();
     let radii: Vec<f32> = adk.atoms.element.iter().map(|e| e.vdw_radius()).collect();
     let (sv, sids) = ses_field(&adk.atoms.position, &radii, &ms);
@@ -203,32 +246,15 @@ fn main() {
         marching_cubes(&v, ms.probe_radius, Some(&ids))
     });
     peers.row("ses adk 0.5 all", "SES field + marching cubes", total);
+}
 
-    let g = gyroid(128, 4.0);
-    let tri = marching_cubes(&g, 0.0, None).triangles.len();
-    let gm = both(runs, || marching_cubes(&g, 0.0, None));
-    peers.row(
-        "mc gyroid 128",
-        &format!("MC {}k triangles", tri / 1000),
-        gm,
-    );
-
-    let big = load("mmcif_6zu5.cif");
-    let s13 = sasa_case(&big);
-    let sr = both(runs, || sasa(&s13, 1.4, 100));
-    peers.row(
-        "sasa 13k",
-        &format!("Shrake-Rupley 100, {} atoms", s13.atom_count()),
-        sr,
-    );
-
+fn big_rows(peers: &Peers, big: &Structure, few: usize) {
     let g1 = GaussianParams {
         resolution: 1.0,
         ..Default::default()
     };
-    let few = runs.min(3);
-    let (bv, bids) = structure_density(&big, &g1);
-    let bd = both(few, || structure_density(&big, &g1));
+    let (bv, bids) = structure_density(big, &g1);
+    let bd = both(few, || structure_density(big, &g1));
     let bm = both(few, || marching_cubes(&bv, g1.iso_level(), Some(&bids)));
     let [nx, ny, nz] = bv.dims;
     peers.row("gaussian 6zu5 1", &format!("density {nx}x{ny}x{nz}"), bd);

@@ -286,7 +286,23 @@ impl Ctx<'_> {
     /// Runs cell layers `k0..k1`; `last` says whether plane `k1` is owned here.
     fn slab(&self, k0: usize, k1: usize, last: bool) -> SlabOut {
         let plane = self.nx * self.ny;
-        let mut out = SlabOut::default();
+        // Room for what the active blocks will likely make (a surface crossing a block of
+        // BLOCK³ cells cuts about 1.5 · BLOCK² edges), so the vectors rarely grow and copy;
+        // pages never written are never touched.
+        let layer = self.blocks.n[0] * self.blocks.n[1];
+        let (b0, b1) = (k0 / BLOCK, k1.div_ceil(BLOCK).min(self.blocks.n[2]));
+        let active = self.blocks.active[b0 * layer..b1 * layer]
+            .iter()
+            .filter(|&&a| a)
+            .count();
+        let verts = active * BLOCK * BLOCK * 3 / 2 + 64;
+        let mut out = SlabOut {
+            positions: Vec::with_capacity(verts),
+            normals: Vec::with_capacity(verts),
+            groups: Vec::with_capacity(if self.ids.is_some() { verts } else { 0 }),
+            triangles: Vec::with_capacity(2 * verts),
+            ..SlabOut::default()
+        };
         let mut xe = [vec![0u32; plane], vec![0u32; plane]];
         let mut ye = [vec![0u32; plane], vec![0u32; plane]];
         let mut ze = vec![0u32; plane];
