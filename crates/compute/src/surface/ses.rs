@@ -11,8 +11,10 @@
 //!    part of the solvent-accessible surface, where probe centres can be.
 //! 2. Where two enlarged spheres meet, `probe_positions` probe centres on their circle of
 //!    intersection are tested; each that no third sphere buries lowers the positive values of
-//!    the grid points in a box of `max(5, 2 + ⌊probe / res⌋)` cells around it to their distance
-//!    from it (the re-entrant, toroidal part).
+//!    the grid points near it to their distance from it (the re-entrant, toroidal part). Mol*
+//!    updates a box of `max(5, 2 + ⌊probe / res⌋)` cells around the probe; ferromol only the
+//!    points within `probe + 1.05 · res` of it, which gives the same isosurface (see
+//!    `project_torii`).
 //!
 //! A point is inside the SES when it is farther than the probe radius from every probe centre:
 //! the surface is the isosurface at `probe`, inside above. Per point the id is the atom whose
