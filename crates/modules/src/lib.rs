@@ -17,8 +17,8 @@ pub use calls::{ParticleCall, SceneCall, StructureCall, ViewCall, VolumeCall};
 pub use particle_loader::ParticleLoader;
 pub use renderers::{
     geometry_builds, label_object, BackboneRenderer, BallAndStickRenderer, CartoonRenderer,
-    GaussianSurfaceRenderer, Labels, LicoriceRenderer, LinesRenderer, ParticleSphereRenderer,
-    PointsRenderer, SpacefillRenderer, LABEL_LEVELS,
+    GaussianSurfaceRenderer, Labels, LicoriceRenderer, LinesRenderer, MolecularSurfaceRenderer,
+    ParticleSphereRenderer, PointsRenderer, SpacefillRenderer, LABEL_LEVELS,
 };
 pub use selection::AtomSelection;
 pub use structure_loader::{load_structure, BondMode, StructureLoader};
@@ -46,6 +46,7 @@ pub fn registry() -> Registry {
     r.register_module::<BallAndStickRenderer>();
     r.register_module::<ParticleSphereRenderer>();
     r.register_module::<GaussianSurfaceRenderer>();
+    r.register_module::<MolecularSurfaceRenderer>();
     r.register_module::<CartoonRenderer>();
     r.register_module::<LicoriceRenderer>();
     r.register_module::<LinesRenderer>();

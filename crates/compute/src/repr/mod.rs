@@ -34,4 +34,7 @@ pub use residue_scales::{kyte_doolittle, residue_name_color};
 pub use size::{atom_sizes, SizeTheme, SIZE_THEME_NAMES};
 pub use spacefill::{spacefill, spacefill_geometry, SpacefillParams};
 pub use sticks::{ball_and_stick_geometry, licorice_geometry};
-pub use surface::{gaussian_surface_object, mesh_object, surface_mesh, SurfaceParams};
+pub use surface::{
+    gaussian_surface_object, mesh_object, molecular_surface_mesh, surface_mesh,
+    MolecularSurfaceRepr, SurfaceParams,
+};

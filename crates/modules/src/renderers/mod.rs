@@ -17,7 +17,7 @@ pub use lines::{BackboneRenderer, LinesRenderer, PointsRenderer};
 pub use particles::ParticleSphereRenderer;
 pub use sticks::LicoriceRenderer;
 pub use structure::{BallAndStickRenderer, CartoonRenderer, SpacefillRenderer};
-pub use surface::GaussianSurfaceRenderer;
+pub use surface::{GaussianSurfaceRenderer, MolecularSurfaceRenderer};
 
 use crate::calls::SceneCall;
 use ferromol_compute::repr::ColorTheme;
