@@ -6,7 +6,8 @@ use ferromol_data::scene::Scene;
 use ferromol_modules::ViewCall;
 use ferromol_raytrace::{Mode, RenderOptions, Shadows, Tracer};
 use ferromol_render::{
-    OutlineSettings, PostSettings, RenderContext, RenderError, Renderer, RgbaImage, SsaoSettings,
+    Antialias, OutlineSettings, PostSettings, RenderContext, RenderError, Renderer, RgbaImage,
+    SsaoSettings,
 };
 use ferromol_script::Frontend;
 use std::path::Path;
@@ -104,8 +105,13 @@ impl HeadlessFrontend {
         let gpu = PostSettings {
             ssao: on("post::ssao")?.then(SsaoSettings::default),
             outline: on("post::outline")?.then(OutlineSettings::default),
-            fxaa: on("post::antialias")?,
+            antialias: if on("post::antialias")? {
+                Antialias::Smaa
+            } else {
+                Antialias::Off
+            },
             samples: int("quality::samples")?.max(1),
+            ..PostSettings::off()
         };
         Ok(ViewJob {
             name: name.clone(),

@@ -294,6 +294,7 @@ impl View3D {
                 lights: Lights::default(),
                 background: ctx.param(&self.background).0,
                 fog: None,
+                backdrop: None,
             };
             if ctx.param(&self.auto_fit) {
                 fit_camera(&mut scene, aspect);

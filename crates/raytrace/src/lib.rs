@@ -25,6 +25,7 @@
 //!
 //! [`Scene`]: ferromol_data::scene::Scene
 
+pub mod background;
 pub mod bvh;
 pub mod geom;
 pub mod tracer;

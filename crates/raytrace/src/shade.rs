@@ -23,6 +23,7 @@ pub struct Frame<'a> {
     ambient: f32,
     fog: Option<(f32, f32, V3)>,
     background: [f32; 4],
+    backdrop: crate::background::Backdrop,
     opts: RenderOptions,
     ao_distance: f32,
     eps: f32,
@@ -64,6 +65,7 @@ impl<'a> Frame<'a> {
             ambient: s.lights.ambient,
             fog,
             background: bg,
+            backdrop: crate::background::Backdrop::new(s, width, height),
             opts: *opts,
             ao_distance,
             eps: tracer.epsilon,
@@ -109,9 +111,12 @@ impl<'a> Frame<'a> {
                 (0.5, 0.5)
             };
             let (o, d, far) = self.cam.ray(x as f32 + jx, y as f32 + jy);
+            let bg = self.backdrop.at(x as f32 + jx, y as f32 + jy, d);
             let c = match self.opts.mode {
-                Mode::PathTrace { max_bounces, .. } => self.path(o, d, far, max_bounces, &mut rng),
-                _ => self.primary(o, d, far, &mut rng),
+                Mode::PathTrace { max_bounces, .. } => {
+                    self.path(o, d, far, max_bounces, bg, &mut rng)
+                }
+                _ => self.primary(o, d, far, bg, &mut rng),
             };
             for k in 0..4 {
                 acc[k] += c[k];
@@ -237,7 +242,8 @@ impl<'a> Frame<'a> {
     }
 
     /// Shaded / AO primary ray with front-to-back blending through transparent objects.
-    fn primary(&self, o: V3, d: V3, far: f32, rng: &mut Rng) -> [f32; 4] {
+    /// A camera ray's colour; `bg` is what it shows if it escapes.
+    fn primary(&self, o: V3, d: V3, far: f32, bg: [f32; 4], rng: &mut Rng) -> [f32; 4] {
         let mut acc = V3::default();
         let mut acc_a = 0.0;
         let mut trans = 1.0f32;
@@ -260,13 +266,20 @@ impl<'a> Frame<'a> {
             }
             tmin = h.t + self.eps;
         }
-        let bg = self.background;
         finish(acc + v3(bg[0], bg[1], bg[2]) * trans, acc_a + bg[3] * trans)
     }
 
     /// One path: directional lights by next-event estimation, emissive surfaces and the
     /// background (scaled by the ambient intensity) as light sources.
-    fn path(&self, o: V3, d: V3, far: f32, max_bounces: u32, rng: &mut Rng) -> [f32; 4] {
+    fn path(
+        &self,
+        o: V3,
+        d: V3,
+        far: f32,
+        max_bounces: u32,
+        backdrop: [f32; 4],
+        rng: &mut Rng,
+    ) -> [f32; 4] {
         let bg = self.background;
         let env = v3(bg[0], bg[1], bg[2]) * self.ambient;
         let mut radiance = V3::default();
@@ -280,7 +293,7 @@ impl<'a> Frame<'a> {
         loop {
             let Some(h) = self.nearest(o, d, tmin, tmax, false) else {
                 if first.is_none() {
-                    return [bg[0], bg[1], bg[2], bg[3]];
+                    return backdrop;
                 }
                 radiance = radiance + throughput.hadamard(env);
                 break;

@@ -277,6 +277,7 @@ impl Tracer {
                 lights: scene.lights.clone(),
                 background: scene.background,
                 fog: scene.fog,
+                backdrop: scene.backdrop.clone(),
             },
             bounds,
             epsilon: size * 2e-5,

@@ -36,6 +36,7 @@ fn scene(y: f32, lights: Lights, background: [f32; 4]) -> Scene {
         lights,
         background,
         fog: None,
+        backdrop: None,
     }
 }
 

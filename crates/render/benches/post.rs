@@ -5,7 +5,9 @@
 //! (`BENCH_SIZE=WxH` changes the size.)
 
 use ferromol_data::scene::*;
-use ferromol_render::{OutlineSettings, PostSettings, RenderContext, Renderer, SsaoSettings};
+use ferromol_render::{
+    Antialias, OutlineSettings, PostSettings, RenderContext, Renderer, SsaoSettings,
+};
 use std::time::Instant;
 
 /// Random 1.5 Å spheres in a cube with 3 Å spacing, like atoms.
@@ -93,7 +95,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (
             "FXAA",
             PostSettings {
-                fxaa: true,
+                antialias: Antialias::Fxaa,
                 ..PostSettings::off()
             },
         ),

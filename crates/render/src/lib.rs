@@ -6,9 +6,11 @@
 //! picking and per-group colours. Styling lives apart from geometry (a uniform block and a
 //! colour data texture), so recolouring never re-uploads geometry. Images larger than the
 //! device allows are rendered as off-centre tiles and stitched. A screen-space chain
-//! ([`PostSettings`]: ambient occlusion, outlines, FXAA, jittered temporal samples) runs after
+//! ([`PostSettings`]: ambient occlusion, screen-space shadows, outlines, depth of field, bloom,
+//! SMAA or FXAA, jittered temporal samples) runs after
 //! the colour pass; tiles carry a guard band so effects match one-shot renders.
 
+pub mod background;
 pub mod camera;
 pub mod context;
 pub mod error;
@@ -26,7 +28,10 @@ pub use context::RenderContext;
 pub use error::{RenderError, Result};
 pub use picking::PickHit;
 pub use png_out::{read_png, read_png_project, write_png, PROJECT_KEYWORD};
-pub use post::{OutlineSettings, PostSettings, SsaoSettings};
+pub use post::{
+    Antialias, BloomSettings, BloomSource, DofSettings, FocusShape, OutlineSettings, PostSettings,
+    ShadowSettings, SsaoSettings,
+};
 pub use renderer::{Renderer, UploadStats, DEFAULT_TILE_SIZE};
 pub use target::RgbaImage;
 

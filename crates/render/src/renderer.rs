@@ -1,5 +1,6 @@
 //! The renderer: uploads a scene once, restyles cheaply, draws tiles offscreen and picks.
 
+use crate::background::BackgroundPass;
 use crate::camera::{FrameUniforms, Rect};
 use crate::context::RenderContext;
 use crate::error::{RenderError, Result};
@@ -44,6 +45,9 @@ pub struct Renderer {
     last_size: (u32, u32),
     post: Post,
     post_settings: PostSettings,
+    background: BackgroundPass,
+    /// `Style::emissive` of each object (emissive bloom draws those above 0 again).
+    emissive: Vec<f32>,
 }
 
 impl Renderer {
@@ -73,12 +77,15 @@ impl Renderer {
                 resource: frame_buffer.as_entire_binding(),
             }],
         });
-        let post = Post::new(device)?;
+        let post = Post::new(device, &ctx.queue)?;
+        let background = BackgroundPass::new(device, &ctx.queue)?;
         if let Some(e) = pollster_block(scope.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
         }
         Ok(Renderer {
             post,
+            background,
+            emissive: Vec::new(),
             post_settings: PostSettings::default(),
             ctx: ctx.clone(),
             layouts,
@@ -131,7 +138,7 @@ impl Renderer {
 
     /// GPU milliseconds of each of [`crate::post::TIMED_PASSES`] in the last frame (its last
     /// tile and sample); `None` unless [`Renderer::set_gpu_timing`] is on.
-    pub fn post_gpu_times(&self) -> Option<[f64; 6]> {
+    pub fn post_gpu_times(&self) -> Option<Vec<f64>> {
         self.post.gpu_times(&self.ctx.device)
     }
 
@@ -148,6 +155,8 @@ impl Renderer {
                 .map_err(|e| RenderError::InvalidScene(format!("object {i}: {e}")))?;
         }
         let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+        self.background.set(device, queue, scene)?;
+        self.emissive = scene.objects.iter().map(|o| o.style.emissive).collect();
         self.objects = scene
             .objects
             .iter()
@@ -193,6 +202,7 @@ impl Renderer {
         );
         self.stats.style_uploads += 1;
         self.stats.style_bytes += bytes;
+        self.emissive[object_id] = style.emissive;
         Ok(())
     }
 
@@ -309,10 +319,23 @@ impl Renderer {
         let mut out = None;
         for s in 0..samples {
             let (mut enc, proj) = self.draw_tile(full_w, full_h, rect, false, settings.jitter(s));
+            let emissive = self.encode_emissive(&mut enc, &settings, rect);
             let targets = self.targets.as_ref().expect("targets allocated");
+            let cam = &self.settings.camera;
+            let light = self
+                .settings
+                .lights
+                .directional
+                .first()
+                .map_or([0.0, 0.0, 1.0], |l| {
+                    math::normalize(math::scale(l.direction, -1.0))
+                });
             let frame = FrameInputs {
                 color: &targets.color_view,
                 depth: &targets.depth_view,
+                emissive,
+                light,
+                focus_distance: math::length(math::sub(cam.target, cam.position)),
                 proj,
                 width: rect.width,
                 height: rect.height,
@@ -346,6 +369,41 @@ impl Renderer {
             self.ctx.queue.submit([enc.finish()]);
         }
         out.unwrap_or_else(|| self.targets.as_ref().expect("allocated").color.clone())
+    }
+
+    /// Draws the visible emissive objects into the post chain's emissive target when emissive
+    /// bloom runs; returns whether it did.
+    fn encode_emissive(
+        &mut self,
+        enc: &mut wgpu::CommandEncoder,
+        settings: &PostSettings,
+        rect: Rect,
+    ) -> bool {
+        let on = settings
+            .bloom
+            .as_ref()
+            .is_some_and(|b| b.source == crate::post::BloomSource::Emissive);
+        if !on {
+            return false;
+        }
+        let device = &self.ctx.device;
+        let target = self.post.emissive_view(device, rect.width, rect.height);
+        let depth = &self.targets.as_ref().expect("targets allocated").depth_view;
+        let draws = self
+            .objects
+            .iter()
+            .zip(&self.emissive)
+            .filter(|(o, e)| o.visible && **e > 0.0)
+            .map(|(o, _)| (&self.pipelines[o.kind as usize].opaque, o));
+        crate::post::emissive::encode(
+            enc,
+            target,
+            depth,
+            (rect.width, rect.height),
+            &self.frame_bind_group,
+            draws,
+        );
+        true
     }
 
     /// Uploads the scene and renders it (convenience for one-off images).
@@ -409,6 +467,14 @@ impl Renderer {
             .queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         let view = self.settings.camera.view_matrix();
+        let backdrop = !pick
+            && self.background.prepare(
+                &self.ctx.queue,
+                &view,
+                &uniforms.proj,
+                (full_w, full_h),
+                rect,
+            );
         let mut enc = device.create_command_encoder(&Default::default());
         {
             let targets = if pick {
@@ -454,6 +520,9 @@ impl Renderer {
             });
             pass.set_viewport(0.0, 0.0, rect.width as f32, rect.height as f32, 0.0, 1.0);
             pass.set_scissor_rect(0, 0, rect.width, rect.height);
+            if backdrop {
+                self.background.draw(&mut pass);
+            }
             pass.set_bind_group(0, &self.frame_bind_group, &[]);
             let mut order: Vec<usize> = (0..self.objects.len())
                 .filter(|&i| {

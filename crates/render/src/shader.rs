@@ -17,7 +17,11 @@ pub const SOURCES: &[(&str, &str)] = &[
         "post_composite.wgsl",
         include_str!("shaders/post_composite.wgsl"),
     ),
+    ("post_dof.wgsl", include_str!("shaders/post_dof.wgsl")),
+    ("post_bloom.wgsl", include_str!("shaders/post_bloom.wgsl")),
+    ("post_smaa.wgsl", include_str!("shaders/post_smaa.wgsl")),
     ("post_fxaa.wgsl", include_str!("shaders/post_fxaa.wgsl")),
+    ("background.wgsl", include_str!("shaders/background.wgsl")),
     ("post_accum.wgsl", include_str!("shaders/post_accum.wgsl")),
 ];
 

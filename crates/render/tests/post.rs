@@ -5,7 +5,9 @@ mod common;
 
 use common::*;
 use ferromol_data::scene::*;
-use ferromol_render::{OutlineSettings, PostSettings, Renderer, RgbaImage, SsaoSettings};
+use ferromol_render::{
+    Antialias, OutlineSettings, PostSettings, Renderer, RgbaImage, SsaoSettings,
+};
 
 fn luma(p: [u8; 4]) -> f64 {
     0.299 * p[0] as f64 + 0.587 * p[1] as f64 + 0.114 * p[2] as f64
@@ -193,7 +195,7 @@ fn fxaa_and_temporal_samples_smooth_edges() {
         &mut r,
         &s,
         PostSettings {
-            fxaa: true,
+            antialias: Antialias::Fxaa,
             ..PostSettings::off()
         },
         w,
@@ -267,8 +269,9 @@ fn every_effect_matches_in_tiles() {
     r.set_post(PostSettings {
         ssao: Some(SsaoSettings::default()),
         outline: Some(OutlineSettings::default()),
-        fxaa: true,
+        antialias: Antialias::Fxaa,
         samples: 3,
+        ..PostSettings::off()
     });
     let whole = r.render_scene(&s, 200, 150).unwrap();
     r.set_tile_size(Some(64));
@@ -310,7 +313,7 @@ fn reference_fxaa() {
     reference(
         "post_fxaa",
         PostSettings {
-            fxaa: true,
+            antialias: Antialias::Fxaa,
             ..PostSettings::off()
         },
     );
@@ -338,9 +341,11 @@ fn gpu_timing_reports_the_passes_that_ran() {
     r.set_post(PostSettings::default());
     r.render_scene(&showcase_scene(), 96, 64).unwrap();
     let t = r.post_gpu_times().expect("timing on");
-    // SSAO, both blurs, the composite and FXAA ran; accumulation did not.
-    assert!(t[..5].iter().all(|&ms| ms >= 0.0) && t[0] > 0.0, "{t:?}");
-    assert_eq!(t[5], 0.0);
+    // SSAO, both blurs, the composite and SMAA ran; FXAA and accumulation did not.
+    let names = ferromol_render::post::TIMED_PASSES;
+    let ms = |n: &str| t[names.iter().position(|p| *p == n).expect("a pass")];
+    assert!(t.iter().all(|&ms| ms >= 0.0) && ms("ssao") > 0.0, "{t:?}");
+    assert!(ms("smaa_blend") > 0.0 && ms("fxaa") == 0.0 && ms("accumulate") == 0.0);
     r.set_gpu_timing(false);
     assert!(r.post_gpu_times().is_none());
 }

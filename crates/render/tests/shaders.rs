@@ -66,7 +66,7 @@ fn all_post_processing_shaders_validate() {
         all.extend_from_slice(entries);
         check(file, &[], &all, &mut failures);
     }
-    assert_eq!(POST_SHADERS.len(), 4, "every post shader file is listed");
+    assert_eq!(POST_SHADERS.len(), 8, "every post shader file is listed");
     assert!(
         failures.is_empty(),
         "shader errors:\n{}",

@@ -4,9 +4,13 @@
 //! Every primitive element carries a group id (atom, residue, chain…; default = element index),
 //! which picking reports and per-group colouring indexes.
 
+mod background;
 mod camera;
 pub mod math;
 
+pub use background::{
+    cover_uv, cube_face_uv, equirect_uv, Background, BackgroundImage, GradientDirection, Skybox,
+};
 pub use camera::{Camera, Projection};
 pub use math::Mat4;
 
@@ -539,6 +543,8 @@ pub struct Scene {
     pub background: [f32; 4],
     /// Optional depth fog.
     pub fog: Option<Fog>,
+    /// Gradient, image or skybox drawn where no object is; `None`: the flat `background`.
+    pub backdrop: Option<Background>,
 }
 
 impl Default for Scene {
@@ -549,6 +555,7 @@ impl Default for Scene {
             lights: Lights::default(),
             background: [1.0, 1.0, 1.0, 1.0],
             fog: None,
+            backdrop: None,
         }
     }
 }

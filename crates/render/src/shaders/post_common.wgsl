@@ -10,7 +10,8 @@ struct Post {
     origin: vec4<f32>,
     // x: radius (world units), y: bias, z: intensity, w: samples.
     ssao: vec4<f32>,
-    // x: blur kernel width, y: number of radii, z: largest radius in pixels, w: unused.
+    // x: blur kernel width, y: number of radii, z: largest radius in pixels, w: largest
+    // shadow march in pixels.
     ssao2: vec4<f32>,
     // Multi-scale radii (y of ssao2 of them are used).
     radii: vec4<f32>,
@@ -19,6 +20,20 @@ struct Post {
     outline_color: vec4<f32>,
     // x: fog start, y: fog end, z: 1 when fog is on.
     fog: vec4<f32>,
+    // xyz: unit vector towards the first light (view space), w: screen-space shadows on.
+    light: vec4<f32>,
+    // x: march steps, y: distance (world units), z: tolerance, w: intensity.
+    shadow: vec4<f32>,
+    // x: focus distance, y: half the sharp range, z: spread, w: largest blur radius (px).
+    dof: vec4<f32>,
+    // x: 0 plane focus, 1 sphere focus.
+    dof2: vec4<f32>,
+    // x: luminance threshold, y: strength, z: 0 emissive source, 1 luminance, w: levels.
+    bloom: vec4<f32>,
+    // Bloom passes: source drawn size (xy), output size (zw).
+    level: vec4<f32>,
+    // Bloom passes: x this level's weight, y 1 when a coarser level exists.
+    level2: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> post: Post;
@@ -48,6 +63,13 @@ fn view_pos(p: vec2<f32>, d: f32) -> vec3<f32> {
     let ndc = vec2<f32>(p.x * post.size.z * 2.0 - 1.0, 1.0 - p.y * post.size.w * 2.0);
     let v = post.inv_proj * vec4<f32>(ndc, d, 1.0);
     return v.xyz / v.w;
+}
+
+// Window pixel (target space) of a view-space point.
+fn project_px(v: vec3<f32>) -> vec2<f32> {
+    let c = post.proj * vec4<f32>(v, 1.0);
+    let ndc = c.xy / c.w;
+    return vec2<f32>((ndc.x + 1.0) * 0.5 * post.size.x, (1.0 - ndc.y) * 0.5 * post.size.y);
 }
 
 fn view_pos_at(p: vec2<i32>) -> vec3<f32> {

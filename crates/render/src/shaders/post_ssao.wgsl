@@ -30,13 +30,6 @@ fn normal_at(p: vec2<i32>, c: vec3<f32>) -> vec3<f32> {
     return n;
 }
 
-// Window pixel (target space) of a view-space point.
-fn project_px(v: vec3<f32>) -> vec2<f32> {
-    let c = post.proj * vec4<f32>(v, 1.0);
-    let ndc = c.xy / c.w;
-    return vec2<f32>((ndc.x + 1.0) * 0.5 * post.size.x, (1.0 - ndc.y) * 0.5 * post.size.y);
-}
-
 // Fraction of hemisphere samples of `radius` around `c` that lie behind the depth buffer.
 fn occlusion(c: vec3<f32>, n: vec3<f32>, radius_in: f32, angle: f32) -> f32 {
     // Cap the radius on screen so tiles' guard bands bound every lookup.
