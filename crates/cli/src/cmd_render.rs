@@ -58,9 +58,9 @@ pub struct RenderArgs {
     /// Draw black outlines at depth edges.
     #[arg(long)]
     outline: bool,
-    /// Turn FXAA antialiasing off.
-    #[arg(long)]
-    no_antialias: bool,
+    /// Post-processing and backdrop flags.
+    #[command(flatten)]
+    effects: crate::args_effects::EffectsArgs,
     /// Lift the Lua sandbox for project inputs.
     #[arg(long)]
     allow_unsafe_lua: bool,
@@ -230,8 +230,8 @@ pub fn run(args: RenderArgs) -> CmdResult {
         if args.outline {
             set(g, &format!("::{view}::post::outline"), "true")?;
         }
-        if args.no_antialias {
-            set(g, &format!("::{view}::post::antialias"), "false")?;
+        for (p, v) in args.effects.params() {
+            set(g, &format!("::{view}::{p}"), &v)?;
         }
         if args.engine != "auto" {
             set(g, &format!("::{view}::engine"), &args.engine)?;

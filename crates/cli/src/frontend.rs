@@ -5,10 +5,7 @@ use ferromol_core::{FrameRequest, GetData, Graph, ModuleId};
 use ferromol_data::scene::Scene;
 use ferromol_modules::ViewCall;
 use ferromol_raytrace::{Mode, RenderOptions, Shadows, Tracer};
-use ferromol_render::{
-    Antialias, OutlineSettings, PostSettings, RenderContext, RenderError, Renderer, RgbaImage,
-    SsaoSettings,
-};
+use ferromol_render::{PostSettings, RenderContext, RenderError, Renderer, RgbaImage};
 use ferromol_script::Frontend;
 use std::path::Path;
 use std::time::Instant;
@@ -101,18 +98,7 @@ impl HeadlessFrontend {
             .data;
         tracing::info!(view = %name, ms = started.elapsed().as_millis() as u64, "scene built");
         let engine = param("engine")?;
-        let on = |p: &str| param(p).map(|v| v == "true");
-        let gpu = PostSettings {
-            ssao: on("post::ssao")?.then(SsaoSettings::default),
-            outline: on("post::outline")?.then(OutlineSettings::default),
-            antialias: if on("post::antialias")? {
-                Antialias::Smaa
-            } else {
-                Antialias::Off
-            },
-            samples: int("quality::samples")?.max(1),
-            ..PostSettings::off()
-        };
+        let gpu = crate::post_params::post_settings(&param, int("quality::samples")?.max(1))?;
         Ok(ViewJob {
             name: name.clone(),
             scene,

@@ -1,5 +1,6 @@
 //! `ferromol`: the command-line frontend. Every subcommand is a thin shell over the libraries.
 
+mod args_effects;
 mod cmd_convert;
 mod cmd_info;
 mod cmd_modules;
@@ -8,6 +9,7 @@ mod cmd_run;
 mod cmd_surface;
 mod failure;
 mod frontend;
+mod post_params;
 mod project;
 
 use clap::{Parser, Subcommand};

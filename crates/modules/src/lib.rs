@@ -9,6 +9,7 @@ mod selection;
 mod structure_loader;
 mod trajectory_loader;
 mod view;
+mod view_effects;
 mod volume_loader;
 
 pub use calls::{ParticleCall, SceneCall, StructureCall, ViewCall, VolumeCall};
@@ -21,6 +22,7 @@ pub use selection::AtomSelection;
 pub use structure_loader::{load_structure, BondMode, StructureLoader};
 pub use trajectory_loader::TrajectoryLoader;
 pub use view::{View3D, ENGINES};
+pub use view_effects::{load_png, load_skybox, ANTIALIAS, BACKGROUNDS, SKYBOX_FACES};
 pub use volume_loader::VolumeLoader;
 
 use ferromol_core::Registry;

@@ -24,6 +24,7 @@ pub struct View3D {
     target: Param<[f32; 3]>,
     up: Param<[f32; 3]>,
     fog: Param<bool>,
+    backdrop: crate::view_effects::BackdropParams,
     frames: u32,
     memo: Memo<Scene>,
 }
@@ -63,21 +64,7 @@ impl ModuleType for View3D {
             "auto",
         );
         // Screen-space effects, read by frontends (render settings, not scene data).
-        b.bool(
-            "post::ssao",
-            "screen-space ambient occlusion (on in Mol*)",
-            true,
-        );
-        b.bool(
-            "post::outline",
-            "outlines at depth edges (off in Mol*)",
-            false,
-        );
-        b.bool(
-            "post::antialias",
-            "FXAA antialiasing (standing in for Mol*'s SMAA, on in Mol*)",
-            true,
-        );
+        crate::view_effects::declare_post(b);
         // Image quality, read by the frontends (both engines honour what they can).
         b.int(
             "quality::samples",
@@ -105,7 +92,7 @@ impl ModuleType for View3D {
             height,
             background: b.color(
                 "background",
-                "background colour",
+                "background colour (the first colour of gradients)",
                 Color([1.0, 1.0, 1.0, 1.0]),
             ),
             frame: b.int(
@@ -152,6 +139,7 @@ impl ModuleType for View3D {
                 [0.0, 1.0, 0.0],
             ),
             fog: b.bool("fog", "depth fog, as Mol* shows it", true),
+            backdrop: crate::view_effects::BackdropParams::declare(b),
             frames: 1,
             memo: Memo::default(),
         }
@@ -294,7 +282,7 @@ impl View3D {
                 lights: Lights::default(),
                 background: ctx.param(&self.background).0,
                 fog: None,
-                backdrop: None,
+                backdrop: self.backdrop.backdrop(ctx, ctx.param(&self.background).0)?,
             };
             if ctx.param(&self.auto_fit) {
                 fit_camera(&mut scene, aspect);
