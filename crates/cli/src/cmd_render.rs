@@ -60,7 +60,7 @@ pub struct RenderArgs {
     outline: bool,
     /// Post-processing and backdrop flags.
     #[command(flatten)]
-    effects: crate::args_effects::EffectsArgs,
+    effects: Box<crate::args_effects::EffectsArgs>,
     /// Lift the Lua sandbox for project inputs.
     #[arg(long)]
     allow_unsafe_lua: bool,
