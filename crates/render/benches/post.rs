@@ -6,7 +6,8 @@
 
 use ferromol_data::scene::*;
 use ferromol_render::{
-    Antialias, OutlineSettings, PostSettings, RenderContext, Renderer, SsaoSettings,
+    Antialias, BloomSettings, BloomSource, DofSettings, OutlineSettings, PostSettings,
+    RenderContext, Renderer, ShadowSettings, SsaoSettings,
 };
 use std::time::Instant;
 
@@ -29,8 +30,18 @@ fn sphere_scene(n: usize, aspect: f32) -> Scene {
         groups: None,
     })
     .with_style(Style::uniform([0.8, 0.5, 0.3, 1.0]));
+    // A few emissive spheres, so emissive bloom has something to draw again.
+    let lamps = RenderObject::new(Primitive::Spheres {
+        centers: vec![[0.0; 3], [side; 3], [side * 0.5; 3]],
+        radii: vec![3.0],
+        groups: None,
+    })
+    .with_style(Style {
+        emissive: 1.0,
+        ..Style::uniform([1.0, 0.9, 0.4, 1.0])
+    });
     let mut s = Scene {
-        objects: vec![o],
+        objects: vec![o, lamps],
         ..Scene::default()
     };
     s.fit_camera(aspect);
@@ -69,43 +80,53 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     );
     r.set_scene(&sphere_scene(n, w as f32 / h as f32))?;
+    let only = |f: &dyn Fn(&mut PostSettings)| {
+        let mut p = PostSettings::off();
+        f(&mut p);
+        p
+    };
     let cases: Vec<(&str, PostSettings)> = vec![
         ("none (colour pass)", PostSettings::off()),
         (
             "SSAO 32 samples, blur 15",
-            PostSettings {
-                ssao: Some(SsaoSettings::default()),
-                ..PostSettings::off()
-            },
+            only(&|p| p.ssao = Some(SsaoSettings::default())),
         ),
         (
             "SSAO multi-scale (4 radii)",
-            PostSettings {
-                ssao: Some(SsaoSettings::multi_scale()),
-                ..PostSettings::off()
-            },
+            only(&|p| p.ssao = Some(SsaoSettings::multi_scale())),
         ),
         (
             "outlines",
-            PostSettings {
-                outline: Some(OutlineSettings::default()),
-                ..PostSettings::off()
-            },
+            only(&|p| p.outline = Some(OutlineSettings::default())),
         ),
         (
-            "FXAA",
-            PostSettings {
-                antialias: Antialias::Fxaa,
-                ..PostSettings::off()
-            },
+            "screen-space shadows (16 steps)",
+            only(&|p| p.shadows = Some(ShadowSettings::default())),
         ),
-        ("defaults (SSAO + FXAA)", PostSettings::default()),
+        (
+            "depth of field (9 px)",
+            only(&|p| p.dof = Some(DofSettings::default())),
+        ),
+        (
+            "bloom, luminance (5 levels)",
+            only(&|p| {
+                p.bloom = Some(BloomSettings {
+                    source: BloomSource::Luminance,
+                    threshold: 0.5,
+                    ..BloomSettings::default()
+                })
+            }),
+        ),
+        (
+            "bloom, emissive (redraw + 5 levels)",
+            only(&|p| p.bloom = Some(BloomSettings::default())),
+        ),
+        ("FXAA", only(&|p| p.antialias = Antialias::Fxaa)),
+        ("SMAA", only(&|p| p.antialias = Antialias::Smaa)),
+        ("defaults (SSAO + SMAA)", PostSettings::default()),
         (
             "temporal samples 4 (no other effect)",
-            PostSettings {
-                samples: 4,
-                ..PostSettings::off()
-            },
+            only(&|p| p.samples = 4),
         ),
     ];
     let mut base = None;
