@@ -448,3 +448,28 @@ fn reference_backdrops() {
         check_reference(&format!("background_{name}"), &img, 8, 0.005);
     }
 }
+
+/// Multi-pass effects (bloom's chain) are timed as one entry, the first pass to the last.
+#[test]
+fn gpu_timing_covers_multi_pass_effects() {
+    let Some(ctx) = context() else { return };
+    let mut r = Renderer::new(&ctx).unwrap();
+    if !r.set_gpu_timing(true) {
+        eprintln!("adapter has no timestamp queries; timing not checked");
+        return;
+    }
+    r.set_post(PostSettings {
+        bloom: Some(BloomSettings::default()),
+        dof: Some(DofSettings::default()),
+        shadows: Some(ShadowSettings::default()),
+        ..PostSettings::default()
+    });
+    r.render_scene(&showcase_scene(), 96, 64).unwrap();
+    let t = r.post_gpu_times().expect("timing on");
+    let names = ferromol_render::post::TIMED_PASSES;
+    let ms = |n: &str| t[names.iter().position(|p| *p == n).expect("a pass")];
+    for p in ["bloom", "dof", "composite", "smaa_edges", "smaa_weights", "smaa_blend"] {
+        assert!(ms(p) > 0.0, "{p}: {t:?}");
+    }
+    assert_eq!(ms("fxaa"), 0.0);
+}

@@ -466,10 +466,12 @@ impl Post {
                     },
                 })],
                 depth_stencil_attachment: None,
-                timestamp_writes: timer.map(|t| wgpu::RenderPassTimestampWrites {
-                    query_set: &t.set,
-                    beginning_of_pass_write_index: first.then_some(2 * slot as u32),
-                    end_of_pass_write_index: last.then_some(2 * slot as u32 + 1),
+                timestamp_writes: timer.filter(|_| first || last).map(|t| {
+                    wgpu::RenderPassTimestampWrites {
+                        query_set: &t.set,
+                        beginning_of_pass_write_index: first.then_some(2 * slot as u32),
+                        end_of_pass_write_index: last.then_some(2 * slot as u32 + 1),
+                    }
                 }),
                 occlusion_query_set: None,
                 multiview_mask: None,
