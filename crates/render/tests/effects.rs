@@ -473,3 +473,38 @@ fn gpu_timing_covers_multi_pass_effects() {
     }
     assert_eq!(ms("fxaa"), 0.0);
 }
+
+/// Tiles carry a guard band wide enough for the new effects too: shadows, depth of field,
+/// bloom and SMAA match the one-shot render, backdrop included.
+#[test]
+fn new_effects_match_in_tiles() {
+    let Some(ctx) = context() else { return };
+    let mut r = Renderer::new(&ctx).unwrap();
+    let mut s = showcase_scene();
+    s.background = [0.0, 0.0, 0.0, 1.0];
+    s.backdrop = Some(backdrops().remove(2).1);
+    r.set_post(PostSettings {
+        shadows: Some(ShadowSettings::default()),
+        dof: Some(DofSettings {
+            in_focus: 1.0,
+            spread: 3.0,
+            ..DofSettings::default()
+        }),
+        bloom: Some(BloomSettings {
+            source: BloomSource::Luminance,
+            threshold: 0.6,
+            ..BloomSettings::default()
+        }),
+        ..PostSettings::default()
+    });
+    let whole = r.render_scene(&s, 200, 150).unwrap();
+    r.set_tile_size(Some(64));
+    let tiled = r.render(200, 150).unwrap();
+    let (count, diff) = diff_images(&whole, &tiled, 2);
+    eprintln!("{count} pixels differ by more than 2 levels");
+    if count > 150 {
+        ferromol_render::write_png(&output_dir().join("effects_tiles.diff.png"), &diff, None)
+            .unwrap();
+        panic!("{count} pixels differ between tiled and one-shot renders");
+    }
+}
