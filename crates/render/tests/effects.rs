@@ -468,7 +468,14 @@ fn gpu_timing_covers_multi_pass_effects() {
     let t = r.post_gpu_times().expect("timing on");
     let names = ferromol_render::post::TIMED_PASSES;
     let ms = |n: &str| t[names.iter().position(|p| *p == n).expect("a pass")];
-    for p in ["bloom", "dof", "composite", "smaa_edges", "smaa_weights", "smaa_blend"] {
+    for p in [
+        "bloom",
+        "dof",
+        "composite",
+        "smaa_edges",
+        "smaa_weights",
+        "smaa_blend",
+    ] {
         assert!(ms(p) > 0.0, "{p}: {t:?}");
     }
     assert_eq!(ms("fxaa"), 0.0);

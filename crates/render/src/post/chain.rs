@@ -19,6 +19,8 @@ struct PostTargets {
     accum: Tex,
     edges: Tex,
     weights: Tex,
+    /// Depth of field: circle of confusion and distance per pixel.
+    coc: Tex,
 }
 
 /// The bloom chain of one drawn size: per level a downsampled and an upsampled texture.
@@ -92,6 +94,7 @@ pub struct Post {
     blur_y: wgpu::RenderPipeline,
     composite: wgpu::RenderPipeline,
     dof: wgpu::RenderPipeline,
+    dof_coc: wgpu::RenderPipeline,
     bloom_prefilter: wgpu::RenderPipeline,
     bloom_down: wgpu::RenderPipeline,
     bloom_up: wgpu::RenderPipeline,
@@ -115,7 +118,7 @@ pub const SHADERS: &[(&str, &[&str])] = &[
     ("background.wgsl", &["fs_background"]),
     ("post_ssao.wgsl", &["fs_ao", "fs_blur_x", "fs_blur_y"]),
     ("post_composite.wgsl", &["fs_composite"]),
-    ("post_dof.wgsl", &["fs_dof"]),
+    ("post_dof.wgsl", &["fs_dof_coc", "fs_dof"]),
     (
         "post_bloom.wgsl",
         &[
@@ -288,6 +291,7 @@ impl Post {
             blur_y: pipe(&ssao, "fs_blur_y", AO_FORMAT, None),
             composite: pipe(&composite, "fs_composite", COLOR_FORMAT, None),
             dof: pipe(&dof, "fs_dof", COLOR_FORMAT, None),
+            dof_coc: pipe(&dof, "fs_dof_coc", ACCUM_FORMAT, None),
             bloom_prefilter: pipe(&bloom, "fs_bloom_prefilter", ACCUM_FORMAT, None),
             bloom_down: pipe(&bloom, "fs_bloom_down", ACCUM_FORMAT, None),
             bloom_up: pipe(&bloom, "fs_bloom_up", ACCUM_FORMAT, None),
@@ -356,6 +360,7 @@ impl Post {
                 accum: make(device, w, h, ACCUM_FORMAT),
                 edges: make(device, w, h, rgba8),
                 weights: make(device, w, h, rgba8),
+                coc: make(device, w, h, ACCUM_FORMAT),
             });
         }
         if bloom && self.bloom.as_ref().is_none_or(|b| b.size != (w, h)) {
@@ -525,11 +530,14 @@ impl Post {
         }
         if settings.dof.is_some() {
             let dst = next(cur);
+            let (f, l) = ((true, false), (false, true));
             let bg = bind(main, view(cur), &t.ao[0].1);
+            pass(enc, slot::DOF, f, &self.dof_coc, &bg, &t.coc.1, full, clear);
+            let bg = bind(main, view(cur), &t.coc.1);
             pass(
                 enc,
                 slot::DOF,
-                one,
+                l,
                 &self.dof,
                 &bg,
                 &t.color[dst].1,

@@ -15,10 +15,21 @@ fn focus_distance(v: vec3<f32>) -> f32 {
 }
 
 // Blur radius in pixels at pixel `p`, and its distance measure.
-fn coc(p: vec2<i32>) -> vec2<f32> {
+fn coc_at(p: vec2<i32>) -> vec2<f32> {
     let d = focus_distance(view_pos_at(p));
     let off = max(abs(d - post.dof.x) - post.dof.y, 0.0);
     return vec2<f32>(post.dof.w * clamp(off / post.dof.z, 0.0, 1.0), d);
+}
+
+// First pass: every pixel's circle of confusion and distance, so the gather reads them
+// instead of reconstructing positions for each of its samples.
+@fragment
+fn fs_dof_coc(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return vec4<f32>(coc_at(vec2<i32>(pos.xy)), 0.0, 1.0);
+}
+
+fn coc(p: vec2<i32>) -> vec2<f32> {
+    return textureLoad(aux_tex, p, 0).xy;
 }
 
 @fragment
