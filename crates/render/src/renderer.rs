@@ -386,23 +386,50 @@ impl Renderer {
         if !on {
             return false;
         }
-        let device = &self.ctx.device;
-        let target = self.post.emissive_view(device, rect.width, rect.height);
+        // Objects grouped by emissive strength: each group is drawn, then added scaled by
+        // its strength (full strength is drawn straight into the sum).
+        let mut groups: Vec<(f32, Vec<usize>)> = Vec::new();
+        for (i, (o, &e)) in self.objects.iter().zip(&self.emissive).enumerate() {
+            if !o.visible || e <= 0.0 {
+                continue;
+            }
+            let e = e.min(1.0);
+            match groups.iter_mut().find(|g| g.0 == e) {
+                Some(g) => g.1.push(i),
+                None => groups.push((e, vec![i])),
+            }
+        }
+        let device = self.ctx.device.clone();
+        let size = (rect.width, rect.height);
         let depth = &self.targets.as_ref().expect("targets allocated").depth_view;
-        let draws = self
-            .objects
+        let (sum, scratch) = self.post.emissive_views(&device, rect.width, rect.height);
+        let (sum, scratch) = (sum.clone(), scratch.clone());
+        let draws = |idx: &[usize]| {
+            idx.iter()
+                .map(|&i| {
+                    let o = &self.objects[i];
+                    (&self.pipelines[o.kind as usize].opaque, o)
+                })
+                .collect::<Vec<_>>()
+        };
+        let full: Vec<usize> = groups
             .iter()
-            .zip(&self.emissive)
-            .filter(|(o, e)| o.visible && **e > 0.0)
-            .map(|(o, _)| (&self.pipelines[o.kind as usize].opaque, o));
-        crate::post::emissive::encode(
-            enc,
-            target,
-            depth,
-            (rect.width, rect.height),
-            &self.frame_bind_group,
-            draws,
-        );
+            .filter(|g| g.0 >= 1.0)
+            .flat_map(|g| g.1.iter().copied())
+            .collect();
+        let frame = &self.frame_bind_group;
+        crate::post::emissive::encode(enc, &sum, depth, size, frame, draws(&full).into_iter());
+        for (e, idx) in groups.iter().filter(|g| g.0 < 1.0) {
+            crate::post::emissive::encode(
+                enc,
+                &scratch,
+                depth,
+                size,
+                frame,
+                draws(idx).into_iter(),
+            );
+            self.post.add_emissive(&device, enc, depth, size, *e);
+        }
         true
     }
 

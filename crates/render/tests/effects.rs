@@ -515,3 +515,34 @@ fn new_effects_match_in_tiles() {
         panic!("{count} pixels differ between tiled and one-shot renders");
     }
 }
+
+/// Emissive bloom scales each object's glow by its `Style::emissive`.
+#[test]
+fn bloom_follows_emissive_strength() {
+    let Some(ctx) = context() else { return };
+    let mut r = Renderer::new(&ctx).unwrap();
+    let cam = front_camera(10.0, Projection::Perspective);
+    let (w, h) = (160, 120);
+    let glow_at = |r: &mut Renderer, e: f32| {
+        let mut lamp = spheres(vec![[0.0; 3]], 0.8, [1.0, 0.9, 0.3, 1.0]);
+        lamp.style.emissive = e;
+        let mut s = scene(vec![lamp], cam.clone());
+        s.background = [0.0, 0.0, 0.0, 1.0];
+        let off = render_with(r, &s, PostSettings::off(), w, h);
+        let on = render_with(
+            r,
+            &s,
+            only(|p| p.bloom = Some(BloomSettings::default())),
+            w,
+            h,
+        );
+        let beside = project(&cam, w, h, [0.0, 1.05, 0.0]);
+        mean_luma(&on, beside, 1) - mean_luma(&off, beside, 1)
+    };
+    let (full, half) = (glow_at(&mut r, 1.0), glow_at(&mut r, 0.5));
+    let k = half / full;
+    assert!(
+        full > 8.0 && (0.3..0.7).contains(&k),
+        "glow {full:.1} at 1, {half:.1} at 0.5"
+    );
+}

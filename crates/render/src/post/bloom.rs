@@ -3,7 +3,8 @@
 /// What glows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BloomSource {
-    /// Objects with `Style::emissive > 0` (drawn again into an emissive target), Mol*'s default.
+    /// Objects with `Style::emissive > 0`, drawn again into an emissive target in their colour
+    /// × their strength (Mol*'s default).
     Emissive,
     /// Every pixel brighter than the threshold.
     Luminance,

@@ -62,7 +62,7 @@ pub struct FrameInputs<'a> {
     pub color: &'a wgpu::TextureView,
     /// The scene's depth.
     pub depth: &'a wgpu::TextureView,
-    /// The emissive objects' colour (emissive bloom), drawn into [`Post::emissive_view`].
+    /// The emissive objects' colour (emissive bloom), drawn into [`Post::emissive_views`].
     pub emissive: bool,
     /// Projection the frame was drawn with (tile and jitter included).
     pub proj: Mat4,
@@ -108,7 +108,10 @@ pub struct Post {
     area: Tex,
     targets: Option<PostTargets>,
     bloom: Option<BloomTargets>,
-    emissive: Option<(u32, u32, Tex)>,
+    /// Emissive targets: the sum every emissive object adds, and one group's drawing.
+    emissive: Option<(u32, u32, Tex, Tex)>,
+    /// Adds a texture scaled by the blend constant (emissive groups by their strength).
+    scale_add: wgpu::RenderPipeline,
     timer: Option<Timer>,
 }
 
@@ -133,7 +136,7 @@ pub const SHADERS: &[(&str, &[&str])] = &[
         &["fs_smaa_edges", "fs_smaa_weights", "fs_smaa_blend"],
     ),
     ("post_fxaa.wgsl", &["fs_fxaa"]),
-    ("post_accum.wgsl", &["fs_accum", "fs_resolve"]),
+    ("post_accum.wgsl", &["fs_accum", "fs_resolve", "fs_copy"]),
 ];
 
 fn tex_entry(binding: u32, sample_type: wgpu::TextureSampleType) -> wgpu::BindGroupLayoutEntry {
@@ -274,6 +277,15 @@ impl Post {
             color: add,
             alpha: add,
         });
+        let scale = wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::Constant,
+            dst_factor: wgpu::BlendFactor::One,
+            operation: wgpu::BlendOperation::Add,
+        };
+        let scaled = wgpu::BlendState {
+            color: scale,
+            alpha: scale,
+        };
         let rgba8 = wgpu::TextureFormat::Rgba8Unorm;
         Ok(Post {
             sampler: device.create_sampler(&wgpu::SamplerDescriptor {
@@ -302,6 +314,7 @@ impl Post {
             fxaa: pipe(&fxaa, "fs_fxaa", COLOR_FORMAT, None),
             accum: pipe(&accum, "fs_accum", ACCUM_FORMAT, additive),
             resolve: pipe(&accum, "fs_resolve", COLOR_FORMAT, None),
+            scale_add: pipe(&accum, "fs_copy", COLOR_FORMAT, Some(scaled)),
             area: area_texture(device, queue),
             layout,
             targets: None,
@@ -330,16 +343,95 @@ impl Post {
         self.timer.as_ref()?.read(device)
     }
 
-    /// The emissive target (RGBA8, at least `w × h`) the renderer draws emissive objects into.
-    pub fn emissive_view(&mut self, device: &wgpu::Device, w: u32, h: u32) -> &wgpu::TextureView {
+    /// The emissive targets (RGBA8, at least `w × h`): the sum the bloom reads, and a scratch
+    /// target one group of equally emissive objects is drawn into before
+    /// [`Post::add_emissive`] adds it scaled.
+    pub fn emissive_views(
+        &mut self,
+        device: &wgpu::Device,
+        w: u32,
+        h: u32,
+    ) -> (&wgpu::TextureView, &wgpu::TextureView) {
         if self
             .emissive
             .as_ref()
-            .is_none_or(|(ew, eh, _)| *ew < w || *eh < h)
+            .is_none_or(|(ew, eh, ..)| *ew < w || *eh < h)
         {
-            self.emissive = Some((w, h, make(device, w, h, COLOR_FORMAT)));
+            let (a, b) = (
+                make(device, w, h, COLOR_FORMAT),
+                make(device, w, h, COLOR_FORMAT),
+            );
+            self.emissive = Some((w, h, a, b));
         }
-        &self.emissive.as_ref().expect("made above").2 .1
+        let e = self.emissive.as_ref().expect("made above");
+        (&e.2 .1, &e.3 .1)
+    }
+
+    /// Adds the scratch emissive target × `strength` to the emissive sum (`w × h` drawn).
+    pub fn add_emissive(
+        &self,
+        device: &wgpu::Device,
+        enc: &mut wgpu::CommandEncoder,
+        depth: &wgpu::TextureView,
+        (w, h): (u32, u32),
+        strength: f32,
+    ) {
+        let Some((_, _, sum, scratch)) = &self.emissive else {
+            return;
+        };
+        let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("emissive"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: self.uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(depth),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&scratch.1),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&scratch.1),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+            ],
+        });
+        let mut p = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("emissive add"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &sum.1,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        p.set_viewport(0.0, 0.0, w as f32, h as f32, 0.0, 1.0);
+        p.set_scissor_rect(0, 0, w, h);
+        p.set_pipeline(&self.scale_add);
+        p.set_blend_constant(wgpu::Color {
+            r: strength as f64,
+            g: strength as f64,
+            b: strength as f64,
+            a: strength as f64,
+        });
+        p.set_bind_group(0, &bg, &[]);
+        p.draw(0..3, 0..1);
     }
 
     fn ensure(&mut self, device: &wgpu::Device, w: u32, h: u32, bloom: bool) {
@@ -548,7 +640,7 @@ impl Post {
         }
         if let (Some(b), Some(bt)) = (&settings.bloom, self.bloom.as_ref()) {
             let src = match (b.source, frame.emissive, &self.emissive) {
-                (BloomSource::Emissive, true, Some((_, _, e))) => &e.1,
+                (BloomSource::Emissive, true, Some((_, _, e, _))) => &e.1,
                 _ => view(cur),
             };
             let lu = &self.level_uniforms;

@@ -1,6 +1,7 @@
-//! The emissive target of emissive bloom: objects with `Style::emissive > 0` drawn again,
+//! The emissive target of emissive bloom: objects with `Style::emissive > 0` drawn again
 //! with their own pipelines, against the colour pass's depth (their pipelines test
-//! less-or-equal, so exactly their visible fragments land).
+//! less-or-equal, so exactly their visible fragments land). Objects of full strength go
+//! straight into the sum; weaker ones are drawn per strength and added scaled.
 
 use crate::objects::GpuObject;
 

@@ -11,3 +11,9 @@ fn fs_accum(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 fn fs_resolve(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     return textureLoad(aux_tex, vec2<i32>(pos.xy), 0);
 }
+
+// A plain copy (blended by the caller's pipeline, e.g. scaled and added).
+@fragment
+fn fs_copy(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return textureLoad(color_tex, vec2<i32>(pos.xy), 0);
+}

@@ -11,9 +11,9 @@ fn lum(c: vec3<f32>) -> f32 {
 fn glow(q: vec2<i32>) -> vec4<f32> {
     let p = clamp(q, vec2<i32>(0), vec2<i32>(post.level.xy) - vec2<i32>(1));
     if post.bloom.z < 0.5 {
-        // Emissive: the emissive pass's colour (transparent where nothing emissive is).
-        let e = textureLoad(aux_tex, p, 0);
-        return vec4<f32>(e.rgb * e.a, e.a);
+        // Emissive: the emissive pass's colour (each object's × its strength).
+        // Cleared to transparent black, so colour already carries coverage and strength.
+        return textureLoad(aux_tex, p, 0);
     }
     let c = textureLoad(color_tex, p, 0);
     let k = smoothstep(post.bloom.x, post.bloom.x + 0.1, lum(c.rgb));
