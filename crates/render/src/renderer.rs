@@ -247,20 +247,21 @@ impl Renderer {
         self.last_size = (width, height);
         let tile = self.tile_size();
         let mut plan = tiles::plan(width, height, tile);
-        let mut guard = 0;
+        let (mut guard, mut align) = (0, 1);
         if plan.len() > 1 && self.post_settings.any() {
             guard = self.post_settings.guard_px();
+            align = self.post_settings.tile_alignment();
             // Keep guarded tiles within the tile size (device limit) where it leaves room.
-            if tile > 2 * guard + 32 {
-                plan = tiles::plan(width, height, tile - 2 * guard);
+            if tile > 2 * guard + align + 32 {
+                plan = tiles::plan(width, height, tile - 2 * guard - align);
             }
         }
         let inner = plan
             .iter()
             .fold((0, 0), |a, r| (a.0.max(r.width), a.1.max(r.height)));
         let (tw, th) = (
-            width.min(inner.0 + 2 * guard),
-            height.min(inner.1 + 2 * guard),
+            width.min(inner.0 + 2 * guard + align),
+            height.min(inner.1 + 2 * guard + align),
         );
         Self::ensure_targets(&mut self.targets, &self.ctx.device, tw, th);
         let single = plan.len() == 1;
@@ -276,7 +277,9 @@ impl Renderer {
             Some(RgbaImage::new(width, height))
         };
         for rect in plan {
-            let (x0, y0) = (rect.x.saturating_sub(guard), rect.y.saturating_sub(guard));
+            // Guarded origins on the effects' alignment grid (bloom's half-size levels).
+            let down = |v: u32| v.saturating_sub(guard) / align * align;
+            let (x0, y0) = (down(rect.x), down(rect.y));
             let ext = Rect {
                 x: x0,
                 y: y0,

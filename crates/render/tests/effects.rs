@@ -482,7 +482,8 @@ fn gpu_timing_covers_multi_pass_effects() {
 }
 
 /// Tiles carry a guard band wide enough for the new effects too: shadows, depth of field,
-/// bloom and SMAA match the one-shot render, backdrop included.
+/// bloom and SMAA match the one-shot render, backdrop included. (The image is large enough
+/// that the guarded tiles really split it: 640 × 480 in tiles of at most 512.)
 #[test]
 fn new_effects_match_in_tiles() {
     let Some(ctx) = context() else { return };
@@ -490,29 +491,44 @@ fn new_effects_match_in_tiles() {
     let mut s = showcase_scene();
     s.background = [0.0, 0.0, 0.0, 1.0];
     s.backdrop = Some(backdrops().remove(2).1);
-    r.set_post(PostSettings {
-        shadows: Some(ShadowSettings::default()),
-        dof: Some(DofSettings {
-            in_focus: 1.0,
-            spread: 3.0,
-            ..DofSettings::default()
-        }),
-        bloom: Some(BloomSettings {
-            source: BloomSource::Luminance,
-            threshold: 0.6,
-            ..BloomSettings::default()
-        }),
-        ..PostSettings::default()
-    });
-    let whole = r.render_scene(&s, 200, 150).unwrap();
-    r.set_tile_size(Some(64));
-    let tiled = r.render(200, 150).unwrap();
-    let (count, diff) = diff_images(&whole, &tiled, 2);
-    eprintln!("{count} pixels differ by more than 2 levels");
-    if count > 150 {
-        ferromol_render::write_png(&output_dir().join("effects_tiles.diff.png"), &diff, None)
-            .unwrap();
-        panic!("{count} pixels differ between tiled and one-shot renders");
+    let chains = [
+        PostSettings {
+            shadows: Some(ShadowSettings::default()),
+            dof: Some(DofSettings {
+                in_focus: 1.0,
+                spread: 3.0,
+                ..DofSettings::default()
+            }),
+            antialias: Antialias::Smaa,
+            ..PostSettings::off()
+        },
+        PostSettings {
+            bloom: Some(BloomSettings {
+                source: BloomSource::Luminance,
+                threshold: 0.6,
+                ..BloomSettings::default()
+            }),
+            antialias: Antialias::Smaa,
+            ..PostSettings::off()
+        },
+    ];
+    let (w, h) = (640, 480);
+    for (i, post) in chains.into_iter().enumerate() {
+        assert!(2 * post.guard_px() + 32 < 512, "guard {}", post.guard_px());
+        r.set_post(post);
+        r.set_tile_size(None);
+        let whole = r.render_scene(&s, w, h).unwrap();
+        r.set_tile_size(Some(512));
+        let tiled = r.render(w, h).unwrap();
+        // As in the SSAO tile test: allow 0.5 % of pixels off by more than 2 levels
+        // (off-centre tile projections round a few depths differently).
+        let (count, diff) = diff_images(&whole, &tiled, 2);
+        eprintln!("chain {i}: {count} pixels differ by more than 2 levels");
+        if count > (w * h / 200) as usize {
+            let out = output_dir().join(format!("effects_tiles_{i}.diff.png"));
+            ferromol_render::write_png(&out, &diff, None).unwrap();
+            panic!("chain {i}: {count} pixels differ between tiled and one-shot renders");
+        }
     }
 }
 

@@ -39,9 +39,10 @@ impl Default for BloomSettings {
 }
 
 impl BloomSettings {
-    /// Pixels around a tile this effect reads: the coarsest level's blur footprint.
+    /// Pixels around a tile this effect reads: each level's down- and upsampling filters
+    /// reach about 2.5 of its texels (2^(k+1) pixels at level k), summed over the levels.
     pub fn guard_px(&self) -> u32 {
-        (3u32 << BLOOM_LEVELS) + 4
+        (5u32 << BLOOM_LEVELS) + 8
     }
 
     /// Weight of level `i` (0 finest) in the glow: the radius shifts weight to coarse levels.

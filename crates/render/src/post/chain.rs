@@ -51,9 +51,11 @@ fn make(device: &wgpu::Device, w: u32, h: u32, f: wgpu::TextureFormat) -> Tex {
     (t, v)
 }
 
-/// Size of bloom level `k` (level 0 is half the drawn size).
+/// Size of bloom level `k` (level 0 is half the drawn size, rounded up so partial blocks at
+/// the far edges keep their texel).
 fn level_size(w: u32, h: u32, k: usize) -> (u32, u32) {
-    ((w >> (k + 1)).max(1), (h >> (k + 1)).max(1))
+    let up = |v: u32| v.div_ceil(1 << (k + 1)).max(1);
+    (up(w), up(h))
 }
 
 /// One frame's inputs to the chain.

@@ -141,6 +141,16 @@ impl PostSettings {
             + self.antialias.guard_px()
     }
 
+    /// Multiple of full-image pixels a guarded tile's origin must sit on so its effects sample
+    /// the same grid as a one-shot render (bloom's levels halve the size each time).
+    pub fn tile_alignment(&self) -> u32 {
+        if self.bloom.is_some() {
+            1 << BLOOM_LEVELS
+        } else {
+            1
+        }
+    }
+
     /// Sub-pixel offset (pixels, in −½..½) of temporal sample `i`: Halton (2, 3); none for
     /// single-sample renders.
     pub fn jitter(&self, i: u32) -> [f32; 2] {

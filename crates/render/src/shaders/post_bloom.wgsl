@@ -51,8 +51,10 @@ fn fs_bloom_up(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     if post.level2.y < 0.5 {
         return own;
     }
+    // The coarser level's texel k covers this level's texels 2k and 2k + 1 (whatever the
+    // sizes' rounding), so tiles on the alignment grid sample what a one-shot render does.
     let dims = vec2<f32>(textureDimensions(aux_tex));
-    let uv = pos.xy / post.level.zw;
+    let uv = pos.xy * 0.5 / dims;
     let t = 1.0 / dims;
     var s = sample_level(uv) * 4.0;
     s = s + (sample_level(uv + vec2<f32>(t.x, 0.0)) + sample_level(uv - vec2<f32>(t.x, 0.0))
