@@ -176,3 +176,53 @@ fn bad_backdrop_files_are_named() {
     let (code, err) = ferromol(&["render", PDB, "-o", o, "--fxaa", "--no-antialias"]);
     assert!(code != 0 && err.contains("--no-antialias"), "{err}");
 }
+
+/// Lua sets the same view parameters the flags do: a radial backdrop and FXAA from a project.
+#[test]
+fn lua_project_sets_effect_parameters() {
+    let dir = scratch("lua");
+    let project = dir.join("fx.lua");
+    std::fs::write(
+        &project,
+        format!(
+            r##"
+mmCreateView("main", "View3D", "::view")
+mmCreateModule("StructureLoader", "::loader")
+mmCreateModule("SpacefillRenderer", "::repr")
+mmCreateCall("StructureCall", "::repr::input", "::loader::output")
+mmCreateCall("SceneCall", "::view::objects", "::repr::objects")
+mmSetParamValue("::loader::filename", "{}")
+mmSetParamValue("::view::post::antialias", "fxaa")
+mmSetParamValue("::view::post::shadows", "true")
+mmSetParamValue("::view::background", "#000000")
+mmSetParamValue("::view::background::kind", "radial")
+mmSetParamValue("::view::background::color2", "#ffffff")
+mmSetFramebufferSize(90, 60)
+mmRenderNextFrame()
+mmScreenshot("fx.png")
+"##,
+            repo().join(PDB).display()
+        ),
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_ferromol"))
+        .args(["run", project.to_str().unwrap()])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    if !out.status.success() && err.contains("no GPU adapter") && std::env::var_os("CI").is_none() {
+        eprintln!("SKIPPING (no GPU adapter and not in CI): {err}");
+        return;
+    }
+    assert!(out.status.success(), "{err}");
+    let shot = dir.join("fx.png");
+    let img = ferromol_render::read_png(&shot).unwrap();
+    // The radial backdrop: white corners.
+    assert!(img.pixel(0, 0)[0] > 240, "{:?}", img.pixel(0, 0));
+    let project = ferromol_render::read_png_project(&shot).unwrap();
+    assert!(
+        project.contains("post::antialias") && project.contains("fxaa"),
+        "{project}"
+    );
+}
