@@ -543,7 +543,8 @@ pub struct Scene {
     pub background: [f32; 4],
     /// Optional depth fog.
     pub fog: Option<Fog>,
-    /// Gradient, image or skybox drawn where no object is; `None`: the flat `background`.
+    /// Gradient, image or skybox drawn where no object is; `None`: the flat `background`
+    /// (which fog still fades to, and which lights the path tracer's environment).
     pub backdrop: Option<Background>,
 }
 
