@@ -5,9 +5,7 @@ use ferromol_core::{FrameRequest, GetData, Graph, ModuleId};
 use ferromol_data::scene::Scene;
 use ferromol_modules::ViewCall;
 use ferromol_raytrace::{Mode, RenderOptions, Shadows, Tracer};
-use ferromol_render::{
-    OutlineSettings, PostSettings, RenderContext, RenderError, Renderer, RgbaImage, SsaoSettings,
-};
+use ferromol_render::{PostSettings, RenderContext, RenderError, Renderer, RgbaImage};
 use ferromol_script::Frontend;
 use std::path::Path;
 use std::time::Instant;
@@ -103,13 +101,7 @@ impl HeadlessFrontend {
             .data;
         tracing::info!(view = %name, ms = started.elapsed().as_millis() as u64, "scene built");
         let engine = param("engine")?;
-        let on = |p: &str| param(p).map(|v| v == "true");
-        let gpu = PostSettings {
-            ssao: on("post::ssao")?.then(SsaoSettings::default),
-            outline: on("post::outline")?.then(OutlineSettings::default),
-            fxaa: on("post::antialias")?,
-            samples: int("quality::samples")?.max(1),
-        };
+        let gpu = crate::post_params::post_settings(&param, int("quality::samples")?.max(1))?;
         let transparency = crate::args_transparency::settings(param)?;
         Ok(ViewJob {
             transparency,

@@ -1,5 +1,6 @@
 //! `ferromol`: the command-line frontend. Every subcommand is a thin shell over the libraries.
 
+mod args_effects;
 mod args_transparency;
 mod cmd_console;
 mod cmd_convert;
@@ -11,6 +12,7 @@ mod cmd_serve;
 mod cmd_surface;
 mod failure;
 mod frontend;
+mod post_params;
 mod project;
 mod repr_args;
 mod restyle;

@@ -36,6 +36,7 @@ pub struct View3D {
     fog: Param<bool>,
     backfaces: Param<String>,
     xray: Param<String>,
+    backdrop: crate::view_effects::BackdropParams,
     frames: u32,
     memo: Memo<Scene>,
 }
@@ -75,21 +76,7 @@ impl ModuleType for View3D {
             "auto",
         );
         // Screen-space effects, read by frontends (render settings, not scene data).
-        b.bool(
-            "post::ssao",
-            "screen-space ambient occlusion (on in Mol*)",
-            true,
-        );
-        b.bool(
-            "post::outline",
-            "outlines at depth edges (off in Mol*)",
-            false,
-        );
-        b.bool(
-            "post::antialias",
-            "FXAA antialiasing (standing in for Mol*'s SMAA, on in Mol*)",
-            true,
-        );
+        crate::view_effects::declare_post(b);
         // Transparency: the compositing mode is read by the GPU frontend; back faces and
         // x-ray are applied to the scene's objects, so both engines see them.
         b.enumeration(
@@ -147,7 +134,7 @@ impl ModuleType for View3D {
             height,
             background: b.color(
                 "background",
-                "background colour",
+                "background colour (the first colour of gradients)",
                 Color([1.0, 1.0, 1.0, 1.0]),
             ),
             frame: b.int(
@@ -196,6 +183,7 @@ impl ModuleType for View3D {
             fog: b.bool("fog", "depth fog, as Mol* shows it", true),
             backfaces,
             xray,
+            backdrop: crate::view_effects::BackdropParams::declare(b),
             frames: 1,
             memo: Memo::default(),
         }
@@ -339,6 +327,7 @@ impl View3D {
                 lights: Lights::default(),
                 background: ctx.param(&self.background).0,
                 fog: None,
+                backdrop: self.backdrop.backdrop(ctx, ctx.param(&self.background).0)?,
             };
             if ctx.param(&self.auto_fit) {
                 fit_camera(&mut scene, aspect);

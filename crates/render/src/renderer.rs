@@ -1,5 +1,6 @@
 //! The renderer: uploads a scene once, restyles cheaply, draws tiles offscreen and picks.
 
+use crate::background::BackgroundPass;
 use crate::camera::{FrameUniforms, Rect};
 use crate::context::RenderContext;
 use crate::error::{RenderError, Result};
@@ -47,6 +48,9 @@ pub struct Renderer {
     post_settings: PostSettings,
     transparency: Transparency,
     transparency_settings: TransparencySettings,
+    background: BackgroundPass,
+    /// `Style::emissive` of each object (emissive bloom draws those above 0 again).
+    emissive: Vec<f32>,
 }
 
 impl Renderer {
@@ -76,8 +80,9 @@ impl Renderer {
                 resource: frame_buffer.as_entire_binding(),
             }],
         });
-        let post = Post::new(device)?;
+        let post = Post::new(device, &ctx.queue)?;
         let transparency = Transparency::new(device, &layouts, conservative)?;
+        let background = BackgroundPass::new(device, &ctx.queue)?;
         if let Some(e) = pollster_block(scope.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
         }
@@ -85,6 +90,8 @@ impl Renderer {
             post,
             transparency,
             transparency_settings: TransparencySettings::default(),
+            background,
+            emissive: Vec::new(),
             post_settings: PostSettings::default(),
             ctx: ctx.clone(),
             layouts,
@@ -137,7 +144,7 @@ impl Renderer {
 
     /// GPU milliseconds of each of [`crate::post::TIMED_PASSES`] in the last frame (its last
     /// tile and sample); `None` unless [`Renderer::set_gpu_timing`] is on.
-    pub fn post_gpu_times(&self) -> Option<[f64; 6]> {
+    pub fn post_gpu_times(&self) -> Option<Vec<f64>> {
         self.post.gpu_times(&self.ctx.device)
     }
 
@@ -177,6 +184,8 @@ impl Renderer {
                 .map_err(|e| RenderError::InvalidScene(format!("object {i}: {e}")))?;
         }
         let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+        self.background.set(device, queue, scene)?;
+        self.emissive = scene.objects.iter().map(|o| o.style.emissive).collect();
         self.objects = scene
             .objects
             .iter()
@@ -222,6 +231,7 @@ impl Renderer {
         );
         self.stats.style_uploads += 1;
         self.stats.style_bytes += bytes;
+        self.emissive[object_id] = style.emissive;
         Ok(())
     }
 
@@ -266,20 +276,21 @@ impl Renderer {
         self.last_size = (width, height);
         let tile = self.tile_size();
         let mut plan = tiles::plan(width, height, tile);
-        let mut guard = 0;
+        let (mut guard, mut align) = (0, 1);
         if plan.len() > 1 && self.post_settings.any() {
             guard = self.post_settings.guard_px();
+            align = self.post_settings.tile_alignment();
             // Keep guarded tiles within the tile size (device limit) where it leaves room.
-            if tile > 2 * guard + 32 {
-                plan = tiles::plan(width, height, tile - 2 * guard);
+            if tile > 2 * guard + align + 32 {
+                plan = tiles::plan(width, height, tile - 2 * guard - align);
             }
         }
         let inner = plan
             .iter()
             .fold((0, 0), |a, r| (a.0.max(r.width), a.1.max(r.height)));
         let (tw, th) = (
-            width.min(inner.0 + 2 * guard),
-            height.min(inner.1 + 2 * guard),
+            width.min(inner.0 + 2 * guard + align),
+            height.min(inner.1 + 2 * guard + align),
         );
         Self::ensure_targets(&mut self.targets, &self.ctx.device, tw, th);
         let single = plan.len() == 1;
@@ -295,7 +306,9 @@ impl Renderer {
             Some(RgbaImage::new(width, height))
         };
         for rect in plan {
-            let (x0, y0) = (rect.x.saturating_sub(guard), rect.y.saturating_sub(guard));
+            // Guarded origins on the effects' alignment grid (bloom's half-size levels).
+            let down = |v: u32| v.saturating_sub(guard) / align * align;
+            let (x0, y0) = (down(rect.x), down(rect.y));
             let ext = Rect {
                 x: x0,
                 y: y0,
@@ -339,10 +352,23 @@ impl Renderer {
         for s in 0..samples {
             let (mut enc, proj) =
                 self.draw_tile(full_w, full_h, rect, false, settings.jitter(s))?;
+            let emissive = self.encode_emissive(&mut enc, &settings, rect);
             let targets = self.targets.as_ref().expect("targets allocated");
+            let cam = &self.settings.camera;
+            let light = self
+                .settings
+                .lights
+                .directional
+                .first()
+                .map_or([0.0, 0.0, 1.0], |l| {
+                    math::normalize(math::scale(l.direction, -1.0))
+                });
             let frame = FrameInputs {
                 color: &targets.color_view,
                 depth: &targets.depth_view,
+                emissive,
+                light,
+                focus_distance: math::length(math::sub(cam.target, cam.position)),
                 proj,
                 width: rect.width,
                 height: rect.height,
@@ -377,6 +403,68 @@ impl Renderer {
             self.ctx.queue.submit([enc.finish()]);
         }
         Ok(out.unwrap_or_else(|| self.targets.as_ref().expect("allocated").color.clone()))
+    }
+
+    /// Draws the visible emissive objects into the post chain's emissive target when emissive
+    /// bloom runs; returns whether it did.
+    fn encode_emissive(
+        &mut self,
+        enc: &mut wgpu::CommandEncoder,
+        settings: &PostSettings,
+        rect: Rect,
+    ) -> bool {
+        let on = settings
+            .bloom
+            .as_ref()
+            .is_some_and(|b| b.source == crate::post::BloomSource::Emissive);
+        if !on {
+            return false;
+        }
+        // Objects grouped by emissive strength: each group is drawn, then added scaled by
+        // its strength (full strength is drawn straight into the sum).
+        let mut groups: Vec<(f32, Vec<usize>)> = Vec::new();
+        for (i, (o, &e)) in self.objects.iter().zip(&self.emissive).enumerate() {
+            if !o.visible || e <= 0.0 {
+                continue;
+            }
+            let e = e.min(1.0);
+            match groups.iter_mut().find(|g| g.0 == e) {
+                Some(g) => g.1.push(i),
+                None => groups.push((e, vec![i])),
+            }
+        }
+        let device = self.ctx.device.clone();
+        let size = (rect.width, rect.height);
+        let depth = &self.targets.as_ref().expect("targets allocated").depth_view;
+        let (sum, scratch) = self.post.emissive_views(&device, rect.width, rect.height);
+        let (sum, scratch) = (sum.clone(), scratch.clone());
+        let draws = |idx: &[usize]| {
+            idx.iter()
+                .map(|&i| {
+                    let o = &self.objects[i];
+                    (&self.pipelines[o.kind as usize].opaque, o)
+                })
+                .collect::<Vec<_>>()
+        };
+        let full: Vec<usize> = groups
+            .iter()
+            .filter(|g| g.0 >= 1.0)
+            .flat_map(|g| g.1.iter().copied())
+            .collect();
+        let frame = &self.frame_bind_group;
+        crate::post::emissive::encode(enc, &sum, depth, size, frame, draws(&full).into_iter());
+        for (e, idx) in groups.iter().filter(|g| g.0 < 1.0) {
+            crate::post::emissive::encode(
+                enc,
+                &scratch,
+                depth,
+                size,
+                frame,
+                draws(idx).into_iter(),
+            );
+            self.post.add_emissive(&device, enc, depth, size, *e);
+        }
+        true
     }
 
     /// Uploads the scene and renders it (convenience for one-off images).
@@ -441,6 +529,14 @@ impl Renderer {
             .queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         let view = self.settings.camera.view_matrix();
+        let backdrop = !pick
+            && self.background.prepare(
+                &self.ctx.queue,
+                &view,
+                &uniforms.proj,
+                (full_w, full_h),
+                rect,
+            );
         let mut enc = device.create_command_encoder(&Default::default());
         let visible: Vec<usize> = (0..self.objects.len())
             .filter(|&i| {
@@ -507,6 +603,9 @@ impl Renderer {
             });
             pass.set_viewport(0.0, 0.0, rect.width as f32, rect.height as f32, 0.0, 1.0);
             pass.set_scissor_rect(0, 0, rect.width, rect.height);
+            if backdrop {
+                self.background.draw(&mut pass);
+            }
             pass.set_bind_group(0, &self.frame_bind_group, &[]);
             for i in opaque {
                 let o = &self.objects[i];

@@ -4,10 +4,14 @@
 //! Every primitive element carries a group id (atom, residue, chain…; default = element index),
 //! which picking reports and per-group colouring indexes.
 
+mod background;
 mod camera;
 pub mod math;
 pub mod text;
 
+pub use background::{
+    cover_uv, cube_face_uv, equirect_uv, Background, BackgroundImage, GradientDirection, Skybox,
+};
 pub use camera::{Camera, Projection};
 pub use math::Mat4;
 pub use text::{Label, TextSize};
@@ -656,6 +660,9 @@ pub struct Scene {
     pub background: [f32; 4],
     /// Optional depth fog.
     pub fog: Option<Fog>,
+    /// Gradient, image or skybox drawn where no object is; `None`: the flat `background`
+    /// (which fog still fades to, and which lights the path tracer's environment).
+    pub backdrop: Option<Background>,
 }
 
 impl Default for Scene {
@@ -666,6 +673,7 @@ impl Default for Scene {
             lights: Lights::default(),
             background: [1.0, 1.0, 1.0, 1.0],
             fog: None,
+            backdrop: None,
         }
     }
 }
