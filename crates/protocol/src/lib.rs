@@ -6,6 +6,7 @@
 //! Positions travel quantized within their array's bounds (16 bits per axis by default,
 //! 8 for previews, or full `f32`), ids as varint deltas, colours as RGBA8.
 
+pub mod apply;
 mod envelope;
 mod error;
 mod message;

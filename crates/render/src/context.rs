@@ -43,6 +43,14 @@ impl RenderContext {
             ..wgpu::InstanceDescriptor::new_without_display_handle()
         });
         let adapter = Self::pick_adapter(&instance, backends).await?;
+        Self::from_adapter(instance, adapter).await
+    }
+
+    /// Opens the device of an adapter already chosen (e.g. one compatible with a canvas).
+    pub async fn from_adapter(
+        instance: wgpu::Instance,
+        adapter: wgpu::Adapter,
+    ) -> Result<RenderContext> {
         let info = adapter.get_info();
         tracing::info!(adapter = %info.name, backend = ?info.backend, "render adapter");
         // Ask for the adapter's limits (large textures matter for big renders).

@@ -16,6 +16,7 @@ pub mod objects;
 pub mod picking;
 pub mod png_out;
 pub mod post;
+pub mod present;
 pub mod renderer;
 pub mod shader;
 pub mod styling;
@@ -27,6 +28,7 @@ pub use error::{RenderError, Result};
 pub use picking::PickHit;
 pub use png_out::{read_png, read_png_project, write_png, PROJECT_KEYWORD};
 pub use post::{OutlineSettings, PostSettings, SsaoSettings};
+pub use present::Presenter;
 pub use renderer::{Renderer, UploadStats, DEFAULT_TILE_SIZE};
 pub use target::RgbaImage;
 

@@ -221,6 +221,26 @@ impl Renderer {
         Ok(())
     }
 
+    /// Draws a `width × height` frame in one tile and returns the texture holding it at its
+    /// origin (the texture may be larger), for presenting on screen without a readback.
+    pub fn render_texture(&mut self, width: u32, height: u32) -> Result<wgpu::Texture> {
+        let max = self.tile_size();
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::InvalidScene(format!(
+                "on-screen frame {width}×{height} (one tile of at most {max})"
+            )));
+        }
+        self.last_size = (width, height);
+        Self::ensure_targets(&mut self.targets, &self.ctx.device, width, height);
+        let full = Rect {
+            x: 0,
+            y: 0,
+            width,
+            height,
+        };
+        Ok(self.draw_post_tile(width, height, full))
+    }
+
     /// Draws every tile (each grown by the effects' guard band, then cropped) with all
     /// temporal samples and post passes; reads the image back when `readback`.
     fn render_tiles(

@@ -99,6 +99,7 @@ pub async fn serve(
     });
     let app = Router::new()
         .route("/", get(page))
+        .route("/app.js", get(page_script))
         .route("/ws", get(ws_upgrade))
         .route("/api/params", get(api_params))
         .route("/api/project", get(api_project))
@@ -118,6 +119,15 @@ pub async fn serve(
 
 async fn page() -> Html<&'static str> {
     Html(include_str!("../page/index.html"))
+}
+
+/// The page's script (it loads the wasm client from `/pkg/`).
+async fn page_script() -> Response {
+    (
+        [(header::CONTENT_TYPE, "text/javascript")],
+        include_str!("../page/app.js"),
+    )
+        .into_response()
 }
 
 /// One file of the client build; only plain names inside the assets folder are served.

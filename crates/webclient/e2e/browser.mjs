@@ -1,0 +1,104 @@
+// Drives the ferromol page in headless Debian chromium (playwright-core) and prints one JSON
+// line with what it saw. Run by crates/webclient/tests/browser.rs, which starts the server.
+// Environment: FERROMOL_URL (page), FERROMOL_BACKEND (webgpu | webgl2), FERROMOL_OUT (folder
+// for screenshots), FERROMOL_PARAM / FERROMOL_PARAM_VALUE (the parameter the test edits),
+// CHROMIUM (browser binary, default /usr/bin/chromium).
+import { chromium } from "playwright-core";
+import fs from "node:fs";
+import path from "node:path";
+
+const url = process.env.FERROMOL_URL;
+const backend = process.env.FERROMOL_BACKEND || "webgl2";
+const out = process.env.FERROMOL_OUT || ".";
+const param = process.env.FERROMOL_PARAM;
+const paramValue = process.env.FERROMOL_PARAM_VALUE;
+const executablePath = process.env.CHROMIUM || "/usr/bin/chromium";
+fs.mkdirSync(out, { recursive: true });
+
+const args = ["--no-sandbox"];
+if (backend === "webgpu") args.push("--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=native", "--use-angle=vulkan");
+const browser = await chromium.launch({ executablePath, headless: true, args });
+const result = { backend_requested: backend, console: [] };
+try {
+  const page = await browser.newPage({ viewport: { width: 800, height: 600 }, acceptDownloads: true });
+  page.on("console", (m) => result.console.push(`${m.type()}: ${m.text()}`.slice(0, 400)));
+  page.on("pageerror", (e) => result.console.push(`pageerror: ${e.message}`.slice(0, 400)));
+  const t0 = Date.now();
+  await page.goto(url + (backend === "webgl2" ? "?backend=webgl2" : ""));
+  // First frame of the scene: spheres arrived and the frame after them was presented.
+  await page.waitForFunction(() => {
+    const s = window.ferromol;
+    if (s && s.error) return true;
+    return s && s.client && s.client.sphere_count() > 0 && s.frames > 0 && !s.client.needs_redraw();
+  }, null, { timeout: 120000, polling: 100 });
+  result.first_frame_ms = Date.now() - t0;
+  const info = await page.evaluate(() => {
+    const s = window.ferromol;
+    return s.error ? { error: s.error } : {
+      backend: s.client.backend(), adapter: s.client.adapter(), post: s.client.post_effects(),
+      spheres: s.client.sphere_count(),
+    };
+  });
+  Object.assign(result, info);
+  if (info.error) throw new Error(info.error);
+
+  // Pixels the browser composited (what a user sees): the canvas's middle third must show
+  // the molecule, i.e. differ from the background colour of its corner.
+  const coverage = async (name) => {
+    const png = await page.locator("#canvas").screenshot({ path: path.join(out, name) });
+    return page.evaluate(async (b64) => {
+      const img = new Image();
+      img.src = "data:image/png;base64," + b64;
+      await img.decode();
+      const c = document.createElement("canvas");
+      c.width = img.width; c.height = img.height;
+      const g = c.getContext("2d");
+      g.drawImage(img, 0, 0);
+      const d = g.getImageData(0, 0, c.width, c.height).data;
+      const bg = [d[0], d[1], d[2]];
+      let hit = 0, n = 0;
+      for (let y = Math.floor(c.height / 3); y < Math.floor(2 * c.height / 3); y++) {
+        for (let x = Math.floor(c.width / 3); x < Math.floor(2 * c.width / 3); x++) {
+          const i = (y * c.width + x) * 4;
+          n++;
+          if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 30) hit++;
+        }
+      }
+      return { fraction: hit / n, background: bg, width: c.width, height: c.height };
+    }, png.toString("base64"));
+  };
+  result.before = await coverage(`page-${backend}.png`);
+
+  // Edit a parameter in the page's panel; the server's graph must take it.
+  if (param) {
+    const before = await page.evaluate(() => window.ferromol.messages);
+    const input = page.locator(`#panel [data-path="${param}"]`);
+    await input.fill(paramValue);
+    await input.dispatchEvent("change");
+    await page.waitForFunction(async ([p, v]) => {
+      const r = await fetch("/api/params" + location.search.replace(/backend=[^&]*&?/, ""));
+      const j = await r.json();
+      for (const m of j.modules) for (const q of m.params) if (q.path === p) return Number(q.value) === Number(v);
+      return false;
+    }, [param, paramValue], { timeout: 60000, polling: 200 });
+    result.param_applied = true;
+    // The new scene reaches the page and is drawn.
+    await page.waitForFunction((n) => window.ferromol.messages > n && !window.ferromol.client.needs_redraw(),
+      before, { timeout: 60000, polling: 100 });
+    await page.waitForTimeout(300);
+    result.after = await coverage(`page-${backend}-after.png`);
+  }
+
+  // The page's own screenshot button downloads a PNG of the canvas.
+  const [download] = await Promise.all([page.waitForEvent("download", { timeout: 30000 }), page.click("#screenshot")]);
+  const file = path.join(out, `screenshot-${backend}.png`);
+  await download.saveAs(file);
+  result.screenshot_bytes = fs.statSync(file).size;
+  result.ok = true;
+} catch (e) {
+  result.ok = false;
+  result.failure = String(e && e.message ? e.message : e).slice(0, 2000);
+} finally {
+  await browser.close();
+}
+console.log("FERROMOL_RESULT " + JSON.stringify(result));

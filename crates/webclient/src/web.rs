@@ -1,0 +1,363 @@
+//! The wasm-bindgen surface: a [`Client`] the page creates on its canvas and feeds with the
+//! WebSocket's binary frames; it answers with encoded messages for the page to send.
+
+use crate::orbit::Orbit;
+use crate::state::{ClientState, Update};
+use ferromol_data::scene::Primitive;
+use ferromol_protocol::{decode, encode, EncodeOptions, Message, DEFAULT_MAX_MESSAGE};
+use ferromol_render::{PostSettings, Presenter, RenderContext, Renderer};
+use std::sync::Arc;
+use wasm_bindgen::prelude::*;
+use web_sys::HtmlCanvasElement;
+
+/// Which pointer gesture is in progress.
+#[derive(Clone, Copy)]
+enum Drag {
+    Rotate,
+    Pan,
+}
+
+/// The browser client: renderer on the canvas, scene copy, camera controls.
+#[wasm_bindgen]
+pub struct Client {
+    renderer: Renderer,
+    presenter: Presenter,
+    state: ClientState,
+    backend: String,
+    adapter: String,
+    post_note: String,
+    dirty: bool,
+    camera_moved: bool,
+    drag: Option<(Drag, f32, f32)>,
+    frames: u32,
+}
+
+fn js_err(e: impl std::fmt::Display) -> JsValue {
+    JsValue::from_str(&e.to_string())
+}
+
+/// The post chain a backend can run. WebGL2 has no storage or compute, but the chain is
+/// fragment-only; what it lacks are float colour targets without an extension (temporal
+/// accumulation) and cheap full-screen passes on software rasterisers, so it keeps FXAA
+/// and drops ambient occlusion and temporal samples.
+fn post_for(backend: wgpu::Backend) -> (PostSettings, String) {
+    if backend == wgpu::Backend::Gl {
+        let post = PostSettings {
+            ssao: None,
+            outline: None,
+            fxaa: true,
+            samples: 1,
+        };
+        (
+            post,
+            "WebGL2: FXAA on; ambient occlusion and temporal samples off".into(),
+        )
+    } else {
+        (
+            PostSettings::default(),
+            "WebGPU: full post chain (ambient occlusion, FXAA)".into(),
+        )
+    }
+}
+
+/// Finds a WebGPU adapter, or `None` where the browser offers none. No surface is created
+/// first: a canvas that once gave out a WebGPU context cannot fall back to WebGL2.
+async fn webgpu_adapter() -> Option<(wgpu::Instance, wgpu::Adapter)> {
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::BROWSER_WEBGPU,
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    });
+    let adapter = instance
+        .request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+        })
+        .await
+        .ok()?;
+    Some((instance, adapter))
+}
+
+/// Creates the client on `canvas`: WebGPU first unless `allow_webgpu` is false, else WebGL2.
+#[wasm_bindgen]
+pub async fn create_client(
+    canvas: HtmlCanvasElement,
+    allow_webgpu: bool,
+) -> Result<Client, JsValue> {
+    std::panic::set_hook(Box::new(|info| {
+        web_sys::console::error_1(&JsValue::from_str(&format!("ferromol panic: {info}")));
+    }));
+    let (w, h) = (canvas.width().max(1), canvas.height().max(1));
+    let found = if allow_webgpu {
+        webgpu_adapter().await
+    } else {
+        None
+    };
+    let (instance, adapter, surface) = match found {
+        Some((instance, adapter)) => {
+            let surface = instance
+                .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
+                .map_err(js_err)?;
+            (instance, adapter, surface)
+        }
+        None => {
+            let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+                backends: wgpu::Backends::GL,
+                ..wgpu::InstanceDescriptor::new_without_display_handle()
+            });
+            let surface = instance
+                .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
+                .map_err(|e| js_err(format!("no WebGPU adapter and no WebGL2 context: {e}")))?;
+            let adapter = instance
+                .request_adapter(&wgpu::RequestAdapterOptions {
+                    power_preference: wgpu::PowerPreference::HighPerformance,
+                    force_fallback_adapter: false,
+                    compatible_surface: Some(&surface),
+                })
+                .await
+                .map_err(|e| js_err(format!("no WebGL2 adapter: {e}")))?;
+            (instance, adapter, surface)
+        }
+    };
+    let info = adapter.get_info();
+    let ctx = RenderContext::from_adapter(instance, adapter.clone())
+        .await
+        .map_err(js_err)?;
+    // wgpu treats uncaught GPU errors as fatal; in a page they belong in the console.
+    ctx.device.on_uncaptured_error(Arc::new(|e| {
+        web_sys::console::error_1(&JsValue::from_str(&format!("GPU error: {e}")));
+    }));
+    let mut renderer = Renderer::new(&ctx).map_err(js_err)?;
+    let (post, post_note) = post_for(info.backend);
+    renderer.set_post(post);
+    let presenter = Presenter::new(surface, &adapter, &ctx.device, w, h).map_err(js_err)?;
+    let backend = match info.backend {
+        wgpu::Backend::BrowserWebGpu => "webgpu",
+        wgpu::Backend::Gl => "webgl2",
+        _ => "other",
+    };
+    Ok(Client {
+        renderer,
+        presenter,
+        state: ClientState::default(),
+        backend: backend.into(),
+        adapter: info.name,
+        post_note,
+        dirty: true,
+        camera_moved: false,
+        drag: None,
+        frames: 0,
+    })
+}
+
+#[wasm_bindgen]
+impl Client {
+    /// "webgpu" or "webgl2".
+    pub fn backend(&self) -> String {
+        self.backend.clone()
+    }
+
+    /// The adapter's name as the browser reports it.
+    pub fn adapter(&self) -> String {
+        self.adapter.clone()
+    }
+
+    /// Which post effects run on this backend.
+    pub fn post_effects(&self) -> String {
+        self.post_note.clone()
+    }
+
+    /// Decodes and applies one binary frame from the server; returns what it was ("scene",
+    /// "style", "camera", "params", "notice", …) so the page can react.
+    pub fn handle(&mut self, bytes: &[u8]) -> Result<String, JsValue> {
+        let msg = decode(bytes, DEFAULT_MAX_MESSAGE).map_err(js_err)?;
+        let update = self.state.handle(&msg).map_err(js_err)?;
+        match update {
+            Update::Geometry => {
+                self.renderer.set_scene(&self.state.scene).map_err(js_err)?;
+                self.dirty = true;
+            }
+            Update::Style(id) => {
+                let o = &self.state.scene.objects[id as usize];
+                // Flags decide pipelines (transparency): only a style-only change restyles.
+                self.renderer
+                    .update_style(id as usize, &o.style)
+                    .map_err(js_err)?;
+                self.dirty = true;
+            }
+            Update::Camera => {
+                // The user's own drag wins over echoes of it.
+                if self.drag.is_none() {
+                    self.renderer.set_camera(&self.state.scene.camera);
+                    self.dirty = true;
+                }
+            }
+            Update::Environment => {
+                self.renderer.set_scene(&self.state.scene).map_err(js_err)?;
+                self.dirty = true;
+            }
+            Update::Params | Update::Notice | Update::Nothing => {}
+        }
+        Ok(match update {
+            Update::Geometry => "scene",
+            Update::Style(_) => "style",
+            Update::Camera => "camera",
+            Update::Environment => "environment",
+            Update::Params => "params",
+            Update::Notice => "notice",
+            Update::Nothing => "hello",
+        }
+        .into())
+    }
+
+    /// The last Params JSON the server sent (empty before it did).
+    pub fn params(&self) -> String {
+        self.state.params.clone().unwrap_or_default()
+    }
+
+    /// The last reply or error text from the server.
+    pub fn notice(&self) -> String {
+        match &self.state.notice {
+            Some((true, t)) => t.clone(),
+            Some((false, t)) => format!("error: {t}"),
+            None => String::new(),
+        }
+    }
+
+    /// Trajectory frame of the scene shown.
+    pub fn frame(&self) -> u32 {
+        self.state.frame
+    }
+
+    /// Number of objects in the scene.
+    pub fn object_count(&self) -> u32 {
+        self.state.scene.objects.len() as u32
+    }
+
+    /// Number of spheres (atoms of a spacefill) in the scene.
+    pub fn sphere_count(&self) -> u32 {
+        self.state
+            .scene
+            .objects
+            .iter()
+            .map(|o| match &o.primitive {
+                Primitive::Spheres { centers, .. } => centers.len() as u32,
+                _ => 0,
+            })
+            .sum()
+    }
+
+    /// Frames presented so far.
+    pub fn frames_drawn(&self) -> u32 {
+        self.frames
+    }
+
+    /// Whether something changed since the last frame.
+    pub fn needs_redraw(&self) -> bool {
+        self.dirty
+    }
+
+    /// Marks the view as needing a redraw (e.g. before a screenshot).
+    pub fn invalidate(&mut self) {
+        self.dirty = true;
+    }
+
+    /// Resizes the drawing surface (device pixels).
+    pub fn resize(&mut self, width: u32, height: u32) {
+        self.presenter
+            .resize(&self.renderer.context().device, width, height);
+        self.dirty = true;
+    }
+
+    /// Draws and presents a frame if anything changed (or `force`); returns whether it drew.
+    pub fn render(&mut self, force: bool) -> Result<bool, JsValue> {
+        if !(self.dirty || force) || self.state.scene.objects.is_empty() && self.frames > 0 {
+            return Ok(false);
+        }
+        self.presenter.present(&mut self.renderer).map_err(js_err)?;
+        self.dirty = false;
+        self.frames += 1;
+        Ok(true)
+    }
+
+    /// A pointer went down at `(x, y)` (CSS pixels); button 0 rotates, others pan.
+    pub fn pointer_down(&mut self, x: f32, y: f32, button: i32, shift: bool) {
+        let mode = if button == 0 && !shift {
+            Drag::Rotate
+        } else {
+            Drag::Pan
+        };
+        self.drag = Some((mode, x, y));
+    }
+
+    /// The pointer moved to `(x, y)`.
+    pub fn pointer_move(&mut self, x: f32, y: f32) {
+        let Some((mode, x0, y0)) = self.drag else {
+            return;
+        };
+        let orbit = self.orbit();
+        let mut cam = self.renderer.camera().clone();
+        match mode {
+            Drag::Rotate => orbit.rotate(&mut cam, x - x0, y - y0),
+            Drag::Pan => orbit.pan(&mut cam, x - x0, y - y0),
+        }
+        self.set_user_camera(cam);
+        self.drag = Some((mode, x, y));
+    }
+
+    /// The pointer was released.
+    pub fn pointer_up(&mut self) {
+        self.drag = None;
+    }
+
+    /// The wheel turned by `delta_y` pixels (positive: away).
+    pub fn wheel(&mut self, delta_y: f32) {
+        let mut cam = self.renderer.camera().clone();
+        self.orbit().zoom(&mut cam, delta_y);
+        self.set_user_camera(cam);
+    }
+
+    /// The encoded Camera message after the user moved it (once per move), for the page to
+    /// send so other clients and the server follow; `None` when it did not move.
+    pub fn take_camera_message(&mut self) -> Option<Vec<u8>> {
+        if !std::mem::take(&mut self.camera_moved) {
+            return None;
+        }
+        Some(encode(
+            &Message::Camera(self.renderer.camera().clone()),
+            EncodeOptions::default(),
+        ))
+    }
+
+    /// The encoded SetParam message for `path` (`::module::param`) and its string value.
+    pub fn set_param_message(&self, path: String, value: String) -> Vec<u8> {
+        encode(&Message::SetParam { path, value }, EncodeOptions::default())
+    }
+
+    /// The encoded Pick message for an element the page identified.
+    pub fn pick_message(&self, object: u32, instance: u32, group: u32) -> Vec<u8> {
+        encode(
+            &Message::Pick {
+                object,
+                instance,
+                group,
+            },
+            EncodeOptions::default(),
+        )
+    }
+}
+
+impl Client {
+    fn orbit(&self) -> Orbit {
+        Orbit {
+            viewport_height: self.presenter.size().1 as f32,
+        }
+    }
+
+    fn set_user_camera(&mut self, cam: ferromol_data::scene::Camera) {
+        self.state.scene.camera = cam.clone();
+        self.renderer.set_camera(&cam);
+        self.camera_moved = true;
+        self.dirty = true;
+    }
+}

@@ -1,0 +1,143 @@
+//! The browser end to end: `ferromol serve`'s server in-process on a real structure, the
+//! built wasm client, and headless Debian chromium driven by playwright-core
+//! (`e2e/browser.mjs`). Needs `crates/webclient/build.sh`, `apt-get install chromium` and
+//! `npm install` in `crates/webclient/e2e`; without them the tests fail, saying which.
+
+use ferromol_core::Graph;
+use ferromol_protocol::EncodeOptions;
+use ferromol_script::{ScriptHost, ScriptOptions};
+use ferromol_web::{serve, start, ServeConfig};
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+fn root() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+fn require(path: PathBuf, how: &str) -> PathBuf {
+    assert!(path.exists(), "{} is missing: {how}", path.display());
+    path
+}
+
+/// Structure → spacefill → view, as `ferromol serve FILE` builds it.
+fn project() -> String {
+    let pdb = root().join("testdata/structures/1hvr.pdb");
+    format!(
+        "mmCreateView('main', 'View3D', '::view')
+         mmCreateModule('StructureLoader', '::loader')
+         mmSetParamValue('::loader::filename', {:?})
+         mmCreateModule('SpacefillRenderer', '::repr')
+         mmCreateCall('StructureCall', '::repr::input', '::loader::output')
+         mmCreateCall('SceneCall', '::view::objects', '::repr::objects')",
+        pdb.display().to_string()
+    )
+}
+
+async fn start_server(assets: PathBuf) -> SocketAddr {
+    let project = project();
+    let session = start(
+        Box::new(move || {
+            let g = Graph::new(Arc::new(ferromol_modules::registry()));
+            let host = ScriptHost::new(g, ScriptOptions::default()).map_err(|e| e.to_string())?;
+            host.run_code(&project, "browser test project")
+                .map_err(|e| e.to_string())?;
+            Ok(host)
+        }),
+        EncodeOptions::default(),
+    )
+    .expect("session starts");
+    let cfg = ServeConfig {
+        bind: ([127, 0, 0, 1], 0).into(),
+        token: None,
+        max_client_message: 64 << 10,
+        assets: Some(assets),
+    };
+    let (tx, rx) = tokio::sync::oneshot::channel();
+    tokio::spawn(async move {
+        serve(session, cfg, move |a| {
+            let _ = tx.send(a);
+        })
+        .await
+        .expect("serves")
+    });
+    rx.await.expect("bound")
+}
+
+/// Runs the playwright script for `backend` and returns its result object.
+async fn run_browser(backend: &str) -> serde_json::Value {
+    let root = root();
+    let pkg = require(
+        root.join("target/webclient/pkg/ferromol_webclient_bg.wasm"),
+        "build the client with crates/webclient/build.sh",
+    );
+    let chromium = PathBuf::from(std::env::var("CHROMIUM").unwrap_or("/usr/bin/chromium".into()));
+    let chromium = require(chromium, "apt-get install chromium (or set CHROMIUM)");
+    let e2e = root.join("crates/webclient/e2e");
+    require(
+        e2e.join("node_modules/playwright-core"),
+        "run `npm install` in crates/webclient/e2e",
+    );
+    let addr = start_server(pkg.parent().expect("pkg folder").to_path_buf()).await;
+    let out = root.join("target/e2e");
+    let backend = backend.to_string();
+    let output = tokio::task::spawn_blocking(move || {
+        std::process::Command::new("node")
+            .arg(e2e.join("browser.mjs"))
+            .env("FERROMOL_URL", format!("http://{addr}/"))
+            .env("FERROMOL_BACKEND", &backend)
+            .env("FERROMOL_OUT", &out)
+            .env("FERROMOL_PARAM", "::repr::size_factor")
+            .env("FERROMOL_PARAM_VALUE", "0.5")
+            .env("CHROMIUM", &chromium)
+            .output()
+            .expect("node runs (apt-get install nodejs)")
+    })
+    .await
+    .expect("joins");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let line = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("FERROMOL_RESULT "))
+        .unwrap_or_else(|| {
+            panic!(
+                "the browser script printed no result\nstdout:\n{stdout}\nstderr:\n{}",
+                String::from_utf8_lossy(&output.stderr)
+            )
+        });
+    let result: serde_json::Value = serde_json::from_str(line).expect("result is JSON");
+    eprintln!("{}", serde_json::to_string_pretty(&result).unwrap());
+    assert_eq!(result["ok"], true, "browser run failed: {result:#}");
+    result
+}
+
+/// Checks what every backend must show: molecule pixels, the edit reaching the graph, the
+/// smaller spheres in the new frame, and a PNG from the screenshot button.
+fn check(result: &serde_json::Value) {
+    assert_eq!(
+        result["spheres"].as_u64(),
+        Some(3231),
+        "1hvr's atoms as spheres"
+    );
+    let before = result["before"]["fraction"].as_f64().expect("coverage");
+    assert!(
+        before > 0.3,
+        "the molecule covers {before:.3} of the canvas middle"
+    );
+    assert_eq!(result["param_applied"], true);
+    let after = result["after"]["fraction"]
+        .as_f64()
+        .expect("coverage after");
+    assert!(
+        after < before * 0.9,
+        "halving the radii shrinks the covered area ({before:.3} → {after:.3})"
+    );
+    assert!(result["screenshot_bytes"].as_u64().unwrap_or(0) > 1000);
+}
+
+#[tokio::test(flavor = "multi_thread")]
+async fn webgl2_page_shows_molecule_and_edits_graph() {
+    let result = run_browser("webgl2").await;
+    assert_eq!(result["backend"], "webgl2");
+    check(&result);
+}
