@@ -54,7 +54,12 @@ impl RenderContext {
         let info = adapter.get_info();
         tracing::info!(adapter = %info.name, backend = ?info.backend, "render adapter");
         // Ask for the adapter's limits (large textures matter for big renders).
-        let limits = adapter.limits();
+        let mut limits = adapter.limits();
+        if info.backend == wgpu::Backend::BrowserWebGpu {
+            // Browsers lose devices asked for every maximum; the defaults plus the large
+            // textures are what the renderer needs.
+            limits = wgpu::Limits::default().using_resolution(adapter.limits());
+        }
         // Early depth rejection for impostors where the platform has it (never on the web).
         // Timestamps only serve optional pass timing (benchmarks); taken where offered.
         let features = adapter.features()

@@ -50,6 +50,9 @@ impl Renderer {
     /// Creates the pipelines on `ctx`.
     pub fn new(ctx: &RenderContext) -> Result<Renderer> {
         let device = &ctx.device;
+        // On the web a scope's errors only arrive asynchronously; leaving it out there
+        // sends them to the device's uncaptured-error handler instead of dropping them.
+        #[cfg(not(target_arch = "wasm32"))]
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let layouts = Layouts::new(device);
         let conservative = device
@@ -74,6 +77,7 @@ impl Renderer {
             }],
         });
         let post = Post::new(device)?;
+        #[cfg(not(target_arch = "wasm32"))]
         if let Some(e) = pollster_block(scope.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
         }

@@ -16,7 +16,7 @@ const executablePath = process.env.CHROMIUM || "/usr/bin/chromium";
 fs.mkdirSync(out, { recursive: true });
 
 const args = ["--no-sandbox"];
-if (backend === "webgpu") args.push("--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=native", "--use-angle=vulkan");
+if (backend === "webgpu") args.push("--enable-unsafe-webgpu");
 const browser = await chromium.launch({ executablePath, headless: true, args });
 const result = { backend_requested: backend, console: [] };
 try {
@@ -56,6 +56,10 @@ try {
       g.drawImage(img, 0, 0);
       const d = g.getImageData(0, 0, c.width, c.height).data;
       const bg = [d[0], d[1], d[2]];
+      let all = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 30) all++;
+      }
       let hit = 0, n = 0;
       for (let y = Math.floor(c.height / 3); y < Math.floor(2 * c.height / 3); y++) {
         for (let x = Math.floor(c.width / 3); x < Math.floor(2 * c.width / 3); x++) {
@@ -64,7 +68,7 @@ try {
           if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 30) hit++;
         }
       }
-      return { fraction: hit / n, background: bg, width: c.width, height: c.height };
+      return { fraction: hit / n, whole: all / (c.width * c.height), background: bg, width: c.width, height: c.height };
     }, png.toString("base64"));
   };
   result.before = await coverage(`page-${backend}.png`);

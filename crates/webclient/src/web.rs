@@ -78,6 +78,26 @@ async fn webgpu_adapter() -> Option<(wgpu::Instance, wgpu::Adapter)> {
     Some((instance, adapter))
 }
 
+/// A surface on `canvas`. wgpu's WebGL2 path wants a display handle even on the web; the
+/// web's is an empty marker.
+fn canvas_surface(
+    instance: &wgpu::Instance,
+    canvas: &HtmlCanvasElement,
+) -> Result<wgpu::Surface<'static>, wgpu::CreateSurfaceError> {
+    let value: &JsValue = canvas;
+    let obj = std::ptr::NonNull::from(value).cast();
+    let window = raw_window_handle::WebCanvasWindowHandle::new(obj).into();
+    let display = raw_window_handle::WebDisplayHandle::new().into();
+    // SAFETY: the handle points at `canvas`, alive for this call; wgpu keeps its own
+    // reference to the canvas object, as `SurfaceTarget::Canvas` does.
+    unsafe {
+        instance.create_surface_unsafe(wgpu::SurfaceTargetUnsafe::RawHandle {
+            raw_display_handle: Some(display),
+            raw_window_handle: window,
+        })
+    }
+}
+
 /// Creates the client on `canvas`: WebGPU first unless `allow_webgpu` is false, else WebGL2.
 #[wasm_bindgen]
 pub async fn create_client(
@@ -95,9 +115,7 @@ pub async fn create_client(
     };
     let (instance, adapter, surface) = match found {
         Some((instance, adapter)) => {
-            let surface = instance
-                .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
-                .map_err(js_err)?;
+            let surface = canvas_surface(&instance, &canvas).map_err(js_err)?;
             (instance, adapter, surface)
         }
         None => {
@@ -105,8 +123,7 @@ pub async fn create_client(
                 backends: wgpu::Backends::GL,
                 ..wgpu::InstanceDescriptor::new_without_display_handle()
             });
-            let surface = instance
-                .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
+            let surface = canvas_surface(&instance, &canvas)
                 .map_err(|e| js_err(format!("no WebGPU adapter and no WebGL2 context: {e}")))?;
             let adapter = instance
                 .request_adapter(&wgpu::RequestAdapterOptions {

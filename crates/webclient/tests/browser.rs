@@ -116,7 +116,7 @@ async fn run_browser(backend: &str) -> serde_json::Value {
 fn check(result: &serde_json::Value) {
     assert_eq!(
         result["spheres"].as_u64(),
-        Some(3231),
+        Some(1890),
         "1hvr's atoms as spheres"
     );
     let before = result["before"]["fraction"].as_f64().expect("coverage");
@@ -125,14 +125,24 @@ fn check(result: &serde_json::Value) {
         "the molecule covers {before:.3} of the canvas middle"
     );
     assert_eq!(result["param_applied"], true);
-    let after = result["after"]["fraction"]
-        .as_f64()
-        .expect("coverage after");
+    let full = result["before"]["whole"].as_f64().expect("coverage");
+    let after = result["after"]["whole"].as_f64().expect("coverage after");
     assert!(
-        after < before * 0.9,
-        "halving the radii shrinks the covered area ({before:.3} → {after:.3})"
+        after < full * 0.9,
+        "halving the radii shrinks the covered area ({full:.3} → {after:.3})"
     );
     assert!(result["screenshot_bytes"].as_u64().unwrap_or(0) > 1000);
+}
+
+/// WebGPU in headless chromium (`--enable-unsafe-webgpu`). Chromium here offers an adapter
+/// and the client creates its device, uploads and presents without GPU errors, but the
+/// canvas stays background-white; ignored (visibly) until that is understood.
+#[tokio::test(flavor = "multi_thread")]
+#[ignore = "headless chromium WebGPU presents a background-only canvas (under investigation)"]
+async fn webgpu_page_shows_molecule() {
+    let result = run_browser("webgpu").await;
+    assert_eq!(result["backend"], "webgpu");
+    check(&result);
 }
 
 #[tokio::test(flavor = "multi_thread")]

@@ -11,7 +11,6 @@ use crate::shader::{self, ShaderVariant};
 use crate::styling::{self, ObjectUniforms};
 use crate::target::{COLOR_FORMAT, DEPTH_FORMAT, PICK_FORMAT};
 use ferromol_data::scene::{math, CylinderCaps, Mat4, Primitive, RenderObject};
-use wgpu::util::DeviceExt;
 
 /// Packed geometry ready for upload.
 pub struct Geometry {
@@ -386,41 +385,57 @@ impl GpuObject {
                 geometry_bytes += b.len() as u64;
                 // Zero-length buffers are invalid as vertex buffers; empty objects draw nothing anyway.
                 let contents: &[u8] = if b.is_empty() { &[0u8; 16] } else { b };
-                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("geometry"),
-                    contents,
-                    usage: wgpu::BufferUsages::VERTEX,
-                })
+                upload_buffer(
+                    device,
+                    queue,
+                    &wgpu::util::BufferInitDescriptor {
+                        label: Some("geometry"),
+                        contents,
+                        usage: wgpu::BufferUsages::VERTEX,
+                    },
+                )
             })
             .collect();
         let index_buffer = geom.indices.as_ref().map(|b| {
             geometry_bytes += b.len() as u64;
             let contents: &[u8] = if b.is_empty() { &[0u8; 16] } else { b };
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("indices"),
-                contents,
-                usage: wgpu::BufferUsages::INDEX,
-            })
+            upload_buffer(
+                device,
+                queue,
+                &wgpu::util::BufferInitDescriptor {
+                    label: Some("indices"),
+                    contents,
+                    usage: wgpu::BufferUsages::INDEX,
+                },
+            )
         });
         let transforms = object.instance_transforms();
-        let object_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("object"),
-            contents: bytemuck::bytes_of(&styling::object_uniforms(
-                id,
-                &object.style,
-                &object.flags,
-                extra_flags,
-                pixel_size,
-            )),
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
+        let object_buffer = upload_buffer(
+            device,
+            queue,
+            &wgpu::util::BufferInitDescriptor {
+                label: Some("object"),
+                contents: bytemuck::bytes_of(&styling::object_uniforms(
+                    id,
+                    &object.style,
+                    &object.flags,
+                    extra_flags,
+                    pixel_size,
+                )),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            },
+        );
         let (_, colors) = styling::style_colors(&object.style);
         let color_tex = styling::create_color_texture(device, queue, &colors);
-        let instance_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("instances"),
-            contents: &instance_uniforms(&transforms),
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
+        let instance_buffer = upload_buffer(
+            device,
+            queue,
+            &wgpu::util::BufferInitDescriptor {
+                label: Some("instances"),
+                contents: &instance_uniforms(&transforms),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            },
+        );
         let bind_group = Self::bind(
             device,
             layouts,
@@ -532,4 +547,29 @@ impl GpuObject {
             }
         }
     }
+}
+
+/// A buffer holding `desc.contents`, written through the queue rather than mapped at
+/// creation: headless browsers' WebGPU (chromium on SwiftShader) refuses mapped creation.
+fn upload_buffer(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    desc: &wgpu::util::BufferInitDescriptor,
+) -> wgpu::Buffer {
+    let align = wgpu::COPY_BUFFER_ALIGNMENT as usize;
+    let size = desc.contents.len().div_ceil(align).max(1) * align;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: desc.label,
+        size: size as u64,
+        usage: desc.usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    if size == desc.contents.len() {
+        queue.write_buffer(&buffer, 0, desc.contents);
+    } else {
+        let mut padded = desc.contents.to_vec();
+        padded.resize(size, 0);
+        queue.write_buffer(&buffer, 0, &padded);
+    }
+    buffer
 }

@@ -34,8 +34,10 @@ fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f
         discard;
     }
     var n = in.normal;
+    // Derivatives outside the branch: WGSL requires them in uniform control flow.
+    let face = cross(dpdx(in.view_pos), dpdy(in.view_pos));
     if (object.ids.w & FLAG_FLAT) != 0u || dot(n, n) < 1e-12 {
-        n = cross(dpdx(in.view_pos), dpdy(in.view_pos));
+        n = face;
     }
     let base = in.color;
     return out_color(shade(base.rgb, n, in.view_pos), base.a);
