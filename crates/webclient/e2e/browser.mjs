@@ -17,6 +17,8 @@ fs.mkdirSync(out, { recursive: true });
 
 const args = ["--no-sandbox"];
 if (backend === "webgpu") args.push("--enable-unsafe-webgpu");
+// Extra flags for experiments with other browser setups.
+if (process.env.FERROMOL_CHROMIUM_ARGS) args.push(...process.env.FERROMOL_CHROMIUM_ARGS.split(" "));
 const browser = await chromium.launch({ executablePath, headless: true, args });
 const result = { backend_requested: backend, console: [] };
 try {

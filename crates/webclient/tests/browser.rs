@@ -136,9 +136,10 @@ fn check(result: &serde_json::Value) {
 
 /// WebGPU in headless chromium (`--enable-unsafe-webgpu`). Chromium here offers an adapter
 /// and the client creates its device, uploads and presents without GPU errors, but the
-/// canvas stays background-white; ignored (visibly) until that is understood.
+/// canvas shows only the present pass's black clear (the copied frame reads as zero);
+/// ignored (visibly, `--run-ignored only` runs it) until that is understood.
 #[tokio::test(flavor = "multi_thread")]
-#[ignore = "headless chromium WebGPU presents a background-only canvas (under investigation)"]
+#[ignore = "headless chromium WebGPU presents a black canvas (under investigation)"]
 async fn webgpu_page_shows_molecule() {
     let result = run_browser("webgpu").await;
     assert_eq!(result["backend"], "webgpu");
