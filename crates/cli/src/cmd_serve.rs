@@ -24,8 +24,9 @@ pub struct ServeArgs {
     /// Send frames uncompressed (lz4 by default).
     #[arg(long)]
     no_compression: bool,
-    /// Folder of the browser client build (`ferromol_webclient.js` and `.wasm`).
-    #[arg(long, value_name = "DIR")]
+    /// Folder of the browser client build (`ferromol_webclient.js` and `.wasm`, made by
+    /// `crates/webclient/build.sh`); default: `target/webclient/pkg` beside this binary.
+    #[arg(long, value_name = "DIR", env = "FERROMOL_WEB_ASSETS")]
     assets: Option<PathBuf>,
     /// Largest message a client may send, in bytes.
     #[arg(long, default_value_t = 1 << 20)]
@@ -54,8 +55,14 @@ pub fn run(args: ServeArgs) -> CmdResult {
         bind: args.bind,
         token: args.token.clone(),
         max_client_message: args.max_client_message,
-        assets: args.assets.clone(),
+        assets: args.assets.clone().or_else(default_assets),
     };
+    if cfg.assets.is_none() {
+        tracing::warn!(
+            "no browser client build found (run crates/webclient/build.sh or pass --assets); \
+             the page will only report the stream"
+        );
+    }
     // Refuse an unauthenticated public bind before loading anything.
     ferromol_web::server::check_config(&cfg)?;
     let render_args = crate::cmd_render::defaults_for(&args.input, args.allow_unsafe_lua);
@@ -79,4 +86,11 @@ pub fn run(args: ServeArgs) -> CmdResult {
         );
     }))?;
     Ok(())
+}
+
+/// `target/webclient/pkg` when this binary runs from `target/<profile>/`.
+fn default_assets() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    let dir = exe.parent()?.parent()?.join("webclient/pkg");
+    dir.join("ferromol_webclient.js").is_file().then_some(dir)
 }

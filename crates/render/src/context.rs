@@ -43,10 +43,23 @@ impl RenderContext {
             ..wgpu::InstanceDescriptor::new_without_display_handle()
         });
         let adapter = Self::pick_adapter(&instance, backends).await?;
+        Self::from_adapter(instance, adapter).await
+    }
+
+    /// Opens the device of an adapter already chosen (e.g. one compatible with a canvas).
+    pub async fn from_adapter(
+        instance: wgpu::Instance,
+        adapter: wgpu::Adapter,
+    ) -> Result<RenderContext> {
         let info = adapter.get_info();
         tracing::info!(adapter = %info.name, backend = ?info.backend, "render adapter");
         // Ask for the adapter's limits (large textures matter for big renders).
-        let limits = adapter.limits();
+        let mut limits = adapter.limits();
+        if info.backend == wgpu::Backend::BrowserWebGpu {
+            // Browsers lose devices asked for every maximum; the defaults plus the large
+            // textures are what the renderer needs.
+            limits = wgpu::Limits::default().using_resolution(adapter.limits());
+        }
         // Early depth rejection for impostors where the platform has it (never on the web).
         // Timestamps only serve optional pass timing (benchmarks); taken where offered.
         // Blending 32-bit float targets lets dual depth peeling run (else it falls back).

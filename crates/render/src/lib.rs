@@ -18,6 +18,7 @@ pub mod objects;
 pub mod picking;
 pub mod png_out;
 pub mod post;
+pub mod present;
 pub mod renderer;
 pub mod shader;
 pub mod styling;
@@ -33,6 +34,7 @@ pub use post::{
     Antialias, BloomSettings, BloomSource, DofSettings, FocusShape, OutlineSettings, PostSettings,
     ShadowSettings, SsaoSettings,
 };
+pub use present::Presenter;
 pub use renderer::{Renderer, UploadStats, DEFAULT_TILE_SIZE};
 pub use target::RgbaImage;
 pub use transparency::{TransparencyMode, TransparencySettings};

@@ -57,6 +57,9 @@ impl Renderer {
     /// Creates the pipelines on `ctx`.
     pub fn new(ctx: &RenderContext) -> Result<Renderer> {
         let device = &ctx.device;
+        // On the web a scope's errors only arrive asynchronously; leaving it out there
+        // sends them to the device's uncaptured-error handler instead of dropping them.
+        #[cfg(not(target_arch = "wasm32"))]
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let layouts = Layouts::new(device);
         let conservative = device
@@ -83,6 +86,7 @@ impl Renderer {
         let post = Post::new(device, &ctx.queue)?;
         let transparency = Transparency::new(device, &layouts, conservative)?;
         let background = BackgroundPass::new(device, &ctx.queue)?;
+        #[cfg(not(target_arch = "wasm32"))]
         if let Some(e) = pollster_block(scope.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
         }
@@ -258,6 +262,26 @@ impl Renderer {
             })
             .map_err(|e| RenderError::Gpu(e.to_string()))?;
         Ok(())
+    }
+
+    /// Draws a `width × height` frame in one tile and returns the texture holding it at its
+    /// origin (the texture may be larger), for presenting on screen without a readback.
+    pub fn render_texture(&mut self, width: u32, height: u32) -> Result<wgpu::Texture> {
+        let max = self.tile_size();
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::InvalidScene(format!(
+                "on-screen frame {width}×{height} (one tile of at most {max})"
+            )));
+        }
+        self.last_size = (width, height);
+        Self::ensure_targets(&mut self.targets, &self.ctx.device, width, height);
+        let full = Rect {
+            x: 0,
+            y: 0,
+            width,
+            height,
+        };
+        self.draw_post_tile(width, height, full)
     }
 
     /// Draws every tile (each grown by the effects' guard band, then cropped) with all
