@@ -1,0 +1,339 @@
+//! The graph thread: owns the module graph, applies queued commands between pulls, pulls the
+//! view's scene and the pick structure, and publishes snapshots — loading and surface
+//! computation happen here, never on the UI thread.
+
+use super::render_thread::SceneSink;
+use crate::snapshot::{GraphSnapshot, PickSource};
+use ferromol_core::{CommandQueue, FrameRequest, GetData, GetExtent, Graph};
+use ferromol_modules::{StructureCall, ViewCall};
+use ferromol_render::{OutlineSettings, PostSettings, SsaoSettings};
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+/// Makes a graph from a file the user opened: a structure with the default preset, a Lua
+/// project, or a PNG with an embedded project. Runs on the graph thread.
+pub type Opener = Arc<dyn Fn(&Path) -> Result<Graph, String> + Send + Sync>;
+
+/// What the UI asks of the graph thread.
+#[derive(Debug)]
+pub enum GraphRequest {
+    /// Replace the graph by what the opener makes of this file.
+    Open(PathBuf),
+    /// Commands are waiting in the queue.
+    Apply,
+    /// Write the graph as a Lua project, with `extra` lines appended (the live camera).
+    Save {
+        /// Output file.
+        path: PathBuf,
+        /// Lua appended after the graph.
+        extra: String,
+    },
+    /// Read a parameter from the graph itself (tests, tools).
+    GetParam {
+        /// Full parameter path.
+        path: String,
+        /// Where the value (or the error) goes.
+        reply: mpsc::Sender<Result<String, String>>,
+    },
+    /// Render a screenshot: the project text is needed first (answered in `Shared::project`).
+    ProjectText {
+        /// Lua appended after the graph.
+        extra: String,
+        /// Where the text goes.
+        reply: mpsc::Sender<String>,
+    },
+}
+
+/// What the graph thread publishes for the UI.
+#[derive(Default)]
+pub struct GraphState {
+    /// The newest snapshot.
+    pub snapshot: Arc<GraphSnapshot>,
+    /// The camera of the newest scene (the view's own: auto-fit or its parameters).
+    pub scene_camera: Option<ferromol_data::scene::Camera>,
+    /// Bounds of the newest scene.
+    pub scene_bounds: Option<ferromol_data::scene::Aabb>,
+    /// Incremented when a file was opened (the camera resets to the scene's).
+    pub opened: u64,
+    /// The file the graph came from.
+    pub source: Option<PathBuf>,
+    /// The structure picks refer to.
+    pub pick_source: Option<PickSource>,
+    /// Frames of the view's data.
+    pub frame_count: u32,
+    /// What the thread is doing now (shown as progress).
+    pub busy: Option<String>,
+    /// Why the view cannot be shown, if so.
+    pub problem: Option<String>,
+    /// Messages for the log (error flag, text).
+    pub messages: Vec<(bool, String)>,
+}
+
+/// The UI's handle on the graph thread.
+pub struct GraphThread {
+    tx: Option<mpsc::Sender<GraphRequest>>,
+    state: Arc<Mutex<GraphState>>,
+    queue: CommandQueue,
+    handle: Option<JoinHandle<()>>,
+}
+
+impl GraphThread {
+    /// Starts the thread with no graph.
+    pub fn start(opener: Opener, sink: SceneSink, waker: super::Waker) -> GraphThread {
+        let (tx, rx) = mpsc::channel();
+        let state = Arc::new(Mutex::new(GraphState::default()));
+        let queue = CommandQueue::new();
+        let worker = Worker {
+            opener,
+            sink,
+            waker,
+            state: Arc::clone(&state),
+            queue: queue.clone(),
+            graph: None,
+            generation: 0,
+            scene_hash: None,
+            post: None,
+            notified: 0,
+        };
+        let handle = std::thread::Builder::new()
+            .name("ferromol-graph".into())
+            .spawn(move || worker.run(rx))
+            .expect("spawning the graph thread");
+        GraphThread {
+            tx: Some(tx),
+            state,
+            queue,
+            handle: Some(handle),
+        }
+    }
+
+    /// Sends a request (ignored once the thread has gone).
+    pub fn send(&self, request: GraphRequest) {
+        if let Some(tx) = &self.tx {
+            let _ = tx.send(request);
+        }
+    }
+
+    /// The queue graph commands go through (the same `Command`s Lua issues).
+    pub fn queue(&self) -> &CommandQueue {
+        &self.queue
+    }
+
+    /// Runs `f` on the published state.
+    pub fn with_state<R>(&self, f: impl FnOnce(&mut GraphState) -> R) -> R {
+        f(&mut self.state.lock().unwrap_or_else(|p| p.into_inner()))
+    }
+}
+
+impl Drop for GraphThread {
+    fn drop(&mut self) {
+        self.tx = None;
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+struct Worker {
+    opener: Opener,
+    sink: SceneSink,
+    waker: super::Waker,
+    state: Arc<Mutex<GraphState>>,
+    queue: CommandQueue,
+    graph: Option<Graph>,
+    generation: u64,
+    scene_hash: Option<u64>,
+    post: Option<PostSettings>,
+    notified: u64,
+}
+
+/// The post-processing chain a view's parameters ask for (as `ferromol render` reads them).
+pub fn post_settings(graph: &Graph, view: &str) -> PostSettings {
+    let on = |p: &str| {
+        graph
+            .param(&format!("::{view}::{p}"))
+            .is_ok_and(|v| v == "true")
+    };
+    let samples = graph
+        .param(&format!("::{view}::quality::samples"))
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1u32);
+    PostSettings {
+        ssao: on("post::ssao").then(SsaoSettings::default),
+        outline: on("post::outline").then(OutlineSettings::default),
+        fxaa: on("post::antialias"),
+        samples: samples.max(1),
+    }
+}
+
+impl Worker {
+    fn edit(&self, f: impl FnOnce(&mut GraphState)) {
+        f(&mut self.state.lock().unwrap_or_else(|p| p.into_inner()));
+        (self.waker)();
+    }
+
+    /// A message for the log panel (which also traces it).
+    fn log(&self, error: bool, text: String) {
+        self.edit(|s| s.messages.push((error, text)));
+    }
+
+    fn run(mut self, rx: mpsc::Receiver<GraphRequest>) {
+        loop {
+            let mut changed = false;
+            match rx.recv_timeout(Duration::from_millis(100)) {
+                Ok(GraphRequest::Open(path)) => changed |= self.open(&path),
+                Ok(GraphRequest::Apply) => {}
+                Ok(GraphRequest::Save { path, extra }) => self.save(&path, &extra),
+                Ok(GraphRequest::ProjectText { extra, reply }) => {
+                    let text = self.graph.as_ref().map(|g| g.to_lua()).unwrap_or_default();
+                    let _ = reply.send(text + &extra);
+                }
+                Ok(GraphRequest::GetParam { path, reply }) => {
+                    // Commands queued before the question are answered first.
+                    if let Some(g) = self.graph.as_mut() {
+                        changed |= g.apply_queued(&self.queue) > 0;
+                    }
+                    let v = match &self.graph {
+                        Some(g) => g.param(&path).map_err(|e| e.to_string()),
+                        None => Err("no graph".into()),
+                    };
+                    let _ = reply.send(v);
+                }
+                Err(mpsc::RecvTimeoutError::Timeout) => {}
+                Err(mpsc::RecvTimeoutError::Disconnected) => return,
+            }
+            if self.graph.is_none() && !self.queue.is_empty() {
+                // Editing before anything was opened builds a graph from scratch.
+                self.graph = Some(Graph::new(Arc::new(ferromol_modules::registry())));
+                changed = true;
+            }
+            let Some(graph) = self.graph.as_mut() else {
+                continue;
+            };
+            changed |= graph.apply_queued(&self.queue) > 0;
+            let count = graph.notifier().count();
+            let notified = count != self.notified;
+            self.notified = count;
+            if changed || notified {
+                self.refresh(changed);
+            }
+        }
+    }
+
+    fn open(&mut self, path: &Path) -> bool {
+        let name = path.display().to_string();
+        self.edit(|s| s.busy = Some(format!("opening {name}")));
+        let made = (self.opener)(path);
+        self.edit(|s| s.busy = None);
+        match made {
+            Ok(g) => {
+                self.graph = Some(g);
+                self.scene_hash = None;
+                self.edit(|s| {
+                    s.opened += 1;
+                    s.source = Some(path.to_path_buf());
+                    s.scene_camera = None;
+                });
+                self.log(false, format!("opened {name}"));
+                true
+            }
+            Err(e) => {
+                self.log(true, format!("cannot open {name}: {e}"));
+                false
+            }
+        }
+    }
+
+    fn save(&self, path: &Path, extra: &str) {
+        let Some(g) = &self.graph else {
+            self.log(true, "nothing to save: no graph".into());
+            return;
+        };
+        match std::fs::write(path, g.to_lua() + extra) {
+            Ok(()) => self.log(false, format!("project saved: {}", path.display())),
+            Err(e) => self.log(true, format!("cannot save {}: {e}", path.display())),
+        }
+    }
+
+    /// Publishes a snapshot (when the graph changed) and pulls the view again.
+    fn refresh(&mut self, structure_changed: bool) {
+        let Some(graph) = self.graph.as_ref() else {
+            return;
+        };
+        if structure_changed {
+            self.generation += 1;
+            let snap = Arc::new(GraphSnapshot::of(graph, self.generation));
+            self.edit(|s| s.snapshot = snap);
+        }
+        let view = crate::view_name(graph);
+        let Some(view) = view else {
+            self.edit(|s| s.problem = Some("the graph has no view: add a View3D".into()));
+            return;
+        };
+        self.edit(|s| s.busy = Some("computing the scene".into()));
+        let pulled =
+            graph.pull::<GetData<ViewCall>>(&format!("::{view}::view"), FrameRequest::default());
+        let frame: u32 = graph
+            .param(&format!("::{view}::frame"))
+            .ok()
+            .and_then(|f| f.parse().ok())
+            .unwrap_or(0);
+        let frames = graph
+            .pull::<GetExtent<ViewCall>>(&format!("::{view}::view"), FrameRequest { frame })
+            .map(|e| e.frame_count)
+            .unwrap_or(1);
+        let pick = pick_source(graph, frame);
+        let post = post_settings(graph, &view);
+        match pulled {
+            Ok(v) => {
+                let scene = v.data;
+                // Post settings are view parameters, not scene data: a change redraws too.
+                if self.scene_hash != Some(v.version.hash) || self.post.as_ref() != Some(&post) {
+                    self.scene_hash = Some(v.version.hash);
+                    self.post = Some(post.clone());
+                    self.sink.set_scene(Arc::clone(&scene), post);
+                }
+                let bounds = scene.bounds();
+                self.edit(|s| {
+                    s.problem = None;
+                    s.scene_camera = Some(scene.camera.clone());
+                    s.scene_bounds = (!bounds.is_empty()).then_some(bounds);
+                });
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                self.edit(|s| s.problem = Some(msg.clone()));
+                self.log(true, msg);
+            }
+        }
+        self.edit(|s| {
+            s.busy = None;
+            s.frame_count = frames.max(1);
+            s.pick_source = pick;
+        });
+    }
+}
+
+/// The structure of the first module offering a `StructureCall` that takes none itself (a
+/// loader), at `frame`: what picks and the sequence panel refer to.
+fn pick_source(graph: &Graph, frame: u32) -> Option<PickSource> {
+    let id = graph.module_ids().find(|&id| {
+        let info = graph.info(id);
+        info.callees.iter().any(|c| c.call == "StructureCall")
+            && !info.callers.iter().any(|c| c.call == "StructureCall")
+    })?;
+    let info = graph.info(id);
+    let slot = info.callees.iter().find(|c| c.call == "StructureCall")?;
+    let name = graph.name(id).to_string();
+    let v = graph
+        .pull::<GetData<StructureCall>>(&format!("::{name}::{}", slot.name), FrameRequest { frame })
+        .ok()?;
+    Some(PickSource {
+        structure: v.data,
+        module: name,
+    })
+}

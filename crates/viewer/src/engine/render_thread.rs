@@ -1,0 +1,398 @@
+//! The render thread: owns the GPU renderer, draws the newest scene with the newest camera
+//! whenever either changes, answers picks and writes screenshots, so the UI thread never
+//! waits on the GPU.
+
+use ferromol_data::scene::{math, Camera, RenderObject, Scene};
+use ferromol_render::{PickHit, PostSettings, RenderContext, Renderer, RgbaImage};
+use std::path::PathBuf;
+use std::sync::{Arc, Condvar, Mutex};
+use std::thread::JoinHandle;
+use std::time::Instant;
+
+/// Called whenever the render thread has something new for the UI.
+pub type Waker = Arc<dyn Fn() + Send + Sync>;
+
+/// A drawn frame of the 3D view.
+#[derive(Clone)]
+pub struct Frame {
+    /// The pixels, RGBA8, top row first.
+    pub image: Arc<RgbaImage>,
+    /// Wall milliseconds of drawing and reading back the frame.
+    pub render_ms: f64,
+    /// GPU milliseconds of the post passes, where the device times them.
+    pub gpu_ms: Option<f64>,
+    /// Counts frames drawn since start.
+    pub number: u64,
+}
+
+/// What a pick found: the hit and the world point under the cursor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Picked {
+    /// Pixel asked for.
+    pub pixel: (u32, u32),
+    /// Object, instance, group and depth, or `None` over the background.
+    pub hit: Option<PickHit>,
+    /// The world position of the hit.
+    pub world: Option<[f32; 3]>,
+    /// Why the pick was asked for.
+    pub purpose: PickPurpose,
+}
+
+/// Why a pick was asked for: the UI treats hover and clicks differently.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PickPurpose {
+    /// Cursor moved: show what is under it.
+    Hover,
+    /// Click: select (extend when true).
+    Select {
+        /// Shift held: add to the selection.
+        extend: bool,
+    },
+    /// Double click: move the camera to it.
+    Focus,
+}
+
+/// A screenshot to write: size, file and the project to embed.
+#[derive(Debug, Clone)]
+pub struct ScreenshotJob {
+    /// Output PNG.
+    pub path: PathBuf,
+    /// Image size.
+    pub size: (u32, u32),
+    /// Lua project embedded in the PNG.
+    pub project: String,
+}
+
+#[derive(Default)]
+struct Input {
+    scene: Option<Arc<Scene>>,
+    scene_gen: u64,
+    overlay: Option<Arc<RenderObject>>,
+    overlay_gen: u64,
+    camera: Option<Camera>,
+    size: (u32, u32),
+    post: PostSettings,
+    pick: Option<((u32, u32), PickPurpose)>,
+    screenshots: Vec<ScreenshotJob>,
+    dirty: bool,
+    quit: bool,
+}
+
+/// What the render thread publishes.
+#[derive(Default)]
+pub struct Output {
+    /// The newest frame.
+    pub frame: Option<Frame>,
+    /// Pick answers not yet taken by the UI.
+    pub picks: Vec<Picked>,
+    /// Messages for the log (screenshots written, errors).
+    pub messages: Vec<(bool, String)>,
+    /// The adapter drawing, once known.
+    pub adapter: Option<String>,
+    /// Why nothing can be drawn, if so.
+    pub failure: Option<String>,
+}
+
+struct Shared {
+    input: Mutex<Input>,
+    wake: Condvar,
+    output: Mutex<Output>,
+}
+
+/// The UI's handle on the render thread.
+pub struct RenderThread {
+    shared: Arc<Shared>,
+    handle: Option<JoinHandle<()>>,
+}
+
+impl RenderThread {
+    /// Starts the thread; it makes its GPU context itself (on lavapipe this takes a while).
+    pub fn start(waker: Waker) -> RenderThread {
+        let shared = Arc::new(Shared {
+            input: Mutex::new(Input {
+                post: PostSettings::default(),
+                ..Input::default()
+            }),
+            wake: Condvar::new(),
+            output: Mutex::new(Output::default()),
+        });
+        let s = Arc::clone(&shared);
+        let handle = std::thread::Builder::new()
+            .name("ferromol-render".into())
+            .spawn(move || run(s, waker))
+            .expect("spawning the render thread");
+        RenderThread {
+            shared,
+            handle: Some(handle),
+        }
+    }
+
+    fn edit(&self, f: impl FnOnce(&mut Input)) {
+        let mut i = self.shared.input.lock().unwrap_or_else(|p| p.into_inner());
+        f(&mut i);
+        self.shared.wake.notify_all();
+    }
+
+    /// A handle the graph thread uses to hand over new scenes.
+    pub fn scene_sink(&self) -> SceneSink {
+        SceneSink {
+            shared: Arc::clone(&self.shared),
+        }
+    }
+
+    /// Sets the camera (redraws when it differs).
+    pub fn set_camera(&self, camera: &Camera) {
+        self.edit(|i| {
+            if i.camera.as_ref() != Some(camera) {
+                i.camera = Some(camera.clone());
+                i.dirty = true;
+            }
+        });
+    }
+
+    /// Sets the image size in physical pixels (redraws when it differs).
+    pub fn set_size(&self, size: (u32, u32)) {
+        let size = (size.0.max(1), size.1.max(1));
+        self.edit(|i| {
+            if i.size != size {
+                i.size = size;
+                i.dirty = true;
+            }
+        });
+    }
+
+    /// Replaces the selection overlay drawn over the scene.
+    pub fn set_overlay(&self, overlay: Option<Arc<RenderObject>>) {
+        self.edit(|i| {
+            i.overlay = overlay;
+            i.overlay_gen += 1;
+            i.dirty = true;
+        });
+    }
+
+    /// Asks what is at a pixel of the current size; a newer ask replaces an unanswered one.
+    pub fn pick(&self, pixel: (u32, u32), purpose: PickPurpose) {
+        self.edit(|i| {
+            // A click must not be lost to a hover that follows it.
+            if !matches!(i.pick, Some((_, p)) if p != PickPurpose::Hover)
+                || purpose != PickPurpose::Hover
+            {
+                i.pick = Some((pixel, purpose));
+            }
+        });
+    }
+
+    /// Queues a screenshot.
+    pub fn screenshot(&self, job: ScreenshotJob) {
+        self.edit(|i| i.screenshots.push(job));
+    }
+
+    /// Takes what the thread published since the last call (the frame stays).
+    pub fn take_output(&self) -> (Option<Frame>, Vec<Picked>, Vec<(bool, String)>) {
+        let mut o = self.shared.output.lock().unwrap_or_else(|p| p.into_inner());
+        (
+            o.frame.clone(),
+            std::mem::take(&mut o.picks),
+            std::mem::take(&mut o.messages),
+        )
+    }
+
+    /// The adapter name and any failure to start.
+    pub fn status(&self) -> (Option<String>, Option<String>) {
+        let o = self.shared.output.lock().unwrap_or_else(|p| p.into_inner());
+        (o.adapter.clone(), o.failure.clone())
+    }
+
+    /// Whether work is waiting (a frame to draw, a pick or a screenshot).
+    pub fn busy(&self) -> bool {
+        let i = self.shared.input.lock().unwrap_or_else(|p| p.into_inner());
+        i.dirty || i.pick.is_some() || !i.screenshots.is_empty()
+    }
+}
+
+impl Drop for RenderThread {
+    fn drop(&mut self) {
+        self.edit(|i| i.quit = true);
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+/// Hands scenes and render settings to the render thread (held by the graph thread).
+#[derive(Clone)]
+pub struct SceneSink {
+    shared: Arc<Shared>,
+}
+
+impl SceneSink {
+    /// Replaces the scene and the post-processing chain.
+    pub fn set_scene(&self, scene: Arc<Scene>, post: PostSettings) {
+        let mut i = self.shared.input.lock().unwrap_or_else(|p| p.into_inner());
+        i.scene = Some(scene);
+        i.scene_gen += 1;
+        i.post = post;
+        i.dirty = true;
+        self.shared.wake.notify_all();
+    }
+}
+
+/// The world point under pixel `(x, y)` at window depth `depth`.
+pub fn unproject(camera: &Camera, size: (u32, u32), pixel: (u32, u32), depth: f32) -> [f32; 3] {
+    let (w, h) = (size.0.max(1) as f32, size.1.max(1) as f32);
+    let ndc = [
+        (pixel.0 as f32 + 0.5) / w * 2.0 - 1.0,
+        1.0 - (pixel.1 as f32 + 0.5) / h * 2.0,
+        depth,
+        1.0,
+    ];
+    let vp = math::mul(&camera.projection_matrix(w / h), &camera.view_matrix());
+    let inv = math::invert(&vp).unwrap_or(math::IDENTITY);
+    let p = math::transform_vec4(&inv, ndc);
+    [p[0] / p[3], p[1] / p[3], p[2] / p[3]]
+}
+
+fn publish(shared: &Shared, waker: &Waker, f: impl FnOnce(&mut Output)) {
+    f(&mut shared.output.lock().unwrap_or_else(|p| p.into_inner()));
+    waker();
+}
+
+fn run(shared: Arc<Shared>, waker: Waker) {
+    let made = RenderContext::new_headless().and_then(|ctx| Renderer::new(&ctx));
+    let mut renderer = match made {
+        Ok(r) => r,
+        Err(e) => {
+            tracing::error!("viewer: no GPU renderer: {e}");
+            publish(&shared, &waker, |o| {
+                o.failure = Some(format!("no GPU renderer: {e}"))
+            });
+            return;
+        }
+    };
+    let timing = renderer.set_gpu_timing(true);
+    let adapter = renderer.context().adapter_name().to_string();
+    publish(&shared, &waker, |o| o.adapter = Some(adapter));
+    let (mut scene_gen, mut overlay_gen) = (u64::MAX, u64::MAX);
+    let mut frames = 0u64;
+    let mut drawn: Option<(Camera, (u32, u32))> = None;
+    loop {
+        let (scene, overlay, camera, size, post, pick, shots, redraw, sg, og) = {
+            let mut i = shared.input.lock().unwrap_or_else(|p| p.into_inner());
+            while !i.quit && !i.dirty && i.pick.is_none() && i.screenshots.is_empty() {
+                i = shared.wake.wait(i).unwrap_or_else(|p| p.into_inner());
+            }
+            if i.quit {
+                return;
+            }
+            let redraw = std::mem::replace(&mut i.dirty, false);
+            (
+                i.scene.clone(),
+                i.overlay.clone(),
+                i.camera.clone(),
+                i.size,
+                i.post.clone(),
+                i.pick.take(),
+                std::mem::take(&mut i.screenshots),
+                redraw,
+                i.scene_gen,
+                i.overlay_gen,
+            )
+        };
+        let Some(scene) = scene else {
+            // Nothing to draw yet; picks over nothing find nothing.
+            if let Some((pixel, purpose)) = pick {
+                publish(&shared, &waker, |o| {
+                    o.picks.push(Picked {
+                        pixel,
+                        hit: None,
+                        world: None,
+                        purpose,
+                    })
+                });
+            }
+            continue;
+        };
+        if sg != scene_gen || og != overlay_gen {
+            let mut combined = Scene {
+                objects: Vec::with_capacity(scene.objects.len() + 1),
+                ..(*scene).clone()
+            };
+            combined.objects.extend(scene.objects.iter().cloned());
+            if let Some(o) = &overlay {
+                combined.objects.push((**o).clone());
+            }
+            if let Err(e) = renderer.set_scene(&combined) {
+                publish(&shared, &waker, |o| {
+                    o.messages
+                        .push((true, format!("cannot draw the scene: {e}")))
+                });
+                scene_gen = sg;
+                overlay_gen = og;
+                continue;
+            }
+            scene_gen = sg;
+            overlay_gen = og;
+        }
+        let camera = camera.unwrap_or_else(|| scene.camera.clone());
+        renderer.set_camera(&camera);
+        renderer.set_post(post);
+        // No size yet: the UI has not laid the view out.
+        let sized = size.0 > 0 && size.1 > 0;
+        if sized && (redraw || drawn.as_ref() != Some(&(camera.clone(), size))) {
+            let started = Instant::now();
+            match renderer.render(size.0, size.1) {
+                Ok(image) => {
+                    frames += 1;
+                    let gpu_ms = if timing {
+                        renderer.post_gpu_times().map(|t| t.iter().sum())
+                    } else {
+                        None
+                    };
+                    let frame = Frame {
+                        image: Arc::new(image),
+                        render_ms: started.elapsed().as_secs_f64() * 1e3,
+                        gpu_ms,
+                        number: frames,
+                    };
+                    drawn = Some((camera.clone(), size));
+                    publish(&shared, &waker, |o| o.frame = Some(frame));
+                }
+                Err(e) => publish(&shared, &waker, |o| {
+                    o.messages.push((true, format!("render failed: {e}")))
+                }),
+            }
+        }
+        if let Some((pixel, purpose)) = pick.filter(|_| sized) {
+            let hit = renderer
+                .pick_at(pixel.0, pixel.1, size.0, size.1)
+                .unwrap_or_else(|e| {
+                    tracing::warn!("pick failed: {e}");
+                    None
+                });
+            let world = hit.map(|h| unproject(&camera, size, pixel, h.depth));
+            publish(&shared, &waker, |o| {
+                o.picks.push(Picked {
+                    pixel,
+                    hit,
+                    world,
+                    purpose,
+                })
+            });
+        }
+        for job in shots {
+            let msg = renderer
+                .render(job.size.0, job.size.1)
+                .map_err(|e| e.to_string())
+                .and_then(|img| {
+                    ferromol_render::write_png(&job.path, &img, Some(&job.project))
+                        .map_err(|e| e.to_string())
+                });
+            publish(&shared, &waker, |o| {
+                o.messages.push(match msg {
+                    Ok(()) => (false, format!("screenshot written: {}", job.path.display())),
+                    Err(e) => (true, format!("screenshot {}: {e}", job.path.display())),
+                })
+            });
+        }
+    }
+}
