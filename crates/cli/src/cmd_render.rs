@@ -140,10 +140,19 @@ fn structure_representation(g: &mut Graph, kind: &str) -> anyhow::Result<()> {
 
 /// The graph `ferromol render FILE` runs: loader → renderer → view, as a project would build it.
 fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
-    let path = args
-        .input
+    graph_for_path(&args.input, &args.repr, args.color.as_deref())
+}
+
+/// The default graph for a structure or particle file: loader → representation `repr`
+/// (`default` is Mol*'s preset) → view; also what `ferromol view FILE` opens.
+pub(crate) fn graph_for_path(
+    input: &std::path::Path,
+    repr: &str,
+    color: Option<&str>,
+) -> anyhow::Result<Graph> {
+    let path = input
         .canonicalize()
-        .with_context(|| format!("{}", args.input.display()))?;
+        .with_context(|| format!("{}", input.display()))?;
     let bytes = ferromol_io::read_bytes(&path)?;
     let format = ferromol_io::detect(&bytes, &path)?;
     drop(bytes);
@@ -165,8 +174,8 @@ fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
         connect(&mut g, "ParticleCall", "::repr::input", "::loader::output")?;
     } else {
         create(&mut g, "StructureLoader", "loader")?;
-        structure_representation(&mut g, &args.repr)?;
-        if let Some(theme) = &args.color {
+        structure_representation(&mut g, repr)?;
+        if let Some(theme) = color {
             set(&mut g, "::repr::color::theme", theme)?;
         }
     }

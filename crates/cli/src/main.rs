@@ -6,6 +6,7 @@ mod cmd_modules;
 mod cmd_render;
 mod cmd_run;
 mod cmd_surface;
+mod cmd_view;
 mod failure;
 mod frontend;
 mod project;
@@ -42,6 +43,8 @@ enum Command {
     Convert(cmd_convert::ConvertArgs),
     /// Compute a molecular surface and write it as a mesh (PLY, OBJ, STL, GLB).
     Surface(cmd_surface::SurfaceArgs),
+    /// Open the interactive viewer on a file, a Lua project or a ferromol PNG.
+    View(cmd_view::ViewArgs),
 }
 
 fn init_logging(verbose: u8, quiet: bool) {
@@ -96,6 +99,7 @@ fn main() -> ExitCode {
         Command::Info(args) => cmd_info::run(args),
         Command::Convert(args) => cmd_convert::run(args),
         Command::Surface(args) => cmd_surface::run(args),
+        Command::View(args) => cmd_view::run(args),
     });
     match outcome {
         Ok(Ok(())) => ExitCode::SUCCESS,

@@ -135,3 +135,46 @@ impl Selection {
         Some((c, r))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ferromol_modules::{load_structure, BondMode};
+    use std::path::Path;
+
+    fn hvr() -> Structure {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/structures/1hvr.pdb");
+        load_structure(&p, BondMode::None)
+            .expect("1hvr.pdb loads")
+            .0
+    }
+
+    #[test]
+    fn pick_point_names_the_atom_and_selects_its_residue() {
+        let s = hvr();
+        let i = 100u32;
+        let p = s.atoms.position[i as usize];
+        // A point on the atom's surface still finds the atom.
+        let near = [p[0] + 0.3, p[1], p[2]];
+        assert_eq!(nearest_atom(&s, near), Some(i));
+        assert_eq!(nearest_atom(&s, [1e4, 1e4, 1e4]), None);
+        let info = atom_info(&s, i).unwrap();
+        assert!(info.label().contains(&info.residue_label));
+        assert!(info.label().contains("chain"));
+        let mut sel = Selection::default();
+        sel.select_residue(&s, info.residue, false);
+        let range = s.residues.atoms[info.residue as usize].clone();
+        assert_eq!(sel.atoms.len(), range.len());
+        assert!(sel.has_residue(&s, info.residue));
+        // Shift-click adds; a plain click replaces.
+        sel.select_residue(&s, info.residue + 1, true);
+        assert!(sel.has_residue(&s, info.residue) && sel.has_residue(&s, info.residue + 1));
+        sel.select_residue(&s, info.residue + 1, false);
+        assert!(!sel.has_residue(&s, info.residue));
+        let overlay = sel.overlay(&s).unwrap();
+        assert_eq!(overlay.primitive.element_count(), sel.atoms.len());
+        assert!(!overlay.flags.pickable);
+        let (c, r) = sel.bounds(&s).unwrap();
+        assert!(r > 0.0 && c.iter().all(|v| v.is_finite()));
+    }
+}

@@ -17,7 +17,7 @@ fn row_of(h: &egui_kittest::Harness<'_, ferromol_viewer::ViewerApp>, text: &str)
 
 /// Whether a label shows `text`, marked as changed or not.
 fn has_label(h: &egui_kittest::Harness<'_, ferromol_viewer::ViewerApp>, text: &str) -> bool {
-    let marked = format!("● {text}");
+    let marked = format!("• {text}");
     let found = h
         .query_all_by(|n| {
             n.role() == Role::Label && n.value().is_some_and(|v| v == text || v == marked)
@@ -82,7 +82,7 @@ fn editing_a_value_changes_the_graph_and_undo_restores_it() {
     h.run_steps(3);
     assert_eq!(h.state().graph_param("::view::fog").unwrap(), "false");
     // The row is marked as changed from its default.
-    row_of(&h, "● fog");
+    row_of(&h, "• fog");
     assert_eq!(h.state().undo.undo_len(), 1);
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(3);

@@ -8,7 +8,7 @@ use crate::snapshot::ParamSnap;
 use ferromol_core::{ParamKind, ParamValue};
 
 /// The mark shown before a parameter that differs from its default.
-pub const CHANGED_MARK: &str = "●";
+pub const CHANGED_MARK: &str = "•";
 
 /// Whether `p` matches the search text (path or description, any case).
 pub fn matches(p: &ParamSnap, search: &str) -> bool {

@@ -1,6 +1,9 @@
 //! Shared set-up of the viewer UI tests: a real structure in a small graph, a harness, and
 //! waiting for the worker threads.
 
+// Each test binary uses a different part of these helpers.
+#![allow(dead_code)]
+
 use egui_kittest::Harness;
 use ferromol_core::{Command, Graph};
 use ferromol_viewer::{Opener, ViewerApp, ViewerOptions};

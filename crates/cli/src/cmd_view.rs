@@ -1,0 +1,58 @@
+//! `ferromol view FILE|PROJECT.lua|IMAGE.png`: the interactive viewer, opening files with the
+//! same default preset and project runner as `ferromol render`.
+
+use crate::failure::{CmdResult, Failure};
+use crate::frontend::HeadlessFrontend;
+use anyhow::anyhow;
+use ferromol_core::Graph;
+use ferromol_script::{ScriptHost, ScriptOptions};
+use ferromol_viewer::{Opener, ViewerOptions};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Arguments of `ferromol view`.
+#[derive(clap::Args)]
+pub struct ViewArgs {
+    /// A structure or particle file (any supported format), a Lua project, or a PNG ferromol
+    /// wrote (its embedded project is restored). More can be opened or dropped later.
+    input: Option<PathBuf>,
+    /// The folder F2 screenshots are written to.
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    screenshot_dir: PathBuf,
+    /// Lift the Lua sandbox for projects.
+    #[arg(long)]
+    allow_unsafe_lua: bool,
+}
+
+/// The graph for a file the viewer opens: a project runs (Lua or embedded in a PNG), any other
+/// file gets the default preset (Mol*'s: cartoon, ligands as ball-and-stick, no water).
+fn open_graph(path: &Path, allow_unsafe: bool) -> anyhow::Result<Graph> {
+    if crate::project::is_project(path) {
+        let g = Graph::new(Arc::new(ferromol_modules::registry()));
+        let host = ScriptHost::new(g, ScriptOptions { allow_unsafe })?;
+        host.set_frontend(Box::new(HeadlessFrontend::default()));
+        crate::project::run_project(&host, path)?;
+        Ok(host.with_graph(|g| std::mem::replace(g, Graph::new(Arc::clone(g.registry())))))
+    } else {
+        crate::cmd_render::graph_for_path(path, "default", None)
+    }
+}
+
+/// Opens the window and runs until it is closed.
+pub fn run(args: ViewArgs) -> CmdResult {
+    if let Some(p) = &args.input {
+        if !p.exists() {
+            return Err(Failure::User(anyhow!("{}: no such file", p.display())));
+        }
+    }
+    let allow = args.allow_unsafe_lua;
+    let opener: Opener =
+        Arc::new(move |path: &Path| open_graph(path, allow).map_err(|e| format!("{e:#}")));
+    ferromol_viewer::run(ViewerOptions {
+        open: args.input,
+        opener,
+        screenshot_dir: args.screenshot_dir,
+        recent_file: ferromol_viewer::recent::default_file(),
+    })
+    .map_err(|e| Failure::User(anyhow!(e)))
+}
