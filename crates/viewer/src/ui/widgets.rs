@@ -161,7 +161,7 @@ pub fn param_widget(ui: &mut egui::Ui, p: &ParamSnap, label: egui::Id) -> Option
             ui.button(text)
                 .labelled_by(label)
                 .clicked()
-                .then(|| WidgetAction::Set {
+                .then_some(WidgetAction::Set {
                     value: ParamValue::Button(*n),
                     merge: false,
                 })
@@ -203,7 +203,8 @@ fn text_field(
         return None;
     }
     ui.data_mut(|d| d.remove::<String>(buf_id));
-    (r.lost_focus() && text != value).then(|| WidgetAction::Set {
+    let commit = r.lost_focus() && text != value;
+    commit.then_some(WidgetAction::Set {
         value: ParamValue::Text(text),
         merge: false,
     })
