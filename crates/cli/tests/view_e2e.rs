@@ -305,12 +305,40 @@ fn view_opens_a_structure_takes_input_and_writes_a_screenshot() {
         coverage(&win, view, [255, 255, 255]) > 0.03,
         "no molecule in the window"
     );
-    // The hover or the click reached the picking code (the log says what was selected).
+    // Clicking a pixel that shows the molecule selects its residue (picking on the GPU, the
+    // atom found from the pick depth).
+    let (x0, y0, x1, y1) = view;
+    let target = (y0..y1)
+        .step_by(4)
+        .flat_map(|y| (x0..x1).step_by(4).map(move |x| (x, y)))
+        .find(|&(x, y)| {
+            let i = ((y * win.width + x) * 4) as usize;
+            // The cartoon's blue, well inside a ribbon (its neighbours are blue too).
+            let blue = |i: usize| win.pixels[i + 2] > 120 && win.pixels[i] < 90;
+            blue(i) && blue(i + 8) && blue(i + 8 * win.width as usize)
+        })
+        .expect("a molecule pixel in the window capture");
+    xdotool(
+        &display,
+        &[
+            "mousemove",
+            "--window",
+            &window,
+            &s(target.0 as i32 + 1),
+            &s(target.1 as i32 + 1),
+        ],
+    );
+    std::thread::sleep(Duration::from_millis(500));
+    xdotool(&display, &["click", "1"]);
+    let start = Instant::now();
+    while !viewer_log().contains("viewer: selected") && start.elapsed() < Duration::from_secs(20) {
+        std::thread::sleep(Duration::from_millis(250));
+    }
     let log = viewer_log();
     drop(viewer);
     assert!(
-        log.contains("selected") || log.contains("screenshot"),
-        "{log}"
+        log.contains("viewer: selected"),
+        "the click selected nothing:\n{log}"
     );
     // Opening the PNG restores the scene: render it again from its embedded project.
     let again = dir.join("again.png");
