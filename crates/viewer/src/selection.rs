@@ -58,7 +58,13 @@ pub fn atom_info(s: &Structure, i: u32) -> Option<AtomInfo> {
         residue,
         residue_label: format!("{} {}", s.residues.name[r], s.residues.seq_id[r]),
         chain,
-        chain_label: s.chains.author[chain as usize].clone(),
+        // Files without chain ids (MD output) still have a label or a segment.
+        chain_label: [&s.chains.author, &s.chains.label, &s.chains.segment]
+            .iter()
+            .map(|c| c[chain as usize].trim())
+            .find(|c| !c.is_empty())
+            .unwrap_or("?")
+            .to_string(),
         position,
     })
 }

@@ -108,7 +108,7 @@ fn graph_editor_refuses_an_incompatible_connection() {
     h.run_steps(3);
     // Nodes show the modules, pins their slots.
     h.get_by_label("::loader (StructureLoader)");
-    h.get_by_label_contains("objects ◂ SceneCall");
+    h.get_by_label_contains("chain? (SceneCall)");
     let calls = h.state().snapshot.calls.len();
     let out = |a: &ferromol_viewer::ViewerApp, m: &str, s: &str| {
         a.snapshot.module(m).unwrap().info.callee_index(s).unwrap()

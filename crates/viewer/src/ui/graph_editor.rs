@@ -189,7 +189,7 @@ impl SnarlViewer<String> for Viewer<'_> {
         match spec {
             Some(s) => {
                 let req = if s.required { "" } else { "?" };
-                ui.label(format!("{}{req} ◂ {}", s.name, s.call))
+                ui.label(format!("{}{req} ({})", s.name, s.call))
                     .on_hover_text(s.description);
                 PinInfo::circle().with_fill(call_color(s.call))
             }
@@ -209,7 +209,7 @@ impl SnarlViewer<String> for Viewer<'_> {
             .and_then(|m| m.info.callees.get(pin.id.output));
         match spec {
             Some(s) => {
-                ui.label(format!("{} ▸ {}", s.call, s.name))
+                ui.label(format!("{} ({})", s.name, s.call))
                     .on_hover_text(s.description);
                 PinInfo::circle().with_fill(call_color(s.call))
             }
@@ -339,13 +339,17 @@ impl GraphEditor {
                 *e = (*e).max(d).min(snap.modules.len());
             }
         }
+        let deepest = depth.values().copied().max().unwrap_or(0);
         let mut rows: HashMap<usize, usize> = HashMap::new();
         let mut snarl = Snarl::new();
         let mut ids = HashMap::new();
         for m in &snap.modules {
             let d = depth.get(m.name.as_str()).copied().unwrap_or(0);
             let row = rows.entry(d).or_insert(0);
-            let auto = egui::pos2(900.0 - 280.0 * d as f32, 20.0 + 150.0 * *row as f32);
+            let auto = egui::pos2(
+                20.0 + 300.0 * (deepest - d.min(deepest)) as f32,
+                20.0 + 150.0 * *row as f32,
+            );
             *row += 1;
             let pos = self.positions.get(&m.name).copied().unwrap_or(auto);
             ids.insert(m.name.clone(), snarl.insert_node(pos, m.name.clone()));
