@@ -1,7 +1,5 @@
-//! Transparency flags of `ferromol render`, and how a view's transparency parameters become
-//! the GPU renderer's settings.
-
-use ferromol_render::{TransparencyMode, TransparencySettings};
+//! Transparency flags of `ferromol render`; the view's parameters become the GPU renderer's
+//! settings in `ferromol_render::view_params`.
 
 /// Transparency options (each sets a `transparency::*` parameter of the view).
 #[derive(clap::Args, Debug, Default)]
@@ -43,22 +41,6 @@ impl TransparencyArgs {
     }
 }
 
-/// The renderer's transparency settings from a view's parameters (`param` reads one by its
-/// name below the view).
-pub fn settings(
-    param: impl Fn(&str) -> Result<String, String>,
-) -> Result<TransparencySettings, String> {
-    let mode = param("transparency::mode")?;
-    let iterations = param("transparency::dpoit_iterations")?;
-    Ok(TransparencySettings {
-        mode: TransparencyMode::from_name(&mode)
-            .ok_or_else(|| format!("unknown transparency mode `{mode}`"))?,
-        dpoit_iterations: iterations
-            .parse()
-            .map_err(|_| format!("bad `transparency::dpoit_iterations` value `{iterations}`"))?,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -94,7 +76,7 @@ mod tests {
         );
         assert!(Cli::try_parse_from(["x", "--dpoit-iterations", "0"]).is_err());
         assert!(Cli::try_parse_from(["x", "--transparency", "sorted"]).is_err());
-        let s = settings(|p| {
+        let s = ferromol_render::view_params::transparency_settings(|p| {
             Ok(match p {
                 "transparency::mode" => "blended",
                 _ => "3",
@@ -102,7 +84,7 @@ mod tests {
             .to_string())
         })
         .unwrap();
-        assert_eq!(s.mode, TransparencyMode::Blended);
+        assert_eq!(s.mode, ferromol_render::TransparencyMode::Blended);
         assert_eq!(s.dpoit_iterations, 3);
     }
 }

@@ -99,7 +99,7 @@ fn create(graph: &mut Graph, ty: &str, name: &str) -> anyhow::Result<()> {
 }
 
 /// The graph `ferromol render FILE` runs: loader → renderer → view, as a project would build it.
-fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
+pub(crate) fn graph_for_file(args: &RenderArgs) -> anyhow::Result<Graph> {
     let path = args
         .input
         .canonicalize()

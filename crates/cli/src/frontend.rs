@@ -101,8 +101,9 @@ impl HeadlessFrontend {
             .data;
         tracing::info!(view = %name, ms = started.elapsed().as_millis() as u64, "scene built");
         let engine = param("engine")?;
-        let gpu = crate::post_params::post_settings(&param, int("quality::samples")?.max(1))?;
-        let transparency = crate::args_transparency::settings(param)?;
+        let gpu =
+            ferromol_render::view_params::post_settings(&param, int("quality::samples")?.max(1))?;
+        let transparency = ferromol_render::view_params::transparency_settings(param)?;
         Ok(ViewJob {
             transparency,
             name: name.clone(),

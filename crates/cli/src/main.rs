@@ -10,9 +10,9 @@ mod cmd_render;
 mod cmd_run;
 mod cmd_serve;
 mod cmd_surface;
+mod cmd_view;
 mod failure;
 mod frontend;
-mod post_params;
 mod project;
 mod repr_args;
 mod restyle;
@@ -54,6 +54,8 @@ enum Command {
     Serve(cmd_serve::ServeArgs),
     /// Send Lua to a running `ferromol serve` (remote console).
     Console(cmd_console::ConsoleArgs),
+    /// Open the interactive viewer on a file, a Lua project or a ferromol PNG.
+    View(cmd_view::ViewArgs),
 }
 
 fn init_logging(verbose: u8, quiet: bool) {
@@ -110,6 +112,7 @@ fn main() -> ExitCode {
         Command::Surface(args) => cmd_surface::run(args),
         Command::Serve(args) => cmd_serve::run(args),
         Command::Console(args) => cmd_console::run(args),
+        Command::View(args) => cmd_view::run(args),
     });
     match outcome {
         Ok(Ok(())) => ExitCode::SUCCESS,

@@ -25,6 +25,7 @@ pub mod styling;
 pub mod target;
 pub mod tiles;
 pub mod transparency;
+pub mod view_params;
 
 pub use context::RenderContext;
 pub use error::{RenderError, Result};

@@ -1,6 +1,8 @@
-//! The raster engine's post-processing chain from a view's `post::*` parameters.
+//! The raster engine's settings from a view module's parameters (`post::*`,
+//! `transparency::*`), shared by every frontend that draws views (CLI, viewer).
 
-use ferromol_render::{
+use crate::transparency::{TransparencyMode, TransparencySettings};
+use crate::{
     Antialias, BloomSettings, BloomSource, DofSettings, FocusShape, OutlineSettings, PostSettings,
     ShadowSettings, SsaoSettings,
 };
@@ -73,5 +75,21 @@ pub fn post_settings(
         bloom,
         antialias,
         samples,
+    })
+}
+
+/// The transparency compositing a view asks for; `param` reads a view parameter by its
+/// relative name.
+pub fn transparency_settings(
+    param: impl Fn(&str) -> Result<String, String>,
+) -> Result<TransparencySettings, String> {
+    let mode = param("transparency::mode")?;
+    let iterations = param("transparency::dpoit_iterations")?;
+    Ok(TransparencySettings {
+        mode: TransparencyMode::from_name(&mode)
+            .ok_or_else(|| format!("unknown transparency mode `{mode}`"))?,
+        dpoit_iterations: iterations
+            .parse()
+            .map_err(|_| format!("bad `transparency::dpoit_iterations` value `{iterations}`"))?,
     })
 }
