@@ -43,10 +43,8 @@ fn js_err(e: impl std::fmt::Display) -> JsValue {
 fn post_for(backend: wgpu::Backend) -> (PostSettings, String) {
     if backend == wgpu::Backend::Gl {
         let post = PostSettings {
-            ssao: None,
-            outline: None,
-            fxaa: true,
-            samples: 1,
+            antialias: ferromol_render::Antialias::Fxaa,
+            ..PostSettings::off()
         };
         (
             post,
@@ -55,7 +53,7 @@ fn post_for(backend: wgpu::Backend) -> (PostSettings, String) {
     } else {
         (
             PostSettings::default(),
-            "WebGPU: full post chain (ambient occlusion, FXAA)".into(),
+            "WebGPU: the default post chain (ambient occlusion, SMAA)".into(),
         )
     }
 }
