@@ -2,6 +2,7 @@
 
 use crate::failure::{CmdResult, Failure};
 use crate::frontend::{views, HeadlessFrontend};
+use crate::graph_edit::{apply, connect, create, set};
 use crate::repr_args::{add_representations, ReprArgs};
 use anyhow::{anyhow, Context as _};
 use ferromol_core::{Command, Graph};
@@ -61,41 +62,6 @@ pub struct RenderArgs {
     transparency: crate::args_transparency::TransparencyArgs,
     #[command(flatten)]
     extras: crate::scene_args::SceneExtrasArgs,
-}
-
-fn apply(graph: &mut Graph, cmd: Command) -> anyhow::Result<()> {
-    graph.apply(cmd).map(|_| ()).map_err(|e| anyhow!(e))
-}
-
-fn set(graph: &mut Graph, path: &str, value: &str) -> anyhow::Result<()> {
-    apply(
-        graph,
-        Command::SetParam {
-            path: path.into(),
-            value: value.into(),
-        },
-    )
-}
-
-fn connect(graph: &mut Graph, call: &str, caller: &str, callee: &str) -> anyhow::Result<()> {
-    apply(
-        graph,
-        Command::Connect {
-            call: call.into(),
-            caller: caller.into(),
-            callee: callee.into(),
-        },
-    )
-}
-
-fn create(graph: &mut Graph, ty: &str, name: &str) -> anyhow::Result<()> {
-    apply(
-        graph,
-        Command::CreateModule {
-            type_name: ty.into(),
-            name: name.into(),
-        },
-    )
 }
 
 /// The graph `ferromol render FILE` runs: loader → renderer → view, as a project would build it.

@@ -13,6 +13,7 @@ mod cmd_surface;
 mod cmd_view;
 mod failure;
 mod frontend;
+mod graph_edit;
 mod project;
 mod repr_args;
 mod restyle;
@@ -39,7 +40,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Render a structure, particle file or Lua project to a PNG (the project is embedded).
-    Render(cmd_render::RenderArgs),
+    Render(Box<cmd_render::RenderArgs>),
     /// Run a Lua project headless (graph edits, parameter changes, pulls, screenshots).
     Run(cmd_run::RunArgs),
     /// List every module and call type with slots and parameters.
@@ -104,7 +105,7 @@ fn main() -> ExitCode {
         eprintln!("this is a bug in ferromol; please report it with the command that caused it");
     }));
     let outcome = std::panic::catch_unwind(|| match cli.command {
-        Command::Render(args) => cmd_render::run(args),
+        Command::Render(args) => cmd_render::run(*args),
         Command::Run(args) => cmd_run::run(args),
         Command::Modules(args) => cmd_modules::run(args),
         Command::Info(args) => cmd_info::run(args),

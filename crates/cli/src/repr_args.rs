@@ -1,8 +1,9 @@
 //! `ferromol render`'s representation options: `--preset`, repeated `--repr KIND[:SEL]`,
 //! `--color THEME` and `--size THEME`, turned into renderer modules of the graph.
 
+use crate::graph_edit::{connect, create, set};
 use anyhow::{anyhow, bail, Context as _};
-use ferromol_core::{Command, Graph};
+use ferromol_core::Graph;
 
 /// Representation options of `ferromol render` (structures only).
 #[derive(clap::Args, Debug, Default)]
@@ -158,41 +159,6 @@ impl ReprArgs {
     }
 }
 
-fn apply(graph: &mut Graph, cmd: Command) -> anyhow::Result<()> {
-    graph.apply(cmd).map(|_| ()).map_err(|e| anyhow!(e))
-}
-
-fn set(graph: &mut Graph, path: &str, value: &str) -> anyhow::Result<()> {
-    apply(
-        graph,
-        Command::SetParam {
-            path: path.into(),
-            value: value.into(),
-        },
-    )
-}
-
-fn connect(graph: &mut Graph, call: &str, caller: &str, callee: &str) -> anyhow::Result<()> {
-    apply(
-        graph,
-        Command::Connect {
-            call: call.into(),
-            caller: caller.into(),
-            callee: callee.into(),
-        },
-    )
-}
-
-fn create(graph: &mut Graph, ty: &str, name: &str) -> anyhow::Result<()> {
-    apply(
-        graph,
-        Command::CreateModule {
-            type_name: ty.into(),
-            name: name.into(),
-        },
-    )
-}
-
 /// Adds one renderer per representation, fed from `loader` and chained behind each other;
 /// the first is called `repr` (the one a view connects to), the next `repr2`, `repr3`… A
 /// renderer without its own `selection` parameter gets an `AtomSelection` in front.
@@ -258,6 +224,8 @@ pub fn add_representations(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::graph_edit::apply;
+    use ferromol_core::Command;
 
     #[test]
     fn specs_parse_kinds_and_selections() {

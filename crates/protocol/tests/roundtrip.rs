@@ -41,8 +41,10 @@ fn protein_scene() -> Scene {
         size_px: 3.0,
         groups: None,
     }));
-    let mut residue_labels = ferromol_compute::repr::LabelParams::default();
-    residue_labels.background = Some([1.0, 1.0, 1.0, 0.8]);
+    let residue_labels = ferromol_compute::repr::LabelParams {
+        background: Some([1.0, 1.0, 1.0, 0.8]),
+        ..Default::default()
+    };
     scene
         .objects
         .push(ferromol_compute::repr::labels(&s, None, &residue_labels));
