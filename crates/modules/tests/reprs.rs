@@ -79,6 +79,8 @@ fn theme_and_style_changes_reuse_geometry_selection_changes_rebuild_one_repr() {
         "mmSetParamValue('::memo_bas::style::alpha', 0.5)",
         "mmSetParamValue('::memo_cartoon::style::emissive', 0.3)",
         "mmSetParamValue('::memo_cartoon::style::ignore_light', true)",
+        "mmSetParamValue('::memo_bas::style::xray', 'on')",
+        "mmSetParamValue('::memo_bas::style::backfaces', 'opaque')",
     ] {
         let before = view_hash(&h);
         h.run_code(cmd, "t").unwrap();
@@ -116,6 +118,15 @@ fn theme_and_style_changes_reuse_geometry_selection_changes_rebuild_one_repr() {
         let o = &v.data.objects;
         assert!(o[0].flags.unlit && (o[0].style.emissive - 0.3).abs() < 1e-6);
         assert!(o[1..].iter().all(|x| x.style.alpha == 0.5));
+        assert!(o[1..]
+            .iter()
+            .all(|x| x.flags.xray == ferromol_data::scene::Xray::On
+                && x.flags.backfaces == ferromol_data::scene::Backfaces::Opaque));
+        assert_eq!(
+            o[0].flags.xray,
+            ferromol_data::scene::Xray::Off,
+            "per representation"
+        );
     });
 }
 

@@ -20,6 +20,10 @@ pub struct StyleOverrides {
     pub flat_shaded: bool,
     /// Colours shown as they are, without lighting.
     pub ignore_light: bool,
+    /// X-ray shading (opacity by view angle, Mol*'s `xrayShaded`).
+    pub xray: ferromol_data::scene::Xray,
+    /// How back faces show when transparent.
+    pub backfaces: ferromol_data::scene::Backfaces,
 }
 
 impl Default for StyleOverrides {
@@ -33,6 +37,8 @@ impl Default for StyleOverrides {
             roughness: m.roughness,
             flat_shaded: false,
             ignore_light: false,
+            xray: Default::default(),
+            backfaces: Default::default(),
         }
     }
 }
@@ -51,6 +57,8 @@ pub fn paint(objects: &mut [RenderObject], atom_colors: &[[f32; 4]], o: &StyleOv
         obj.style.material.roughness = o.roughness;
         obj.flags.flat_shaded = o.flat_shaded;
         obj.flags.unlit = o.ignore_light;
+        obj.flags.xray = o.xray;
+        obj.flags.backfaces = o.backfaces;
     }
 }
 
@@ -72,9 +80,15 @@ mod tests {
             emissive: 2.0,
             flat_shaded: true,
             ignore_light: true,
+            xray: ferromol_data::scene::Xray::Inverted,
             ..Default::default()
         };
         paint(&mut objs, &[[1.0, 0.0, 0.0, 1.0]; 2], &o);
+        assert_eq!(objs[0].flags.xray, ferromol_data::scene::Xray::Inverted);
+        assert!(
+            objs[0].is_transparent(),
+            "x-ray objects go to the transparent passes"
+        );
         assert_eq!(objs[0].primitive, prim);
         assert_eq!(objs[0].style.alpha, 0.5);
         assert_eq!(objs[0].style.emissive, 1.0);

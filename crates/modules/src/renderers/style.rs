@@ -2,6 +2,7 @@
 
 use ferromol_compute::repr::{SizeTheme, StyleOverrides, SIZE_THEME_NAMES};
 use ferromol_core::{key_of, Context, ModuleBuilder, ModuleType, Param};
+use ferromol_data::scene::{Backfaces, Xray};
 
 /// Per-representation overrides (`style::*`): opacity, emissive, material, shading switches.
 pub(crate) struct StyleParams {
@@ -11,6 +12,8 @@ pub(crate) struct StyleParams {
     roughness: Param<f64>,
     flat_shaded: Param<bool>,
     ignore_light: Param<bool>,
+    xray: Param<String>,
+    backfaces: Param<String>,
 }
 
 impl StyleParams {
@@ -50,6 +53,19 @@ impl StyleParams {
                 "show colours as they are, without lighting",
                 false,
             ),
+            xray: b.enumeration(
+                "style::xray",
+                "x-ray shading: opacity fades towards faces seen head-on (inverted: towards \
+                 the silhouette)",
+                &Xray::NAMES,
+                "off",
+            ),
+            backfaces: b.enumeration(
+                "style::backfaces",
+                "back faces when transparent: hidden (as in Mol*), transparent or opaque",
+                &Backfaces::NAMES,
+                "off",
+            ),
         }
     }
 
@@ -63,6 +79,8 @@ impl StyleParams {
             roughness: ctx.param(&self.roughness) as f32,
             flat_shaded: ctx.param(&self.flat_shaded),
             ignore_light: ctx.param(&self.ignore_light),
+            xray: Xray::from_name(&ctx.param(&self.xray)).unwrap_or_default(),
+            backfaces: Backfaces::from_name(&ctx.param(&self.backfaces)).unwrap_or_default(),
         }
     }
 
@@ -75,6 +93,8 @@ impl StyleParams {
             ctx.changed_at(&self.roughness),
             ctx.changed_at(&self.flat_shaded),
             ctx.changed_at(&self.ignore_light),
+            ctx.changed_at(&self.xray),
+            ctx.changed_at(&self.backfaces),
         ))
     }
 }
