@@ -1,8 +1,11 @@
 //! Molecular surfaces on real structures and analytic fields: closedness, orientation,
 //! measures, and agreement with exact areas and volumes.
 
+#[path = "common/mesh_checks.rs"]
+mod mesh_checks;
 #[path = "../../data/tests/common/pdbmini.rs"]
 mod pdbmini;
+use mesh_checks::assert_closed;
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -13,45 +16,6 @@ use ferromol_compute::surface::{
 };
 use ferromol_compute::NeighbourGrid;
 use ferromol_data::{Mesh, Structure, Volume};
-
-/// Asserts every undirected edge is used by exactly two triangles, once in each direction
-/// (closed and consistently oriented), and no triangle is degenerate in its indices.
-fn assert_closed(m: &Mesh, what: &str) {
-    assert!(m.is_consistent(), "{what}: consistent");
-    assert!(!m.triangles.is_empty(), "{what}: has triangles");
-    let mut edges: HashMap<(u32, u32), (u32, i32)> = HashMap::with_capacity(m.triangles.len() * 2);
-    for t in &m.triangles {
-        assert!(
-            t[0] != t[1] && t[1] != t[2] && t[0] != t[2],
-            "{what}: repeated index {t:?}"
-        );
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            let e = edges.entry((a.min(b), a.max(b))).or_default();
-            e.0 += 1;
-            e.1 += if a < b { 1 } else { -1 };
-        }
-    }
-    let open = edges.values().filter(|e| e.0 != 2).count();
-    let flipped = edges.values().filter(|e| e.0 == 2 && e.1 != 0).count();
-    assert_eq!(
-        open,
-        0,
-        "{what}: {open} of {} edges not shared by two triangles",
-        edges.len()
-    );
-    assert_eq!(
-        flipped, 0,
-        "{what}: {flipped} edges with inconsistent orientation"
-    );
-    // Every vertex is used.
-    let mut used = vec![false; m.positions.len()];
-    m.triangles
-        .iter()
-        .flatten()
-        .for_each(|&i| used[i as usize] = true);
-    assert!(used.iter().all(|&u| u), "{what}: unused vertices");
-}
 
 /// A field sampled on a cube grid of `n³` points spanning `[-half, half]³`.
 fn field(n: usize, half: f32, f: impl Fn([f32; 3]) -> f32) -> Volume {
