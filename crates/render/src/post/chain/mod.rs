@@ -1,5 +1,8 @@
 //! The post-processing chain: pipelines, intermediate targets and the per-frame encoding.
 
+mod emissive_pass;
+mod resolve;
+
 use super::timing::{slot, Timer, TIMED_PASSES};
 use super::uniforms::{uniforms, PostUniforms};
 use super::{smaa, Antialias, BloomSource, PostSettings, ACCUM_FORMAT, AO_FORMAT, BLOOM_LEVELS};
@@ -157,6 +160,56 @@ fn tex_entry(binding: u32, sample_type: wgpu::TextureSampleType) -> wgpu::BindGr
         },
         count: None,
     }
+}
+
+/// The chain's one bind group layout filled in: uniforms, depth, two colour inputs, the
+/// sampler, and the transparent layer's depth and opacity.
+#[allow(clippy::too_many_arguments)]
+fn post_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    sampler: &wgpu::Sampler,
+    label: &str,
+    ubuf: &wgpu::Buffer,
+    depth: &wgpu::TextureView,
+    (color, aux): (&wgpu::TextureView, &wgpu::TextureView),
+    (layer_depth, layer_opacity): (&wgpu::TextureView, &wgpu::TextureView),
+) -> wgpu::BindGroup {
+    let view = wgpu::BindingResource::TextureView;
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: ubuf.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: view(depth),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: view(color),
+            },
+            wgpu::BindGroupEntry {
+                binding: 3,
+                resource: view(aux),
+            },
+            wgpu::BindGroupEntry {
+                binding: 4,
+                resource: wgpu::BindingResource::Sampler(sampler),
+            },
+            wgpu::BindGroupEntry {
+                binding: 5,
+                resource: view(layer_depth),
+            },
+            wgpu::BindGroupEntry {
+                binding: 6,
+                resource: view(layer_opacity),
+            },
+        ],
+    })
 }
 
 fn uniform_buffer(device: &wgpu::Device) -> wgpu::Buffer {
@@ -353,106 +406,6 @@ impl Post {
     pub fn gpu_times(&self, device: &wgpu::Device) -> Option<Vec<f64>> {
         self.timer.as_ref()?.read(device)
     }
-
-    /// The emissive targets (RGBA8, at least `w × h`): the sum the bloom reads, and a scratch
-    /// target one group of equally emissive objects is drawn into before
-    /// [`Post::add_emissive`] adds it scaled.
-    pub fn emissive_views(
-        &mut self,
-        device: &wgpu::Device,
-        w: u32,
-        h: u32,
-    ) -> (&wgpu::TextureView, &wgpu::TextureView) {
-        if self
-            .emissive
-            .as_ref()
-            .is_none_or(|(ew, eh, ..)| *ew < w || *eh < h)
-        {
-            let (a, b) = (
-                make(device, w, h, COLOR_FORMAT),
-                make(device, w, h, COLOR_FORMAT),
-            );
-            self.emissive = Some((w, h, a, b));
-        }
-        let e = self.emissive.as_ref().expect("made above");
-        (&e.2 .1, &e.3 .1)
-    }
-
-    /// Adds the scratch emissive target × `strength` to the emissive sum (`w × h` drawn).
-    pub fn add_emissive(
-        &self,
-        device: &wgpu::Device,
-        enc: &mut wgpu::CommandEncoder,
-        depth: &wgpu::TextureView,
-        (w, h): (u32, u32),
-        strength: f32,
-    ) {
-        let Some((_, _, sum, scratch)) = &self.emissive else {
-            return;
-        };
-        let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("emissive"),
-            layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: self.uniforms.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(depth),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::TextureView(&scratch.1),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: wgpu::BindingResource::TextureView(&scratch.1),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: wgpu::BindingResource::Sampler(&self.sampler),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 5,
-                    resource: wgpu::BindingResource::TextureView(depth),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 6,
-                    resource: wgpu::BindingResource::TextureView(&self.no_layer),
-                },
-            ],
-        });
-        let mut p = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("emissive add"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &sum.1,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        p.set_viewport(0.0, 0.0, w as f32, h as f32, 0.0, 1.0);
-        p.set_scissor_rect(0, 0, w, h);
-        p.set_pipeline(&self.scale_add);
-        p.set_blend_constant(wgpu::Color {
-            r: strength as f64,
-            g: strength as f64,
-            b: strength as f64,
-            a: strength as f64,
-        });
-        p.set_bind_group(0, &bg, &[]);
-        p.draw(0..3, 0..1);
-    }
-
     fn ensure(&mut self, device: &wgpu::Device, w: u32, h: u32, bloom: bool) {
         if self
             .targets
@@ -529,45 +482,21 @@ impl Post {
             }
         }
         let t = self.targets.as_ref().expect("ensured");
+        let layer = (
+            frame.layer.as_ref().map_or(frame.depth, |l| l.depth),
+            frame.layer.as_ref().map_or(&self.no_layer, |l| l.opacity),
+        );
         let bind = |ubuf: &wgpu::Buffer, color: &wgpu::TextureView, aux: &wgpu::TextureView| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("post"),
-                layout: &self.layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: ubuf.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::TextureView(frame.depth),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: wgpu::BindingResource::TextureView(color),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: wgpu::BindingResource::TextureView(aux),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 4,
-                        resource: wgpu::BindingResource::Sampler(&self.sampler),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 5,
-                        resource: wgpu::BindingResource::TextureView(
-                            frame.layer.as_ref().map_or(frame.depth, |l| l.depth),
-                        ),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 6,
-                        resource: wgpu::BindingResource::TextureView(
-                            frame.layer.as_ref().map_or(&self.no_layer, |l| l.opacity),
-                        ),
-                    },
-                ],
-            })
+            post_bind_group(
+                device,
+                &self.layout,
+                &self.sampler,
+                "post",
+                ubuf,
+                frame.depth,
+                (color, aux),
+                layer,
+            )
         };
         let main = &self.uniforms;
         let timer = self.timer.as_ref();
@@ -802,75 +731,5 @@ impl Post {
             return Some(&t.accum.0);
         }
         cur.map(|i| &t.color[i].0)
-    }
-
-    /// Resolves the accumulated samples into an RGBA8 texture and returns it.
-    pub fn resolve(
-        &mut self,
-        device: &wgpu::Device,
-        enc: &mut wgpu::CommandEncoder,
-        depth: &wgpu::TextureView,
-        width: u32,
-        height: u32,
-    ) -> &wgpu::Texture {
-        let t = self.targets.as_ref().expect("encode ran before resolve");
-        let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("resolve"),
-            layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: self.uniforms.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(depth),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::TextureView(&t.color[0].1),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: wgpu::BindingResource::TextureView(&t.accum.1),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: wgpu::BindingResource::Sampler(&self.sampler),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 5,
-                    resource: wgpu::BindingResource::TextureView(depth),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 6,
-                    resource: wgpu::BindingResource::TextureView(&self.no_layer),
-                },
-            ],
-        });
-        {
-            let mut p = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("resolve"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &t.color[1].1,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            p.set_viewport(0.0, 0.0, width as f32, height as f32, 0.0, 1.0);
-            p.set_scissor_rect(0, 0, width, height);
-            p.set_pipeline(&self.resolve);
-            p.set_bind_group(0, &bg, &[]);
-            p.draw(0..3, 0..1);
-        }
-        &t.color[1].0
     }
 }
