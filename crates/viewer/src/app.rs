@@ -3,6 +3,7 @@
 //! [`ViewerApp::ui`].
 
 use crate::camera::CameraController;
+use crate::console::ConsoleServer;
 use crate::engine::graph_thread::{GraphRequest, GraphThread, Opener};
 use crate::engine::render_thread::{Frame, PickPurpose, RenderThread, ScreenshotJob};
 use crate::engine::Waker;
@@ -29,6 +30,25 @@ pub struct ViewerOptions {
     pub screenshot_dir: PathBuf,
     /// The recent-files list (`None`: kept in memory only).
     pub recent_file: Option<PathBuf>,
+    /// Lift the Lua sandbox for console code (`--allow-unsafe-lua`).
+    pub allow_unsafe_lua: bool,
+    /// Serve the remote console (`ferromol console`) here.
+    pub console: Option<ferromol_web::ServeConfig>,
+}
+
+impl ViewerOptions {
+    /// Opens nothing, screenshots into the working directory, recent files in memory, the Lua
+    /// sandbox on, no console.
+    pub fn new(opener: Opener) -> ViewerOptions {
+        ViewerOptions {
+            open: None,
+            opener,
+            screenshot_dir: PathBuf::from("."),
+            recent_file: None,
+            allow_unsafe_lua: false,
+            console: None,
+        }
+    }
 }
 
 /// A command sent to the graph whose outcome is still to come.
@@ -63,6 +83,8 @@ impl Default for Playback {
 
 /// The whole interactive viewer, driven once per UI frame by [`ViewerApp::ui`].
 pub struct ViewerApp {
+    // First, so it drops first: it holds a sender the graph thread waits on.
+    console: Option<ConsoleServer>,
     pub(crate) graph: GraphThread,
     pub(crate) render: RenderThread,
     /// The interactive camera.
@@ -106,15 +128,38 @@ impl ViewerApp {
     /// is there to show (the shell asks for a repaint).
     pub fn new(options: ViewerOptions, waker: Waker) -> ViewerApp {
         let render = RenderThread::start(Arc::clone(&waker));
-        let graph = GraphThread::start(options.opener, render.scene_sink(), waker);
+        let graph = GraphThread::start(
+            options.opener,
+            render.scene_sink(),
+            waker,
+            options.allow_unsafe_lua,
+        );
+        let mut log = Log::default();
+        let console = options.console.and_then(|cfg| {
+            let bind = cfg.bind;
+            let sender = graph.sender()?;
+            match ConsoleServer::start(cfg, sender, graph.queue().clone()) {
+                Ok(c) => {
+                    tracing::info!(url = %c.url(), "remote console");
+                    log.push(0.0, false, format!("remote console on {}", c.url()));
+                    Some(c)
+                }
+                Err(e) => {
+                    tracing::error!("remote console on {bind}: {e}");
+                    log.push(0.0, true, format!("no remote console on {bind}: {e}"));
+                    None
+                }
+            }
+        });
         let mut app = ViewerApp {
+            console,
             graph,
             render,
             camera: CameraController::default(),
             snapshot: Arc::new(GraphSnapshot::default()),
             selection: Selection::default(),
             undo: UndoStack::default(),
-            log: Log::default(),
+            log,
             stats: FrameStats::default(),
             playback: Playback::default(),
             recent: RecentFiles::load(options.recent_file),
@@ -452,6 +497,11 @@ impl ViewerApp {
     /// The newest drawn frame of the 3D view.
     pub fn frame(&self) -> Option<&Frame> {
         self.frame.as_ref()
+    }
+
+    /// Where the remote console listens, if it does.
+    pub fn console_addr(&self) -> Option<std::net::SocketAddr> {
+        self.console.as_ref().map(ConsoleServer::addr)
     }
 
     /// The file the graph came from.

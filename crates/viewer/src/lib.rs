@@ -11,6 +11,7 @@
 
 pub mod app;
 pub mod camera;
+pub mod console;
 pub mod engine;
 pub mod log;
 pub mod recent;

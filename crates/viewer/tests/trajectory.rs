@@ -54,15 +54,10 @@ fn trajectory_graph() -> Result<Graph, String> {
 #[test]
 fn frames_step_and_play_from_disk() {
     let opener: Opener = Arc::new(|_: &Path| trajectory_graph());
-    let app = ViewerApp::new(
-        ViewerOptions {
-            open: Some("tip125.dcd".into()),
-            opener,
-            screenshot_dir: scratch("trajectory"),
-            recent_file: None,
-        },
-        Arc::new(|| {}),
-    );
+    let mut options = ViewerOptions::new(opener);
+    options.open = Some("tip125.dcd".into());
+    options.screenshot_dir = scratch("trajectory");
+    let app = ViewerApp::new(options, Arc::new(|| {}));
     let mut h = harness(app);
     settle(&mut h, "the trajectory", |a| {
         a.frame_count() > 1 && a.pick_structure().is_some()

@@ -6,7 +6,9 @@ use super::render_thread::SceneSink;
 use crate::snapshot::{GraphSnapshot, PickSource};
 use ferromol_core::{CommandQueue, FrameRequest, GetData, GetExtent, Graph};
 use ferromol_modules::{StructureCall, ViewCall};
+use ferromol_render::transparency::TransparencySettings;
 use ferromol_render::PostSettings;
+use ferromol_script::{ScriptHost, ScriptOptions};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
@@ -45,6 +47,13 @@ pub enum GraphRequest {
         /// Where the text goes.
         reply: mpsc::Sender<String>,
     },
+    /// Run Lua (the remote console) on the graph, between pulls, in the viewer's sandbox.
+    Lua {
+        /// Source.
+        code: String,
+        /// Where what it returned (or its error) goes.
+        reply: mpsc::Sender<Result<String, String>>,
+    },
 }
 
 /// What the graph thread publishes for the UI.
@@ -81,26 +90,38 @@ pub struct GraphThread {
 }
 
 impl GraphThread {
-    /// Starts the thread with no graph.
-    pub fn start(opener: Opener, sink: SceneSink, waker: super::Waker) -> GraphThread {
+    /// Starts the thread with no graph; console Lua runs sandboxed unless `allow_unsafe_lua`.
+    pub fn start(
+        opener: Opener,
+        sink: SceneSink,
+        waker: super::Waker,
+        allow_unsafe_lua: bool,
+    ) -> GraphThread {
         let (tx, rx) = mpsc::channel();
         let state = Arc::new(Mutex::new(GraphState::default()));
         let queue = CommandQueue::new();
-        let worker = Worker {
-            opener,
-            sink,
-            waker,
-            state: Arc::clone(&state),
-            queue: queue.clone(),
-            graph: None,
-            generation: 0,
-            scene_hash: None,
-            post: None,
-            notified: 0,
-        };
+        let (shared, q) = (Arc::clone(&state), queue.clone());
+        // Built on the thread: the Lua host it makes later must stay there.
         let handle = std::thread::Builder::new()
             .name("ferromol-graph".into())
-            .spawn(move || worker.run(rx))
+            .spawn(move || {
+                Worker {
+                    opener,
+                    sink,
+                    waker,
+                    state: shared,
+                    queue: q,
+                    graph: None,
+                    generation: 0,
+                    scene_hash: None,
+                    post: None,
+                    transparency: None,
+                    notified: 0,
+                    lua: None,
+                    allow_unsafe_lua,
+                }
+                .run(rx)
+            })
             .expect("spawning the graph thread");
         GraphThread {
             tx: Some(tx),
@@ -120,6 +141,12 @@ impl GraphThread {
     /// The queue graph commands go through (the same `Command`s Lua issues).
     pub fn queue(&self) -> &CommandQueue {
         &self.queue
+    }
+
+    /// Another sender of requests (the console endpoint's); the thread stops only once every
+    /// sender is gone.
+    pub fn sender(&self) -> Option<mpsc::Sender<GraphRequest>> {
+        self.tx.clone()
     }
 
     /// Runs `f` on the published state.
@@ -147,7 +174,25 @@ struct Worker {
     generation: u64,
     scene_hash: Option<u64>,
     post: Option<PostSettings>,
+    transparency: Option<TransparencySettings>,
     notified: u64,
+    /// The console's Lua host, made on first use; the graph lives in it only while code runs.
+    lua: Option<ScriptHost>,
+    allow_unsafe_lua: bool,
+}
+
+/// The transparency compositing a view's parameters ask for (as `ferromol render` reads
+/// them); a bad value logs and falls back to the defaults.
+pub fn transparency_settings(graph: &Graph, view: &str) -> TransparencySettings {
+    let param = |p: &str| {
+        graph
+            .param(&format!("::{view}::{p}"))
+            .map_err(|e| e.to_string())
+    };
+    ferromol_render::view_params::transparency_settings(param).unwrap_or_else(|e| {
+        tracing::warn!(error = %e, "view transparency parameters");
+        TransparencySettings::default()
+    })
 }
 
 /// The post-processing chain a view's parameters ask for (as `ferromol render` reads them);
@@ -189,6 +234,10 @@ impl Worker {
                 Ok(GraphRequest::ProjectText { extra, reply }) => {
                     let text = self.graph.as_ref().map(|g| g.to_lua()).unwrap_or_default();
                     let _ = reply.send(text + &extra);
+                }
+                Ok(GraphRequest::Lua { code, reply }) => {
+                    let _ = reply.send(self.run_lua(&code));
+                    changed = true;
                 }
                 Ok(GraphRequest::GetParam { path, reply }) => {
                     // Commands queued before the question are answered first.
@@ -246,6 +295,41 @@ impl Worker {
         }
     }
 
+    /// Runs console code on the graph (one made from scratch when none is open). The host is
+    /// kept, so globals a chunk defines stay for the next.
+    fn run_lua(&mut self, code: &str) -> Result<String, String> {
+        let mut graph = self
+            .graph
+            .take()
+            .unwrap_or_else(|| Graph::new(Arc::new(ferromol_modules::registry())));
+        // What the UI queued before the code was sent happens before it.
+        graph.apply_queued(&self.queue);
+        if self.lua.is_none() {
+            let placeholder = Graph::new(Arc::clone(graph.registry()));
+            let options = ScriptOptions {
+                allow_unsafe: self.allow_unsafe_lua,
+            };
+            match ScriptHost::new(placeholder, options) {
+                Ok(h) => self.lua = Some(h),
+                Err(e) => {
+                    self.graph = Some(graph);
+                    return Err(e.to_string());
+                }
+            }
+        }
+        let host = self.lua.as_ref().expect("made above");
+        host.with_graph(|g| std::mem::swap(g, &mut graph));
+        let result = host.run_code(code, "console").map_err(|e| e.to_string());
+        host.with_graph(|g| std::mem::swap(g, &mut graph));
+        self.graph = Some(graph);
+        let line = code.lines().next().unwrap_or_default();
+        match &result {
+            Ok(_) => self.log(false, format!("console: {line}")),
+            Err(e) => self.log(true, format!("console: {e}")),
+        }
+        result
+    }
+
     fn save(&self, path: &Path, extra: &str) {
         let Some(g) = &self.graph else {
             self.log(true, "nothing to save: no graph".into());
@@ -286,6 +370,11 @@ impl Worker {
             .unwrap_or(1);
         let pick = pick_source(graph, frame);
         let post = post_settings(graph, &view);
+        let transparency = transparency_settings(graph, &view);
+        if self.transparency != Some(transparency) {
+            self.transparency = Some(transparency);
+            self.sink.set_transparency(transparency);
+        }
         match pulled {
             Ok(v) => {
                 let scene = v.data;

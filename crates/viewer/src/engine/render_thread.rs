@@ -3,6 +3,7 @@
 //! waits on the GPU.
 
 use ferromol_data::scene::{math, Camera, RenderObject, Scene};
+use ferromol_render::transparency::TransparencySettings;
 use ferromol_render::{PickHit, PostSettings, RenderContext, Renderer, RgbaImage};
 use std::path::PathBuf;
 use std::sync::{Arc, Condvar, Mutex};
@@ -23,6 +24,8 @@ pub struct Frame {
     pub gpu_ms: Option<f64>,
     /// Counts frames drawn since start.
     pub number: u64,
+    /// How transparent objects were composited.
+    pub transparency: TransparencySettings,
 }
 
 /// What a pick found: the hit and the world point under the cursor.
@@ -72,6 +75,7 @@ struct Input {
     camera: Option<Camera>,
     size: (u32, u32),
     post: PostSettings,
+    transparency: TransparencySettings,
     pick: Option<((u32, u32), PickPurpose)>,
     screenshots: Vec<ScreenshotJob>,
     dirty: bool,
@@ -235,6 +239,14 @@ impl SceneSink {
         i.dirty = true;
         self.shared.wake.notify_all();
     }
+
+    /// Replaces how transparent objects are composited (the view's `transparency::*`).
+    pub fn set_transparency(&self, settings: TransparencySettings) {
+        let mut i = self.shared.input.lock().unwrap_or_else(|p| p.into_inner());
+        i.transparency = settings;
+        i.dirty = true;
+        self.shared.wake.notify_all();
+    }
 }
 
 /// The world point under pixel `(x, y)` at window depth `depth`.
@@ -336,6 +348,12 @@ fn run(shared: Arc<Shared>, waker: Waker) {
         let camera = camera.unwrap_or_else(|| scene.camera.clone());
         renderer.set_camera(&camera);
         renderer.set_post(post);
+        let transparency = shared
+            .input
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .transparency;
+        renderer.set_transparency(transparency);
         // No size yet: the UI has not laid the view out.
         let sized = size.0 > 0 && size.1 > 0;
         if sized && (redraw || drawn.as_ref() != Some(&(camera.clone(), size))) {
@@ -353,6 +371,7 @@ fn run(shared: Arc<Shared>, waker: Waker) {
                         render_ms: started.elapsed().as_secs_f64() * 1e3,
                         gpu_ms,
                         number: frames,
+                        transparency,
                     };
                     drawn = Some((camera.clone(), size));
                     publish(&shared, &waker, |o| o.frame = Some(frame));

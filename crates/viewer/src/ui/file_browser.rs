@@ -75,9 +75,11 @@ impl FileBrowser {
                             self.dir = p.to_path_buf();
                         }
                     }
+                    let label = ui.label("folder:");
                     let mut d = self.dir.display().to_string();
                     if ui
-                        .add(egui::TextEdit::singleline(&mut d).desired_width(360.0))
+                        .add(egui::TextEdit::singleline(&mut d).desired_width(320.0))
+                        .labelled_by(label.id)
                         .changed()
                     {
                         self.dir = PathBuf::from(d);
@@ -122,8 +124,10 @@ impl FileBrowser {
                     });
                 ui.separator();
                 ui.horizontal(|ui| {
-                    ui.label("file:");
-                    let r = ui.add(egui::TextEdit::singleline(&mut self.name).desired_width(280.0));
+                    let label = ui.label("file:");
+                    let r = ui
+                        .add(egui::TextEdit::singleline(&mut self.name).desired_width(280.0))
+                        .labelled_by(label.id);
                     let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
                     if (ui.button("OK").clicked() || enter) && !self.name.is_empty() {
                         let p = Path::new(&self.name);

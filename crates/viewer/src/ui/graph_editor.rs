@@ -19,7 +19,12 @@ pub struct GraphEditor {
     pub refusal: Option<String>,
     add_search: String,
     rename: Option<(String, String)>,
+    /// The module the editor's bar renames or deletes, and the name typed for it.
+    chosen: Option<(String, String)>,
 }
+
+/// What the editor's module bar shows before a module is chosen.
+pub const CHOOSE_MODULE: &str = "(choose a module)";
 
 /// A stable colour per call type, so compatible pins look alike.
 fn call_color(call: &str) -> egui::Color32 {
@@ -251,8 +256,10 @@ impl SnarlViewer<String> for Viewer<'_> {
     }
 
     fn show_graph_menu(&mut self, pos: egui::Pos2, ui: &mut egui::Ui, _snarl: &mut Snarl<String>) {
-        ui.label("Add a module");
-        ui.add(egui::TextEdit::singleline(self.add_search).hint_text("search types"));
+        let label = ui.label("Add a module");
+        ui.add(egui::TextEdit::singleline(self.add_search).hint_text("search types"))
+            .labelled_by(label.id)
+            .request_focus();
         let q = self.add_search.to_lowercase();
         for t in &self.snap.module_types {
             if !q.is_empty()
@@ -301,7 +308,9 @@ impl SnarlViewer<String> for Viewer<'_> {
             *editing = (name.clone(), name.clone());
         }
         ui.horizontal(|ui| {
-            ui.text_edit_singleline(&mut editing.1);
+            let label = ui.label("name");
+            ui.text_edit_singleline(&mut editing.1)
+                .labelled_by(label.id);
             if ui.button("Rename").clicked() && editing.1 != name {
                 if let Some(p) = self.positions.get(&name).copied() {
                     self.positions.insert(editing.1.clone(), p);
@@ -444,6 +453,7 @@ impl ViewerApp {
             load = ui.button("Load project (Ctrl+L)").clicked();
             ui.label("Right-click the background to add a module, a node to rename or delete it; drag between pins to connect.");
         });
+        let mut bar_commands = module_bar(ui, &snap, &mut ed.chosen);
         if let Some(r) = &ed.refusal {
             ui.colored_label(ui.visuals().error_fg_color, r);
         }
@@ -460,7 +470,8 @@ impl ViewerApp {
             .id_salt("graph")
             .style(style)
             .show(&mut ed.snarl, &mut v, ui);
-        let (cmds, refusal) = (v.commands, v.refusal);
+        let (mut cmds, refusal) = (v.commands, v.refusal);
+        cmds.append(&mut bar_commands);
         if let Some(r) = refusal {
             self.log.push(self.now, true, r.clone());
             self.ui_state.graph_editor.refusal = Some(r);
@@ -475,4 +486,55 @@ impl ViewerApp {
                 Some(super::FileBrowser::new(super::BrowsePurpose::LoadProject));
         }
     }
+}
+
+/// A bar over the editor that renames or deletes a module chosen from a list (the same
+/// commands as the node menu, reachable without finding the node).
+fn module_bar(
+    ui: &mut egui::Ui,
+    snap: &GraphSnapshot,
+    chosen: &mut Option<(String, String)>,
+) -> Vec<Command> {
+    if chosen
+        .as_ref()
+        .is_some_and(|(m, _)| snap.module(m).is_none())
+    {
+        *chosen = None;
+    }
+    let mut cmds = Vec::new();
+    ui.horizontal(|ui| {
+        ui.label("module");
+        let shown = chosen.as_ref().map_or(CHOOSE_MODULE, |(m, _)| m.as_str());
+        egui::ComboBox::from_id_salt("editor_module")
+            .selected_text(shown.to_string())
+            .show_ui(ui, |ui| {
+                for m in &snap.modules {
+                    let on = chosen.as_ref().is_some_and(|(c, _)| c == &m.name);
+                    if ui.selectable_label(on, m.name.as_str()).clicked() {
+                        *chosen = Some((m.name.clone(), m.name.clone()));
+                    }
+                }
+            });
+        let Some((name, typed)) = chosen.as_mut() else {
+            return;
+        };
+        let label = ui.label("new name");
+        ui.add(egui::TextEdit::singleline(typed).desired_width(140.0))
+            .labelled_by(label.id);
+        let fresh = !typed.trim().is_empty() && typed != name;
+        if ui
+            .add_enabled(fresh, egui::Button::new("Rename module"))
+            .clicked()
+        {
+            cmds.push(Command::RenameModule {
+                from: name.clone(),
+                to: typed.trim().to_string(),
+            });
+            *name = typed.trim().to_string();
+        }
+        if ui.button("Delete module").clicked() {
+            cmds.push(Command::DeleteModule { name: name.clone() });
+        }
+    });
+    cmds
 }

@@ -6,8 +6,9 @@ pub mod graph_editor;
 mod help;
 mod log_panel;
 pub mod params;
-mod sequence;
+pub mod sequence;
 mod trajectory;
+pub mod transfer;
 mod viewport;
 pub mod widgets;
 
@@ -250,10 +251,46 @@ impl ViewerApp {
         }
     }
 
+    /// Opens a file dropped onto the window (winit's `DroppedFile`, through egui-winit),
+    /// the way File → Open does; while files hover, says so over the window.
     fn dropped_files(&mut self, ui: &egui::Ui) {
-        let dropped: Vec<_> = ui.input(|i| i.raw.dropped_files.clone());
-        if let Some(path) = dropped.iter().find_map(|f| f.path.clone()) {
-            self.open(&path);
+        let (dropped, hovering) = ui.input(|i| {
+            let paths: Vec<_> = i
+                .raw
+                .dropped_files
+                .iter()
+                .filter_map(|f| f.path.clone())
+                .collect();
+            (paths, !i.raw.hovered_files.is_empty())
+        });
+        if let Some(path) = dropped.first() {
+            if dropped.len() > 1 {
+                self.log.push(
+                    self.now,
+                    false,
+                    format!(
+                        "{} files dropped: opening the first, {}",
+                        dropped.len(),
+                        path.display()
+                    ),
+                );
+            }
+            self.open(path);
+        }
+        if hovering {
+            let screen = ui.ctx().content_rect();
+            let painter = ui.ctx().layer_painter(egui::LayerId::new(
+                egui::Order::Foreground,
+                egui::Id::new("drop_hint"),
+            ));
+            painter.rect_filled(screen, 0.0, egui::Color32::from_black_alpha(140));
+            painter.text(
+                screen.center(),
+                egui::Align2::CENTER_CENTER,
+                "drop to open",
+                egui::FontId::proportional(28.0),
+                egui::Color32::WHITE,
+            );
         }
     }
 

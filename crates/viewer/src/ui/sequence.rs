@@ -41,6 +41,11 @@ pub fn one_letter(name: &str) -> Option<char> {
     })
 }
 
+/// The accessible name of a residue in the sequence panel (`A PRO 1`).
+pub fn residue_label(chain: &str, name: &str, seq_id: i32) -> String {
+    format!("{chain} {name} {seq_id}")
+}
+
 impl ViewerApp {
     pub(crate) fn sequence_panel(&mut self, ui: &mut egui::Ui) {
         let Some(src) = self.pick_source.clone() else {
@@ -79,16 +84,18 @@ impl ViewerApp {
                                         None => format!("[{name}]"),
                                     };
                                     let selected = self.selection.has_residue(s, r);
+                                    let chain = &s.chains.author[c as usize];
+                                    let seq = s.residues.seq_id[r as usize];
                                     let resp = ui
                                         .selectable_label(
                                             selected,
                                             egui::RichText::new(text).monospace(),
                                         )
-                                        .on_hover_text(format!(
-                                            "{name} {} · chain {}",
-                                            s.residues.seq_id[r as usize],
-                                            s.chains.author[c as usize]
-                                        ));
+                                        .on_hover_text(format!("{name} {seq} · chain {chain}"));
+                                    // Named for screen readers (and tests) by what it is.
+                                    ui.ctx().accesskit_node_builder(resp.id, |b| {
+                                        b.set_label(residue_label(chain, name, seq))
+                                    });
                                     if resp.clicked() {
                                         clicked = Some((r, ui.input(|i| i.modifiers.shift)));
                                     }

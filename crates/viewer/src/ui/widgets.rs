@@ -3,8 +3,7 @@
 //! function editor.
 
 use crate::snapshot::ParamSnap;
-use ferromol_core::param::{ControlPoint, Interpolation};
-use ferromol_core::{Color, ParamKind, ParamValue, TransferFunction};
+use ferromol_core::{Color, ParamKind, ParamValue};
 
 /// What a widget asks for: a new value, whether it continues a drag (one undo step), and
 /// whether the path field wants a file dialog.
@@ -167,9 +166,9 @@ pub fn param_widget(ui: &mut egui::Ui, p: &ParamSnap, label: egui::Id) -> Option
                 })
         }
         (ParamKind::TransferFunction, ParamValue::Transfer(tf)) => {
-            transfer_editor(ui, id, tf).map(|tf| WidgetAction::Set {
-                value: ParamValue::Transfer(tf),
-                merge: false,
+            super::transfer::transfer_editor(ui, id, tf).map(|e| WidgetAction::Set {
+                value: ParamValue::Transfer(e.value),
+                merge: e.merge,
             })
         }
         (_, v) => {
@@ -228,80 +227,4 @@ fn vector<const N: usize>(
         }
     });
     changed.map(|m| (out, m))
-}
-
-/// A gradient preview plus one row per control point (position, colour, remove) and an add
-/// button; returns the edited function.
-pub fn transfer_editor(
-    ui: &mut egui::Ui,
-    id: egui::Id,
-    tf: &TransferFunction,
-) -> Option<TransferFunction> {
-    let mut out = tf.clone();
-    let mut changed = false;
-    ui.vertical(|ui| {
-        let (rect, _) = ui.allocate_exact_size(egui::vec2(200.0, 16.0), egui::Sense::hover());
-        let steps = 64;
-        for s in 0..steps {
-            let x0 = s as f32 / steps as f32;
-            let c = tf
-                .sample(tf.range[0] + x0 * (tf.range[1] - tf.range[0]))
-                .to_rgba8();
-            let r = egui::Rect::from_min_max(
-                egui::pos2(rect.left() + x0 * rect.width(), rect.top()),
-                egui::pos2(
-                    rect.left() + (x0 + 1.0 / steps as f32) * rect.width(),
-                    rect.bottom(),
-                ),
-            );
-            ui.painter().rect_filled(
-                r,
-                0.0,
-                egui::Color32::from_rgba_unmultiplied(c[0], c[1], c[2], c[3]),
-            );
-        }
-        let mut remove = None;
-        let n = out.points.len();
-        for (i, p) in out.points.iter_mut().enumerate() {
-            ui.horizontal(|ui| {
-                changed |= ui
-                    .add(egui::DragValue::new(&mut p.x).range(0.0..=1.0).speed(0.01))
-                    .changed();
-                changed |= ui
-                    .color_edit_button_rgba_unmultiplied(&mut p.color.0)
-                    .changed();
-                if n > 2 && ui.small_button("✖").clicked() {
-                    remove = Some(i);
-                }
-            });
-        }
-        if let Some(i) = remove {
-            out.points.remove(i);
-            changed = true;
-        }
-        ui.horizontal(|ui| {
-            if ui.small_button("add point").clicked() {
-                let mid = 0.5;
-                let color = tf.sample(tf.range[0] + mid * (tf.range[1] - tf.range[0]));
-                out.points.push(ControlPoint { x: mid, color });
-                changed = true;
-            }
-            let mut step = out.interpolation == Interpolation::Step;
-            if ui.checkbox(&mut step, "step").changed() {
-                out.interpolation = if step {
-                    Interpolation::Step
-                } else {
-                    Interpolation::Linear
-                };
-                changed = true;
-            }
-        });
-        let _ = id;
-    });
-    if changed {
-        out.points.sort_by(|a, b| a.x.total_cmp(&b.x));
-        Some(out)
-    } else {
-        None
-    }
 }

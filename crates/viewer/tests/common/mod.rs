@@ -54,18 +54,67 @@ pub fn graph_for(path: &Path) -> Result<Graph, String> {
     Ok(g)
 }
 
+/// Runs a Lua project in the sandbox as `ferromol view` does; any other file gets
+/// [`graph_for`].
+pub fn open_any(path: &Path) -> Result<Graph, String> {
+    if path.extension().is_some_and(|e| e == "lua") {
+        let g = Graph::new(Arc::new(ferromol_modules::registry()));
+        let host =
+            ferromol_script::ScriptHost::new(g, Default::default()).map_err(|e| e.to_string())?;
+        host.run_file(path).map_err(|e| e.to_string())?;
+        Ok(host.with_graph(|g| std::mem::replace(g, Graph::new(Arc::clone(g.registry())))))
+    } else {
+        graph_for(path)
+    }
+}
+
+/// Options opening `open` with [`open_any`], screenshots going to `dir`.
+pub fn options(dir: &Path, open: Option<PathBuf>) -> ViewerOptions {
+    let opener: Opener = Arc::new(open_any);
+    let mut o = ViewerOptions::new(opener);
+    o.open = open;
+    o.screenshot_dir = dir.to_path_buf();
+    o
+}
+
+/// A viewer started with `options`.
+pub fn app_with(options: ViewerOptions) -> ViewerApp {
+    ViewerApp::new(options, Arc::new(|| {}))
+}
+
 /// A viewer with `1hvr.pdb` open, screenshots going to `dir`.
 pub fn app(dir: &Path) -> ViewerApp {
-    let opener: Opener = Arc::new(|p: &Path| graph_for(p));
-    ViewerApp::new(
-        ViewerOptions {
-            open: Some(hvr()),
-            opener,
-            screenshot_dir: dir.to_path_buf(),
-            recent_file: None,
-        },
-        Arc::new(|| {}),
-    )
+    app_with(options(dir, Some(hvr())))
+}
+
+/// A viewer over one testkit `Everything` module named `all` (a parameter of every kind).
+pub fn everything_app(dir: &Path) -> ViewerApp {
+    let opener: Opener = Arc::new(|_: &Path| {
+        let mut g = Graph::new(ferromol_testkit::registry());
+        g.apply(Command::CreateModule {
+            type_name: "Everything".into(),
+            name: "all".into(),
+        })
+        .map_err(|e| e.to_string())?;
+        Ok(g)
+    });
+    let mut o = ViewerOptions::new(opener);
+    o.open = Some(dir.join("everything"));
+    o.screenshot_dir = dir.to_path_buf();
+    app_with(o)
+}
+
+/// Presses `button` at `pos` and lets go.
+pub fn click_at(h: &Harness<'_, ViewerApp>, pos: egui::Pos2, button: egui::PointerButton) {
+    h.event(egui::Event::PointerMoved(pos));
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos,
+            button,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+    }
 }
 
 /// A harness drawing the whole viewer UI.

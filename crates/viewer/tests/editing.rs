@@ -1,0 +1,234 @@
+//! Editing in the viewer UI, driven headlessly with egui_kittest: the transfer-function
+//! editor, the graph editor (add from the searchable list, rename, delete), the sequence
+//! panel's residue selection, and the view's transparency settings reaching the renderer.
+
+mod common;
+
+use common::{app, click_at, everything_app, harness, scratch, settle};
+use egui::accesskit::Role;
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use ferromol_core::TransferFunction;
+use ferromol_viewer::ui::graph_editor::CHOOSE_MODULE;
+use ferromol_viewer::ui::transfer::{delete_label, marker_label};
+use ferromol_viewer::ViewerApp;
+
+/// The transfer function the graph itself holds.
+fn graph_tf(h: &Harness<'_, ViewerApp>) -> TransferFunction {
+    let text = h.state().graph_param("::all::tf").expect("the parameter");
+    TransferFunction::from_json(&text).expect("a valid transfer function")
+}
+
+#[test]
+fn the_transfer_function_editor_adds_moves_and_deletes_points() {
+    let mut h = harness(everything_app(&scratch("transfer")));
+    settle(&mut h, "the module", |a| {
+        a.snapshot.param("::all::tf").is_some()
+    });
+    h.run_steps(2);
+    assert_eq!(graph_tf(&h).points.len(), 2);
+
+    // "add point" puts one in the middle of the widest gap, with the colour there.
+    h.get_by_label("add point").click();
+    h.run_steps(3);
+    let tf = graph_tf(&h);
+    assert_eq!(tf.points.len(), 3);
+    assert!((tf.points[1].x - 0.5).abs() < 1e-6, "{:?}", tf.points);
+    assert!(
+        (tf.points[1].color.0[3] - 0.5).abs() < 0.01,
+        "{:?}",
+        tf.points
+    );
+
+    // Dragging the middle marker to the right moves the point; the drag is one undo step.
+    let strip = h.get_by_label("transfer function").rect();
+    let from = h.get_by_label(&marker_label(1)).rect().center();
+    let to = egui::pos2(strip.left() + 0.8 * strip.width(), from.y);
+    h.hover_at(from);
+    h.run_steps(1);
+    h.drag_at(from);
+    h.run_steps(1);
+    for k in 1..=4 {
+        h.hover_at(from + (to - from) * (k as f32 / 4.0));
+        h.run_steps(1);
+    }
+    h.drop_at(to);
+    h.run_steps(3);
+    let tf = graph_tf(&h);
+    assert_eq!(tf.points.len(), 3);
+    assert!((tf.points[1].x - 0.8).abs() < 0.02, "{:?}", tf.points);
+    assert_eq!(h.state().undo.undo_len(), 2, "add + one drag");
+
+    // A click on the strip adds a point where it was clicked.
+    click_at(
+        &h,
+        egui::pos2(strip.left() + 0.25 * strip.width(), strip.center().y),
+        egui::PointerButton::Primary,
+    );
+    h.run_steps(3);
+    let tf = graph_tf(&h);
+    assert_eq!(tf.points.len(), 4);
+    assert!((tf.points[1].x - 0.25).abs() < 0.02, "{:?}", tf.points);
+
+    // Deleting the point added last, then undoing, through the same queued commands.
+    h.get_by_label(&delete_label(1)).click();
+    h.run_steps(3);
+    let tf = graph_tf(&h);
+    assert_eq!(tf.points.len(), 3);
+    assert!((tf.points[1].x - 0.8).abs() < 0.02, "{:?}", tf.points);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(3);
+    assert_eq!(graph_tf(&h).points.len(), 4);
+    // The parameter is marked as changed from its default.
+    assert!(h
+        .query_all_by(|n| n.role() == Role::Label && n.value().as_deref() == Some("• tf"))
+        .next()
+        .is_some());
+}
+
+#[test]
+fn the_graph_editor_adds_renames_and_deletes_modules() {
+    let mut h = harness(app(&scratch("graph-edit")));
+    settle(&mut h, "the graph", |a| a.snapshot.modules.len() == 3);
+    h.get_by_label("Graph").click();
+    h.run_steps(3);
+    // Right-click the background below the nodes: the list of module types.
+    let hint = h.get_by_label_contains("Right-click the background").rect();
+    let nodes_bottom = h
+        .query_all_by(|n| {
+            // The nodes' pins, `slot (SomeCall)`, lowest in each node.
+            n.role() == Role::Label && n.value().is_some_and(|v| v.ends_with("Call)"))
+        })
+        .map(|n| n.rect().bottom())
+        .fold(hint.bottom(), f32::max);
+    click_at(
+        &h,
+        egui::pos2(hint.left() + 40.0, nodes_bottom + 60.0),
+        egui::PointerButton::Secondary,
+    );
+    h.run_steps(3);
+    assert!(h.query_all_by_label("Add a module").next().is_some());
+    let all_types = h.state().snapshot.module_types.len();
+    assert!(h.query_all_by_role(Role::Button).count() >= all_types);
+    // The search narrows the list.
+    h.event(egui::Event::Text("atomsel".into()));
+    h.run_steps(3);
+    assert!(h.query_by_label("SpacefillRenderer").is_none());
+    h.get_by_label("AtomSelection").click();
+    settle(&mut h, "the new module", |a| {
+        a.snapshot.module("atomselection").is_some()
+    });
+    h.run_steps(3);
+
+    // The bar over the editor: choose the module, type its new name, rename.
+    h.get_by(|n| {
+        n.value().as_deref() == Some(CHOOSE_MODULE) || n.label().as_deref() == Some(CHOOSE_MODULE)
+    })
+    .click();
+    h.run_steps(2);
+    h.get_by_label("atomselection").click();
+    h.run_steps(2);
+    let field = |n: &egui_kittest::kittest::AccessKitNode<'_>| {
+        n.role() == Role::TextInput && n.label().as_deref() == Some("new name")
+    };
+    h.get_by(field).focus();
+    h.run_steps(2);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    h.get_by(field).type_text("picked");
+    h.run_steps(2);
+    h.get_by_label("Rename module").click();
+    settle(&mut h, "the renamed module", |a| {
+        a.snapshot.module("picked").is_some() && a.snapshot.module("atomselection").is_none()
+    });
+    h.run_steps(3);
+    assert!(h
+        .query_all_by_label_contains("::picked (AtomSelection)")
+        .next()
+        .is_some());
+    h.get_by_label("Delete module").click();
+    settle(&mut h, "the deletion", |a| {
+        a.snapshot.module("picked").is_none() && a.snapshot.modules.len() == 3
+    });
+}
+
+#[test]
+fn clicking_residues_in_the_sequence_selects_them_and_shift_extends() {
+    let mut h = harness(app(&scratch("sequence")));
+    settle(&mut h, "the structure", |a| a.pick_structure().is_some());
+    h.run_steps(3);
+    let s = h.state().pick_structure().unwrap();
+    let residue = |seq: i32| -> u32 {
+        let c = (0..s.chain_count())
+            .find(|&c| s.chains.author[c] == "A")
+            .expect("chain A");
+        s.chains.residues[c]
+            .clone()
+            .find(|&r| s.residues.seq_id[r as usize] == seq)
+            .expect("the residue")
+    };
+    let (pro1, gln2, val3) = (residue(1), residue(2), residue(3));
+    let selected = |h: &Harness<'_, ViewerApp>| -> Vec<u32> {
+        [pro1, gln2, val3]
+            .into_iter()
+            .filter(|&r| h.state().selection.has_residue(&s, r))
+            .collect()
+    };
+    // Clicks through accesskit (kittest's pointer clicks do not reach these labels);
+    // Shift is held in the input as a user would hold it.
+    let click = |h: &mut Harness<'_, ViewerApp>, label: &str, shift: bool| {
+        h.input_mut().modifiers = if shift {
+            egui::Modifiers::SHIFT
+        } else {
+            egui::Modifiers::NONE
+        };
+        h.get_by_label(label).click_accesskit();
+        h.run_steps(2);
+        h.input_mut().modifiers = egui::Modifiers::NONE;
+        h.run_steps(1);
+    };
+    click(&mut h, "A PRO 1", false);
+    assert_eq!(selected(&h), vec![pro1]);
+    let atoms = s.residues.atoms[pro1 as usize].len();
+    assert_eq!(h.state().selection.atoms.len(), atoms);
+    click(&mut h, "A GLN 2", true);
+    assert_eq!(selected(&h), vec![pro1, gln2]);
+    // A plain click starts over.
+    click(&mut h, "A VAL 3", false);
+    assert_eq!(selected(&h), vec![val3]);
+    // Shift on a selected residue takes it out again.
+    click(&mut h, "A VAL 3", true);
+    assert!(selected(&h).is_empty());
+}
+
+#[test]
+fn the_views_transparency_settings_reach_the_renderer() {
+    use ferromol_render::transparency::TransparencyMode;
+    let mut h = harness(app(&scratch("transparency")));
+    settle(&mut h, "the first frame or a renderer failure", |a| {
+        a.frame().is_some() || a.render_status().1.is_some()
+    });
+    if let (_, Some(f)) = h.state().render_status() {
+        panic!("the viewer has no renderer: {f}");
+    }
+    assert_eq!(
+        h.state().frame().unwrap().transparency,
+        Default::default(),
+        "the view's defaults are the renderer's"
+    );
+    h.state_mut().set_param(
+        "::view::transparency::mode",
+        ferromol_core::ParamValue::Text("dpoit".into()),
+        false,
+    );
+    h.state_mut().set_param(
+        "::view::transparency::dpoit_iterations",
+        ferromol_core::ParamValue::Int(4),
+        false,
+    );
+    settle(&mut h, "a frame drawn with depth peeling", |a| {
+        a.frame().is_some_and(|f| {
+            f.transparency.mode == TransparencyMode::Dpoit && f.transparency.dpoit_iterations == 4
+        })
+    });
+}
