@@ -19,9 +19,16 @@ pub struct ViewArgs {
     /// The folder F2 screenshots are written to.
     #[arg(long, value_name = "DIR", default_value = ".")]
     screenshot_dir: PathBuf,
-    /// Lift the Lua sandbox for projects.
+    /// Lift the Lua sandbox for projects and console code.
     #[arg(long)]
     allow_unsafe_lua: bool,
+    /// Accept `ferromol console --connect ws://ADDR/ws` here: Lua runs between frames in the
+    /// viewer's sandbox. Anything but loopback requires --token.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8081")]
+    console: Option<std::net::SocketAddr>,
+    /// Secret every console connection must present (a Bearer header or `?token=`).
+    #[arg(long, env = "FERROMOL_TOKEN", requires = "console")]
+    token: Option<String>,
 }
 
 /// The graph for a file the viewer opens: a project runs (Lua or embedded in a PNG), any other
@@ -45,14 +52,23 @@ pub fn run(args: ViewArgs) -> CmdResult {
             return Err(Failure::User(anyhow!("{}: no such file", p.display())));
         }
     }
+    let console = args.console.map(|bind| ferromol_web::ServeConfig {
+        bind,
+        token: args.token.clone(),
+        ..ferromol_web::ServeConfig::default()
+    });
+    if let Some(cfg) = &console {
+        // Refuse an unauthenticated public console before opening a window.
+        ferromol_web::server::check_config(cfg).map_err(|e| Failure::User(anyhow!(e)))?;
+    }
     let allow = args.allow_unsafe_lua;
     let opener: Opener =
         Arc::new(move |path: &Path| open_graph(path, allow).map_err(|e| format!("{e:#}")));
-    ferromol_viewer::run(ViewerOptions {
-        open: args.input,
-        opener,
-        screenshot_dir: args.screenshot_dir,
-        recent_file: ferromol_viewer::recent::default_file(),
-    })
-    .map_err(|e| Failure::User(anyhow!(e)))
+    let mut options = ViewerOptions::new(opener);
+    options.open = args.input;
+    options.screenshot_dir = args.screenshot_dir;
+    options.recent_file = ferromol_viewer::recent::default_file();
+    options.allow_unsafe_lua = allow;
+    options.console = console;
+    ferromol_viewer::run(options).map_err(|e| Failure::User(anyhow!(e)))
 }
