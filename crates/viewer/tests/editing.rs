@@ -174,18 +174,15 @@ fn clicking_residues_in_the_sequence_selects_them_and_shift_extends() {
             .filter(|&r| h.state().selection.has_residue(&s, r))
             .collect()
     };
-    // Clicks through accesskit (kittest's pointer clicks do not reach these labels);
-    // Shift is held in the input as a user would hold it.
+    // Pointer clicks on the letters; Shift held as a user would hold it.
     let click = |h: &mut Harness<'_, ViewerApp>, label: &str, shift: bool| {
-        h.input_mut().modifiers = if shift {
-            egui::Modifiers::SHIFT
+        let node = h.get_by_label(label);
+        if shift {
+            node.click_modifiers(egui::Modifiers::SHIFT);
         } else {
-            egui::Modifiers::NONE
-        };
-        h.get_by_label(label).click_accesskit();
+            node.click();
+        }
         h.run_steps(2);
-        h.input_mut().modifiers = egui::Modifiers::NONE;
-        h.run_steps(1);
     };
     click(&mut h, "A PRO 1", false);
     assert_eq!(selected(&h), vec![pro1]);

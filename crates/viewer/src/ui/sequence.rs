@@ -59,6 +59,9 @@ impl ViewerApp {
             .first()
             .cloned()
             .unwrap_or(0..s.chain_count() as u32);
+        // Floating scroll bars would lie over the lower half of each chain's letters and take
+        // their clicks; solid ones get their own room below the row.
+        ui.spacing_mut().scroll = egui::style::ScrollStyle::solid();
         egui::ScrollArea::vertical()
             .id_salt("sequence")
             .max_height(110.0)
