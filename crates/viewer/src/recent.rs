@@ -62,3 +62,49 @@ impl RecentFiles {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> PathBuf {
+        let d = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../target/viewer-test-output/recent")
+            .join(name);
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn the_list_keeps_ten_newest_first_without_repeats_and_survives_a_restart() {
+        let dir = scratch("keep");
+        let file = dir.join("sub/recent.txt");
+        let mut r = RecentFiles::load(Some(file.clone()));
+        assert!(r.paths.is_empty(), "a missing list is empty");
+        for i in 0..12 {
+            r.add(&dir.join(format!("f{i}.pdb")));
+        }
+        r.add(&dir.join("f5.pdb"));
+        assert_eq!(r.paths.len(), KEEP);
+        assert!(r.paths[0].ends_with("f5.pdb"));
+        assert!(r.paths[1].ends_with("f11.pdb"));
+        assert_eq!(r.paths.iter().filter(|p| p.ends_with("f5.pdb")).count(), 1);
+        let again = RecentFiles::load(Some(file));
+        assert_eq!(again.paths, r.paths);
+    }
+
+    #[test]
+    fn ferromol_recent_overrides_the_config_folder() {
+        // Each test runs in its own process under nextest, so the variable stays local.
+        let file = scratch("env").join("mine.txt");
+        std::env::set_var("FERROMOL_RECENT", &file);
+        assert_eq!(default_file(), Some(file));
+        std::env::remove_var("FERROMOL_RECENT");
+        std::env::set_var("XDG_CONFIG_HOME", "/tmp/ferromol-config");
+        assert_eq!(
+            default_file(),
+            Some(PathBuf::from("/tmp/ferromol-config/ferromol/recent.txt"))
+        );
+    }
+}
