@@ -94,12 +94,13 @@ fn the_graph_editor_adds_renames_and_deletes_modules() {
     h.run_steps(3);
     // Right-click the background below the nodes: the list of module types.
     let hint = h.get_by_label_contains("Right-click the background").rect();
+    let to_screen = editor_transform(&h);
     let nodes_bottom = h
         .query_all_by(|n| {
             // The nodes' pins, `slot (SomeCall)`, lowest in each node.
             n.role() == Role::Label && n.value().is_some_and(|v| v.ends_with("Call)"))
         })
-        .map(|n| n.rect().bottom())
+        .map(|n| (to_screen * n.rect()).bottom())
         .fold(hint.bottom(), f32::max);
     click_at(
         &h,
@@ -146,10 +147,81 @@ fn the_graph_editor_adds_renames_and_deletes_modules() {
         .query_all_by_label_contains("::picked (AtomSelection)")
         .next()
         .is_some());
-    h.get_by_label("Delete module").click();
-    settle(&mut h, "the deletion", |a| {
-        a.snapshot.module("picked").is_none() && a.snapshot.modules.len() == 3
+    // The node's own menu (right-click on it): rename, then delete.
+    node_menu(&mut h, "::picked (AtomSelection)");
+    let field = |n: &egui_kittest::kittest::AccessKitNode<'_>| {
+        n.role() == Role::TextInput && n.label().as_deref() == Some("name")
+    };
+    h.get_by(field).focus();
+    h.run_steps(2);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    h.get_by(field).type_text("chosen");
+    h.run_steps(2);
+    h.get_by_label("Rename").click();
+    settle(&mut h, "the module renamed from its node", |a| {
+        a.snapshot.module("chosen").is_some() && a.snapshot.module("picked").is_none()
     });
+    h.run_steps(3);
+    node_menu(&mut h, "::chosen (AtomSelection)");
+    h.get_by_label("Delete").click();
+    settle(&mut h, "the module deleted from its node", |a| {
+        a.snapshot.module("chosen").is_none() && a.snapshot.modules.len() == 3
+    });
+
+    // The bar deletes too.
+    h.state_mut().command(ferromol_core::Command::CreateModule {
+        type_name: "AtomSelection".into(),
+        name: "sel".into(),
+    });
+    settle(&mut h, "another module", |a| {
+        a.snapshot.module("sel").is_some()
+    });
+    h.run_steps(2);
+    h.get_by(|n| {
+        n.value().as_deref() == Some(CHOOSE_MODULE) || n.label().as_deref() == Some(CHOOSE_MODULE)
+    })
+    .click();
+    h.run_steps(2);
+    h.get_by_label("sel").click();
+    h.run_steps(2);
+    h.get_by_label("Delete module").click();
+    settle(&mut h, "the bar's deletion", |a| {
+        a.snapshot.module("sel").is_none() && a.snapshot.modules.len() == 3
+    });
+}
+
+/// From the graph editor's (panned and zoomed) space to the screen.
+fn editor_transform(h: &Harness<'_, ViewerApp>) -> egui::emath::TSTransform {
+    h.ctx.memory(|m| {
+        m.to_global
+            .values()
+            .copied()
+            .find(|t| *t != egui::emath::TSTransform::IDENTITY)
+            .unwrap_or_default()
+    })
+}
+
+/// Right-clicks the node titled `title`. Accesskit gives the node's rectangle in the
+/// editor's own (panned and zoomed) space, so it goes through the editor layer's transform;
+/// the title's start is used, as a node added at the right may reach past the window.
+fn node_menu(h: &mut Harness<'_, ViewerApp>, title: &str) {
+    let rect = h
+        .get_by(|n| n.role() == Role::Label && n.value().as_deref() == Some(title))
+        .rect();
+    let at = editor_transform(h) * (rect.left_center() + egui::vec2(6.0, 0.0));
+    h.hover_at(at);
+    h.run_steps(4);
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Secondary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+        h.run_steps(2);
+    }
+    h.run_steps(3);
 }
 
 #[test]

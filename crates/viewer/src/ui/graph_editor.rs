@@ -173,6 +173,20 @@ impl SnarlViewer<String> for Viewer<'_> {
         format!("::{node} ({ty})")
     }
 
+    /// The title as a plain label: a selectable one would take the right-click that opens
+    /// the node's menu.
+    fn show_header(
+        &mut self,
+        node: NodeId,
+        _inputs: &[InPin],
+        _outputs: &[OutPin],
+        ui: &mut egui::Ui,
+        snarl: &mut Snarl<String>,
+    ) {
+        let title = self.title(&snarl[node]);
+        ui.add(egui::Label::new(title).selectable(false));
+    }
+
     fn inputs(&mut self, node: &String) -> usize {
         self.snap.module(node).map_or(0, |m| m.info.callers.len())
     }
@@ -194,7 +208,7 @@ impl SnarlViewer<String> for Viewer<'_> {
         match spec {
             Some(s) => {
                 let req = if s.required { "" } else { "?" };
-                ui.label(format!("{}{req} ({})", s.name, s.call))
+                ui.add(egui::Label::new(format!("{}{req} ({})", s.name, s.call)).selectable(false))
                     .on_hover_text(s.description);
                 PinInfo::circle().with_fill(call_color(s.call))
             }
@@ -214,7 +228,7 @@ impl SnarlViewer<String> for Viewer<'_> {
             .and_then(|m| m.info.callees.get(pin.id.output));
         match spec {
             Some(s) => {
-                ui.label(format!("{} ({})", s.name, s.call))
+                ui.add(egui::Label::new(format!("{} ({})", s.name, s.call)).selectable(false))
                     .on_hover_text(s.description);
                 PinInfo::circle().with_fill(call_color(s.call))
             }
