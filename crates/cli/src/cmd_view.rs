@@ -24,7 +24,7 @@ pub struct ViewArgs {
     allow_unsafe_lua: bool,
     /// Accept `ferromol console --connect ws://ADDR/ws` here: Lua runs between frames in the
     /// viewer's sandbox. Anything but loopback requires --token.
-    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8081")]
+    #[arg(long, value_name = "ADDR")]
     console: Option<std::net::SocketAddr>,
     /// Secret every console connection must present (a Bearer header or `?token=`).
     #[arg(long, env = "FERROMOL_TOKEN", requires = "console")]
