@@ -25,6 +25,18 @@ pub const BINDINGS: &[(&str, &str)] = &[
     ("F2", "screenshot (PNG with the project embedded)"),
     ("F1", "this help"),
     ("Drop a file", "open it"),
+    (
+        "Click a letter in the sequence",
+        "select the residue (Shift adds or removes)",
+    ),
+    (
+        "Right-click in the graph editor",
+        "add a module (background), rename or delete one (node)",
+    ),
+    (
+        "Transfer function strip",
+        "click to add a point, drag a marker to move it",
+    ),
 ];
 
 pub(super) fn help_contents(ui: &mut egui::Ui) {
