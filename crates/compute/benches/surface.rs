@@ -174,14 +174,20 @@ fn main() {
         println!("exported to {}", dir.display());
         return;
     }
+    if std::env::var_os("SURFACE_SCALAR").is_some() {
+        // The baseline SSE2 build of the kernels, for before/after comparisons in one binary.
+        ferromol_compute::simd::set_wide_vectors(false);
+    }
     let peers = Peers::load();
     let runs: usize = std::env::var("SURFACE_RUNS")
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(5);
     println!(
-        "rayon threads: {}; columns: all-thread wall, one-thread CPU; ratios peer CPU / ours",
-        rayon::current_num_threads()
+        "rayon threads: {}; AVX2 kernels: {}; columns: all-thread wall, one-thread CPU; \
+         ratios peer CPU / ours",
+        rayon::current_num_threads(),
+        ferromol_compute::simd::wide_vectors()
     );
 
     if wanted("gaussian") {

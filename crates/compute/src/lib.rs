@@ -20,4 +20,5 @@ pub use sasa::{sasa, sasa_with, SasaOptions, SasaResult};
 pub mod cartoon;
 pub mod repr;
 pub mod sasa;
+pub mod simd;
 pub mod surface;

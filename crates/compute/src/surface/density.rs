@@ -193,9 +193,17 @@ fn density_within(
             let lo = std::array::from_fn(|k| {
                 (ceil((x[k] - reach - min[k]) * inv).max(0.0) as usize).min(dims[k])
             });
-            let hi = std::array::from_fn(|k| {
+            let mut hi: [usize; 3] = std::array::from_fn(|k| {
                 ((floor((x[k] + reach - min[k]) * inv) + 1.0).max(0.0) as usize).min(dims[k])
             });
+            let mut lo: [usize; 3] = lo;
+            // Rows widened to whole vectors of LANES points (within the grid): the cutoff mask
+            // gives the extra points nothing, and the row loop then has no scalar remainder.
+            if hi[0] > lo[0] && dims[0] >= LANES {
+                let w = ((hi[0] - lo[0]).div_ceil(LANES) * LANES).min(dims[0]);
+                hi[0] = (lo[0] + w).min(dims[0]);
+                lo[0] = hi[0] - w;
+            }
             Footprint {
                 atom: a as u32,
                 lo,
@@ -219,75 +227,68 @@ fn density_within(
         .zip(ids.par_chunks_mut(slab * plane))
         .enumerate()
         .map(|(s, (dslab, islab))| {
-            let z0 = s * slab;
-            let z1 = (z0 + slab).min(nz);
-            // Largest single contribution per voxel, to pick the dominant atom.
-            let mut best = vec![0.0f32; dslab.len()];
-            let (mut fx, mut fy, mut fz, mut gx) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-            let first = fp.partition_point(|f| f.lo[2] + max_depth <= z0);
-            for f in &fp[first..] {
-                if f.lo[2] >= z1 {
-                    break;
-                }
-                if f.hi[2] <= z0 {
-                    continue;
-                }
-                let a = f.atom as usize;
-                let c = positions[a];
-                let r = rad[a];
-                let k = -alpha / (r * r);
-                let cut = 4.0 * r * r;
-                let fill = |out: &mut Vec<f32>, ax: usize| {
-                    out.clear();
-                    out.extend((f.lo[ax]..f.hi[ax]).map(|i| {
-                        let d = min[ax] + i as f32 * res - c[ax];
-                        (k * d * d).exp()
+            crate::simd::dispatch(|| {
+                let z0 = s * slab;
+                let z1 = (z0 + slab).min(nz);
+                // Largest single contribution per voxel, to pick the dominant atom.
+                let mut best = vec![0.0f32; dslab.len()];
+                let (mut fx, mut fy, mut fz, mut gx) =
+                    (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+                let first = fp.partition_point(|f| f.lo[2] + max_depth <= z0);
+                for f in &fp[first..] {
+                    if f.lo[2] >= z1 {
+                        break;
+                    }
+                    if f.hi[2] <= z0 {
+                        continue;
+                    }
+                    let a = f.atom as usize;
+                    let c = positions[a];
+                    let r = rad[a];
+                    let k = -alpha / (r * r);
+                    let cut = 4.0 * r * r;
+                    let fill = |out: &mut Vec<f32>, ax: usize| {
+                        out.clear();
+                        out.extend((f.lo[ax]..f.hi[ax]).map(|i| {
+                            let d = min[ax] + i as f32 * res - c[ax];
+                            (k * d * d).exp()
+                        }));
+                    };
+                    fill(&mut fx, 0);
+                    gx.clear();
+                    gx.extend((f.lo[0]..f.hi[0]).map(|i| {
+                        let d = min[0] + i as f32 * res - c[0];
+                        d * d
                     }));
-                };
-                fill(&mut fx, 0);
-                gx.clear();
-                gx.extend((f.lo[0]..f.hi[0]).map(|i| {
-                    let d = min[0] + i as f32 * res - c[0];
-                    d * d
-                }));
-                fill(&mut fy, 1);
-                fill(&mut fz, 2);
-                let zb = f.lo[2].max(z0);
-                let ze = f.hi[2].min(z1);
-                for z in zb..ze {
-                    let dz = min[2] + z as f32 * res - c[2];
-                    let dz2 = dz * dz;
-                    let ez = fz[z - f.lo[2]];
-                    for y in f.lo[1]..f.hi[1] {
-                        let dy = min[1] + y as f32 * res - c[1];
-                        let rest = cut - dz2 - dy * dy;
-                        if rest < 0.0 {
-                            continue;
-                        }
-                        let (xb, xe) = (f.lo[0], f.hi[0]);
-                        let eyz = ez * fy[y - f.lo[1]];
-                        let dyz2 = dz2 + dy * dy;
-                        let row = (z - z0) * plane + y * nx;
-                        let ex = &fx[..xe - xb];
-                        let dx2 = &gx[..xe - xb];
-                        let dr = &mut dslab[row + xb..row + xe];
-                        let br = &mut best[row + xb..row + xe];
-                        let ir = &mut islab[row + xb..row + xe];
-                        // Branch-free so the row vectorises; overlaps make the test random.
-                        for ((((d, b), id), &e), &q) in
-                            dr.iter_mut().zip(br).zip(ir).zip(ex).zip(dx2)
-                        {
-                            // Mol*'s spherical cutoff d ≤ 2r, as a mask.
-                            let v = if dyz2 + q <= cut { eyz * e } else { 0.0 };
-                            *d += v;
-                            let take = v > *b;
-                            *b = if take { v } else { *b };
-                            *id = if take { f.atom } else { *id };
+                    fill(&mut fy, 1);
+                    fill(&mut fz, 2);
+                    let zb = f.lo[2].max(z0);
+                    let ze = f.hi[2].min(z1);
+                    for z in zb..ze {
+                        let dz = min[2] + z as f32 * res - c[2];
+                        let dz2 = dz * dz;
+                        let ez = fz[z - f.lo[2]];
+                        for y in f.lo[1]..f.hi[1] {
+                            let dy = min[1] + y as f32 * res - c[1];
+                            let rest = cut - dz2 - dy * dy;
+                            if rest < 0.0 {
+                                continue;
+                            }
+                            let (xb, xe) = (f.lo[0], f.hi[0]);
+                            let eyz = ez * fy[y - f.lo[1]];
+                            let dyz2 = dz2 + dy * dy;
+                            let row = (z - z0) * plane + y * nx;
+                            let ex = &fx[..xe - xb];
+                            let dx2 = &gx[..xe - xb];
+                            let dr = &mut dslab[row + xb..row + xe];
+                            let br = &mut best[row + xb..row + xe];
+                            let ir = &mut islab[row + xb..row + xe];
+                            add_row(dr, br, ir, ex, dx2, dyz2, cut, eyz, f.atom);
                         }
                     }
                 }
-            }
-            slab_stats(dslab)
+                slab_stats(dslab)
+            })
         })
         .collect();
 
@@ -314,6 +315,129 @@ fn density_within(
         },
     };
     (vol, ids)
+}
+
+/// Vector width the density rows are padded to (eight f32 lanes of AVX2).
+const LANES: usize = 8;
+
+/// Adds one atom's contribution to a row of voxels: `eyz · ex[i]` where `dyz2 + dx2[i]` is
+/// within the cutoff `cut`, keeping per voxel the largest contribution and its atom.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn add_row(
+    d: &mut [f32],
+    best: &mut [f32],
+    ids: &mut [u32],
+    ex: &[f32],
+    dx2: &[f32],
+    dyz2: f32,
+    cut: f32,
+    eyz: f32,
+    atom: u32,
+) {
+    // Branch-free and in fixed-width chunks so the row vectorises; overlapping atoms make
+    // the comparisons unpredictable for a branch.
+    #[inline(always)]
+    fn lane(d: &mut f32, b: &mut f32, id: &mut u32, e: f32, q: f32, k: (f32, f32, f32, u32)) {
+        let (dyz2, cut, eyz, atom) = k;
+        // Mol*'s spherical cutoff d ≤ 2r, as a mask.
+        let v = if dyz2 + q <= cut { eyz * e } else { 0.0 };
+        *d += v;
+        let take = v > *b;
+        *b = if take { v } else { *b };
+        *id = if take { atom } else { *id };
+    }
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::wide_vectors() {
+        // SAFETY: AVX2 was detected; all slices are checked to hold `d.len()` values.
+        unsafe { add_row_avx2(d, best, ids, ex, dx2, dyz2, cut, eyz, atom) };
+        return;
+    }
+    let k = (dyz2, cut, eyz, atom);
+    let n = d.len();
+    let (best, ids, ex, dx2) = (&mut best[..n], &mut ids[..n], &ex[..n], &dx2[..n]);
+    let mut dc = d.chunks_exact_mut(LANES);
+    let mut bc = best.chunks_exact_mut(LANES);
+    let mut ic = ids.chunks_exact_mut(LANES);
+    let mut ec = ex.chunks_exact(LANES);
+    let mut qc = dx2.chunks_exact(LANES);
+    for ((((d, b), id), e), q) in (&mut dc)
+        .zip(&mut bc)
+        .zip(&mut ic)
+        .zip(&mut ec)
+        .zip(&mut qc)
+    {
+        for t in 0..LANES {
+            lane(&mut d[t], &mut b[t], &mut id[t], e[t], q[t], k);
+        }
+    }
+    let rest = dc
+        .into_remainder()
+        .iter_mut()
+        .zip(bc.into_remainder())
+        .zip(ic.into_remainder());
+    for (((d, b), id), (&e, &q)) in rest.zip(ec.remainder().iter().zip(qc.remainder())) {
+        lane(d, b, id, e, q, k);
+    }
+}
+
+/// [`add_row`] with AVX2 intrinsics, eight voxels at a time (the same operations and
+/// comparisons, so bit-identical results); the tail of a row shorter than eight goes scalar.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::too_many_arguments)]
+#[target_feature(enable = "avx2")]
+unsafe fn add_row_avx2(
+    d: &mut [f32],
+    best: &mut [f32],
+    ids: &mut [u32],
+    ex: &[f32],
+    dx2: &[f32],
+    dyz2: f32,
+    cut: f32,
+    eyz: f32,
+    atom: u32,
+) {
+    use std::arch::x86_64::*;
+    let n = d.len();
+    assert!(best.len() >= n && ids.len() >= n && ex.len() >= n && dx2.len() >= n);
+    let (vdyz2, vcut, veyz) = (
+        _mm256_set1_ps(dyz2),
+        _mm256_set1_ps(cut),
+        _mm256_set1_ps(eyz),
+    );
+    let vatom = _mm256_castsi256_ps(_mm256_set1_epi32(atom as i32));
+    let mut i = 0;
+    while i + LANES <= n {
+        // SAFETY: i + 8 ≤ n ≤ every slice's length (asserted above).
+        unsafe {
+            let q = _mm256_loadu_ps(dx2.as_ptr().add(i));
+            let e = _mm256_loadu_ps(ex.as_ptr().add(i));
+            let inside = _mm256_cmp_ps::<_CMP_LE_OQ>(_mm256_add_ps(vdyz2, q), vcut);
+            let v = _mm256_and_ps(inside, _mm256_mul_ps(veyz, e));
+            let pd = d.as_mut_ptr().add(i);
+            _mm256_storeu_ps(pd, _mm256_add_ps(_mm256_loadu_ps(pd), v));
+            let pb = best.as_mut_ptr().add(i);
+            let b = _mm256_loadu_ps(pb);
+            let take = _mm256_cmp_ps::<_CMP_GT_OQ>(v, b);
+            _mm256_storeu_ps(pb, _mm256_blendv_ps(b, v, take));
+            let pi = ids.as_mut_ptr().add(i) as *mut f32;
+            let id = _mm256_loadu_ps(pi);
+            _mm256_storeu_ps(pi, _mm256_blendv_ps(id, vatom, take));
+        }
+        i += LANES;
+    }
+    for t in i..n {
+        let v = if dyz2 + dx2[t] <= cut {
+            eyz * ex[t]
+        } else {
+            0.0
+        };
+        d[t] += v;
+        if v > best[t] {
+            best[t] = v;
+            ids[t] = atom;
+        }
+    }
 }
 
 /// (min, max, sum, sum of squares) of a slab, in eight lanes so it vectorises; partial sums

@@ -111,7 +111,7 @@ impl Ctx<'_> {
     }
 
     /// Index-space gradient by central differences (one-sided on the grid border).
-    #[inline]
+    #[inline(always)]
     fn gradient(&self, i: usize, j: usize, k: usize) -> [f32; 3] {
         let (sx, sy, sz) = (1, self.nx, self.nx * self.ny);
         let at = i + self.nx * (j + self.ny * k);
@@ -130,6 +130,7 @@ impl Ctx<'_> {
     }
 
     /// Makes the vertex on the edge from voxel (i, j, k) one step along `axis`.
+    #[inline(always)]
     fn vertex(&self, out: &mut SlabOut, i: usize, j: usize, k: usize, axis: usize) -> u32 {
         let mut b = [i, j, k];
         b[axis] += 1;
@@ -186,8 +187,12 @@ impl Ctx<'_> {
     }
 
     /// Vertices on the x and y edges of plane `k`.
-    fn plane(&self, out: &mut SlabOut, k: usize, xe: &mut [u32], ye: &mut [u32]) {
+    #[inline(always)]
+    fn plane(&self, out: &mut SlabOut, k: usize, ev: &mut [u32]) {
         let (nx, ny) = (self.nx, self.ny);
+        let plane = nx * ny;
+        let (xe, rest) = ev[ev_slot(0, k) * plane..].split_at_mut(plane);
+        let ye = &mut rest[(ev_slot(1, k) - ev_slot(0, k) - 1) * plane..][..plane];
         let cz = k.min(self.nz - 2);
         for j in 0..ny {
             let cy = j.min(ny - 2);
@@ -220,6 +225,7 @@ impl Ctx<'_> {
     }
 
     /// Vertices on the z edges between planes `k` and `k + 1`.
+    #[inline(always)]
     fn z_edges(&self, out: &mut SlabOut, k: usize, ze: &mut [u32]) {
         let (nx, ny) = (self.nx, self.ny);
         for j in 0..ny {
@@ -241,10 +247,22 @@ impl Ctx<'_> {
 
     /// Triangles of cell layer `k`, from the edge vertex indices around it.
     #[allow(clippy::too_many_arguments)]
-    fn cells(&self, out: &mut SlabOut, k: usize, xe: [&[u32]; 2], ye: [&[u32]; 2], ze: &[u32]) {
+    #[inline(always)]
+    fn cells(&self, out: &mut SlabOut, k: usize, ev: &[u32]) {
         let (nx, ny) = (self.nx, self.ny);
         let t = &*TABLES;
         let iso = self.iso;
+        let plane = nx * ny;
+        // Where each of the 12 cube edges keeps its vertex index in `ev`, relative to the
+        // cell's (i, j): one load per edge instead of a branch on the edge's axis.
+        let off: [usize; 12] = std::array::from_fn(|e| {
+            let (a, b) = (e & 1, (e >> 1) & 1);
+            match e >> 2 {
+                0 => ev_slot(0, k + b) * plane + a * nx,
+                1 => ev_slot(1, k + b) * plane + a,
+                _ => ev_slot(2, k) * plane + b * nx + a,
+            }
+        });
         for j in 0..ny - 1 {
             let r = |dj: usize, dk: usize| &self.v.data[((k + dk) * ny + j + dj) * nx..][..nx];
             let (r00, r10, r01, r11) = (r(0, 0), r(1, 0), r(0, 1), r(1, 1));
@@ -266,15 +284,8 @@ impl Ctx<'_> {
                     if case == 0 || case == 255 {
                         continue;
                     }
-                    let edge = |e: u8| -> u32 {
-                        let e = e as usize;
-                        let (a, b) = (e & 1, (e >> 1) & 1);
-                        match e >> 2 {
-                            0 => xe[b][(j + a) * nx + i],
-                            1 => ye[b][j * nx + i + a],
-                            _ => ze[(j + b) * nx + i + a],
-                        }
-                    };
+                    let cell = &ev[j * nx + i..];
+                    let edge = |e: u8| -> u32 { cell[off[e as usize]] };
                     for tri in &t.tris[t.offsets[case] as usize..t.offsets[case + 1] as usize] {
                         out.triangles.push(tri.map(edge));
                     }
@@ -284,6 +295,7 @@ impl Ctx<'_> {
     }
 
     /// Runs cell layers `k0..k1`; `last` says whether plane `k1` is owned here.
+    #[inline(always)]
     fn slab(&self, k0: usize, k1: usize, last: bool) -> SlabOut {
         let plane = self.nx * self.ny;
         // Room for what the active blocks will likely make (a surface crossing a block of
@@ -303,32 +315,34 @@ impl Ctx<'_> {
             triangles: Vec::with_capacity(2 * verts),
             ..SlabOut::default()
         };
-        let mut xe = [vec![0u32; plane], vec![0u32; plane]];
-        let mut ye = [vec![0u32; plane], vec![0u32; plane]];
-        let mut ze = vec![0u32; plane];
-        {
-            let [x0, _] = &mut xe;
-            let [y0, _] = &mut ye;
-            self.plane(&mut out, k0, x0, y0);
-        }
+        let mut ev = vec![0u32; 5 * plane];
+        self.plane(&mut out, k0, &mut ev);
         out.first_plane = out.positions.len();
         out.owned = usize::MAX;
         for k in k0..k1 {
-            self.z_edges(&mut out, k, &mut ze);
+            self.z_edges(&mut out, k, &mut ev[ev_slot(2, k) * plane..][..plane]);
             if k + 1 == k1 && !last {
                 out.owned = out.positions.len();
             }
-            let [xa, xb] = &mut xe;
-            let [ya, yb] = &mut ye;
-            self.plane(&mut out, k + 1, xb, yb);
-            self.cells(&mut out, k, [xa, xb], [ya, yb], &ze);
-            xe.swap(0, 1);
-            ye.swap(0, 1);
+            self.plane(&mut out, k + 1, &mut ev);
+            self.cells(&mut out, k, &ev);
         }
         if out.owned == usize::MAX {
             out.owned = out.positions.len();
         }
         out
+    }
+}
+
+/// Plane of a slab's vertex-index buffer holding the vertices of `axis`'s edges (0: x, 1: y,
+/// starting in plane `k`; 2: z, between planes `k` and `k + 1`): x and y edges alternate
+/// between two planes by parity, so a cell layer sees its bottom and top planes at once.
+#[inline(always)]
+fn ev_slot(axis: usize, k: usize) -> usize {
+    match axis {
+        0 => k & 1,
+        1 => 2 + (k & 1),
+        _ => 4,
     }
 }
 
@@ -378,7 +392,7 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
         .map(|s| {
             let k0 = s * slab;
             let k1 = (k0 + slab).min(layers);
-            ctx.slab(k0, k1, s + 1 == count)
+            crate::simd::dispatch(|| ctx.slab(k0, k1, s + 1 == count))
         })
         .collect();
     merge(slabs, ids.is_some())

@@ -27,6 +27,7 @@ use rayon::prelude::*;
 
 use super::density::NO_ATOM;
 use super::slabs::{fill, Grid, Slab};
+use crate::simd::{Balls, BLOCK};
 use crate::NeighbourGrid;
 use ferromol_data::Volume;
 
@@ -61,9 +62,10 @@ pub(crate) struct Spheres<'a> {
     pub radii: Vec<f32>,
     /// `start[i]..start[i + 1]` indexes sphere `i`'s neighbours in `nb`.
     start: Vec<u32>,
-    /// Neighbour centre and squared enlarged radius, for the buried tests.
-    nb: Vec<[f32; 4]>,
-    /// Neighbour index, parallel to `nb`.
+    /// Neighbour centres and squared enlarged radii, for the buried tests; each sphere's run
+    /// is padded to whole blocks with spheres that bury nothing.
+    nb: Balls,
+    /// Neighbour index, parallel to `nb` (`u32::MAX` for padding).
     nb_index: Vec<u32>,
 }
 
@@ -105,20 +107,26 @@ impl<'a> Spheres<'a> {
             nb_index[count[i] as usize..count[i + 1] as usize]
                 .sort_unstable_by(|&a, &b| d2(a).total_cmp(&d2(b)).then(a.cmp(&b)));
         }
-        let nb = nb_index
-            .iter()
-            .map(|&j| {
-                let c = centres[j as usize];
+        // Runs padded to whole blocks, so every block test is one full-width vector.
+        let mut start = vec![0u32; n + 1];
+        let mut nb = Balls::default();
+        let mut index = Vec::with_capacity(nb_index.len() + n * BLOCK / 2);
+        for i in 0..n {
+            for &j in &nb_index[count[i] as usize..count[i + 1] as usize] {
                 let r = radii[j as usize];
-                [c[0], c[1], c[2], r * r]
-            })
-            .collect();
+                nb.push(centres[j as usize], r * r);
+                index.push(j);
+            }
+            nb.pad();
+            index.resize(nb.len(), u32::MAX);
+            start[i + 1] = nb.len() as u32;
+        }
         Spheres {
             centres,
             radii,
-            start: count,
+            start,
             nb,
-            nb_index,
+            nb_index: index,
         }
     }
 
@@ -128,37 +136,22 @@ impl<'a> Spheres<'a> {
         self.start[i] as usize..self.start[i + 1] as usize
     }
 
-    /// Whether `p` lies strictly inside a neighbour of sphere `i` other than sphere `skip`;
+    /// Whether `p` lies strictly inside a neighbour of sphere `i` other than neighbour slot
+    /// `skip` (`usize::MAX`: none);
     /// `hint` is the neighbour slot that buried the last point, tried first and updated.
     #[inline]
-    fn buried(&self, i: usize, p: [f32; 3], skip: u32, hint: &mut usize) -> bool {
+    fn buried(&self, i: usize, p: [f32; 3], skip: usize, hint: &mut usize) -> bool {
         let r = self.range(i);
-        let inside = |q: &[f32; 4]| {
-            let (dx, dy, dz) = (q[0] - p[0], q[1] - p[1], q[2] - p[2]);
-            dx * dx + dy * dy + dz * dz < q[3]
-        };
-        if r.contains(hint) && self.nb_index[*hint] != skip && inside(&self.nb[*hint]) {
+        if r.contains(hint) && *hint != skip && self.nb.inside(*hint, p) {
             return true;
         }
-        let nbs = &self.nb[r.clone()];
-        // Blocks of eight without an early exit inside vectorise; most points are buried by
-        // one of the first few blocks.
-        for (b, block) in nbs.chunks(8).enumerate() {
-            let mut hit = 0u32;
-            for (k, q) in block.iter().enumerate() {
-                hit |= (inside(q) as u32) << k;
+        match self.nb.find(r, p, skip) {
+            Some(slot) => {
+                *hint = slot;
+                true
             }
-            while hit != 0 {
-                let k = hit.trailing_zeros() as usize;
-                let slot = r.start + b * 8 + k;
-                if self.nb_index[slot] != skip {
-                    *hint = slot;
-                    return true;
-                }
-                hit &= hit - 1;
-            }
+            None => false,
         }
-        false
     }
 }
 
@@ -168,20 +161,17 @@ impl Spheres<'_> {
     /// one test replaces `probe_positions` of them. The farthest point of the circle from a
     /// centre `q` is at squared distance `h² + (ρ + r)²`, `h` and `ρ` being `q - mid` along
     /// and across the axis.
-    fn circle_buried(&self, i: usize, mid: [f32; 3], axis: [f32; 3], r: f32, skip: u32) -> bool {
-        let range = self.range(i);
-        self.nb[range.clone()]
-            .iter()
-            .zip(&self.nb_index[range])
-            .any(|(q, &j)| {
-                let w = [q[0] - mid[0], q[1] - mid[1], q[2] - mid[2]];
-                let h = w[0] * axis[0] + w[1] * axis[1] + w[2] * axis[2];
-                let rho2 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - h * h).max(0.0);
-                let far = rho2.sqrt() + r;
-                // A margin keeps the shortcut for circles clearly inside: on the border the
-                // per-point tests decide, exactly as Mol* does.
-                j != skip && h * h + far * far < q[3] * 0.999
-            })
+    fn circle_buried(&self, i: usize, mid: [f32; 3], axis: [f32; 3], r: f32, skip: usize) -> bool {
+        let q = &self.nb;
+        self.range(i).any(|o| {
+            let w = [q.x[o] - mid[0], q.y[o] - mid[1], q.z[o] - mid[2]];
+            let h = w[0] * axis[0] + w[1] * axis[1] + w[2] * axis[2];
+            let rho2 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - h * h).max(0.0);
+            let far = rho2.sqrt() + r;
+            // A margin keeps the shortcut for circles clearly inside: on the border the
+            // per-point tests decide, exactly as Mol* does (padding: NaN or ∞, never true).
+            o != skip && h * h + far * far < q.r2[o] * 0.999
+        })
     }
 }
 
@@ -271,7 +261,7 @@ fn project_points(grid: &Grid, s: &Spheres, data: &mut [f32], ids: &mut [u32]) {
                         let exposed = d == 0.0 || {
                             let k = rad / d;
                             let q = [c[0] + dx * k, c[1] + dy * k, c[2] + dz * k];
-                            !s.buried(i, q, a, &mut hint)
+                            !s.buried(i, q, usize::MAX, &mut hint)
                         };
                         if exposed {
                             *v = dd;
@@ -332,7 +322,8 @@ fn free_probes(s: &Spheres, positions: usize) -> Vec<Probe> {
             let mut hint = usize::MAX;
             for slot in s.range(a) {
                 let b = s.nb_index[slot] as usize;
-                if b <= a {
+                // Padding slots hold u32::MAX.
+                if b <= a || b == u32::MAX as usize {
                     continue;
                 }
                 let rb = s.radii[b];
@@ -355,12 +346,12 @@ fn free_probes(s: &Spheres, positions: usize) -> Vec<Probe> {
                 let n1 = normal_to(axis);
                 let n2 = normalize(cross(axis, n1));
                 let mid = std::array::from_fn::<f32, 3, _>(|k| ca[k] + axis[k] * along);
-                if s.circle_buried(a, mid, axis, r_int, b as u32) {
+                if s.circle_buried(a, mid, axis, r_int, slot) {
                     continue;
                 }
                 for (&co, &si) in cos.iter().zip(&sin) {
                     let p = std::array::from_fn(|k| mid[k] + r_int * (co * n1[k] + si * n2[k]));
-                    if !s.buried(a, p, b as u32, &mut hint) {
+                    if !s.buried(a, p, slot, &mut hint) {
                         out.push(Probe {
                             p,
                             axis,

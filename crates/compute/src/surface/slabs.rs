@@ -145,14 +145,16 @@ pub(crate) fn fill<T: Sync>(
                 data: d,
                 ids: i,
             };
-            for &(a, b, idx) in &order[first..] {
-                if a as usize >= z1 {
-                    break;
+            crate::simd::dispatch(|| {
+                for &(a, b, idx) in &order[first..] {
+                    if a as usize >= z1 {
+                        break;
+                    }
+                    if (b as usize) <= z0 {
+                        continue;
+                    }
+                    apply(&items[idx as usize], &mut view);
                 }
-                if (b as usize) <= z0 {
-                    continue;
-                }
-                apply(&items[idx as usize], &mut view);
-            }
+            });
         });
 }
