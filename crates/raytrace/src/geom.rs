@@ -181,7 +181,7 @@ impl Spheres {
 
     avx2_dispatch!(fn intersect / intersect_avx2 / intersect_impl
         (&self, r: &LocalRay, tmin: f32, tmax: f32) -> Option<LocalHit>);
-    avx2_dispatch!(fn occluded / occluded_avx2 / occluded_impl
+    avx2_dispatch!(pub(crate) fn occluded / occluded_avx2 / occluded_impl
         (&self, r: &LocalRay, tmin: f32, tmax: f32, near: u32) -> bool);
 }
 

@@ -36,6 +36,7 @@ pub mod wide;
 
 pub use tracer::{Hit, Tracer};
 pub mod options;
+pub mod packet;
 pub mod pixel;
 pub mod png_out;
 pub mod render;

@@ -72,3 +72,16 @@ pub fn power_cosine(axis: V3, power: f32, u1: f32, u2: f32) -> V3 {
 pub fn reflect(v: V3, n: V3) -> V3 {
     v - n * (2.0 * v.dot(n))
 }
+
+/// Point `k` of an `n`-point Fibonacci lattice in the unit square, shifted by `rot`
+/// (Cranley–Patterson rotation, one random shift per set): the `n` points of one set
+/// stratify both axes, so `n` hemisphere samples built from them are much less noisy than
+/// `n` independent ones, while the random shift keeps the estimate unbiased.
+#[inline]
+pub fn lattice(k: u32, n: u32, rot: (f32, f32)) -> (f32, f32) {
+    // 1/φ: the golden-ratio step spreads the second axis evenly for any n.
+    const INV_PHI: f32 = 0.618_034;
+    let u1 = (k as f32 + 0.5) / n.max(1) as f32 + rot.0;
+    let u2 = (k as f32 * INV_PHI).fract() + rot.1;
+    (u1.fract(), u2.fract())
+}

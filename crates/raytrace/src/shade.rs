@@ -4,7 +4,7 @@
 
 use crate::options::{Mode, RenderOptions, Shadows};
 use crate::pixel::{nearer, Overlay};
-use crate::sample::{cone, cosine_hemisphere, power_cosine, reflect, Rng};
+use crate::sample::{cone, cosine_hemisphere, lattice, power_cosine, reflect, Rng};
 use crate::text::TextOverlay;
 use crate::tracer::{CameraRays, Hit, Tracer};
 use crate::vec3::{v3, V3};
@@ -216,15 +216,20 @@ impl<'a> Frame<'a> {
         };
         let ns = samples.max(1);
         let o = h.position + n * self.eps;
-        let mut open = 0;
-        for _ in 0..ns {
-            let d = cosine_hemisphere(n, rng.uniform(), rng.uniform());
-            if !self
-                .tracer
-                .occluded_from(o, d, 0.0, self.ao_distance, Some(h))
-            {
-                open += 1;
+        // Stratified directions (one rotated lattice per hit), traced as packets.
+        let rot = (rng.uniform(), rng.uniform());
+        let mut dirs = [V3::default(); crate::packet::PACKET];
+        let (mut open, mut k) = (0, 0);
+        while k < ns {
+            let m = (ns - k).min(dirs.len() as u32);
+            for (j, d) in dirs[..m as usize].iter_mut().enumerate() {
+                let (u1, u2) = lattice(k + j as u32, ns, rot);
+                *d = cosine_hemisphere(n, u1, u2);
             }
+            open += self
+                .tracer
+                .open_count_from(o, &dirs[..m as usize], self.ao_distance, Some(h));
+            k += m;
         }
         open as f32 / ns as f32
     }

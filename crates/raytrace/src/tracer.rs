@@ -434,6 +434,32 @@ impl Tracer {
         self.occluded_from(o, d, tmin, tmax, None)
     }
 
+    /// How many of the unit rays `dirs` from the common origin `o` nothing blocks within
+    /// `(0, tmax)`, leaving the surface at `from`: the same count as [`Tracer::occluded_from`]
+    /// ray by ray, traced as packets (see [`crate::packet`]) for one untransformed sphere
+    /// object.
+    pub fn open_count_from(&self, o: V3, dirs: &[V3], tmax: f32, from: Option<&Hit>) -> u32 {
+        if let [inst] = self.instances.as_slice() {
+            if let (true, Geometry::Spheres(s), true) = (
+                inst.identity,
+                &self.geometry[inst.object as usize],
+                packets_on(),
+            ) {
+                let near = match from {
+                    Some(h) if h.object == inst.object => h.element,
+                    _ => NO_ELEMENT,
+                };
+                return dirs
+                    .chunks(crate::packet::PACKET)
+                    .map(|c| c.len() as u32 - s.occluded_packet(o, c, tmax, near).count_ones())
+                    .sum();
+            }
+        }
+        dirs.iter()
+            .filter(|&&d| !self.occluded_from(o, d, 0.0, tmax, from))
+            .count() as u32
+    }
+
     /// [`Tracer::occluded`] for a ray leaving the surface at `from`: the neighbours of the
     /// element hit there are tested first (same answer, usually much sooner).
     pub fn occluded_from(&self, o: V3, d: V3, tmin: f32, tmax: f32, from: Option<&Hit>) -> bool {
@@ -466,4 +492,12 @@ impl Tracer {
             });
         hit
     }
+}
+
+/// Whether AO rays are traced as packets; `FERROMOL_RT_NO_PACKETS` turns them off (for
+/// the paired benchmark and the agreement tests), checked once.
+fn packets_on() -> bool {
+    use std::sync::OnceLock;
+    static ON: OnceLock<bool> = OnceLock::new();
+    *ON.get_or_init(|| std::env::var_os("FERROMOL_RT_NO_PACKETS").is_none())
 }

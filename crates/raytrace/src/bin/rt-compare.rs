@@ -4,7 +4,8 @@
 //!
 //! `rt-compare SET.sph OUTDIR CASE...`, cases: `plain` (1 spp, Blinn-Phong, no shadows),
 //! `ao12` (1 spp, 12 AO samples, hard shadows), `tachyon` (12 spp × 12 AO samples, hard
-//! shadows: OVITO Tachyon's defaults). Timings exclude PNG encoding. `RT_AO_DISTANCE`
+//! shadows: OVITO Tachyon's defaults), `aoN` (1 spp, N AO samples, hard shadows) and `sSaoN`
+//! (S spp of that). Timings exclude PNG encoding. `RT_AO_DISTANCE`
 //! sets the AO occluder distance (default 0: ferromol's own, a quarter of the scene radius).
 
 use ferromol_data::scene::{ColorSource, Primitive, RenderObject, Scene, Style};
@@ -113,6 +114,18 @@ fn write_png(path: &std::path::Path, img: &ferromol_raytrace::Image) {
     w.write_image_data(&img.pixels).expect("png data");
 }
 
+/// `aoN` → (1, N); `sSaoN` → (S, N).
+fn parse_ao_case(c: &str) -> Option<(u32, u32)> {
+    let (spp, rest) = match c.strip_prefix('s') {
+        Some(r) => {
+            let at = r.find("ao")?;
+            (r[..at].parse().ok()?, &r[at..])
+        }
+        None => (1, c),
+    };
+    Some((spp, rest.strip_prefix("ao")?.parse().ok()?))
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.len() < 4 {
@@ -159,10 +172,22 @@ fn main() {
                 Shadows::Hard,
                 12,
             ),
-            other => {
-                eprintln!("unknown case {other}");
-                continue;
-            }
+            // `aoN`: 1 spp, N AO samples, hard shadows; `sSaoN`: S spp of that.
+            other => match parse_ao_case(other) {
+                Some((spp, ao)) => (
+                    Mode::AmbientOcclusion {
+                        samples: ao,
+                        distance: ao_distance,
+                    },
+                    spp,
+                    Shadows::Hard,
+                    ao,
+                ),
+                None => {
+                    eprintln!("unknown case {other}");
+                    continue;
+                }
+            },
         };
         let opts = RenderOptions {
             mode,
