@@ -2,7 +2,8 @@
 OSPRay renderer at the shared camera and prints one JSON line (seconds of
 `Viewport.render_image`, which includes the renderer's own scene/BVH build).
 
-usage: ovito_render.py SET.sph OUT.png CASE   (tachyon-plain, tachyon-ao1, tachyon, ospray)
+usage: ovito_render.py SET.sph OUT.png CASE   (tachyon-plain, tachyon-ao1, tachyon-aoN, tachyon, ospray)
+(`tachyon-ao1` is 1 spp with 12 AO samples; `tachyon-aoN`, N > 1, 1 spp with N AO samples.)
 """
 import math
 import sys
@@ -41,6 +42,9 @@ if case == "tachyon-plain":
 elif case == "tachyon-ao1":
     # AO 12 + shadows at one sample per pixel, like ferromol's `ao12`.
     renderer = TachyonRenderer(antialiasing=False, ambient_occlusion=True, ambient_occlusion_samples=12)
+elif case.startswith("tachyon-ao") and case[len("tachyon-ao"):].isdigit() and case != "tachyon-ao1":
+    # 1 spp with N AO samples + shadows (`tachyon-ao256`: the noise reference).
+    renderer = TachyonRenderer(antialiasing=False, ambient_occlusion=True, ambient_occlusion_samples=int(case[len("tachyon-ao"):]))
 elif case == "tachyon":
     renderer = TachyonRenderer()  # defaults: AA 12, AO 12 (brightness 0.8), shadows
 elif case == "ospray":
