@@ -10,10 +10,6 @@ pub const BINS: usize = 16;
 pub const MAX_LEAF: usize = 8;
 /// Ranges at least this large bin along their widest axis only.
 const WIDEST_AXIS_ONLY: usize = 512;
-/// Ranges this small never split.
-const MIN_SPLIT: usize = 2;
-/// SAH cost of visiting a node relative to intersecting one primitive.
-const TRAVERSAL_COST: f32 = 2.0;
 /// Ranges at least this large split into parallel rayon tasks.
 const PAR_THRESHOLD: usize = 32 * 1024;
 /// Ranges at least this large bin their primitives in parallel.
@@ -355,8 +351,10 @@ fn median(idx: &mut [PrimRef], cb: &Bounds) -> Cut {
 /// Decides how to split `idx` with bounds `rb`: `None` makes a leaf.
 fn split_range(idx: &mut [PrimRef], rb: &RangeBounds, depth: usize) -> Option<Cut> {
     let n = idx.len();
-    let (b, cb) = rb;
-    if n <= MIN_SPLIT {
+    let (_, cb) = rb;
+    // The 8-wide collapse turns every subtree of at most `MAX_LEAF` primitives into one
+    // leaf anyway, so splitting such ranges only costs build passes.
+    if n <= MAX_LEAF {
         return None;
     }
     if depth >= MEDIAN_DEPTH {
@@ -369,12 +367,6 @@ fn split_range(idx: &mut [PrimRef], rb: &RangeBounds, depth: usize) -> Option<Cu
     let Some(s) = best_split(&binned, cb, axes, nb) else {
         return (n > MAX_LEAF).then(|| median(idx, cb));
     };
-    // SAH with traversal cost 2 and intersection cost 1 per primitive: leaves of a few
-    // primitives keep nodes under one per primitive (memory) at little speed cost.
-    let area = b.half_area();
-    if n <= MAX_LEAF && s.cost + TRAVERSAL_COST * area >= n as f32 * area {
-        return None;
-    }
     let ext = cb.max.at(s.axis) - cb.min.at(s.axis);
     let scale = nb as f32 / ext;
     let lo = cb.min.at(s.axis);
