@@ -12,9 +12,32 @@ pub fn mix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// A small per-sample generator (SplitMix64 stream).
+/// A small per-sample generator (SplitMix64 stream), knowing which of its pixel's samples
+/// it serves (for lattices shared by all samples of a pixel, [`Rng::lattice_set`]).
 #[derive(Clone, Debug)]
-pub struct Rng(u64);
+pub struct Rng {
+    state: u64,
+    /// Sample `index` of `count` in its pixel, and the pixel's lattice shift (`count` 0:
+    /// unknown, each lattice gets its own shift).
+    stratum: (u32, u32, (f32, f32)),
+}
+
+/// `n` points of a rotated lattice: point `k` is [`lattice`]`(first + k · stride, total, rot)`.
+#[derive(Clone, Copy, Debug)]
+pub struct LatticeSet {
+    first: u32,
+    stride: u32,
+    total: u32,
+    rot: (f32, f32),
+}
+
+impl LatticeSet {
+    /// Point `k` of the set.
+    #[inline]
+    pub fn point(&self, k: u32) -> (f32, f32) {
+        lattice(self.first + k * self.stride, self.total, self.rot)
+    }
+}
 
 impl Rng {
     /// The generator of pixel `(x, y)`, sample `sample`, for `seed`: the same inputs give
@@ -22,18 +45,53 @@ impl Rng {
     #[inline]
     pub fn new(seed: u64, x: u32, y: u32, sample: u32) -> Rng {
         let p = ((y as u64) << 32) | x as u64;
-        Rng(mix64(
-            mix64(seed ^ 0x9e37_79b9_7f4a_7c15)
-                ^ mix64(p)
-                ^ mix64(sample as u64 ^ 0xd1b5_4a32_d192_ed03),
-        ))
+        Rng {
+            state: mix64(
+                mix64(seed ^ 0x9e37_79b9_7f4a_7c15)
+                    ^ mix64(p)
+                    ^ mix64(sample as u64 ^ 0xd1b5_4a32_d192_ed03),
+            ),
+            stratum: (0, 0, (0.0, 0.0)),
+        }
+    }
+
+    /// [`Rng::new`] for sample `s` of the `n` samples of pass `pass` (sample number
+    /// `pass · n + s`), sharing one lattice shift with the pixel's other samples of that pass.
+    #[inline]
+    pub fn in_pixel(seed: u64, x: u32, y: u32, pass: u32, s: u32, n: u32) -> Rng {
+        let mut rng = Rng::new(seed, x, y, pass.wrapping_mul(n).wrapping_add(s));
+        let mut shared = Rng::new(seed ^ 0x5851_f42d_4c95_7f2d, x, y, pass);
+        rng.stratum = (s, n, (shared.uniform(), shared.uniform()));
+        rng
+    }
+
+    /// The `n` lattice points this sample uses for one estimate (e.g. the AO directions of
+    /// a hit). Known pixel samples share one `count · n`-point lattice, each taking every
+    /// `count`-th point, so the pixel's samples together stratify the whole square;
+    /// otherwise an `n`-point lattice with its own random shift.
+    #[inline]
+    pub fn lattice_set(&mut self, n: u32) -> LatticeSet {
+        match self.stratum {
+            (s, count, rot) if count > 1 => LatticeSet {
+                first: s,
+                stride: count,
+                total: count.saturating_mul(n),
+                rot,
+            },
+            _ => LatticeSet {
+                first: 0,
+                stride: 1,
+                total: n,
+                rot: (self.uniform(), self.uniform()),
+            },
+        }
     }
 
     /// The next uniform number in `[0, 1)`.
     #[inline]
     pub fn uniform(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        (mix64(self.0) >> 40) as f32 * (1.0 / (1u64 << 24) as f32)
+        self.state = self.state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        (mix64(self.state) >> 40) as f32 * (1.0 / (1u64 << 24) as f32)
     }
 }
 
@@ -84,4 +142,34 @@ pub fn lattice(k: u32, n: u32, rot: (f32, f32)) -> (f32, f32) {
     let u1 = (k as f32 + 0.5) / n.max(1) as f32 + rot.0;
     let u2 = (k as f32 * INV_PHI).fract() + rot.1;
     (u1.fract(), u2.fract())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The samples of a pixel share one shifted lattice and together take each of its
+    /// points once; the points stratify the first axis (one per 1/total strip).
+    #[test]
+    fn pixel_samples_split_one_lattice() {
+        let (n, ns) = (13u32, 3u32);
+        let mut strips = vec![0u32; (n * ns) as usize];
+        let mut rot = None;
+        for s in 0..n {
+            let mut rng = Rng::in_pixel(7, 3, 5, 0, s, n);
+            let set = rng.lattice_set(ns);
+            assert_eq!(*rot.get_or_insert(set.rot), set.rot);
+            for k in 0..ns {
+                let (u1, u2) = set.point(k);
+                assert!((0.0..1.0).contains(&u1) && (0.0..1.0).contains(&u2));
+                strips[(u1 * (n * ns) as f32) as usize] += 1;
+            }
+        }
+        assert!(strips.iter().all(|&c| c == 1), "{strips:?}");
+        // Without pixel samples, each set draws its own shift.
+        let mut rng = Rng::new(7, 3, 5, 0);
+        let (a, b) = (rng.lattice_set(4), rng.lattice_set(4));
+        assert_ne!(a.rot, b.rot);
+        assert_eq!((a.total, a.stride), (4, 1));
+    }
 }

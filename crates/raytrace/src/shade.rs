@@ -4,7 +4,7 @@
 
 use crate::options::{Mode, RenderOptions, Shadows};
 use crate::pixel::{nearer, Overlay};
-use crate::sample::{cone, cosine_hemisphere, lattice, power_cosine, reflect, Rng};
+use crate::sample::{cone, cosine_hemisphere, power_cosine, reflect, Rng};
 use crate::text::TextOverlay;
 use crate::tracer::{CameraRays, Hit, Tracer};
 use crate::vec3::{v3, V3};
@@ -124,7 +124,7 @@ impl<'a> Frame<'a> {
         };
         let mut acc = [0.0f32; 4];
         for s in 0..n {
-            let mut rng = Rng::new(self.opts.seed, x, y, pass.wrapping_mul(n).wrapping_add(s));
+            let mut rng = Rng::in_pixel(self.opts.seed, x, y, pass, s, n);
             let (jx, jy) = if jitter {
                 (rng.uniform(), rng.uniform())
             } else {
@@ -216,14 +216,15 @@ impl<'a> Frame<'a> {
         };
         let ns = samples.max(1);
         let o = h.position + n * self.eps;
-        // Stratified directions (one rotated lattice per hit), traced as packets.
-        let rot = (rng.uniform(), rng.uniform());
+        // Stratified directions (one rotated lattice per pixel, shared by its samples), traced
+        // as packets.
+        let set = rng.lattice_set(ns);
         let mut dirs = [V3::default(); crate::packet::PACKET];
         let (mut open, mut k) = (0, 0);
         while k < ns {
             let m = (ns - k).min(dirs.len() as u32);
             for (j, d) in dirs[..m as usize].iter_mut().enumerate() {
-                let (u1, u2) = lattice(k + j as u32, ns, rot);
+                let (u1, u2) = set.point(k + j as u32);
                 *d = cosine_hemisphere(n, u1, u2);
             }
             open += self
