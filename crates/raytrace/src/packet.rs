@@ -15,6 +15,10 @@ use std::mem::MaybeUninit;
 
 /// Rays per packet (bits of the ray masks).
 pub const PACKET: usize = 16;
+/// Fewer rays than this go one by one: measured at 100 k spheres, packets of 1–2 rays were
+/// 5–20 % slower than single rays (the shared set-up does not pay), 4 were level, 6 and more
+/// faster.
+pub const PACKET_MIN: usize = 4;
 /// Traversal stack entries (as for single rays: at most 7 pushes per level).
 const STACK: usize = 512;
 /// Spheres each side of the start sphere tested before the traversal.

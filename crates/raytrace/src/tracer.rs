@@ -437,7 +437,7 @@ impl Tracer {
     /// How many of the unit rays `dirs` from the common origin `o` nothing blocks within
     /// `(0, tmax)`, leaving the surface at `from`: the same count as [`Tracer::occluded_from`]
     /// ray by ray, traced as packets (see [`crate::packet`]) for one untransformed sphere
-    /// object.
+    /// object when there are at least [`crate::packet::PACKET_MIN`] of them.
     pub fn open_count_from(&self, o: V3, dirs: &[V3], tmax: f32, from: Option<&Hit>) -> u32 {
         if let [inst] = self.instances.as_slice() {
             if let (true, Geometry::Spheres(s), true) = (
@@ -451,7 +451,15 @@ impl Tracer {
                 };
                 return dirs
                     .chunks(crate::packet::PACKET)
-                    .map(|c| c.len() as u32 - s.occluded_packet(o, c, tmax, near).count_ones())
+                    .map(|c| {
+                        if c.len() >= crate::packet::PACKET_MIN {
+                            c.len() as u32 - s.occluded_packet(o, c, tmax, near).count_ones()
+                        } else {
+                            c.iter()
+                                .filter(|&&d| !s.occluded(&LocalRay { o, d }, 0.0, tmax, near))
+                                .count() as u32
+                        }
+                    })
                     .sum();
             }
         }
