@@ -124,7 +124,7 @@ impl<'a> Frame<'a> {
         };
         let mut acc = [0.0f32; 4];
         for s in 0..n {
-            let mut rng = Rng::new(self.opts.seed, x, y, pass.wrapping_mul(n).wrapping_add(s));
+            let mut rng = Rng::in_pixel(self.opts.seed, x, y, pass, s, n);
             let (jx, jy) = if jitter {
                 (rng.uniform(), rng.uniform())
             } else {
@@ -216,15 +216,21 @@ impl<'a> Frame<'a> {
         };
         let ns = samples.max(1);
         let o = h.position + n * self.eps;
-        let mut open = 0;
-        for _ in 0..ns {
-            let d = cosine_hemisphere(n, rng.uniform(), rng.uniform());
-            if !self
-                .tracer
-                .occluded_from(o, d, 0.0, self.ao_distance, Some(h))
-            {
-                open += 1;
+        // Stratified directions (one rotated lattice per pixel, shared by its samples), traced
+        // as packets.
+        let set = rng.lattice_set(ns);
+        let mut dirs = [V3::default(); crate::packet::PACKET];
+        let (mut open, mut k) = (0, 0);
+        while k < ns {
+            let m = (ns - k).min(dirs.len() as u32);
+            for (j, d) in dirs[..m as usize].iter_mut().enumerate() {
+                let (u1, u2) = set.point(k + j as u32);
+                *d = cosine_hemisphere(n, u1, u2);
             }
+            open += self
+                .tracer
+                .open_count_from(o, &dirs[..m as usize], self.ao_distance, Some(h));
+            k += m;
         }
         open as f32 / ns as f32
     }
