@@ -16,7 +16,14 @@ const executablePath = process.env.CHROMIUM || "/usr/bin/chromium";
 fs.mkdirSync(out, { recursive: true });
 
 const args = ["--no-sandbox"];
-if (backend === "webgpu") args.push("--enable-unsafe-webgpu");
+// Headless chromium's WebGPU adapter is Dawn on SwiftShader's Vulkan. With only
+// --enable-unsafe-webgpu the compositor stays on GL and cannot import the canvas's swap-chain
+// image ("Could not find SharedImageBackingFactory … WebgpuSwapChainTexture"), the device is
+// destroyed at the first present and the canvas stays blank; compositing through ANGLE on
+// SwiftShader with Vulkan enabled gives the swap chain a backing both sides share.
+if (backend === "webgpu") {
+  args.push("--enable-unsafe-webgpu", "--use-angle=swiftshader", "--enable-features=Vulkan", "--use-vulkan=swiftshader");
+}
 // Extra flags for experiments with other browser setups.
 if (process.env.FERROMOL_CHROMIUM_ARGS) args.push(...process.env.FERROMOL_CHROMIUM_ARGS.split(" "));
 const browser = await chromium.launch({ executablePath, headless: true, args });

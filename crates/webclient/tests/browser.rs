@@ -143,17 +143,20 @@ fn check(result: &serde_json::Value) {
     assert!(result["screenshot_bytes"].as_u64().unwrap_or(0) > 1000);
 }
 
-/// WebGPU in headless chromium (`--enable-unsafe-webgpu`). Chromium here offers an adapter
-/// and the client creates its device, uploads and presents without GPU errors, but the
-/// canvas shows only the present pass's black clear (the copied frame reads as zero);
-/// ignored (visibly, `--run-ignored only` runs it) until that is understood.
+/// WebGPU in headless chromium: Dawn on SwiftShader's Vulkan, the page composited through
+/// ANGLE on SwiftShader (the flags are in `e2e/browser.mjs`; without them the swap chain has
+/// no shared-image backing and the device is lost at the first present).
 #[tokio::test(flavor = "multi_thread")]
-#[ignore = "headless chromium WebGPU presents a black canvas (under investigation)"]
 async fn webgpu_page_shows_molecule() {
     let Some(result) = run_browser("webgpu").await else {
         return;
     };
     assert_eq!(result["backend"], "webgpu");
+    assert!(
+        !result["console"].to_string().contains("GPU error"),
+        "no WebGPU validation errors: {:#}",
+        result["console"]
+    );
     check(&result);
 }
 
