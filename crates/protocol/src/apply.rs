@@ -1,6 +1,7 @@
 //! Applying server messages to a client's copy of the scene (what the browser does; the
 //! server's tests use it to check that diffs reproduce the scene).
 
+use crate::message::ObjectEntry;
 use crate::Message;
 use ferromol_data::scene::{Primitive, Scene};
 
@@ -18,58 +19,164 @@ pub fn primary_positions(p: &Primitive) -> Vec<[f32; 3]> {
     }
 }
 
-/// Applies a server message to a client-side scene copy; messages that carry no scene
-/// state (Hello, Params, Reply…) leave it unchanged.
-pub fn apply(scene: &mut Scene, msg: &Message) -> Result<(), String> {
-    match msg {
-        Message::Scene(s) => {
-            scene.objects = s.objects.iter().map(|(_, o)| o.clone()).collect();
-            scene.camera = s.camera.clone();
-            scene.lights = s.lights.clone();
-            scene.background = s.background;
-            scene.fog = s.fog;
-        }
-        Message::Object { id, object } => {
-            let i = *id as usize;
-            if i < scene.objects.len() {
-                scene.objects[i] = object.clone();
-            } else if i == scene.objects.len() {
-                scene.objects.push(object.clone());
-            } else {
-                return Err(format!("object {id} skips ids"));
-            }
-        }
-        Message::Style { id, style, flags } => {
-            let o = scene
-                .objects
-                .get_mut(*id as usize)
-                .ok_or(format!("no object {id}"))?;
-            o.style = style.clone();
-            o.flags = *flags;
-        }
-        Message::Positions { id, positions, .. } => {
-            let o = scene
-                .objects
-                .get_mut(*id as usize)
-                .ok_or(format!("no object {id}"))?;
-            set_positions(&mut o.primitive, positions)?;
-        }
-        Message::Remove { id } => {
-            scene.objects.truncate(*id as usize);
-        }
-        Message::Camera(c) => scene.camera = c.clone(),
-        Message::Environment {
-            lights,
-            background,
-            fog,
-        } => {
-            scene.lights = lights.clone();
-            scene.background = *background;
-            scene.fog = *fog;
-        }
-        _ => {}
+/// A client's copy of the server's scene: the objects in drawing order with their ids and
+/// content hashes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SceneCopy {
+    /// The scene (objects in drawing order).
+    pub scene: Scene,
+    /// The id of each object of `scene.objects`.
+    pub ids: Vec<u32>,
+    /// The content hash of each object, as the server last stated it.
+    pub hashes: Vec<u64>,
+}
+
+/// What applying a message changed in a [`SceneCopy`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Change {
+    /// No scene state (greeting, parameters, replies…).
+    None,
+    /// The object list changed: for each object now, the index it had before if its
+    /// geometry is unchanged (its GPU buffers can stay), `None` if it must be uploaded.
+    Objects(Vec<Option<usize>>),
+    /// Only the styling and flags of the object at this index changed.
+    Style(usize),
+    /// Only the camera moved.
+    Camera,
+    /// Lights, background or fog changed.
+    Environment,
+}
+
+impl SceneCopy {
+    /// The index of object `id`.
+    pub fn index_of(&self, id: u32) -> Option<usize> {
+        self.ids.iter().position(|&i| i == id)
     }
-    Ok(())
+
+    fn index(&self, id: u32) -> Result<usize, String> {
+        self.index_of(id).ok_or(format!("no object {id}"))
+    }
+
+    /// Every object kept where it is, except `changed` (uploaded anew).
+    fn keep_all_but(&self, changed: Option<usize>) -> Change {
+        Change::Objects(
+            (0..self.ids.len())
+                .map(|i| (Some(i) != changed).then_some(i))
+                .collect(),
+        )
+    }
+
+    /// Applies one server message.
+    pub fn apply(&mut self, msg: &Message) -> Result<Change, String> {
+        Ok(match msg {
+            Message::Scene(s) => {
+                self.scene.objects = s.objects.iter().map(|e| e.object.clone()).collect();
+                self.scene.camera = s.camera.clone();
+                self.scene.lights = s.lights.clone();
+                self.scene.background = s.background;
+                self.scene.fog = s.fog;
+                self.ids = s.objects.iter().map(|e| e.id).collect();
+                self.hashes = s.objects.iter().map(|e| e.hash).collect();
+                Change::Objects(vec![None; self.ids.len()])
+            }
+            Message::Object(ObjectEntry { id, hash, object }) => match self.index_of(*id) {
+                Some(i) => {
+                    self.scene.objects[i] = object.clone();
+                    self.hashes[i] = *hash;
+                    self.keep_all_but(Some(i))
+                }
+                None => {
+                    self.scene.objects.push(object.clone());
+                    self.ids.push(*id);
+                    self.hashes.push(*hash);
+                    self.keep_all_but(Some(self.ids.len() - 1))
+                }
+            },
+            Message::Style {
+                id,
+                hash,
+                style,
+                flags,
+            } => {
+                let i = self.index(*id)?;
+                self.hashes[i] = *hash;
+                let o = &mut self.scene.objects[i];
+                // Flags choose pipelines (transparency): a flag change rebuilds the object.
+                let flags_changed = o.flags != *flags;
+                o.style = style.clone();
+                o.flags = *flags;
+                if flags_changed {
+                    self.keep_all_but(Some(i))
+                } else {
+                    Change::Style(i)
+                }
+            }
+            Message::Positions {
+                id,
+                hash,
+                positions,
+                ..
+            } => {
+                let i = self.index(*id)?;
+                self.hashes[i] = *hash;
+                set_positions(&mut self.scene.objects[i].primitive, positions)?;
+                self.keep_all_but(Some(i))
+            }
+            Message::Remove { id } => {
+                let i = self.index(*id)?;
+                self.scene.objects.remove(i);
+                self.ids.remove(i);
+                self.hashes.remove(i);
+                Change::Objects(
+                    (0..self.ids.len())
+                        .map(|j| Some(if j < i { j } else { j + 1 }))
+                        .collect(),
+                )
+            }
+            Message::Order(ids) => {
+                let mut seen = vec![false; self.ids.len()];
+                let mut from = Vec::with_capacity(ids.len());
+                for id in ids {
+                    let i = self.index(*id)?;
+                    if std::mem::replace(&mut seen[i], true) {
+                        return Err(format!("object {id} twice in the order"));
+                    }
+                    from.push(i);
+                }
+                if from.len() != self.ids.len() {
+                    return Err(format!(
+                        "the order names {} of {} objects",
+                        from.len(),
+                        self.ids.len()
+                    ));
+                }
+                let objects = std::mem::take(&mut self.scene.objects);
+                let mut objects: Vec<_> = objects.into_iter().map(Some).collect();
+                self.scene.objects = from
+                    .iter()
+                    .map(|&i| objects[i].take().expect("once"))
+                    .collect();
+                self.hashes = from.iter().map(|&i| self.hashes[i]).collect();
+                self.ids = ids.clone();
+                Change::Objects(from.into_iter().map(Some).collect())
+            }
+            Message::Camera(c) => {
+                self.scene.camera = c.clone();
+                Change::Camera
+            }
+            Message::Environment {
+                lights,
+                background,
+                fog,
+            } => {
+                self.scene.lights = lights.clone();
+                self.scene.background = *background;
+                self.scene.fog = *fog;
+                Change::Environment
+            }
+            _ => Change::None,
+        })
+    }
 }
 
 fn set_positions(p: &mut Primitive, v: &[[f32; 3]]) -> Result<(), String> {

@@ -9,6 +9,7 @@
 pub mod apply;
 mod envelope;
 mod error;
+mod hash;
 mod message;
 mod object;
 pub mod quant;
@@ -16,11 +17,13 @@ pub mod wire;
 
 pub use envelope::{decode, encode, Compression, EncodeOptions, HEADER_LEN, MAGIC};
 pub use error::{ProtocolError, Result};
-pub use message::{Message, SceneSnapshot};
+pub use hash::content_hash;
+pub use message::{Message, ObjectEntry, PickInfo, SceneSnapshot};
 pub use quant::Quantization;
 
 /// The protocol version this build speaks; peers with another version are refused.
-pub const VERSION: u16 = 1;
+/// Version 2 gave objects content hashes and made `Remove` drop one id (`Order` moves them).
+pub const VERSION: u16 = 2;
 
 /// The default limit on a decompressed message (bigger messages are refused unread).
 pub const DEFAULT_MAX_MESSAGE: usize = 512 << 20;

@@ -9,6 +9,50 @@ use crate::quant::{read_vecs, write_vecs, Quantization};
 use crate::wire::{Reader, Writer};
 use ferromol_data::scene::{Camera, Fog, Lights, ObjectFlags, RenderObject, Style};
 
+/// One object of a scene with its stable id and content hash.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectEntry {
+    /// Stable id: survives restyling, trajectory frames and the rebuild of other objects.
+    pub id: u32,
+    /// Content hash of the object as the server holds it ([`crate::content_hash`]).
+    pub hash: u64,
+    /// The object.
+    pub object: RenderObject,
+}
+
+/// What a server knows about a picked element (atom, residue, chain).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PickInfo {
+    /// Atom index in its structure.
+    pub atom: u32,
+    /// Atom name (`CA`).
+    pub atom_name: String,
+    /// Element symbol.
+    pub element: String,
+    /// Residue index.
+    pub residue: u32,
+    /// Residue name (`ASP`).
+    pub residue_name: String,
+    /// Residue sequence number.
+    pub seq_id: i32,
+    /// Chain index.
+    pub chain: u32,
+    /// Chain name (author id, else label or segment).
+    pub chain_name: String,
+    /// Atom position in Å.
+    pub position: [f32; 3],
+}
+
+impl PickInfo {
+    /// One line as Mol* shows it: `ASP 25 CA (C) · chain A`.
+    pub fn label(&self) -> String {
+        format!(
+            "{} {} {} ({}) · chain {}",
+            self.residue_name, self.seq_id, self.atom_name, self.element, self.chain_name
+        )
+    }
+}
+
 /// A full scene as the server sends it on connect and after structural graph changes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneSnapshot {
@@ -16,8 +60,8 @@ pub struct SceneSnapshot {
     pub revision: u64,
     /// Trajectory frame the scene shows.
     pub frame: u32,
-    /// Objects with their stable ids (ids survive restyling and frame updates).
-    pub objects: Vec<(u32, RenderObject)>,
+    /// Objects in drawing order, with their stable ids and content hashes.
+    pub objects: Vec<ObjectEntry>,
     /// Camera.
     pub camera: Camera,
     /// Lights.
@@ -40,17 +84,14 @@ pub enum Message {
     },
     /// Server → client: replace everything.
     Scene(SceneSnapshot),
-    /// Server → client: add or replace one object.
-    Object {
-        /// Object id.
-        id: u32,
-        /// The object.
-        object: RenderObject,
-    },
+    /// Server → client: replace the object with this id in place, or append a new one.
+    Object(ObjectEntry),
     /// Server → client: restyle one object without touching its geometry.
     Style {
         /// Object id.
         id: u32,
+        /// The object's content hash after the change.
+        hash: u64,
         /// New style.
         style: Style,
         /// New flags.
@@ -62,12 +103,14 @@ pub enum Message {
     Positions {
         /// Object id.
         id: u32,
+        /// The object's content hash after the change.
+        hash: u64,
         /// Trajectory frame.
         frame: u32,
         /// Positions.
         positions: Vec<[f32; 3]>,
     },
-    /// Server → client: drop one object.
+    /// Server → client: drop the object with this id (the others keep their places).
     Remove {
         /// Object id.
         id: u32,
@@ -85,6 +128,18 @@ pub enum Message {
     },
     /// Server → client: the graph's modules and parameters as JSON (schema in the docs).
     Params(String),
+    /// Server → client: the object ids in drawing order, after objects were added, removed
+    /// or moved (every id the client holds appears exactly once).
+    Order(Vec<u32>),
+    /// Server → client: the answer to a `Pick`: what the element is, if the server knows.
+    Picked {
+        /// Object id.
+        object: u32,
+        /// Group id.
+        group: u32,
+        /// Atom, residue and chain, when the object was drawn from a structure.
+        info: Option<PickInfo>,
+    },
     /// Client → server: set a module parameter (`::module::param`, MegaMol's string form).
     SetParam {
         /// Parameter path.
@@ -136,6 +191,8 @@ impl Message {
             Message::Reply { .. } => 9,
             Message::Error(_) => 10,
             Message::Environment { .. } => 11,
+            Message::Order(_) => 12,
+            Message::Picked { .. } => 13,
             Message::SetParam { .. } => 20,
             Message::Pick { .. } => 21,
             Message::Lua { .. } => 22,
@@ -157,26 +214,30 @@ impl Message {
                 w.vec4(s.background);
                 write_fog(w, &s.fog);
                 w.len(s.objects.len());
-                for (id, o) in &s.objects {
-                    w.u32(*id);
-                    write_object(w, o, q);
+                for e in &s.objects {
+                    write_entry(w, e, q);
                 }
             }
-            Message::Object { id, object } => {
+            Message::Object(e) => write_entry(w, e, q),
+            Message::Style {
+                id,
+                hash,
+                style,
+                flags,
+            } => {
                 w.u32(*id);
-                write_object(w, object, q);
-            }
-            Message::Style { id, style, flags } => {
-                w.u32(*id);
+                w.u64(*hash);
                 write_style(w, style);
                 write_flags(w, flags);
             }
             Message::Positions {
                 id,
+                hash,
                 frame,
                 positions,
             } => {
                 w.u32(*id);
+                w.u64(*hash);
                 w.u32(*frame);
                 write_vecs(w, positions, q);
             }
@@ -215,6 +276,25 @@ impl Message {
                 w.vec4(*background);
                 write_fog(w, fog);
             }
+            Message::Order(ids) => {
+                w.len(ids.len());
+                ids.iter().for_each(|id| w.u32(*id));
+            }
+            Message::Picked {
+                object,
+                group,
+                info,
+            } => {
+                w.u32(*object);
+                w.u32(*group);
+                match info {
+                    None => w.u8(0),
+                    Some(i) => {
+                        w.u8(1);
+                        write_pick_info(w, i);
+                    }
+                }
+            }
         }
     }
 
@@ -237,8 +317,7 @@ impl Message {
                 let n = r.count(8, "objects")?;
                 let mut objects = Vec::with_capacity(n);
                 for _ in 0..n {
-                    let id = r.u32("object id")?;
-                    objects.push((id, read_object(&mut r)?));
+                    objects.push(read_entry(&mut r)?);
                 }
                 Message::Scene(SceneSnapshot {
                     revision,
@@ -250,17 +329,16 @@ impl Message {
                     fog,
                 })
             }
-            3 => Message::Object {
-                id: r.u32("object id")?,
-                object: read_object(&mut r)?,
-            },
+            3 => Message::Object(read_entry(&mut r)?),
             4 => Message::Style {
                 id: r.u32("object id")?,
+                hash: r.u64("object hash")?,
                 style: read_style(&mut r)?,
                 flags: read_flags(&mut r)?,
             },
             5 => Message::Positions {
                 id: r.u32("object id")?,
+                hash: r.u64("object hash")?,
                 frame: r.u32("frame")?,
                 positions: read_vecs(&mut r, "positions")?,
             },
@@ -289,6 +367,28 @@ impl Message {
                 background: r.vec4("background")?,
                 fog: read_fog(&mut r)?,
             },
+            12 => {
+                let n = r.count(4, "object ids")?;
+                let ids = (0..n)
+                    .map(|_| r.u32("object id"))
+                    .collect::<Result<Vec<u32>>>()?;
+                Message::Order(ids)
+            }
+            13 => {
+                let object = r.u32("object")?;
+                let group = r.u32("group")?;
+                let at = r.pos();
+                let info = match r.u8("pick info tag")? {
+                    0 => None,
+                    1 => Some(read_pick_info(&mut r)?),
+                    t => return Err(ProtocolError::invalid(at, format!("pick info tag {t}"))),
+                };
+                Message::Picked {
+                    object,
+                    group,
+                    info,
+                }
+            }
             20 => Message::SetParam {
                 path: r.str("parameter path")?,
                 value: r.str("parameter value")?,
@@ -312,4 +412,44 @@ impl Message {
         r.finish()?;
         Ok(m)
     }
+}
+
+fn write_entry(w: &mut Writer, e: &ObjectEntry, q: Quantization) {
+    w.u32(e.id);
+    w.u64(e.hash);
+    write_object(w, &e.object, q);
+}
+
+fn read_entry(r: &mut Reader) -> Result<ObjectEntry> {
+    Ok(ObjectEntry {
+        id: r.u32("object id")?,
+        hash: r.u64("object hash")?,
+        object: read_object(r)?,
+    })
+}
+
+fn write_pick_info(w: &mut Writer, i: &PickInfo) {
+    w.u32(i.atom);
+    w.str(&i.atom_name);
+    w.str(&i.element);
+    w.u32(i.residue);
+    w.str(&i.residue_name);
+    w.u32(i.seq_id as u32);
+    w.u32(i.chain);
+    w.str(&i.chain_name);
+    w.vec3(i.position);
+}
+
+fn read_pick_info(r: &mut Reader) -> Result<PickInfo> {
+    Ok(PickInfo {
+        atom: r.u32("atom")?,
+        atom_name: r.str("atom name")?,
+        element: r.str("element")?,
+        residue: r.u32("residue")?,
+        residue_name: r.str("residue name")?,
+        seq_id: r.u32("sequence number")? as i32,
+        chain: r.u32("chain")?,
+        chain_name: r.str("chain name")?,
+        position: r.vec3("atom position")?,
+    })
 }

@@ -8,8 +8,8 @@ use ferromol_compute::repr::{
 };
 use ferromol_data::scene::{Camera, ColorSource, Fog, Lights, Primitive, RenderObject, Scene};
 use ferromol_protocol::{
-    decode, encode, Compression, EncodeOptions, Message, ProtocolError, Quantization,
-    SceneSnapshot, DEFAULT_MAX_MESSAGE, HEADER_LEN,
+    content_hash, decode, encode, Compression, EncodeOptions, Message, ObjectEntry, PickInfo,
+    ProtocolError, Quantization, SceneSnapshot, DEFAULT_MAX_MESSAGE, HEADER_LEN,
 };
 use std::path::Path;
 
@@ -63,7 +63,11 @@ fn snapshot(scene: &Scene) -> SceneSnapshot {
             .iter()
             .cloned()
             .enumerate()
-            .map(|(i, o)| (i as u32 * 10, o))
+            .map(|(i, o)| ObjectEntry {
+                id: i as u32 * 10,
+                hash: content_hash(&o),
+                object: o,
+            })
             .collect(),
         camera: scene.camera.clone(),
         lights: Lights::default(),
@@ -132,8 +136,9 @@ fn scene_round_trips_within_the_quantization_bound() {
             assert_eq!(back.lights, snap.lights);
             assert_eq!(back.fog, snap.fog);
             assert_eq!(back.objects.len(), snap.objects.len());
-            for ((id_a, a), (id_b, b)) in snap.objects.iter().zip(&back.objects) {
-                assert_eq!(id_a, id_b);
+            for (ea, eb) in snap.objects.iter().zip(&back.objects) {
+                assert_eq!((ea.id, ea.hash), (eb.id, eb.hash));
+                let (a, b) = (&ea.object, &eb.object);
                 let (pa, pb) = (positions(&a.primitive), positions(&b.primitive));
                 let err = max_diff(&pa, &pb);
                 let allowed = if q == Quantization::Float32 {
@@ -233,21 +238,45 @@ fn every_message_kind_round_trips() {
             server: "ferromol 0.1".into(),
             session: 42,
         },
-        Message::Object {
+        Message::Object(ObjectEntry {
             id: 5,
+            hash: content_hash(&obj),
             object: obj.clone(),
-        },
+        }),
         Message::Style {
             id: 5,
+            hash: 0xfeed_beef_0123_4567,
             style: obj.style.clone(),
             flags: obj.flags,
         },
         Message::Positions {
             id: 5,
+            hash: u64::MAX,
             frame: 9,
             positions: vec![[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]],
         },
         Message::Remove { id: 5 },
+        Message::Order(vec![3, 1, 2]),
+        Message::Picked {
+            object: 1,
+            group: 77,
+            info: None,
+        },
+        Message::Picked {
+            object: 1,
+            group: 77,
+            info: Some(PickInfo {
+                atom: 77,
+                atom_name: "CA".into(),
+                element: "C".into(),
+                residue: 9,
+                residue_name: "ASP".into(),
+                seq_id: -25,
+                chain: 1,
+                chain_name: "B".into(),
+                position: [1.5, -2.0, 3.25],
+            }),
+        },
         Message::Camera(Camera::default()),
         Message::Params("{\"modules\":[]}".into()),
         Message::SetParam {
@@ -348,6 +377,7 @@ fn malformed_frames_are_refused_without_panicking() {
     let tiny = encode(
         &Message::Positions {
             id: 1,
+            hash: 0,
             frame: 0,
             positions: vec![[0.0; 3]],
         },
@@ -357,7 +387,8 @@ fn malformed_frames_are_refused_without_panicking() {
         },
     );
     let mut forged = tiny.clone();
-    let count_at = HEADER_LEN + 8 + 1;
+    // After id, hash, frame and the quantization tag.
+    let count_at = HEADER_LEN + 4 + 8 + 4 + 1;
     forged[count_at..count_at + 4].copy_from_slice(&u32::MAX.to_le_bytes());
     let err = decode(&forged, DEFAULT_MAX_MESSAGE)
         .unwrap_err()
@@ -370,10 +401,11 @@ fn sixteen_bit_spheres_cost_under_eight_bytes_per_atom() {
     let scene = protein_scene();
     let spheres = &scene.objects[0];
     let n = spheres.primitive.element_count();
-    let msg = Message::Object {
+    let msg = Message::Object(ObjectEntry {
         id: 0,
+        hash: content_hash(spheres),
         object: spheres.clone(),
-    };
+    });
     let sizes: Vec<(Quantization, usize)> = [
         Quantization::Float32,
         Quantization::Bits16,

@@ -209,6 +209,74 @@ impl Renderer {
         Ok(())
     }
 
+    /// Brings the GPU objects up to `scene`, keeping what did not change: `reuse[i]` names
+    /// the current GPU object that object `i` of `scene` continues with the same geometry
+    /// and flags (its buffers stay; its styling is rewritten only where its index moved, since
+    /// the index is its pick id), and `None` uploads object `i` anew. What `reuse` leaves out
+    /// is freed. Incremental updates from a server (one representation rebuilt) use it.
+    pub fn sync_scene(&mut self, scene: &Scene, reuse: &[Option<usize>]) -> Result<()> {
+        if reuse.len() != scene.objects.len() {
+            return Err(RenderError::InvalidScene(format!(
+                "{} reuse entries for {} objects",
+                reuse.len(),
+                scene.objects.len()
+            )));
+        }
+        // Checked before anything changes, so a bad map leaves the scene as it was.
+        let mut taken = vec![false; self.objects.len()];
+        for (i, o) in scene.objects.iter().enumerate() {
+            match reuse[i] {
+                None => o
+                    .primitive
+                    .validate()
+                    .map_err(|e| RenderError::InvalidScene(format!("object {i}: {e}")))?,
+                Some(j) if taken.get(j) == Some(&false) => taken[j] = true,
+                Some(j) => {
+                    return Err(RenderError::InvalidScene(format!(
+                        "object {i} reuses GPU object {j}, which is missing or taken"
+                    )))
+                }
+            }
+        }
+        let mut old: Vec<Option<GpuObject>> = std::mem::take(&mut self.objects)
+            .into_iter()
+            .map(Some)
+            .collect();
+        let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+        self.background.set(device, queue, scene)?;
+        let mut objects = Vec::with_capacity(scene.objects.len());
+        for (i, (o, r)) in scene.objects.iter().zip(reuse).enumerate() {
+            let g = match r {
+                Some(j) => {
+                    let mut g = old[*j].take().expect("checked above");
+                    if *j != i {
+                        let bytes =
+                            g.restyle(device, queue, &self.layouts, i as u32, &o.style, &o.flags);
+                        self.stats.style_uploads += 1;
+                        self.stats.style_bytes += bytes;
+                    }
+                    g
+                }
+                None => {
+                    let g = GpuObject::new(device, queue, &self.layouts, i as u32, o);
+                    self.stats.geometry_uploads +=
+                        g.vertex_buffers.len() as u64 + g.index_buffer.is_some() as u64;
+                    self.stats.geometry_bytes += g.geometry_bytes;
+                    g
+                }
+            };
+            objects.push(g);
+        }
+        self.objects = objects;
+        self.emissive = scene.objects.iter().map(|o| o.style.emissive).collect();
+        self.flags = scene.objects.iter().map(|o| o.flags).collect();
+        self.settings = Scene {
+            objects: Vec::new(),
+            ..scene.clone()
+        };
+        Ok(())
+    }
+
     /// Replaces the camera only.
     pub fn set_camera(&mut self, camera: &Camera) {
         self.settings.camera = camera.clone();
@@ -513,6 +581,41 @@ impl Renderer {
         if x >= width || y >= height {
             return Ok(None);
         }
+        self.draw_pick_tile(x, y, width, height)?;
+        let t = self.pick_targets.as_ref().expect("allocated above");
+        let tex = &t.pick.as_ref().expect("pick target made by draw_tile").0;
+        let bytes = target::read_texture(&self.ctx.device, &self.ctx.queue, tex, 1, 1, 16)?;
+        let texel: [u32; 4] = std::array::from_fn(|i| {
+            u32::from_le_bytes(bytes[i * 4..i * 4 + 4].try_into().expect("4 bytes"))
+        });
+        Ok(picking::decode(texel))
+    }
+
+    /// Starts a pick without waiting for the GPU (browsers cannot block on it): renders the
+    /// 1×1 id tile and maps its copy; [`picking::PendingPick::poll`] delivers the hit.
+    /// `None` for a pixel outside the image.
+    pub fn pick_async(
+        &mut self,
+        x: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+    ) -> Result<Option<picking::PendingPick>> {
+        if x >= width || y >= height {
+            return Ok(None);
+        }
+        self.draw_pick_tile(x, y, width, height)?;
+        let t = self.pick_targets.as_ref().expect("allocated above");
+        let tex = &t.pick.as_ref().expect("pick target made by draw_tile").0;
+        Ok(Some(picking::PendingPick::start(
+            &self.ctx.device,
+            &self.ctx.queue,
+            tex,
+        )))
+    }
+
+    /// Renders and submits the 1×1 id tile at `(x, y)` of a `width × height` image.
+    fn draw_pick_tile(&mut self, x: u32, y: u32, width: u32, height: u32) -> Result<()> {
         Self::ensure_targets(&mut self.pick_targets, &self.ctx.device, 1, 1);
         let (enc, _) = self.draw_tile(
             width,
@@ -527,13 +630,7 @@ impl Renderer {
             [0.0, 0.0],
         )?;
         self.ctx.queue.submit([enc.finish()]);
-        let t = self.pick_targets.as_ref().expect("allocated above");
-        let tex = &t.pick.as_ref().expect("pick target made by draw_tile").0;
-        let bytes = target::read_texture(&self.ctx.device, &self.ctx.queue, tex, 1, 1, 16)?;
-        let texel: [u32; 4] = std::array::from_fn(|i| {
-            u32::from_le_bytes(bytes[i * 4..i * 4 + 4].try_into().expect("4 bytes"))
-        });
-        Ok(picking::decode(texel))
+        Ok(())
     }
 
     /// Encodes one tile of the colour (or id) pass into the cached targets: opaque objects,

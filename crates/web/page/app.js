@@ -51,6 +51,7 @@ async function main() {
       state.messages += 1;
       if (what === "params") buildPanel(JSON.parse(client.params()), send, client);
       if (what === "notice") status(client.notice());
+      if (what === "picked") showPick(client.picked_info());
       if (what === "scene") {
         syncFrame(client.frame());
         status(`${state.backend}: ${client.sphere_count()} spheres in ${client.object_count()} objects`);
@@ -59,12 +60,23 @@ async function main() {
   };
 
   // Camera: rotate with the left button, pan with the others (or shift), zoom with the wheel.
+  // A click (a press that barely moved) picks: the GPU says what is under the pointer, the
+  // server says which atom that is.
+  let pressed = null;
   canvas.addEventListener("pointerdown", (e) => {
     canvas.setPointerCapture(e.pointerId);
+    pressed = e.button === 0 ? [e.offsetX, e.offsetY] : null;
     client.pointer_down(e.offsetX, e.offsetY, e.button, e.shiftKey);
   });
   canvas.addEventListener("pointermove", (e) => client.pointer_move(e.offsetX, e.offsetY));
-  canvas.addEventListener("pointerup", () => client.pointer_up());
+  canvas.addEventListener("pointerup", (e) => {
+    client.pointer_up();
+    if (pressed && Math.hypot(e.offsetX - pressed[0], e.offsetY - pressed[1]) < 4) {
+      const k = canvas.width / Math.max(1, canvas.clientWidth);
+      try { client.pick(e.offsetX * k, e.offsetY * k); } catch (err) { fail(err); }
+    }
+    pressed = null;
+  });
   canvas.addEventListener("contextmenu", (e) => e.preventDefault());
   canvas.addEventListener("wheel", (e) => { e.preventDefault(); client.wheel(e.deltaY); }, { passive: false });
   new ResizeObserver(() => { const [w, h] = sizeCanvas(canvas); canvas.width = w; canvas.height = h; client.resize(w, h); })
@@ -104,12 +116,23 @@ async function main() {
   const frame = () => {
     try {
       if (client.render(false)) state.frames = client.frames_drawn();
+      const pick = client.poll_pick();
+      if (pick !== undefined) {
+        if (pick.length) send(pick);
+        else showPick(null);
+      }
       const cam = client.take_camera_message();
       if (cam) send(cam);
     } catch (e) { fail(e); }
     requestAnimationFrame(frame);
   };
   requestAnimationFrame(frame);
+}
+
+function showPick(info) {
+  state.picked = info;
+  state.picks = (state.picks || 0) + 1;
+  $("pick").textContent = info && info.label ? info.label : info ? `object ${info.object}, group ${info.group}` : "nothing picked";
 }
 
 function syncFrame(f) {

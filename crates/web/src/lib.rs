@@ -5,6 +5,7 @@
 pub mod console;
 pub mod diff;
 pub mod params;
+pub mod pick;
 pub mod server;
 pub mod session;
 

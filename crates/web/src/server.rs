@@ -332,9 +332,31 @@ async fn handle(socket: &mut WebSocket, state: &AppState, msg: Message) -> Resul
             send(Request::Camera(c))?;
             return Ok(());
         }
-        Message::Pick { object, group, .. } => {
-            send(Request::Pick { object, group })?;
-            return Ok(());
+        Message::Pick {
+            object,
+            instance,
+            group,
+        } => {
+            let (tx, rx) = oneshot::channel();
+            send(Request::Pick {
+                object,
+                instance,
+                group,
+                reply: tx,
+            })?;
+            let info = rx.await.map_err(|_| "the session has ended".to_string())?;
+            let answer = encode(
+                &Message::Picked {
+                    object,
+                    group,
+                    info,
+                },
+                session.options,
+            );
+            return socket
+                .send(WsMessage::Binary(answer.into()))
+                .await
+                .map_err(|e| e.to_string());
         }
         Message::SetParam { path, value } => {
             let (tx, rx) = oneshot::channel();

@@ -1,12 +1,12 @@
 //! The session: one thread owning the module graph (and its Lua host, which is not `Send`),
 //! applying clients' requests between frames and broadcasting what changed.
 
-use crate::diff::scene_diff;
+use crate::diff::{scene_diff, Tracked};
 use crate::params::params_json;
 use ferromol_core::{FrameRequest, GetData};
 use ferromol_data::scene::{Camera, Scene};
 use ferromol_modules::ViewCall;
-use ferromol_protocol::{encode, EncodeOptions, Message, SceneSnapshot};
+use ferromol_protocol::{encode, EncodeOptions, Message, PickInfo, SceneSnapshot};
 use ferromol_script::ScriptHost;
 use std::sync::mpsc;
 use std::sync::{Arc, RwLock};
@@ -33,12 +33,16 @@ pub enum Request {
         /// Where the outcome goes.
         reply: oneshot::Sender<Result<String, String>>,
     },
-    /// Someone picked an element (logged; selection is a graph concern for later).
+    /// Someone picked an element: the session says which atom it is.
     Pick {
         /// Object id.
         object: u32,
+        /// Instance index.
+        instance: u32,
         /// Group id.
         group: u32,
+        /// Where the description goes (`None`: not drawn from a structure).
+        reply: oneshot::Sender<Option<PickInfo>>,
     },
 }
 
@@ -73,6 +77,8 @@ struct Graph {
     host: ScriptHost,
     view: String,
     scene: Arc<Scene>,
+    /// Ids and content hashes of `scene`'s objects.
+    tracked: Tracked,
     version: Option<ferromol_core::Version>,
     revision: u64,
     frame: u32,
@@ -112,18 +118,19 @@ impl Graph {
         Message::Scene(SceneSnapshot {
             revision: self.revision,
             frame: self.frame,
-            objects: s
-                .objects
-                .iter()
-                .cloned()
-                .enumerate()
-                .map(|(i, o)| (i as u32, o))
-                .collect(),
+            objects: self.tracked.entries(s),
             camera: s.camera.clone(),
             lights: s.lights.clone(),
             background: s.background,
             fog: s.fog,
         })
+    }
+
+    fn describe_pick(&self, object: u32, instance: u32, group: u32) -> Option<PickInfo> {
+        let i = self.tracked.ids.iter().position(|&id| id == object)?;
+        let o = self.scene.objects.get(i)?;
+        self.host
+            .with_graph(|g| crate::pick::describe(g, o, instance, group, self.frame))
     }
 
     fn set_camera(&mut self, c: &Camera) -> Result<(), String> {
@@ -165,11 +172,13 @@ pub fn start(
                     host,
                     view,
                     scene: Arc::new(Scene::default()),
+                    tracked: Tracked::default(),
                     version: None,
                     revision: 1,
                     frame: 0,
                 };
                 g.scene = g.pull()?.unwrap_or_default();
+                g.tracked = Tracked::new(&g.scene);
                 let shared = Arc::new(Shared {
                     snapshot: RwLock::new(Arc::new(encode(&g.snapshot(), options))),
                     params: RwLock::new(Arc::new(Vec::new())),
@@ -249,8 +258,15 @@ fn run(
                     params_changed = true;
                     let _ = reply.send(r);
                 }
-                Request::Pick { object, group } => {
-                    tracing::info!(object, group, "pick");
+                Request::Pick {
+                    object,
+                    instance,
+                    group,
+                    reply,
+                } => {
+                    let info = g.describe_pick(object, instance, group);
+                    tracing::info!(object, group, atom = ?info.as_ref().map(|i| i.label()), "pick");
+                    let _ = reply.send(info);
                 }
             }
         }
@@ -268,8 +284,9 @@ fn run(
             Ok(None) => {}
             Ok(Some(scene)) => {
                 g.revision += 1;
-                let msgs = scene_diff(&g.scene, &scene, g.frame);
+                let (msgs, tracked) = scene_diff(&g.scene, &g.tracked, &scene, g.frame);
                 g.scene = scene;
+                g.tracked = tracked;
                 let full = Arc::new(encode(&g.snapshot(), options));
                 *shared.snapshot.write().unwrap_or_else(|p| p.into_inner()) = full;
                 shared

@@ -4,7 +4,8 @@ use ferromol_core::Graph;
 use ferromol_data::scene::{Primitive, Scene};
 use ferromol_protocol::{decode, encode, EncodeOptions, Message, DEFAULT_MAX_MESSAGE};
 use ferromol_script::{ScriptHost, ScriptOptions};
-use ferromol_web::{diff, run_console, serve, start, ServeConfig};
+use ferromol_web::diff::{self, SceneCopy};
+use ferromol_web::{run_console, serve, start, ServeConfig};
 use futures_util::{SinkExt, StreamExt};
 use std::net::SocketAddr;
 use std::sync::Arc;
@@ -95,15 +96,15 @@ async fn next(ws: &mut Ws) -> Message {
     }
 }
 
-/// Reads the greeting (Hello, Params, Scene) and returns the scene.
-async fn greeting(ws: &mut Ws) -> Scene {
+/// Reads the greeting (Hello, Params, Scene) and returns the client's copy of the scene.
+async fn greeting(ws: &mut Ws) -> SceneCopy {
     assert!(matches!(next(ws).await, Message::Hello { .. }));
     assert!(matches!(next(ws).await, Message::Params(_)));
-    let mut scene = Scene::default();
+    let mut copy = SceneCopy::default();
     let m = next(ws).await;
     assert!(matches!(m, Message::Scene(_)), "{m:?}");
-    diff::apply(&mut scene, &m).unwrap();
-    scene
+    copy.apply(&m).unwrap();
+    copy
 }
 
 async fn send(ws: &mut Ws, m: &Message) {
@@ -126,8 +127,13 @@ fn sphere_count(s: &Scene) -> usize {
 async fn scene_reaches_the_client_and_a_theme_change_sends_style_only() {
     let addr = start_server(spacefill_project(&pdb_loader()), None).await;
     let mut ws = connect(addr, "").await;
-    let scene = greeting(&mut ws).await;
-    assert_eq!(sphere_count(&scene), 1890, "1hvr's atoms arrive as spheres");
+    let copy = greeting(&mut ws).await;
+    assert_eq!(
+        sphere_count(&copy.scene),
+        1890,
+        "1hvr's atoms arrive as spheres"
+    );
+    let id = copy.ids[0];
     send(
         &mut ws,
         &Message::SetParam {
@@ -144,7 +150,7 @@ async fn scene_reaches_the_client_and_a_theme_change_sends_style_only() {
                 assert!(ok, "{text}");
                 saw_reply = true;
             }
-            Message::Style { id: 0, .. } => saw_style = true,
+            Message::Style { id: i, .. } if i == id => saw_style = true,
             Message::Params(json) => assert!(json.contains("\"value\":\"uniform\"")),
             Message::Object { .. } | Message::Scene(_) | Message::Positions { .. } => {
                 panic!("a recolour must not resend geometry")
@@ -180,8 +186,8 @@ async fn trajectory_frames_travel_as_positions_within_the_16_bit_bound() {
     );
     let addr = start_server(spacefill_project(&loader), None).await;
     let mut ws = connect(addr, "").await;
-    let mut scene = greeting(&mut ws).await;
-    assert_eq!(sphere_count(&scene), 3341);
+    let mut copy = greeting(&mut ws).await;
+    assert_eq!(sphere_count(&copy.scene), 3341);
     send(
         &mut ws,
         &Message::SetParam {
@@ -203,9 +209,9 @@ async fn trajectory_frames_travel_as_positions_within_the_16_bit_bound() {
         unreachable!()
     };
     assert_eq!(*frame, 5);
-    let before = diff::primary_positions(&scene.objects[0].primitive);
-    diff::apply(&mut scene, &positions).unwrap();
-    let after = diff::primary_positions(&scene.objects[0].primitive);
+    let before = diff::primary_positions(&copy.scene.objects[0].primitive);
+    copy.apply(&positions).unwrap();
+    let after = diff::primary_positions(&copy.scene.objects[0].primitive);
     assert_ne!(before, after, "atoms moved");
     // Compare with the trajectory's frame 5 read directly.
     let (_, mut traj) = ferromol_io::open::open_trajectory(std::path::Path::new(&shared(
@@ -231,6 +237,99 @@ async fn trajectory_frames_travel_as_positions_within_the_16_bit_bound() {
     assert!(worst <= bound, "error {worst} > {bound}");
 }
 
+/// The messages after setting `path` to `value`, until a geometry message arrives and
+/// then a quiet second passes.
+async fn updates_after(ws: &mut Ws, path: &str, value: &str) -> Vec<Message> {
+    send(
+        ws,
+        &Message::SetParam {
+            path: path.into(),
+            value: value.into(),
+        },
+    )
+    .await;
+    let mut got = Vec::new();
+    loop {
+        let m = next(ws).await;
+        let geometry = matches!(m, Message::Object(_) | Message::Remove { .. });
+        got.push(m);
+        if geometry {
+            break;
+        }
+    }
+    while let Ok(m) = tokio::time::timeout(Duration::from_secs(1), next(ws)).await {
+        got.push(m);
+    }
+    got
+}
+
+/// Spacefill chained with ball-and-stick: rebuilding the spacefill sends only its object,
+/// and emptying it removes it without resending the ball-and-stick objects that moved up;
+/// the client's copy then equals what a newly connecting client gets.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn rebuilding_one_representation_sends_only_its_objects() {
+    let project = format!(
+        "mmCreateView('main', 'View3D', '::view')
+         {}
+         mmCreateModule('BallAndStickRenderer', '::bs')
+         mmCreateCall('StructureCall', '::bs::input', '::loader::output')
+         mmCreateModule('SpacefillRenderer', '::repr')
+         mmCreateCall('StructureCall', '::repr::input', '::loader::output')
+         mmCreateCall('SceneCall', '::repr::chain', '::bs::objects')
+         mmCreateCall('SceneCall', '::view::objects', '::repr::objects')",
+        pdb_loader()
+    );
+    let addr = start_server(project, None).await;
+    let mut ws = connect(addr, "").await;
+    let mut copy = greeting(&mut ws).await;
+    assert!(
+        copy.ids.len() >= 3,
+        "spacefill + ball-and-stick spheres and bonds"
+    );
+    let spacefill = copy.ids[0];
+    let others: Vec<(u32, u64)> = copy.ids[1..]
+        .iter()
+        .copied()
+        .zip(copy.hashes[1..].iter().copied())
+        .collect();
+    for (step, value) in ["chain A", "resname NOSUCH"].into_iter().enumerate() {
+        let msgs = updates_after(&mut ws, "::repr::selection", value).await;
+        for m in &msgs {
+            match m {
+                Message::Object(e) => {
+                    assert_eq!(e.id, spacefill, "step {step}: only it is rebuilt")
+                }
+                Message::Remove { id } => assert_eq!((step, *id), (1, spacefill)),
+                Message::Positions { .. }
+                | Message::Style { .. }
+                | Message::Scene(_)
+                | Message::Order(_) => {
+                    panic!("step {step}: unexpected {m:?}")
+                }
+                _ => {}
+            }
+            copy.apply(m).unwrap();
+        }
+        let kept: Vec<(u32, u64)> = copy
+            .ids
+            .iter()
+            .copied()
+            .zip(copy.hashes.iter().copied())
+            .filter(|(id, _)| *id != spacefill)
+            .collect();
+        assert_eq!(
+            kept, others,
+            "step {step}: the ball-and-stick objects are untouched"
+        );
+        let mut fresh_ws = connect(addr, "").await;
+        let fresh = greeting(&mut fresh_ws).await;
+        assert_eq!(fresh, copy, "step {step}: incremental = fresh scene");
+    }
+    assert_eq!(copy.ids.len(), others.len(), "the empty spacefill is gone");
+    let half = sphere_count(&copy.scene);
+    assert!(half > 0);
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_hundred_clients_all_receive_the_scene_and_share_the_camera() {
     let addr = start_server(spacefill_project(&pdb_loader()), None).await;
@@ -239,7 +338,7 @@ async fn a_hundred_clients_all_receive_the_scene_and_share_the_camera() {
             tokio::spawn(async move {
                 let mut ws = connect(addr, "").await;
                 let s = greeting(&mut ws).await;
-                (ws, sphere_count(&s))
+                (ws, sphere_count(&s.scene))
             })
         })
         .collect();

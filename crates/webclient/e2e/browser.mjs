@@ -77,10 +77,34 @@ try {
           if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 30) hit++;
         }
       }
-      return { fraction: hit / n, whole: all / (c.width * c.height), background: bg, width: c.width, height: c.height };
+      // The molecule pixel nearest the middle (where the pick test clicks).
+      let near = null, best = Infinity;
+      for (let y = 0; y < c.height; y++) {
+        for (let x = 0; x < c.width; x++) {
+          const i = (y * c.width + x) * 4;
+          if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) <= 30) continue;
+          const r = (x - c.width / 2) ** 2 + (y - c.height / 2) ** 2;
+          if (r < best) { best = r; near = [x, y]; }
+        }
+      }
+      return { fraction: hit / n, whole: all / (c.width * c.height), background: bg, width: c.width, height: c.height, molecule_pixel: near };
     }, png.toString("base64"));
   };
   result.before = await coverage(`page-${backend}.png`);
+
+  // Click the molecule: the client picks on the GPU, the server names the atom.
+  if (result.before.molecule_pixel) {
+    const box = await page.locator("#canvas").boundingBox();
+    const [px, py] = result.before.molecule_pixel;
+    const picksBefore = await page.evaluate(() => window.ferromol.picks || 0);
+    await page.mouse.click(box.x + px + 0.5, box.y + py + 0.5);
+    await page.waitForFunction((n) => (window.ferromol.picks || 0) > n, picksBefore, { timeout: 60000, polling: 100 });
+    result.pick = await page.evaluate(() => ({
+      hit: Array.from(window.ferromol.client.last_pick()),
+      info: window.ferromol.picked,
+      shown: document.getElementById("pick").textContent,
+    }));
+  }
 
   // Edit a parameter in the page's panel; the server's graph must take it.
   if (param) {

@@ -5,6 +5,7 @@ use crate::orbit::Orbit;
 use crate::state::{ClientState, Update};
 use ferromol_data::scene::Primitive;
 use ferromol_protocol::{decode, encode, EncodeOptions, Message, DEFAULT_MAX_MESSAGE};
+use ferromol_render::picking::PendingPick;
 use ferromol_render::{PostSettings, Presenter, RenderContext, Renderer};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
@@ -30,6 +31,12 @@ pub struct Client {
     camera_moved: bool,
     drag: Option<(Drag, f32, f32)>,
     frames: u32,
+    /// The pick in flight (the GPU answers asynchronously in a browser).
+    pending_pick: Option<PendingPick>,
+    /// Object id, instance and group of the last pick; `None` after a miss.
+    last_hit: Option<(u32, u32, u32)>,
+    /// Whether a pick ended since the page last asked.
+    pick_done: bool,
 }
 
 fn js_err(e: impl std::fmt::Display) -> JsValue {
@@ -162,6 +169,9 @@ pub async fn create_client(
         camera_moved: false,
         drag: None,
         frames: 0,
+        pending_pick: None,
+        last_hit: None,
+        pick_done: false,
     })
 }
 
@@ -187,42 +197,132 @@ impl Client {
     pub fn handle(&mut self, bytes: &[u8]) -> Result<String, JsValue> {
         let msg = decode(bytes, DEFAULT_MAX_MESSAGE).map_err(js_err)?;
         let update = self.state.handle(&msg).map_err(js_err)?;
-        match update {
-            Update::Geometry => {
-                self.renderer.set_scene(&self.state.scene).map_err(js_err)?;
+        match &update {
+            Update::Objects(reuse) => {
+                // Only objects the message changed are uploaded; the rest keep their buffers.
+                self.renderer
+                    .sync_scene(self.state.scene(), reuse)
+                    .map_err(js_err)?;
                 self.dirty = true;
             }
-            Update::Style(id) => {
-                let o = &self.state.scene.objects[id as usize];
-                // Flags decide pipelines (transparency): only a style-only change restyles.
-                self.renderer
-                    .update_style(id as usize, &o.style)
-                    .map_err(js_err)?;
+            Update::Style(i) => {
+                let o = &self.state.scene().objects[*i];
+                self.renderer.update_style(*i, &o.style).map_err(js_err)?;
                 self.dirty = true;
             }
             Update::Camera => {
                 // The user's own drag wins over echoes of it.
                 if self.drag.is_none() {
-                    self.renderer.set_camera(&self.state.scene.camera);
+                    self.renderer.set_camera(&self.state.scene().camera);
                     self.dirty = true;
                 }
             }
             Update::Environment => {
-                self.renderer.set_scene(&self.state.scene).map_err(js_err)?;
+                let keep: Vec<Option<usize>> =
+                    (0..self.state.scene().objects.len()).map(Some).collect();
+                self.renderer
+                    .sync_scene(self.state.scene(), &keep)
+                    .map_err(js_err)?;
                 self.dirty = true;
             }
-            Update::Params | Update::Notice | Update::Nothing => {}
+            Update::Params | Update::Notice | Update::Nothing | Update::Picked => {}
         }
         Ok(match update {
-            Update::Geometry => "scene",
+            Update::Objects(_) => "scene",
             Update::Style(_) => "style",
             Update::Camera => "camera",
             Update::Environment => "environment",
             Update::Params => "params",
             Update::Notice => "notice",
+            Update::Picked => "picked",
             Update::Nothing => "hello",
         }
         .into())
+    }
+
+    /// Starts a GPU pick at device pixel `(x, y)` of the canvas; [`Client::poll_pick`]
+    /// delivers it. Replaces a pick still in flight.
+    pub fn pick(&mut self, x: f32, y: f32) -> Result<(), JsValue> {
+        if x < 0.0 || y < 0.0 {
+            return Ok(());
+        }
+        let (w, h) = self.presenter.size();
+        self.pending_pick = self
+            .renderer
+            .pick_async(x as u32, y as u32, w, h)
+            .map_err(js_err)?;
+        if self.pending_pick.is_none() {
+            self.last_hit = None;
+            self.pick_done = true;
+        }
+        Ok(())
+    }
+
+    /// Once the pick started by [`Client::pick`] has come back from the GPU: the encoded Pick
+    /// message for the page to send (empty after a miss, which the server need not know);
+    /// `None` while it is in flight or when none is.
+    pub fn poll_pick(&mut self) -> Result<Option<Vec<u8>>, JsValue> {
+        let Some(p) = &self.pending_pick else {
+            return Ok(None);
+        };
+        let Some(hit) = p.poll(&self.renderer.context().device) else {
+            return Ok(None);
+        };
+        self.pending_pick = None;
+        self.pick_done = true;
+        let hit = hit.map_err(js_err)?;
+        self.last_hit = hit.and_then(|h| {
+            let id = *self.state.copy.ids.get(h.object as usize)?;
+            Some((id, h.instance, h.group))
+        });
+        Ok(Some(match self.last_hit {
+            Some((object, instance, group)) => encode(
+                &Message::Pick {
+                    object,
+                    instance,
+                    group,
+                },
+                EncodeOptions::default(),
+            ),
+            None => Vec::new(),
+        }))
+    }
+
+    /// The last pick as `object id, instance, group` (empty after a miss or before any).
+    pub fn last_pick(&self) -> Vec<u32> {
+        self.last_hit
+            .map(|(o, i, g)| vec![o, i, g])
+            .unwrap_or_default()
+    }
+
+    /// The server's answer to the last pick, as an object (`object`, `group`, and where the
+    /// server knows them `atom`, `atom_name`, `element`, `residue`, `residue_name`, `seq_id`,
+    /// `chain`, `chain_name`, `position`, `label`); `null` before any answer.
+    pub fn picked_info(&self) -> Result<JsValue, JsValue> {
+        let Some((object, group, info)) = &self.state.picked else {
+            return Ok(JsValue::NULL);
+        };
+        let o = js_sys::Object::new();
+        let set = |k: &str, v: JsValue| js_sys::Reflect::set(&o, &JsValue::from_str(k), &v);
+        set("object", (*object).into())?;
+        set("group", (*group).into())?;
+        if let Some(i) = info {
+            set("atom", i.atom.into())?;
+            set("atom_name", i.atom_name.as_str().into())?;
+            set("element", i.element.as_str().into())?;
+            set("residue", i.residue.into())?;
+            set("residue_name", i.residue_name.as_str().into())?;
+            set("seq_id", i.seq_id.into())?;
+            set("chain", i.chain.into())?;
+            set("chain_name", i.chain_name.as_str().into())?;
+            let p = js_sys::Array::new();
+            i.position.iter().for_each(|&c| {
+                p.push(&JsValue::from_f64(c as f64));
+            });
+            set("position", p.into())?;
+            set("label", i.label().into())?;
+        }
+        Ok(o.into())
     }
 
     /// The last Params JSON the server sent (empty before it did).
@@ -246,13 +346,13 @@ impl Client {
 
     /// Number of objects in the scene.
     pub fn object_count(&self) -> u32 {
-        self.state.scene.objects.len() as u32
+        self.state.scene().objects.len() as u32
     }
 
     /// Number of spheres (atoms of a spacefill) in the scene.
     pub fn sphere_count(&self) -> u32 {
         self.state
-            .scene
+            .scene()
             .objects
             .iter()
             .map(|o| match &o.primitive {
@@ -286,7 +386,7 @@ impl Client {
 
     /// Draws and presents a frame if anything changed (or `force`); returns whether it drew.
     pub fn render(&mut self, force: bool) -> Result<bool, JsValue> {
-        if !(self.dirty || force) || self.state.scene.objects.is_empty() && self.frames > 0 {
+        if !(self.dirty || force) || self.state.scene().objects.is_empty() && self.frames > 0 {
             return Ok(false);
         }
         self.presenter.present(&mut self.renderer).map_err(js_err)?;
@@ -370,7 +470,7 @@ impl Client {
     }
 
     fn set_user_camera(&mut self, cam: ferromol_data::scene::Camera) {
-        self.state.scene.camera = cam.clone();
+        self.state.copy.scene.camera = cam.clone();
         self.renderer.set_camera(&cam);
         self.camera_moved = true;
         self.dirty = true;

@@ -141,6 +141,25 @@ fn check(result: &serde_json::Value) {
         "halving the radii shrinks the covered area ({full:.3} → {after:.3})"
     );
     assert!(result["screenshot_bytes"].as_u64().unwrap_or(0) > 1000);
+    // The click on a molecule pixel named one of 1hvr's atoms (HIV protease: chains A, B).
+    let pick = &result["pick"];
+    let info = &pick["info"];
+    let atom = info["atom"].as_u64().expect("the server named an atom");
+    assert!(atom < 1890, "atom {atom}");
+    assert_eq!(
+        pick["hit"][2].as_u64(),
+        Some(atom),
+        "spacefill groups are atoms"
+    );
+    let chain = info["chain_name"].as_str().unwrap_or_default();
+    assert!(chain == "A" || chain == "B", "chain {chain:?}");
+    assert_eq!(
+        info["residue_name"].as_str().map(str::len),
+        Some(3),
+        "{info}"
+    );
+    assert!(!info["atom_name"].as_str().unwrap_or_default().is_empty());
+    assert_eq!(pick["shown"], info["label"], "the page shows the atom");
 }
 
 /// WebGPU in headless chromium: Dawn on SwiftShader's Vulkan, the page composited through

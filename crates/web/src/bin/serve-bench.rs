@@ -108,7 +108,7 @@ async fn one(file: &Path, n: usize, opts: EncodeOptions) -> anyhow::Result<()> {
             let spheres: usize = s
                 .objects
                 .iter()
-                .map(|(_, o)| o.primitive.element_count())
+                .map(|e| e.object.primitive.element_count())
                 .sum();
             anyhow::ensure!(spheres == n, "got {spheres} of {n} spheres");
             let dt = t1.elapsed();
