@@ -4,7 +4,9 @@
 import init, { create_client } from "/pkg/ferromol_webclient.js";
 
 const $ = (id) => document.getElementById(id);
-const state = { backend: null, frames: 0, messages: 0, error: null, params: null, client: null };
+const state = { backend: null, frames: 0, messages: 0, error: null, params: null, client: null, timing: {} };
+// Milliseconds since navigation start at each step of the first load (bench/web reads them).
+const mark = (name) => { if (state.timing[name] === undefined) state.timing[name] = performance.now(); };
 window.ferromol = state;
 
 function status(text) {
@@ -30,24 +32,20 @@ function sizeCanvas(canvas) {
 }
 
 async function main() {
-  await init();
-  const canvas = $("canvas");
-  [canvas.width, canvas.height] = sizeCanvas(canvas);
-  const client = await create_client(canvas, allowWebGpu);
-  state.client = client;
-  state.backend = client.backend();
-  status(`${client.backend()} on ${client.adapter()} — connecting…`);
-
+  // Connect first: the scene travels while the wasm compiles and the GPU device and its
+  // pipelines are made (seconds on software rasterisers); messages wait in a queue.
   const wsUrl = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws` +
     (token ? `?token=${encodeURIComponent(token)}` : "");
   const ws = new WebSocket(wsUrl);
   ws.binaryType = "arraybuffer";
   const send = (bytes) => { if (ws.readyState === WebSocket.OPEN) ws.send(bytes); };
-  ws.onclose = () => status(`${state.backend}: disconnected`);
-  ws.onerror = () => fail("WebSocket error");
-  ws.onmessage = (ev) => {
+  const early = [];
+  let client = null;
+  const onFrame = (data) => {
     try {
-      const what = client.handle(new Uint8Array(ev.data));
+      const big = data.byteLength > 1 << 20;
+      const what = client.handle(new Uint8Array(data));
+      if (big) mark("scene_applied");
       state.messages += 1;
       if (what === "params") buildPanel(JSON.parse(client.params()), send, client);
       if (what === "notice") status(client.notice());
@@ -58,6 +56,25 @@ async function main() {
       }
     } catch (e) { fail(e); }
   };
+  ws.onopen = () => mark("ws_open");
+  ws.onclose = () => status(`${state.backend}: disconnected`);
+  ws.onerror = () => fail("WebSocket error");
+  ws.onmessage = (ev) => {
+    if (ev.data.byteLength > 1 << 20) mark("scene_received");
+    if (client) onFrame(ev.data);
+    else early.push(ev.data);
+  };
+
+  await init();
+  mark("wasm_ready");
+  const canvas = $("canvas");
+  [canvas.width, canvas.height] = sizeCanvas(canvas);
+  client = await create_client(canvas, allowWebGpu);
+  state.client = client;
+  state.backend = client.backend();
+  mark("client_ready");
+  status(`${client.backend()} on ${client.adapter()}`);
+  for (const data of early.splice(0)) onFrame(data);
 
   // Camera: rotate with the left button, pan with the others (or shift), zoom with the wheel.
   // A click (a press that barely moved) picks: the GPU says what is under the pointer, the
@@ -115,7 +132,10 @@ async function main() {
 
   const frame = () => {
     try {
-      if (client.render(false)) state.frames = client.frames_drawn();
+      if (client.render(false)) {
+        state.frames = client.frames_drawn();
+        if (client.sphere_count() > 0) mark("first_frame");
+      }
       const pick = client.poll_pick();
       if (pick !== undefined) {
         if (pick.length) send(pick);
