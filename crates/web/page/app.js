@@ -4,7 +4,9 @@
 import init, { create_client } from "/pkg/ferromol_webclient.js";
 
 const $ = (id) => document.getElementById(id);
-const state = { backend: null, frames: 0, messages: 0, error: null, params: null, client: null };
+const state = { backend: null, frames: 0, messages: 0, error: null, params: null, client: null, timing: {} };
+// Milliseconds since navigation start at each step of the first load (bench/web reads them).
+const mark = (name) => { if (state.timing[name] === undefined) state.timing[name] = performance.now(); };
 window.ferromol = state;
 
 function status(text) {
@@ -30,41 +32,68 @@ function sizeCanvas(canvas) {
 }
 
 async function main() {
-  await init();
-  const canvas = $("canvas");
-  [canvas.width, canvas.height] = sizeCanvas(canvas);
-  const client = await create_client(canvas, allowWebGpu);
-  state.client = client;
-  state.backend = client.backend();
-  status(`${client.backend()} on ${client.adapter()} — connecting…`);
-
+  // Connect first: the scene travels while the wasm compiles and the GPU device and its
+  // pipelines are made (seconds on software rasterisers); messages wait in a queue.
   const wsUrl = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws` +
     (token ? `?token=${encodeURIComponent(token)}` : "");
   const ws = new WebSocket(wsUrl);
   ws.binaryType = "arraybuffer";
   const send = (bytes) => { if (ws.readyState === WebSocket.OPEN) ws.send(bytes); };
-  ws.onclose = () => status(`${state.backend}: disconnected`);
-  ws.onerror = () => fail("WebSocket error");
-  ws.onmessage = (ev) => {
+  const early = [];
+  let client = null;
+  const onFrame = (data) => {
     try {
-      const what = client.handle(new Uint8Array(ev.data));
+      const big = data.byteLength > 1 << 20;
+      const what = client.handle(new Uint8Array(data));
+      if (big) mark("scene_applied");
       state.messages += 1;
       if (what === "params") buildPanel(JSON.parse(client.params()), send, client);
       if (what === "notice") status(client.notice());
+      if (what === "picked") showPick(client.picked_info());
       if (what === "scene") {
         syncFrame(client.frame());
         status(`${state.backend}: ${client.sphere_count()} spheres in ${client.object_count()} objects`);
       }
     } catch (e) { fail(e); }
   };
+  ws.onopen = () => mark("ws_open");
+  ws.onclose = () => status(`${state.backend}: disconnected`);
+  ws.onerror = () => fail("WebSocket error");
+  ws.onmessage = (ev) => {
+    if (ev.data.byteLength > 1 << 20) mark("scene_received");
+    if (client) onFrame(ev.data);
+    else early.push(ev.data);
+  };
+
+  await init();
+  mark("wasm_ready");
+  const canvas = $("canvas");
+  [canvas.width, canvas.height] = sizeCanvas(canvas);
+  client = await create_client(canvas, allowWebGpu);
+  state.client = client;
+  state.backend = client.backend();
+  mark("client_ready");
+  status(`${client.backend()} on ${client.adapter()}`);
+  for (const data of early.splice(0)) onFrame(data);
 
   // Camera: rotate with the left button, pan with the others (or shift), zoom with the wheel.
+  // A click (a press that barely moved) picks: the GPU says what is under the pointer, the
+  // server says which atom that is.
+  let pressed = null;
   canvas.addEventListener("pointerdown", (e) => {
     canvas.setPointerCapture(e.pointerId);
+    pressed = e.button === 0 ? [e.offsetX, e.offsetY] : null;
     client.pointer_down(e.offsetX, e.offsetY, e.button, e.shiftKey);
   });
   canvas.addEventListener("pointermove", (e) => client.pointer_move(e.offsetX, e.offsetY));
-  canvas.addEventListener("pointerup", () => client.pointer_up());
+  canvas.addEventListener("pointerup", (e) => {
+    client.pointer_up();
+    if (pressed && Math.hypot(e.offsetX - pressed[0], e.offsetY - pressed[1]) < 4) {
+      const k = canvas.width / Math.max(1, canvas.clientWidth);
+      try { client.pick(e.offsetX * k, e.offsetY * k); } catch (err) { fail(err); }
+    }
+    pressed = null;
+  });
   canvas.addEventListener("contextmenu", (e) => e.preventDefault());
   canvas.addEventListener("wheel", (e) => { e.preventDefault(); client.wheel(e.deltaY); }, { passive: false });
   new ResizeObserver(() => { const [w, h] = sizeCanvas(canvas); canvas.width = w; canvas.height = h; client.resize(w, h); })
@@ -103,13 +132,27 @@ async function main() {
 
   const frame = () => {
     try {
-      if (client.render(false)) state.frames = client.frames_drawn();
+      if (client.render(false)) {
+        state.frames = client.frames_drawn();
+        if (client.sphere_count() > 0) mark("first_frame");
+      }
+      const pick = client.poll_pick();
+      if (pick !== undefined) {
+        if (pick.length) send(pick);
+        else showPick(null);
+      }
       const cam = client.take_camera_message();
       if (cam) send(cam);
     } catch (e) { fail(e); }
     requestAnimationFrame(frame);
   };
   requestAnimationFrame(frame);
+}
+
+function showPick(info) {
+  state.picked = info;
+  state.picks = (state.picks || 0) + 1;
+  $("pick").textContent = info && info.label ? info.label : info ? `object ${info.object}, group ${info.group}` : "nothing picked";
 }
 
 function syncFrame(f) {

@@ -16,7 +16,14 @@ const executablePath = process.env.CHROMIUM || "/usr/bin/chromium";
 fs.mkdirSync(out, { recursive: true });
 
 const args = ["--no-sandbox"];
-if (backend === "webgpu") args.push("--enable-unsafe-webgpu");
+// Headless chromium's WebGPU adapter is Dawn on SwiftShader's Vulkan. With only
+// --enable-unsafe-webgpu the compositor stays on GL and cannot import the canvas's swap-chain
+// image ("Could not find SharedImageBackingFactory … WebgpuSwapChainTexture"), the device is
+// destroyed at the first present and the canvas stays blank; compositing through ANGLE on
+// SwiftShader with Vulkan enabled gives the swap chain a backing both sides share.
+if (backend === "webgpu") {
+  args.push("--enable-unsafe-webgpu", "--use-angle=swiftshader", "--enable-features=Vulkan", "--use-vulkan=swiftshader");
+}
 // Extra flags for experiments with other browser setups.
 if (process.env.FERROMOL_CHROMIUM_ARGS) args.push(...process.env.FERROMOL_CHROMIUM_ARGS.split(" "));
 const browser = await chromium.launch({ executablePath, headless: true, args });
@@ -70,10 +77,34 @@ try {
           if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 30) hit++;
         }
       }
-      return { fraction: hit / n, whole: all / (c.width * c.height), background: bg, width: c.width, height: c.height };
+      // The molecule pixel nearest the middle (where the pick test clicks).
+      let near = null, best = Infinity;
+      for (let y = 0; y < c.height; y++) {
+        for (let x = 0; x < c.width; x++) {
+          const i = (y * c.width + x) * 4;
+          if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) <= 30) continue;
+          const r = (x - c.width / 2) ** 2 + (y - c.height / 2) ** 2;
+          if (r < best) { best = r; near = [x, y]; }
+        }
+      }
+      return { fraction: hit / n, whole: all / (c.width * c.height), background: bg, width: c.width, height: c.height, molecule_pixel: near };
     }, png.toString("base64"));
   };
   result.before = await coverage(`page-${backend}.png`);
+
+  // Click the molecule: the client picks on the GPU, the server names the atom.
+  if (result.before.molecule_pixel) {
+    const box = await page.locator("#canvas").boundingBox();
+    const [px, py] = result.before.molecule_pixel;
+    const picksBefore = await page.evaluate(() => window.ferromol.picks || 0);
+    await page.mouse.click(box.x + px + 0.5, box.y + py + 0.5);
+    await page.waitForFunction((n) => (window.ferromol.picks || 0) > n, picksBefore, { timeout: 60000, polling: 100 });
+    result.pick = await page.evaluate(() => ({
+      hit: Array.from(window.ferromol.client.last_pick()),
+      info: window.ferromol.picked,
+      shown: document.getElementById("pick").textContent,
+    }));
+  }
 
   // Edit a parameter in the page's panel; the server's graph must take it.
   if (param) {
