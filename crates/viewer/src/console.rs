@@ -163,7 +163,16 @@ fn bridge(
             }
             // The window's camera is the user's; remote clients do not steer it.
             Request::Camera(_) => tracing::debug!("console: camera message ignored"),
-            Request::Pick { object, group } => tracing::debug!(object, group, "console pick"),
+            // The console endpoint carries no scene, so a pick has nothing to describe.
+            Request::Pick {
+                object,
+                group,
+                reply,
+                ..
+            } => {
+                tracing::debug!(object, group, "console pick");
+                let _ = reply.send(None);
+            }
         }
     }
 }
