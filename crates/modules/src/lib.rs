@@ -11,6 +11,7 @@ mod structure_loader;
 mod trajectory_loader;
 mod view;
 mod view_effects;
+mod view_marking;
 mod volume_loader;
 
 pub use assembly::Assembly;

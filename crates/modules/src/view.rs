@@ -77,6 +77,7 @@ impl ModuleType for View3D {
         );
         // Screen-space effects, read by frontends (render settings, not scene data).
         crate::view_effects::declare_post(b);
+        crate::view_marking::declare_marking(b);
         // Transparency: the compositing mode is read by the GPU frontend; back faces and
         // x-ray are applied to the scene's objects, so both engines see them.
         b.enumeration(

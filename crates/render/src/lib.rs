@@ -14,6 +14,7 @@ pub mod background;
 pub mod camera;
 pub mod context;
 pub mod error;
+pub mod marking;
 pub mod objects;
 pub mod picking;
 pub mod png_out;
@@ -29,6 +30,7 @@ pub mod view_params;
 
 pub use context::RenderContext;
 pub use error::{RenderError, Result};
+pub use marking::{MarkingSettings, MARK_HIGHLIGHT, MARK_SELECT};
 pub use picking::PickHit;
 pub use png_out::{read_png, read_png_project, write_png, PROJECT_KEYWORD};
 pub use post::{

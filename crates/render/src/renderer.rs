@@ -4,6 +4,7 @@ use crate::background::BackgroundPass;
 use crate::camera::{FrameUniforms, Rect};
 use crate::context::RenderContext;
 use crate::error::{RenderError, Result};
+use crate::marking::{self, MarkingPass, MarkingSettings, Marks};
 use crate::objects::{self, GpuObject, Layouts, Pipelines, KINDS};
 use crate::picking::{self, PickHit};
 use crate::post::{FrameInputs, Post, PostSettings};
@@ -26,6 +27,10 @@ pub struct UploadStats {
     pub style_uploads: u64,
     /// Styling bytes uploaded.
     pub style_bytes: u64,
+    /// Mark buffer writes (highlight and selection).
+    pub mark_uploads: u64,
+    /// Mark bytes uploaded.
+    pub mark_bytes: u64,
 }
 
 /// Draws a [`Scene`] with wgpu into offscreen images.
@@ -51,6 +56,10 @@ pub struct Renderer {
     background: BackgroundPass,
     /// `Style::emissive` of each object (emissive bloom draws those above 0 again).
     emissive: Vec<f32>,
+    marks: Marks,
+    marks_dirty: bool,
+    marking: MarkingPass,
+    marking_settings: MarkingSettings,
 }
 
 impl Renderer {
@@ -86,6 +95,7 @@ impl Renderer {
         let post = Post::new(device, &ctx.queue)?;
         let transparency = Transparency::new(device, &layouts, conservative)?;
         let background = BackgroundPass::new(device, &ctx.queue)?;
+        let marking = MarkingPass::new(device)?;
         #[cfg(not(target_arch = "wasm32"))]
         if let Some(e) = pollster_block(scope.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
@@ -96,6 +106,10 @@ impl Renderer {
             transparency_settings: TransparencySettings::default(),
             background,
             emissive: Vec::new(),
+            marks: Marks::default(),
+            marks_dirty: false,
+            marking,
+            marking_settings: MarkingSettings::default(),
             post_settings: PostSettings::default(),
             ctx: ctx.clone(),
             layouts,
@@ -202,6 +216,15 @@ impl Renderer {
             self.stats.geometry_bytes += o.geometry_bytes;
         }
         self.flags = scene.objects.iter().map(|o| o.flags).collect();
+        let counts: Vec<u32> = scene
+            .objects
+            .iter()
+            .map(|o| marking::group_count(&o.primitive))
+            .collect();
+        self.marks = Marks::new(&counts);
+        self.stats.mark_bytes += self.marking.upload_ranges(device, queue, &self.marks);
+        self.stats.mark_uploads += 1;
+        self.marks_dirty = true;
         self.settings = Scene {
             objects: Vec::new(),
             ..scene.clone()
@@ -237,6 +260,72 @@ impl Renderer {
         self.stats.style_bytes += bytes;
         self.emissive[object_id] = style.emissive;
         Ok(())
+    }
+
+    /// Chooses how marked groups look (default: Mol*'s pink highlight, green selection).
+    pub fn set_marking(&mut self, settings: MarkingSettings) {
+        self.marking_settings = settings;
+    }
+
+    /// The marking settings in use.
+    pub fn marking(&self) -> &MarkingSettings {
+        &self.marking_settings
+    }
+
+    /// How many groups each object's marks cover (largest group id + 1).
+    pub fn group_counts(&self) -> Vec<u32> {
+        self.marks.ranges.iter().map(|r| r.1).collect()
+    }
+
+    /// Replaces the marks of object `object_id`: `marks[g]` holds the
+    /// [`marking::MARK_HIGHLIGHT`] / [`marking::MARK_SELECT`] bits of group `g`. Only the
+    /// mark buffer is written (at the next frame), never geometry or styling.
+    pub fn set_marks(&mut self, object_id: usize, marks: &[u8]) -> Result<()> {
+        if !self.marks.set(object_id, marks) {
+            return Err(RenderError::InvalidScene(format!(
+                "no object {object_id} to mark (scene has {})",
+                self.objects.len()
+            )));
+        }
+        self.marks_dirty = true;
+        Ok(())
+    }
+
+    /// Removes every mark.
+    pub fn clear_marks(&mut self) {
+        self.marks.clear();
+        self.marks_dirty = true;
+    }
+
+    /// Encodes the marking pass over the colour target when anything visible is marked.
+    fn encode_marking(&mut self, enc: &mut wgpu::CommandEncoder, rect: Rect) {
+        if self.marks_dirty {
+            let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+            self.stats.mark_bytes += self.marking.upload_marks(device, queue, &self.marks);
+            self.stats.mark_uploads += 1;
+            self.marks_dirty = false;
+        }
+        if !self.marking_settings.enabled || !self.marks.any() {
+            return;
+        }
+        let targets = self.targets.as_ref().expect("targets allocated");
+        let draws = self
+            .objects
+            .iter()
+            .zip(&self.marks.marked)
+            .filter(|(o, &m)| m && o.visible)
+            .map(|(o, _)| (&self.pipelines[o.kind as usize].pick, o));
+        self.marking.encode(
+            &self.ctx.device,
+            &self.ctx.queue,
+            enc,
+            &self.marking_settings,
+            &self.frame_bind_group,
+            draws,
+            &targets.color_view,
+            &targets.depth_view,
+            (rect.width, rect.height),
+        );
     }
 
     fn ensure_targets(slot: &mut Option<Targets>, device: &wgpu::Device, w: u32, h: u32) {
@@ -376,6 +465,7 @@ impl Renderer {
         for s in 0..samples {
             let (mut enc, proj) =
                 self.draw_tile(full_w, full_h, rect, false, settings.jitter(s))?;
+            self.encode_marking(&mut enc, rect);
             let emissive = self.encode_emissive(&mut enc, &settings, rect);
             let targets = self.targets.as_ref().expect("targets allocated");
             let cam = &self.settings.camera;

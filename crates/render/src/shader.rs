@@ -22,6 +22,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("post_bloom.wgsl", include_str!("shaders/post_bloom.wgsl")),
     ("post_smaa.wgsl", include_str!("shaders/post_smaa.wgsl")),
     ("post_fxaa.wgsl", include_str!("shaders/post_fxaa.wgsl")),
+    ("marking.wgsl", include_str!("shaders/marking.wgsl")),
     ("background.wgsl", include_str!("shaders/background.wgsl")),
     ("post_accum.wgsl", include_str!("shaders/post_accum.wgsl")),
     ("oit_out.wgsl", include_str!("shaders/oit_out.wgsl")),

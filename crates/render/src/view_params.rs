@@ -1,6 +1,7 @@
 //! The raster engine's settings from a view module's parameters (`post::*`,
-//! `transparency::*`), shared by every frontend that draws views (CLI, viewer).
+//! `transparency::*`, `marking::*`), shared by every frontend that draws views (CLI, viewer).
 
+use crate::marking::MarkingSettings;
 use crate::transparency::{TransparencyMode, TransparencySettings};
 use crate::{
     Antialias, BloomSettings, BloomSource, DofSettings, FocusShape, OutlineSettings, PostSettings,
@@ -92,4 +93,74 @@ pub fn transparency_settings(
             .parse()
             .map_err(|_| format!("bad `transparency::dpoit_iterations` value `{iterations}`"))?,
     })
+}
+
+/// The look of hovered and selected groups a view asks for; `param` reads a view parameter
+/// by its relative name (colours as `#rrggbb[aa]`, the form colour parameters print).
+pub fn marking_settings(
+    param: &dyn Fn(&str) -> Result<String, String>,
+) -> Result<MarkingSettings, String> {
+    let num = |p: &str| -> Result<f32, String> {
+        param(p)?.parse().map_err(|_| format!("bad value of `{p}`"))
+    };
+    let color = |p: &str| -> Result<[f32; 3], String> {
+        let v = param(p)?;
+        parse_hex_rgb(&v).ok_or_else(|| format!("`{p}`: not a #rrggbb colour: `{v}`"))
+    };
+    Ok(MarkingSettings {
+        enabled: param("marking::enabled")? == "true",
+        highlight_color: color("marking::highlight_color")?,
+        select_color: color("marking::select_color")?,
+        tint: num("marking::tint")?,
+        edge_scale: num("marking::edge_scale")? as u32,
+        edge_strength: num("marking::edge_strength")?,
+        ghost_strength: num("marking::ghost")?,
+    })
+}
+
+/// `#rrggbb` or `#rrggbbaa` as linear RGB in 0..=1 (alpha ignored).
+fn parse_hex_rgb(text: &str) -> Option<[f32; 3]> {
+    let hex = text.trim().strip_prefix('#')?;
+    if !(hex.len() == 6 || hex.len() == 8) || !hex.is_ascii() {
+        return None;
+    }
+    let c = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).ok();
+    Some([
+        c(0)? as f32 / 255.0,
+        c(2)? as f32 / 255.0,
+        c(4)? as f32 / 255.0,
+    ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn marking_params_are_read() {
+        let param = |p: &str| -> Result<String, String> {
+            Ok(match p {
+                "marking::enabled" => "true",
+                "marking::highlight_color" => "#ff0000ff",
+                "marking::select_color" => "#00ff00",
+                "marking::edge_scale" => "3",
+                _ => "0.5",
+            }
+            .to_string())
+        };
+        let m = marking_settings(&param).unwrap();
+        assert_eq!(m.highlight_color, [1.0, 0.0, 0.0]);
+        assert_eq!(m.select_color, [0.0, 1.0, 0.0]);
+        assert_eq!((m.edge_scale, m.tint, m.ghost_strength), (3, 0.5, 0.5));
+        let bad = |p: &str| -> Result<String, String> {
+            Ok(match p {
+                "marking::select_color" => "green",
+                "marking::highlight_color" => "#ffffff",
+                _ => "1",
+            }
+            .to_string())
+        };
+        let e = marking_settings(&bad).unwrap_err();
+        assert!(e.contains("marking::select_color"), "{e}");
+    }
 }

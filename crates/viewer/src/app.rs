@@ -153,7 +153,7 @@ impl ViewerApp {
             self.project_path = Some(path.to_path_buf());
         }
         self.selection = Selection::default();
-        self.render.set_overlay(None);
+        self.render.set_marks(Default::default());
         self.graph.send(GraphRequest::Open(path.to_path_buf()));
     }
 
@@ -362,7 +362,12 @@ impl ViewerApp {
             _ => None,
         };
         match p.purpose {
-            PickPurpose::Hover => self.hover = atom,
+            PickPurpose::Hover => {
+                if self.hover != atom {
+                    self.hover = atom;
+                    self.update_overlay();
+                }
+            }
             PickPurpose::Select { extend } => {
                 match &atom {
                     Some(a) => {
@@ -394,12 +399,12 @@ impl ViewerApp {
 
     /// Redraws the selection highlight.
     pub(crate) fn update_overlay(&mut self) {
-        let overlay = self
+        let marks = self
             .pick_source
             .as_ref()
-            .and_then(|s| self.selection.overlay(&s.structure))
-            .map(Arc::new);
-        self.render.set_overlay(overlay);
+            .map(|s| self.selection.marks(&s.structure, self.hover.as_ref()))
+            .unwrap_or_default();
+        self.render.set_marks(marks);
     }
 
     /// Asks the render thread what is under a pixel of the 3D view.

@@ -1,8 +1,40 @@
-//! What the user picked: atoms of the pick structure, described and drawn as an overlay.
+//! What the user picked: atoms of the pick structure, described, and marked for the
+//! renderer's marking pass (group ids of the representations are atom indices).
 
-use ferromol_data::scene::{ObjectFlags, Primitive, RenderObject, Style};
 use ferromol_data::Structure;
+use ferromol_render::{MARK_HIGHLIGHT, MARK_SELECT};
 use std::collections::BTreeSet;
+
+/// Groups (atom indices) the renderer marks: hovered ones highlighted, selected ones
+/// selected; applied to every object of the scene, only the mark buffer changes.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct GroupMarks {
+    /// Hovered groups.
+    pub highlight: Vec<u32>,
+    /// Selected groups.
+    pub select: Vec<u32>,
+}
+
+impl GroupMarks {
+    /// Whether nothing is marked.
+    pub fn is_empty(&self) -> bool {
+        self.highlight.is_empty() && self.select.is_empty()
+    }
+
+    /// The mark bits of an object of `count` groups (groups beyond it are ignored).
+    pub fn object_marks(&self, count: u32) -> Vec<u8> {
+        let mut m = vec![0u8; count as usize];
+        for (groups, bit) in [
+            (&self.select, MARK_SELECT),
+            (&self.highlight, MARK_HIGHLIGHT),
+        ] {
+            for &g in groups.iter().filter(|&&g| g < count) {
+                m[g as usize] |= bit;
+            }
+        }
+        m
+    }
+}
 
 /// Selected atoms (indices into the pick structure).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -102,30 +134,16 @@ impl Selection {
         self.atoms.range(range).next().is_some()
     }
 
-    /// The highlight drawn over the scene: green glowing spheres on the selected atoms.
-    pub fn overlay(&self, s: &Structure) -> Option<RenderObject> {
-        let centers: Vec<[f32; 3]> = self
-            .atoms
-            .iter()
-            .filter_map(|&i| s.atoms.position.get(i as usize).copied())
-            .collect();
-        if centers.is_empty() {
-            return None;
+    /// The marks of this selection with the residue of `hover` highlighted (Mol*'s
+    /// residue granularity: a click selects the same residue).
+    pub fn marks(&self, s: &Structure, hover: Option<&AtomInfo>) -> GroupMarks {
+        let highlight = hover
+            .and_then(|h| s.residues.atoms.get(h.residue as usize))
+            .map_or_else(Vec::new, |r| r.clone().collect());
+        GroupMarks {
+            highlight,
+            select: self.atoms.iter().copied().collect(),
         }
-        let mut o = RenderObject::new(Primitive::Spheres {
-            centers,
-            radii: vec![0.55],
-            groups: None,
-        })
-        .with_style(Style {
-            emissive: 0.5,
-            ..Style::uniform([0.25, 0.95, 0.3, 1.0])
-        });
-        o.flags = ObjectFlags {
-            pickable: false,
-            ..ObjectFlags::default()
-        };
-        Some(o)
     }
 
     /// Centre and radius of the selected atoms (for focusing).
@@ -177,9 +195,18 @@ mod tests {
         assert!(sel.has_residue(&s, info.residue) && sel.has_residue(&s, info.residue + 1));
         sel.select_residue(&s, info.residue + 1, false);
         assert!(!sel.has_residue(&s, info.residue));
-        let overlay = sel.overlay(&s).unwrap();
-        assert_eq!(overlay.primitive.element_count(), sel.atoms.len());
-        assert!(!overlay.flags.pickable);
+        let marks = sel.marks(&s, Some(&info));
+        assert_eq!(marks.select.len(), sel.atoms.len());
+        assert_eq!(marks.highlight.len(), range.len());
+        let bits = marks.object_marks(s.atoms.position.len() as u32);
+        assert_eq!(bits[range.start as usize], MARK_HIGHLIGHT);
+        let sel_atom = *sel.atoms.iter().next().unwrap() as usize;
+        assert_eq!(bits[sel_atom], MARK_SELECT);
+        assert_eq!(
+            bits.iter().filter(|&&b| b != 0).count(),
+            sel.atoms.len() + range.len()
+        );
+        assert_eq!(marks.object_marks(2).len(), 2);
         let (c, r) = sel.bounds(&s).unwrap();
         assert!(r > 0.0 && c.iter().all(|v| v.is_finite()));
     }

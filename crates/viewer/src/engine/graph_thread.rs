@@ -168,6 +168,20 @@ pub fn post_settings(graph: &Graph, view: &str) -> PostSettings {
     })
 }
 
+/// How a view's `marking::*` parameters draw hovered and selected groups; a bad value logs
+/// and falls back to Mol*'s look.
+pub fn marking_settings(graph: &Graph, view: &str) -> ferromol_render::MarkingSettings {
+    let param = |p: &str| {
+        graph
+            .param(&format!("::{view}::{p}"))
+            .map_err(|e| e.to_string())
+    };
+    ferromol_render::view_params::marking_settings(&param).unwrap_or_else(|e| {
+        tracing::warn!(error = %e, "view marking parameters");
+        Default::default()
+    })
+}
+
 impl Worker {
     fn edit(&self, f: impl FnOnce(&mut GraphState)) {
         f(&mut self.state.lock().unwrap_or_else(|p| p.into_inner()));
@@ -286,6 +300,7 @@ impl Worker {
             .unwrap_or(1);
         let pick = pick_source(graph, frame);
         let post = post_settings(graph, &view);
+        self.sink.set_marking(marking_settings(graph, &view));
         match pulled {
             Ok(v) => {
                 let scene = v.data;

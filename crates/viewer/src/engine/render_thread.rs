@@ -2,8 +2,11 @@
 //! whenever either changes, answers picks and writes screenshots, so the UI thread never
 //! waits on the GPU.
 
-use ferromol_data::scene::{math, Camera, RenderObject, Scene};
-use ferromol_render::{PickHit, PostSettings, RenderContext, Renderer, RgbaImage};
+use crate::selection::GroupMarks;
+use ferromol_data::scene::{math, Camera, Scene};
+use ferromol_render::{
+    MarkingSettings, PickHit, PostSettings, RenderContext, Renderer, RgbaImage, UploadStats,
+};
 use std::path::PathBuf;
 use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
@@ -67,8 +70,9 @@ pub struct ScreenshotJob {
 struct Input {
     scene: Option<Arc<Scene>>,
     scene_gen: u64,
-    overlay: Option<Arc<RenderObject>>,
-    overlay_gen: u64,
+    marks: Arc<GroupMarks>,
+    marks_gen: u64,
+    marking: MarkingSettings,
     camera: Option<Camera>,
     size: (u32, u32),
     post: PostSettings,
@@ -91,6 +95,8 @@ pub struct Output {
     pub adapter: Option<String>,
     /// Why nothing can be drawn, if so.
     pub failure: Option<String>,
+    /// What the renderer has uploaded so far (geometry, styling, marks).
+    pub uploads: UploadStats,
 }
 
 struct Shared {
@@ -161,13 +167,25 @@ impl RenderThread {
         });
     }
 
-    /// Replaces the selection overlay drawn over the scene.
-    pub fn set_overlay(&self, overlay: Option<Arc<RenderObject>>) {
+    /// Replaces the hover and selection marks (redraws when they differ); only the
+    /// renderer's mark buffer changes, never the scene's geometry or styling.
+    pub fn set_marks(&self, marks: GroupMarks) {
         self.edit(|i| {
-            i.overlay = overlay;
-            i.overlay_gen += 1;
-            i.dirty = true;
+            if *i.marks != marks {
+                i.marks = Arc::new(marks);
+                i.marks_gen += 1;
+                i.dirty = true;
+            }
         });
+    }
+
+    /// What the renderer has uploaded since it started (for tests and the stats panel).
+    pub fn uploads(&self) -> UploadStats {
+        self.shared
+            .output
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .uploads
     }
 
     /// Asks what is at a pixel of the current size; a newer ask replaces an unanswered one.
@@ -235,6 +253,16 @@ impl SceneSink {
         i.dirty = true;
         self.shared.wake.notify_all();
     }
+
+    /// Replaces how marked groups are drawn (the view's `marking::*` parameters).
+    pub fn set_marking(&self, marking: MarkingSettings) {
+        let mut i = self.shared.input.lock().unwrap_or_else(|p| p.into_inner());
+        if i.marking != marking {
+            i.marking = marking;
+            i.dirty = true;
+            self.shared.wake.notify_all();
+        }
+    }
 }
 
 /// The world point under pixel `(x, y)` at window depth `depth`.
@@ -250,6 +278,20 @@ pub fn unproject(camera: &Camera, size: (u32, u32), pixel: (u32, u32), depth: f3
     let inv = math::invert(&vp).unwrap_or(math::IDENTITY);
     let p = math::transform_vec4(&inv, ndc);
     [p[0] / p[3], p[1] / p[3], p[2] / p[3]]
+}
+
+/// Marks the groups of every object (their group ids are atom indices of the pick
+/// structure); objects without marks are cleared.
+fn apply_marks(renderer: &mut Renderer, marks: &GroupMarks) {
+    if marks.is_empty() {
+        renderer.clear_marks();
+        return;
+    }
+    for (i, n) in renderer.group_counts().into_iter().enumerate() {
+        if let Err(e) = renderer.set_marks(i, &marks.object_marks(n)) {
+            tracing::warn!("marking object {i}: {e}");
+        }
+    }
 }
 
 fn publish(shared: &Shared, waker: &Waker, f: impl FnOnce(&mut Output)) {
@@ -272,11 +314,11 @@ fn run(shared: Arc<Shared>, waker: Waker) {
     let timing = renderer.set_gpu_timing(true);
     let adapter = renderer.context().adapter_name().to_string();
     publish(&shared, &waker, |o| o.adapter = Some(adapter));
-    let (mut scene_gen, mut overlay_gen) = (u64::MAX, u64::MAX);
+    let (mut scene_gen, mut marks_gen) = (u64::MAX, u64::MAX);
     let mut frames = 0u64;
     let mut drawn: Option<(Camera, (u32, u32))> = None;
     loop {
-        let (scene, overlay, camera, size, post, pick, shots, redraw, sg, og) = {
+        let (scene, marks, marking, camera, size, post, pick, shots, redraw, sg, mg) = {
             let mut i = shared.input.lock().unwrap_or_else(|p| p.into_inner());
             while !i.quit && !i.dirty && i.pick.is_none() && i.screenshots.is_empty() {
                 i = shared.wake.wait(i).unwrap_or_else(|p| p.into_inner());
@@ -287,7 +329,8 @@ fn run(shared: Arc<Shared>, waker: Waker) {
             let redraw = std::mem::replace(&mut i.dirty, false);
             (
                 i.scene.clone(),
-                i.overlay.clone(),
+                Arc::clone(&i.marks),
+                i.marking.clone(),
                 i.camera.clone(),
                 i.size,
                 i.post.clone(),
@@ -295,7 +338,7 @@ fn run(shared: Arc<Shared>, waker: Waker) {
                 std::mem::take(&mut i.screenshots),
                 redraw,
                 i.scene_gen,
-                i.overlay_gen,
+                i.marks_gen,
             )
         };
         let Some(scene) = scene else {
@@ -312,27 +355,24 @@ fn run(shared: Arc<Shared>, waker: Waker) {
             }
             continue;
         };
-        if sg != scene_gen || og != overlay_gen {
-            let mut combined = Scene {
-                objects: Vec::with_capacity(scene.objects.len() + 1),
-                ..(*scene).clone()
-            };
-            combined.objects.extend(scene.objects.iter().cloned());
-            if let Some(o) = &overlay {
-                combined.objects.push((**o).clone());
-            }
-            if let Err(e) = renderer.set_scene(&combined) {
+        if sg != scene_gen {
+            if let Err(e) = renderer.set_scene(&scene) {
                 publish(&shared, &waker, |o| {
                     o.messages
                         .push((true, format!("cannot draw the scene: {e}")))
                 });
                 scene_gen = sg;
-                overlay_gen = og;
                 continue;
             }
             scene_gen = sg;
-            overlay_gen = og;
+            // A new scene starts unmarked: the marks go in again below.
+            marks_gen = u64::MAX;
         }
+        if mg != marks_gen {
+            apply_marks(&mut renderer, &marks);
+            marks_gen = mg;
+        }
+        renderer.set_marking(marking);
         let camera = camera.unwrap_or_else(|| scene.camera.clone());
         renderer.set_camera(&camera);
         renderer.set_post(post);
@@ -355,7 +395,11 @@ fn run(shared: Arc<Shared>, waker: Waker) {
                         number: frames,
                     };
                     drawn = Some((camera.clone(), size));
-                    publish(&shared, &waker, |o| o.frame = Some(frame));
+                    let uploads = renderer.stats();
+                    publish(&shared, &waker, |o| {
+                        o.frame = Some(frame);
+                        o.uploads = uploads;
+                    });
                 }
                 Err(e) => publish(&shared, &waker, |o| {
                     o.messages.push((true, format!("render failed: {e}")))

@@ -131,6 +131,7 @@ impl ViewerApp {
             }
         } else if self.hover.is_some() && !r.hovered() {
             self.hover = None;
+            self.update_overlay();
         }
         if ui.ctx().egui_wants_keyboard_input() {
             return;
@@ -175,5 +176,13 @@ impl ViewerApp {
                 ui.ctx().request_repaint();
             }
         }
+    }
+}
+
+impl ViewerApp {
+    /// What the render thread has sent to the GPU so far: geometry, styling and mark
+    /// uploads (selection and hover must only ever add mark uploads).
+    pub fn render_uploads(&self) -> ferromol_render::UploadStats {
+        self.render.uploads()
     }
 }
