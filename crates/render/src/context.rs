@@ -22,6 +22,32 @@ pub fn default_backends() -> wgpu::Backends {
     wgpu::Backends::PRIMARY
 }
 
+/// The features and limits the renderer asks of `adapter`'s device; a UI opening the device
+/// it shares with the renderer asks for the same.
+pub fn device_descriptor(adapter: &wgpu::Adapter) -> wgpu::DeviceDescriptor<'static> {
+    let info = adapter.get_info();
+    // Ask for the adapter's limits (large textures matter for big renders).
+    let mut limits = adapter.limits();
+    if info.backend == wgpu::Backend::BrowserWebGpu {
+        // Browsers lose devices asked for every maximum; the defaults plus the large
+        // textures are what the renderer needs.
+        limits = wgpu::Limits::default().using_resolution(adapter.limits());
+    }
+    // Early depth rejection for impostors where the platform has it (never on the web).
+    // Timestamps serve pass and frame timing; taken where offered.
+    // Blending 32-bit float targets lets dual depth peeling run (else it falls back).
+    let features = adapter.features()
+        & (wgpu::Features::SHADER_EARLY_DEPTH_TEST
+            | wgpu::Features::TIMESTAMP_QUERY
+            | wgpu::Features::FLOAT32_BLENDABLE);
+    wgpu::DeviceDescriptor {
+        label: Some("ferromol-render"),
+        required_features: features,
+        required_limits: limits,
+        ..Default::default()
+    }
+}
+
 impl RenderContext {
     /// A headless context on the best adapter of the primary backends (a real GPU first,
     /// then a software one such as lavapipe/llvmpipe).
@@ -53,27 +79,8 @@ impl RenderContext {
     ) -> Result<RenderContext> {
         let info = adapter.get_info();
         tracing::info!(adapter = %info.name, backend = ?info.backend, "render adapter");
-        // Ask for the adapter's limits (large textures matter for big renders).
-        let mut limits = adapter.limits();
-        if info.backend == wgpu::Backend::BrowserWebGpu {
-            // Browsers lose devices asked for every maximum; the defaults plus the large
-            // textures are what the renderer needs.
-            limits = wgpu::Limits::default().using_resolution(adapter.limits());
-        }
-        // Early depth rejection for impostors where the platform has it (never on the web).
-        // Timestamps only serve optional pass timing (benchmarks); taken where offered.
-        // Blending 32-bit float targets lets dual depth peeling run (else it falls back).
-        let features = adapter.features()
-            & (wgpu::Features::SHADER_EARLY_DEPTH_TEST
-                | wgpu::Features::TIMESTAMP_QUERY
-                | wgpu::Features::FLOAT32_BLENDABLE);
         let (device, queue) = adapter
-            .request_device(&wgpu::DeviceDescriptor {
-                label: Some("ferromol-render"),
-                required_features: features,
-                required_limits: limits,
-                ..Default::default()
-            })
+            .request_device(&device_descriptor(&adapter))
             .await
             .map_err(|e| RenderError::Device {
                 adapter: info.name.clone(),
@@ -86,6 +93,28 @@ impl RenderContext {
             queue,
             info,
         })
+    }
+
+    /// A context over a device opened elsewhere (a UI's egui-wgpu device, opened with
+    /// [`device_descriptor`]), so the renderer's textures can be shown without a copy
+    /// through the CPU. Its instance is an empty one: the adapter is already chosen.
+    pub fn from_device(
+        adapter: wgpu::Adapter,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+    ) -> RenderContext {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends: wgpu::Backends::empty(),
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        });
+        let info = adapter.get_info();
+        RenderContext {
+            instance,
+            adapter,
+            device,
+            queue,
+            info,
+        }
     }
 
     async fn pick_adapter(

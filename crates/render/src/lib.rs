@@ -13,7 +13,9 @@
 pub mod background;
 pub mod camera;
 pub mod context;
+pub mod display;
 pub mod error;
+pub mod frame_timer;
 pub mod marking;
 pub mod objects;
 pub mod picking;
@@ -28,8 +30,10 @@ pub mod tiles;
 pub mod transparency;
 pub mod view_params;
 
-pub use context::RenderContext;
+pub use context::{device_descriptor, RenderContext};
+pub use display::{display_texture, DISPLAY_FORMAT};
 pub use error::{RenderError, Result};
+pub use frame_timer::FrameTimer;
 pub use marking::{MarkingSettings, MARK_HIGHLIGHT, MARK_SELECT};
 pub use picking::PickHit;
 pub use png_out::{read_png, read_png_project, write_png, PROJECT_KEYWORD};

@@ -83,7 +83,9 @@ pub struct ViewerApp {
     pub recent: RecentFiles,
     pub(crate) ui_state: UiState,
     pub(crate) frame: Option<Frame>,
-    pub(crate) texture: Option<(u64, egui::TextureHandle)>,
+    pub(crate) texture: crate::ui::viewport::ViewTexture,
+    /// The UI's egui-wgpu device, shared with the render thread.
+    pub(crate) gpu: Option<egui_wgpu::RenderState>,
     pub(crate) hover: Option<AtomInfo>,
     pub(crate) pick_source: Option<PickSource>,
     pub(crate) frame_count: u32,
@@ -105,7 +107,24 @@ impl ViewerApp {
     /// Starts the graph and render threads; `waker` is called from them when something new
     /// is there to show (the shell asks for a repaint).
     pub fn new(options: ViewerOptions, waker: Waker) -> ViewerApp {
-        let render = RenderThread::start(Arc::clone(&waker));
+        Self::with_gpu(options, waker, None)
+    }
+
+    /// Like [`ViewerApp::new`], drawing the 3D view on `gpu` — the egui-wgpu device the UI
+    /// is painted with — into a texture egui samples, so no frame goes through the CPU.
+    pub fn with_gpu(
+        options: ViewerOptions,
+        waker: Waker,
+        gpu: Option<egui_wgpu::RenderState>,
+    ) -> ViewerApp {
+        let shared = gpu.as_ref().map(|g| {
+            ferromol_render::RenderContext::from_device(
+                g.adapter.clone(),
+                g.device.clone(),
+                g.queue.clone(),
+            )
+        });
+        let render = RenderThread::start(Arc::clone(&waker), shared);
         let graph = GraphThread::start(options.opener, render.scene_sink(), waker);
         let mut app = ViewerApp {
             graph,
@@ -120,7 +139,8 @@ impl ViewerApp {
             recent: RecentFiles::load(options.recent_file),
             ui_state: UiState::default(),
             frame: None,
-            texture: None,
+            texture: Default::default(),
+            gpu,
             hover: None,
             pick_source: None,
             frame_count: 1,

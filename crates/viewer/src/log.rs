@@ -52,13 +52,25 @@ impl Log {
 pub struct FrameStats {
     /// UI frame time on the CPU, ms.
     pub ui_ms: f64,
-    /// 3D view draw + readback wall time, ms.
+    /// 3D view frame wall time on the render thread (CPU side, GPU wait included), ms.
     pub render_ms: f64,
-    /// GPU time of the post passes, ms (where timestamps exist).
+    /// GPU time of the whole 3D frame, ms (where the device takes timestamps).
     pub gpu_ms: Option<f64>,
 }
 
 impl FrameStats {
+    /// The status-bar line: CPU times of the UI and the 3D frame, and the GPU frame time
+    /// (`n/a` without timestamp queries).
+    pub fn label(&self) -> String {
+        let gpu = self
+            .gpu_ms
+            .map_or_else(|| "n/a".to_string(), |g| format!("{g:.1} ms"));
+        format!(
+            "CPU: UI {:.1} ms · view {:.1} ms · GPU frame {gpu}",
+            self.ui_ms, self.render_ms
+        )
+    }
+
     /// Folds a new UI frame time in (exponential average).
     pub fn add_ui(&mut self, ms: f64) {
         self.ui_ms = if self.ui_ms == 0.0 {

@@ -49,10 +49,14 @@ impl Shell {
             el.create_window(attrs)
                 .map_err(|e| ViewerError::NoDisplay(e.to_string()))?,
         );
-        let config = egui_wgpu::WgpuConfiguration {
+        let mut config = egui_wgpu::WgpuConfiguration {
             wgpu_setup: egui_wgpu::WgpuSetup::from_display_handle(el.owned_display_handle()),
             ..Default::default()
         };
+        // The render thread draws on this device too: ask for what the renderer needs.
+        if let egui_wgpu::WgpuSetup::CreateNew(c) = &mut config.wgpu_setup {
+            c.device_descriptor = Arc::new(ferromol_render::device_descriptor);
+        }
         let mut painter = pollster::block_on(egui_wgpu::winit::Painter::new(
             self.ctx.clone(),
             config,
@@ -85,7 +89,8 @@ impl Shell {
             ctx.set_request_repaint_callback(move |_| {
                 let _ = p2.send_event(UserEvent::Repaint);
             });
-            self.app = Some(ViewerApp::new(self.options.clone(), waker));
+            let gpu = self.running.as_ref().and_then(|r| r.painter.render_state());
+            self.app = Some(ViewerApp::with_gpu(self.options.clone(), waker, gpu));
         }
         Ok(())
     }

@@ -3,7 +3,8 @@
 
 mod common;
 
-use common::{app, scratch, settle};
+use common::{app, app_on, scratch, settle, shared_render_state};
+use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use ferromol_viewer::ViewerApp;
 
@@ -81,4 +82,53 @@ fn molecule_and_panels_render_and_a_click_selects() {
     assert!(hovered.is_some(), "hovering the molecule names no atom");
     // A residue of 1hvr: at most a few dozen atoms, all in one residue.
     assert!(h.state().selection.atoms.len() < 40);
+}
+
+#[test]
+fn view_on_the_ui_device_is_shown_without_a_cpu_copy() {
+    let gpu = shared_render_state();
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            gpu.clone(),
+        ))
+        .build_ui_state(
+            |ui, app: &mut ViewerApp| app.ui(ui),
+            app_on(&scratch("shared-texture"), Some(gpu)),
+        );
+    settle(&mut h, "the first 3D frame", |a| {
+        a.frame().is_some() || a.render_status().1.is_some()
+    });
+    if let (_, Some(f)) = h.state().render_status() {
+        panic!("the viewer has no renderer: {f}");
+    }
+    settle(&mut h, "the structure", |a| a.snapshot.modules.len() == 3);
+    h.run_steps(3);
+    let f = h.state().frame().expect("a frame").clone();
+    assert!(f.image.is_none(), "the frame went through the CPU");
+    let tex = f.texture.expect("the frame is a texture");
+    let px = h.state().view_rect().size() * h.ctx.pixels_per_point();
+    assert_eq!(
+        (tex.width(), tex.height()),
+        (px.x.round() as u32, px.y.round() as u32)
+    );
+    // The status bar shows CPU and GPU frame times (n/a without timestamp queries).
+    let stats = h.state().stats.label();
+    let gpu = match f.gpu_ms {
+        Some(g) => format!("GPU frame {g:.1} ms"),
+        None => "GPU frame n/a".to_string(),
+    };
+    assert!(stats.contains("CPU: UI") && stats.contains(&gpu), "{stats}");
+    assert!(f.render_ms > 0.0);
+    h.run_steps(1);
+    // Panics unless the status bar shows it.
+    h.get_by_label_contains("GPU frame");
+    let img = h.render().expect("kittest renders with wgpu");
+    let view = h.state().view_rect().shrink(20.0);
+    let molecule = non_white(img.as_raw(), img.width(), view);
+    assert!(
+        molecule > 0.05,
+        "the 3D view shows {:.1} % non-background",
+        molecule * 100.0
+    );
 }

@@ -1,6 +1,7 @@
 //! The render thread: owns the GPU renderer, draws the newest scene with the newest camera
 //! whenever either changes, answers picks and writes screenshots, so the UI thread never
-//! waits on the GPU.
+//! waits on the GPU. On the UI's own device it draws into a texture egui samples (a GPU
+//! copy, no readback); on a device of its own it reads frames back as images.
 
 use crate::selection::GroupMarks;
 use ferromol_data::scene::{math, Camera, Scene};
@@ -18,11 +19,15 @@ pub type Waker = Arc<dyn Fn() + Send + Sync>;
 /// A drawn frame of the 3D view.
 #[derive(Clone)]
 pub struct Frame {
-    /// The pixels, RGBA8, top row first.
-    pub image: Arc<RgbaImage>,
-    /// Wall milliseconds of drawing and reading back the frame.
+    /// The pixels, RGBA8, top row first: frames read back (no shared device).
+    pub image: Option<Arc<RgbaImage>>,
+    /// The texture holding the frame on the UI's device (a [`ferromol_render::display_texture`]).
+    pub texture: Option<wgpu::Texture>,
+    /// Changes whenever `texture` is a different texture (the UI registers it again).
+    pub texture_gen: u64,
+    /// Wall milliseconds of drawing the frame (and reading it back, without a shared device).
     pub render_ms: f64,
-    /// GPU milliseconds of the post passes, where the device times them.
+    /// GPU milliseconds of the whole frame, where the device takes timestamps.
     pub gpu_ms: Option<f64>,
     /// Counts frames drawn since start.
     pub number: u64,
@@ -112,8 +117,9 @@ pub struct RenderThread {
 }
 
 impl RenderThread {
-    /// Starts the thread; it makes its GPU context itself (on lavapipe this takes a while).
-    pub fn start(waker: Waker) -> RenderThread {
+    /// Starts the thread on `shared` (the UI's device) or, without one, on a headless
+    /// context it makes itself (on lavapipe this takes a while).
+    pub fn start(waker: Waker, gpu: Option<RenderContext>) -> RenderThread {
         let shared = Arc::new(Shared {
             input: Mutex::new(Input {
                 post: PostSettings::default(),
@@ -125,7 +131,7 @@ impl RenderThread {
         let s = Arc::clone(&shared);
         let handle = std::thread::Builder::new()
             .name("ferromol-render".into())
-            .spawn(move || run(s, waker))
+            .spawn(move || run(s, waker, gpu))
             .expect("spawning the render thread");
         RenderThread {
             shared,
@@ -280,6 +286,41 @@ pub fn unproject(camera: &Camera, size: (u32, u32), pixel: (u32, u32), depth: f3
     [p[0] / p[3], p[1] / p[3], p[2] / p[3]]
 }
 
+/// Draws one frame: into the display texture (made anew when the size changes) on the UI's
+/// device, else read back as an image; waits for the GPU so the frame time is its cost.
+fn draw(
+    renderer: &mut Renderer,
+    size: (u32, u32),
+    on_ui_device: bool,
+    display: &mut Option<(u64, wgpu::Texture)>,
+) -> ferromol_render::Result<(Option<RgbaImage>, Option<wgpu::Texture>)> {
+    if !on_ui_device {
+        return Ok((Some(renderer.render(size.0, size.1)?), None));
+    }
+    let device = &renderer.context().device;
+    if display
+        .as_ref()
+        .is_none_or(|d| (d.1.width(), d.1.height()) != size)
+    {
+        let gen = display.as_ref().map_or(1, |d| d.0 + 1);
+        *display = Some((
+            gen,
+            ferromol_render::display_texture(device, size.0, size.1),
+        ));
+    }
+    let tex = display.as_ref().expect("made above").1.clone();
+    renderer.render_to(&tex)?;
+    renderer
+        .context()
+        .device
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        })
+        .map_err(|e| ferromol_render::RenderError::Gpu(e.to_string()))?;
+    Ok((None, Some(tex)))
+}
+
 /// Marks the groups of every object (their group ids are atom indices of the pick
 /// structure); objects without marks are cleared.
 fn apply_marks(renderer: &mut Renderer, marks: &GroupMarks) {
@@ -299,8 +340,12 @@ fn publish(shared: &Shared, waker: &Waker, f: impl FnOnce(&mut Output)) {
     waker();
 }
 
-fn run(shared: Arc<Shared>, waker: Waker) {
-    let made = RenderContext::new_headless().and_then(|ctx| Renderer::new(&ctx));
+fn run(shared: Arc<Shared>, waker: Waker, gpu: Option<RenderContext>) {
+    let on_ui_device = gpu.is_some();
+    let made = match gpu {
+        Some(ctx) => Renderer::new(&ctx),
+        None => RenderContext::new_headless().and_then(|ctx| Renderer::new(&ctx)),
+    };
     let mut renderer = match made {
         Ok(r) => r,
         Err(e) => {
@@ -311,12 +356,14 @@ fn run(shared: Arc<Shared>, waker: Waker) {
             return;
         }
     };
-    let timing = renderer.set_gpu_timing(true);
+    // Whole-frame GPU time where the device takes timestamps (shown as n/a otherwise).
+    let timer = ferromol_render::FrameTimer::new(renderer.context());
     let adapter = renderer.context().adapter_name().to_string();
     publish(&shared, &waker, |o| o.adapter = Some(adapter));
     let (mut scene_gen, mut marks_gen) = (u64::MAX, u64::MAX);
     let mut frames = 0u64;
     let mut drawn: Option<(Camera, (u32, u32))> = None;
+    let mut display: Option<(u64, wgpu::Texture)> = None;
     loop {
         let (scene, marks, marking, camera, size, post, pick, shots, redraw, sg, mg) = {
             let mut i = shared.input.lock().unwrap_or_else(|p| p.into_inner());
@@ -380,16 +427,17 @@ fn run(shared: Arc<Shared>, waker: Waker) {
         let sized = size.0 > 0 && size.1 > 0;
         if sized && (redraw || drawn.as_ref() != Some(&(camera.clone(), size))) {
             let started = Instant::now();
-            match renderer.render(size.0, size.1) {
-                Ok(image) => {
+            if let Some(t) = &timer {
+                t.begin(renderer.context());
+            }
+            match draw(&mut renderer, size, on_ui_device, &mut display) {
+                Ok((image, texture)) => {
                     frames += 1;
-                    let gpu_ms = if timing {
-                        renderer.post_gpu_times().map(|t| t.iter().sum())
-                    } else {
-                        None
-                    };
+                    let gpu_ms = timer.as_ref().and_then(|t| t.end(renderer.context()));
                     let frame = Frame {
-                        image: Arc::new(image),
+                        image: image.map(Arc::new),
+                        texture,
+                        texture_gen: display.as_ref().map_or(0, |d| d.0),
                         render_ms: started.elapsed().as_secs_f64() * 1e3,
                         gpu_ms,
                         number: frames,

@@ -8,7 +8,7 @@ mod log_panel;
 pub mod params;
 mod sequence;
 mod trajectory;
-mod viewport;
+pub(crate) mod viewport;
 pub mod widgets;
 
 pub use file_browser::{BrowsePurpose, FileBrowser};
@@ -345,15 +345,7 @@ impl ViewerApp {
                     ui.label(h.label());
                 }
                 ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                    let gpu = self
-                        .stats
-                        .gpu_ms
-                        .map(|g| format!(" · GPU post {g:.1} ms"))
-                        .unwrap_or_default();
-                    ui.label(format!(
-                        "UI {:.1} ms · view {:.1} ms{gpu}",
-                        self.stats.ui_ms, self.stats.render_ms
-                    ));
+                    ui.label(self.stats.label());
                     let (adapter, failure) = self.render.status();
                     if let Some(f) = failure {
                         ui.colored_label(ui.visuals().error_fg_color, f);

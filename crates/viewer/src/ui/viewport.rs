@@ -5,6 +5,20 @@ use crate::app::ViewerApp;
 use crate::engine::render_thread::PickPurpose;
 use egui::{Key, PointerButton};
 
+/// The 3D view's texture in egui: the render thread's own texture on a shared device, or an
+/// egui texture the read-back image is uploaded to.
+#[derive(Default)]
+pub(crate) struct ViewTexture {
+    /// Frame number shown.
+    number: Option<u64>,
+    /// The registered native texture and the render thread's texture generation.
+    native: Option<(u64, egui::TextureId)>,
+    /// The egui texture of read-back frames.
+    cpu: Option<egui::TextureHandle>,
+    /// What the view paints.
+    shown: Option<egui::TextureId>,
+}
+
 impl ViewerApp {
     pub(crate) fn viewport(&mut self, ui: &mut egui::Ui) {
         let rect = ui.available_rect_before_wrap();
@@ -19,10 +33,10 @@ impl ViewerApp {
         self.render.set_size(size);
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         self.update_texture(ui.ctx());
-        match &self.texture {
-            Some((_, tex)) => {
+        match self.texture.shown {
+            Some(id) => {
                 let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                ui.painter().image(tex.id(), rect, uv, egui::Color32::WHITE);
+                ui.painter().image(id, rect, uv, egui::Color32::WHITE);
             }
             None => {
                 ui.painter()
@@ -63,24 +77,47 @@ impl ViewerApp {
         let Some(f) = &self.frame else {
             return;
         };
-        if self.texture.as_ref().is_some_and(|(n, _)| *n == f.number) {
+        let t = &mut self.texture;
+        if t.number == Some(f.number) {
             return;
         }
-        let img = &f.image;
+        t.number = Some(f.number);
+        if let (Some(tex), Some(gpu)) = (&f.texture, &self.gpu) {
+            // The frame is already on egui's device: point egui at it (again only when the
+            // render thread made a new texture, on resizes).
+            if t.native.is_some_and(|(g, _)| g == f.texture_gen) {
+                return;
+            }
+            let view = tex.create_view(&Default::default());
+            let mut r = gpu.renderer.write();
+            let id = match t.native {
+                Some((_, id)) => {
+                    r.update_egui_texture_from_wgpu_texture(
+                        &gpu.device,
+                        &view,
+                        wgpu::FilterMode::Linear,
+                        id,
+                    );
+                    id
+                }
+                None => r.register_native_texture(&gpu.device, &view, wgpu::FilterMode::Linear),
+            };
+            t.native = Some((f.texture_gen, id));
+            t.shown = Some(id);
+            return;
+        }
+        let Some(img) = &f.image else {
+            return;
+        };
         let color = egui::ColorImage::from_rgba_unmultiplied(
             [img.width as usize, img.height as usize],
             &img.pixels,
         );
-        match &mut self.texture {
-            Some((n, tex)) => {
-                tex.set(color, egui::TextureOptions::LINEAR);
-                *n = f.number;
-            }
-            None => {
-                let tex = ctx.load_texture("3d-view", color, egui::TextureOptions::LINEAR);
-                self.texture = Some((f.number, tex));
-            }
+        match &mut t.cpu {
+            Some(tex) => tex.set(color, egui::TextureOptions::LINEAR),
+            None => t.cpu = Some(ctx.load_texture("3d-view", color, egui::TextureOptions::LINEAR)),
         }
+        t.shown = t.cpu.as_ref().map(|h| h.id());
     }
 
     fn view_input(&mut self, ui: &egui::Ui, r: &egui::Response, rect: egui::Rect, ppp: f32) {

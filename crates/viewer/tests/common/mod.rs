@@ -56,8 +56,13 @@ pub fn graph_for(path: &Path) -> Result<Graph, String> {
 
 /// A viewer with `1hvr.pdb` open, screenshots going to `dir`.
 pub fn app(dir: &Path) -> ViewerApp {
+    app_on(dir, None)
+}
+
+/// Like [`app`], drawing the 3D view on `gpu` (the harness's egui-wgpu device).
+pub fn app_on(dir: &Path, gpu: Option<egui_wgpu::RenderState>) -> ViewerApp {
     let opener: Opener = Arc::new(|p: &Path| graph_for(p));
-    ViewerApp::new(
+    ViewerApp::with_gpu(
         ViewerOptions {
             open: Some(hvr()),
             opener,
@@ -65,7 +70,18 @@ pub fn app(dir: &Path) -> ViewerApp {
             recent_file: None,
         },
         Arc::new(|| {}),
+        gpu,
     )
+}
+
+/// A fresh egui-wgpu device set up as the viewer's shell sets it up (the renderer's
+/// features and limits), on kittest's preferred software adapter.
+pub fn shared_render_state() -> egui_wgpu::RenderState {
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    if let egui_wgpu::WgpuSetup::CreateNew(c) = &mut setup {
+        c.device_descriptor = Arc::new(ferromol_render::device_descriptor);
+    }
+    egui_kittest::wgpu::create_render_state(setup, egui_wgpu::RendererOptions::PREDICTABLE)
 }
 
 /// A harness drawing the whole viewer UI.
