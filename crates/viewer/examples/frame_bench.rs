@@ -54,22 +54,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|_| ())
     };
     wait()?;
-    let t = Instant::now();
+    // Interleaved, so both paths see the same machine load.
+    let (mut readback, mut shared) = (0.0, 0.0);
     for _ in 0..n {
+        let t = Instant::now();
         let img = r.render(w, h)?;
         let c = egui::ColorImage::from_rgba_unmultiplied(
             [img.width as usize, img.height as usize],
             &img.pixels,
         );
         std::hint::black_box(c);
-    }
-    let readback = t.elapsed().as_secs_f64() * 1e3 / n as f64;
-    let t = Instant::now();
-    for _ in 0..n {
+        readback += t.elapsed().as_secs_f64() * 1e3 / n as f64;
+        let t = Instant::now();
         r.render_to(&tex)?;
         wait()?;
+        shared += t.elapsed().as_secs_f64() * 1e3 / n as f64;
     }
-    let shared = t.elapsed().as_secs_f64() * 1e3 / n as f64;
     println!("readback + egui image: {readback:8.1} ms/frame");
     println!("shared texture:        {shared:8.1} ms/frame");
     println!("saved:                 {:8.1} ms/frame", readback - shared);
