@@ -5,9 +5,11 @@
 //! and headless egui_kittest tests drive the same UI code. Heavy work never runs on the UI
 //! thread: a graph thread applies queued [`ferromol_core::Command`]s (the ones Lua issues)
 //! and pulls scenes — loading files, computing surfaces, streaming trajectory frames — while
-//! a render thread draws the newest scene with the newest camera and answers picks. The 3D
-//! view travels to egui as an image (read back from the offscreen renderer), which works on
-//! every adapter, software ones included.
+//! a render thread draws the newest scene with the newest camera and answers picks. In the
+//! window the render thread draws on egui-wgpu's own device into a texture egui samples (a
+//! GPU copy, no readback); headless (tests without a shared device) frames are read back as
+//! images. Hover and selection are drawn by the renderer's marking pass (mark buffers only,
+//! never a scene rebuild).
 
 pub mod app;
 pub mod camera;
