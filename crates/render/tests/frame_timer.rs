@@ -27,5 +27,5 @@ fn frame_timer_times_a_frame_where_timestamps_exist() {
     r.draw_frame(200, 150).unwrap();
     let ms = timer.end(&ctx).expect("timestamps read back");
     eprintln!("GPU frame: {ms:.2} ms on {}", ctx.adapter_name());
-    assert!(ms.is_finite() && ms >= 0.0 && ms < 60_000.0, "{ms}");
+    assert!((0.0..60_000.0).contains(&ms), "{ms}");
 }
