@@ -105,7 +105,9 @@ pub struct ViewerApp {
     pub recent: RecentFiles,
     pub(crate) ui_state: UiState,
     pub(crate) frame: Option<Frame>,
-    pub(crate) texture: Option<(u64, egui::TextureHandle)>,
+    pub(crate) texture: crate::ui::viewport::ViewTexture,
+    /// The UI's egui-wgpu device, shared with the render thread.
+    pub(crate) gpu: Option<egui_wgpu::RenderState>,
     pub(crate) hover: Option<AtomInfo>,
     pub(crate) pick_source: Option<PickSource>,
     pub(crate) frame_count: u32,
@@ -127,7 +129,24 @@ impl ViewerApp {
     /// Starts the graph and render threads; `waker` is called from them when something new
     /// is there to show (the shell asks for a repaint).
     pub fn new(options: ViewerOptions, waker: Waker) -> ViewerApp {
-        let render = RenderThread::start(Arc::clone(&waker));
+        Self::with_gpu(options, waker, None)
+    }
+
+    /// Like [`ViewerApp::new`], drawing the 3D view on `gpu` — the egui-wgpu device the UI
+    /// is painted with — into a texture egui samples, so no frame goes through the CPU.
+    pub fn with_gpu(
+        options: ViewerOptions,
+        waker: Waker,
+        gpu: Option<egui_wgpu::RenderState>,
+    ) -> ViewerApp {
+        let shared = gpu.as_ref().map(|g| {
+            ferromol_render::RenderContext::from_device(
+                g.adapter.clone(),
+                g.device.clone(),
+                g.queue.clone(),
+            )
+        });
+        let render = RenderThread::start(Arc::clone(&waker), shared);
         let graph = GraphThread::start(
             options.opener,
             render.scene_sink(),
@@ -151,6 +170,7 @@ impl ViewerApp {
                 }
             }
         });
+
         let mut app = ViewerApp {
             console,
             graph,
@@ -165,7 +185,8 @@ impl ViewerApp {
             recent: RecentFiles::load(options.recent_file),
             ui_state: UiState::default(),
             frame: None,
-            texture: None,
+            texture: Default::default(),
+            gpu,
             hover: None,
             pick_source: None,
             frame_count: 1,
@@ -198,7 +219,7 @@ impl ViewerApp {
             self.project_path = Some(path.to_path_buf());
         }
         self.selection = Selection::default();
-        self.render.set_overlay(None);
+        self.render.set_marks(Default::default());
         self.graph.send(GraphRequest::Open(path.to_path_buf()));
     }
 
@@ -407,7 +428,12 @@ impl ViewerApp {
             _ => None,
         };
         match p.purpose {
-            PickPurpose::Hover => self.hover = atom,
+            PickPurpose::Hover => {
+                if self.hover != atom {
+                    self.hover = atom;
+                    self.update_overlay();
+                }
+            }
             PickPurpose::Select { extend } => {
                 match &atom {
                     Some(a) => {
@@ -439,12 +465,12 @@ impl ViewerApp {
 
     /// Redraws the selection highlight.
     pub(crate) fn update_overlay(&mut self) {
-        let overlay = self
+        let marks = self
             .pick_source
             .as_ref()
-            .and_then(|s| self.selection.overlay(&s.structure))
-            .map(Arc::new);
-        self.render.set_overlay(overlay);
+            .map(|s| self.selection.marks(&s.structure, self.hover.as_ref()))
+            .unwrap_or_default();
+        self.render.set_marks(marks);
     }
 
     /// Asks the render thread what is under a pixel of the 3D view.

@@ -1,10 +1,14 @@
 //! The render thread: owns the GPU renderer, draws the newest scene with the newest camera
 //! whenever either changes, answers picks and writes screenshots, so the UI thread never
-//! waits on the GPU.
+//! waits on the GPU. On the UI's own device it draws into a texture egui samples (a GPU
+//! copy, no readback); on a device of its own it reads frames back as images.
 
-use ferromol_data::scene::{math, Camera, RenderObject, Scene};
+use crate::selection::GroupMarks;
+use ferromol_data::scene::{math, Camera, Scene};
 use ferromol_render::transparency::TransparencySettings;
-use ferromol_render::{PickHit, PostSettings, RenderContext, Renderer, RgbaImage};
+use ferromol_render::{
+    MarkingSettings, PickHit, PostSettings, RenderContext, Renderer, RgbaImage, UploadStats,
+};
 use std::path::PathBuf;
 use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
@@ -16,11 +20,15 @@ pub type Waker = Arc<dyn Fn() + Send + Sync>;
 /// A drawn frame of the 3D view.
 #[derive(Clone)]
 pub struct Frame {
-    /// The pixels, RGBA8, top row first.
-    pub image: Arc<RgbaImage>,
-    /// Wall milliseconds of drawing and reading back the frame.
+    /// The pixels, RGBA8, top row first: frames read back (no shared device).
+    pub image: Option<Arc<RgbaImage>>,
+    /// The texture holding the frame on the UI's device (a [`ferromol_render::display_texture`]).
+    pub texture: Option<wgpu::Texture>,
+    /// Changes whenever `texture` is a different texture (the UI registers it again).
+    pub texture_gen: u64,
+    /// Wall milliseconds of drawing the frame (and reading it back, without a shared device).
     pub render_ms: f64,
-    /// GPU milliseconds of the post passes, where the device times them.
+    /// GPU milliseconds of the whole frame, where the device takes timestamps.
     pub gpu_ms: Option<f64>,
     /// Counts frames drawn since start.
     pub number: u64,
@@ -70,8 +78,9 @@ pub struct ScreenshotJob {
 struct Input {
     scene: Option<Arc<Scene>>,
     scene_gen: u64,
-    overlay: Option<Arc<RenderObject>>,
-    overlay_gen: u64,
+    marks: Arc<GroupMarks>,
+    marks_gen: u64,
+    marking: MarkingSettings,
     camera: Option<Camera>,
     size: (u32, u32),
     post: PostSettings,
@@ -95,6 +104,8 @@ pub struct Output {
     pub adapter: Option<String>,
     /// Why nothing can be drawn, if so.
     pub failure: Option<String>,
+    /// What the renderer has uploaded so far (geometry, styling, marks).
+    pub uploads: UploadStats,
 }
 
 struct Shared {
@@ -110,8 +121,9 @@ pub struct RenderThread {
 }
 
 impl RenderThread {
-    /// Starts the thread; it makes its GPU context itself (on lavapipe this takes a while).
-    pub fn start(waker: Waker) -> RenderThread {
+    /// Starts the thread on `shared` (the UI's device) or, without one, on a headless
+    /// context it makes itself (on lavapipe this takes a while).
+    pub fn start(waker: Waker, gpu: Option<RenderContext>) -> RenderThread {
         let shared = Arc::new(Shared {
             input: Mutex::new(Input {
                 post: PostSettings::default(),
@@ -123,7 +135,7 @@ impl RenderThread {
         let s = Arc::clone(&shared);
         let handle = std::thread::Builder::new()
             .name("ferromol-render".into())
-            .spawn(move || run(s, waker))
+            .spawn(move || run(s, waker, gpu))
             .expect("spawning the render thread");
         RenderThread {
             shared,
@@ -165,13 +177,25 @@ impl RenderThread {
         });
     }
 
-    /// Replaces the selection overlay drawn over the scene.
-    pub fn set_overlay(&self, overlay: Option<Arc<RenderObject>>) {
+    /// Replaces the hover and selection marks (redraws when they differ); only the
+    /// renderer's mark buffer changes, never the scene's geometry or styling.
+    pub fn set_marks(&self, marks: GroupMarks) {
         self.edit(|i| {
-            i.overlay = overlay;
-            i.overlay_gen += 1;
-            i.dirty = true;
+            if *i.marks != marks {
+                i.marks = Arc::new(marks);
+                i.marks_gen += 1;
+                i.dirty = true;
+            }
         });
+    }
+
+    /// What the renderer has uploaded since it started (for tests and the stats panel).
+    pub fn uploads(&self) -> UploadStats {
+        self.shared
+            .output
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .uploads
     }
 
     /// Asks what is at a pixel of the current size; a newer ask replaces an unanswered one.
@@ -247,6 +271,16 @@ impl SceneSink {
         i.dirty = true;
         self.shared.wake.notify_all();
     }
+
+    /// Replaces how marked groups are drawn (the view's `marking::*` parameters).
+    pub fn set_marking(&self, marking: MarkingSettings) {
+        let mut i = self.shared.input.lock().unwrap_or_else(|p| p.into_inner());
+        if i.marking != marking {
+            i.marking = marking;
+            i.dirty = true;
+            self.shared.wake.notify_all();
+        }
+    }
 }
 
 /// The world point under pixel `(x, y)` at window depth `depth`.
@@ -264,13 +298,66 @@ pub fn unproject(camera: &Camera, size: (u32, u32), pixel: (u32, u32), depth: f3
     [p[0] / p[3], p[1] / p[3], p[2] / p[3]]
 }
 
+/// Draws one frame: into the display texture (made anew when the size changes) on the UI's
+/// device, else read back as an image; waits for the GPU so the frame time is its cost.
+fn draw(
+    renderer: &mut Renderer,
+    size: (u32, u32),
+    on_ui_device: bool,
+    display: &mut Option<(u64, wgpu::Texture)>,
+) -> ferromol_render::Result<(Option<RgbaImage>, Option<wgpu::Texture>)> {
+    if !on_ui_device {
+        return Ok((Some(renderer.render(size.0, size.1)?), None));
+    }
+    let device = &renderer.context().device;
+    if display
+        .as_ref()
+        .is_none_or(|d| (d.1.width(), d.1.height()) != size)
+    {
+        let gen = display.as_ref().map_or(1, |d| d.0 + 1);
+        *display = Some((
+            gen,
+            ferromol_render::display_texture(device, size.0, size.1),
+        ));
+    }
+    let tex = display.as_ref().expect("made above").1.clone();
+    renderer.render_to(&tex)?;
+    renderer
+        .context()
+        .device
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        })
+        .map_err(|e| ferromol_render::RenderError::Gpu(e.to_string()))?;
+    Ok((None, Some(tex)))
+}
+
+/// Marks the groups of every object (their group ids are atom indices of the pick
+/// structure); objects without marks are cleared.
+fn apply_marks(renderer: &mut Renderer, marks: &GroupMarks) {
+    if marks.is_empty() {
+        renderer.clear_marks();
+        return;
+    }
+    for (i, n) in renderer.group_counts().into_iter().enumerate() {
+        if let Err(e) = renderer.set_marks(i, &marks.object_marks(n)) {
+            tracing::warn!("marking object {i}: {e}");
+        }
+    }
+}
+
 fn publish(shared: &Shared, waker: &Waker, f: impl FnOnce(&mut Output)) {
     f(&mut shared.output.lock().unwrap_or_else(|p| p.into_inner()));
     waker();
 }
 
-fn run(shared: Arc<Shared>, waker: Waker) {
-    let made = RenderContext::new_headless().and_then(|ctx| Renderer::new(&ctx));
+fn run(shared: Arc<Shared>, waker: Waker, gpu: Option<RenderContext>) {
+    let on_ui_device = gpu.is_some();
+    let made = match gpu {
+        Some(ctx) => Renderer::new(&ctx),
+        None => RenderContext::new_headless().and_then(|ctx| Renderer::new(&ctx)),
+    };
     let mut renderer = match made {
         Ok(r) => r,
         Err(e) => {
@@ -281,14 +368,16 @@ fn run(shared: Arc<Shared>, waker: Waker) {
             return;
         }
     };
-    let timing = renderer.set_gpu_timing(true);
+    // Whole-frame GPU time where the device takes timestamps (shown as n/a otherwise).
+    let timer = ferromol_render::FrameTimer::new(renderer.context());
     let adapter = renderer.context().adapter_name().to_string();
     publish(&shared, &waker, |o| o.adapter = Some(adapter));
-    let (mut scene_gen, mut overlay_gen) = (u64::MAX, u64::MAX);
+    let (mut scene_gen, mut marks_gen) = (u64::MAX, u64::MAX);
     let mut frames = 0u64;
     let mut drawn: Option<(Camera, (u32, u32))> = None;
+    let mut display: Option<(u64, wgpu::Texture)> = None;
     loop {
-        let (scene, overlay, camera, size, post, pick, shots, redraw, sg, og) = {
+        let (scene, marks, marking, camera, size, post, pick, shots, redraw, sg, mg) = {
             let mut i = shared.input.lock().unwrap_or_else(|p| p.into_inner());
             while !i.quit && !i.dirty && i.pick.is_none() && i.screenshots.is_empty() {
                 i = shared.wake.wait(i).unwrap_or_else(|p| p.into_inner());
@@ -299,7 +388,8 @@ fn run(shared: Arc<Shared>, waker: Waker) {
             let redraw = std::mem::replace(&mut i.dirty, false);
             (
                 i.scene.clone(),
-                i.overlay.clone(),
+                Arc::clone(&i.marks),
+                i.marking.clone(),
                 i.camera.clone(),
                 i.size,
                 i.post.clone(),
@@ -307,7 +397,7 @@ fn run(shared: Arc<Shared>, waker: Waker) {
                 std::mem::take(&mut i.screenshots),
                 redraw,
                 i.scene_gen,
-                i.overlay_gen,
+                i.marks_gen,
             )
         };
         let Some(scene) = scene else {
@@ -324,27 +414,24 @@ fn run(shared: Arc<Shared>, waker: Waker) {
             }
             continue;
         };
-        if sg != scene_gen || og != overlay_gen {
-            let mut combined = Scene {
-                objects: Vec::with_capacity(scene.objects.len() + 1),
-                ..(*scene).clone()
-            };
-            combined.objects.extend(scene.objects.iter().cloned());
-            if let Some(o) = &overlay {
-                combined.objects.push((**o).clone());
-            }
-            if let Err(e) = renderer.set_scene(&combined) {
+        if sg != scene_gen {
+            if let Err(e) = renderer.set_scene(&scene) {
                 publish(&shared, &waker, |o| {
                     o.messages
                         .push((true, format!("cannot draw the scene: {e}")))
                 });
                 scene_gen = sg;
-                overlay_gen = og;
                 continue;
             }
             scene_gen = sg;
-            overlay_gen = og;
+            // A new scene starts unmarked: the marks go in again below.
+            marks_gen = u64::MAX;
         }
+        if mg != marks_gen {
+            apply_marks(&mut renderer, &marks);
+            marks_gen = mg;
+        }
+        renderer.set_marking(marking);
         let camera = camera.unwrap_or_else(|| scene.camera.clone());
         renderer.set_camera(&camera);
         renderer.set_post(post);
@@ -358,23 +445,28 @@ fn run(shared: Arc<Shared>, waker: Waker) {
         let sized = size.0 > 0 && size.1 > 0;
         if sized && (redraw || drawn.as_ref() != Some(&(camera.clone(), size))) {
             let started = Instant::now();
-            match renderer.render(size.0, size.1) {
-                Ok(image) => {
+            if let Some(t) = &timer {
+                t.begin(renderer.context());
+            }
+            match draw(&mut renderer, size, on_ui_device, &mut display) {
+                Ok((image, texture)) => {
                     frames += 1;
-                    let gpu_ms = if timing {
-                        renderer.post_gpu_times().map(|t| t.iter().sum())
-                    } else {
-                        None
-                    };
+                    let gpu_ms = timer.as_ref().and_then(|t| t.end(renderer.context()));
                     let frame = Frame {
-                        image: Arc::new(image),
+                        image: image.map(Arc::new),
+                        texture,
+                        texture_gen: display.as_ref().map_or(0, |d| d.0),
                         render_ms: started.elapsed().as_secs_f64() * 1e3,
                         gpu_ms,
                         number: frames,
                         transparency,
                     };
                     drawn = Some((camera.clone(), size));
-                    publish(&shared, &waker, |o| o.frame = Some(frame));
+                    let uploads = renderer.stats();
+                    publish(&shared, &waker, |o| {
+                        o.frame = Some(frame);
+                        o.uploads = uploads;
+                    });
                 }
                 Err(e) => publish(&shared, &waker, |o| {
                     o.messages.push((true, format!("render failed: {e}")))

@@ -117,6 +117,21 @@ pub fn click_at(h: &Harness<'_, ViewerApp>, pos: egui::Pos2, button: egui::Point
     }
 }
 
+/// Like [`app`], drawing the 3D view on `gpu` (the harness's egui-wgpu device).
+pub fn app_on(dir: &Path, gpu: Option<egui_wgpu::RenderState>) -> ViewerApp {
+    ViewerApp::with_gpu(options(dir, Some(hvr())), Arc::new(|| {}), gpu)
+}
+
+/// A fresh egui-wgpu device set up as the viewer's shell sets it up (the renderer's
+/// features and limits), on kittest's preferred software adapter.
+pub fn shared_render_state() -> egui_wgpu::RenderState {
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    if let egui_wgpu::WgpuSetup::CreateNew(c) = &mut setup {
+        c.device_descriptor = Arc::new(ferromol_render::device_descriptor);
+    }
+    egui_kittest::wgpu::create_render_state(setup, egui_wgpu::RendererOptions::PREDICTABLE)
+}
+
 /// A harness drawing the whole viewer UI.
 pub fn harness<'a>(app: ViewerApp) -> Harness<'a, ViewerApp> {
     Harness::builder()
