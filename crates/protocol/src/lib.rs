@@ -20,7 +20,7 @@ pub use message::{Message, SceneSnapshot};
 pub use quant::Quantization;
 
 /// The protocol version this build speaks; peers with another version are refused.
-pub const VERSION: u16 = 1;
+pub const VERSION: u16 = 2;
 
 /// The default limit on a decompressed message (bigger messages are refused unread).
 pub const DEFAULT_MAX_MESSAGE: usize = 512 << 20;

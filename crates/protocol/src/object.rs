@@ -313,16 +313,9 @@ pub fn write_style(w: &mut Writer, s: &Style) {
     w.f32(s.alpha);
     w.f32(s.emissive);
     let m = &s.material;
-    [
-        m.ambient,
-        m.diffuse,
-        m.specular,
-        m.shininess,
-        m.metalness,
-        m.roughness,
-    ]
-    .iter()
-    .for_each(|&x| w.f32(x));
+    [m.ambient, m.diffuse, m.specular, m.metalness, m.roughness]
+        .iter()
+        .for_each(|&x| w.f32(x));
 }
 
 /// Reads a style written by [`write_style`].
@@ -348,7 +341,6 @@ pub fn read_style(r: &mut Reader) -> Result<Style> {
             ambient: r.f32("material")?,
             diffuse: r.f32("material")?,
             specular: r.f32("material")?,
-            shininess: r.f32("material")?,
             metalness: r.f32("material")?,
             roughness: r.f32("material")?,
         },

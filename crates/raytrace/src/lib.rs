@@ -1,7 +1,7 @@
 //! ferromol's CPU ray tracer (the OSPRay role): the same [`Scene`] as the raster engine,
 //! traced through a two-level BVH (binned SAH per object, collapsed into 8-wide nodes
 //! tested with AVX2 where the CPU has it, instances above) with exact
-//! sphere, capped-cylinder and triangle intersections; Blinn-Phong shading matching the
+//! sphere, capped-cylinder and triangle intersections; physically based shading matching the
 //! raster engine, ambient occlusion, hard and soft shadows and a progressive path tracer;
 //! tiled, parallel (rayon), deterministic for a seed, and streaming to PNG at any size.
 //!
@@ -27,6 +27,7 @@
 //! [`Scene`]: ferromol_data::scene::Scene
 
 pub mod background;
+pub mod brdf;
 pub mod bvh;
 pub mod geom;
 pub mod simd;

@@ -3,7 +3,7 @@
 /// The shading mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Mode {
-    /// Blinn-Phong with camera-fixed lights and fog, exactly as the raster engine.
+    /// Physically based shading with camera-fixed lights and fog, exactly as the raster engine.
     Shaded,
     /// Shaded, with the ambient term scaled by ambient occlusion.
     AmbientOcclusion {

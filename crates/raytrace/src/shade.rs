@@ -1,7 +1,8 @@
-//! Per-pixel shading: the raster engine's Blinn-Phong (camera-fixed lights, emissive mix,
-//! linear fog) with optional ambient occlusion and shadows, simple front-to-back
+//! Per-pixel shading: the raster engine's physically based lighting ([`crate::brdf`];
+//! camera-fixed lights, emissive mix, linear fog) with optional ambient occlusion and shadows, simple front-to-back
 //! transparency, and a path tracer.
 
+use crate::brdf::Brdf;
 use crate::options::{Mode, RenderOptions, Shadows};
 use crate::pixel::{nearer, Overlay};
 use crate::sample::{cone, cosine_hemisphere, power_cosine, reflect, Rng};
@@ -237,7 +238,7 @@ impl<'a> Frame<'a> {
         let mut c = if style.unlit {
             base
         } else {
-            let m = &style.material;
+            let b = Brdf::new(base, &style.material);
             let v = self.view_dir(h.position);
             let n = if h.normal.dot(v) < 0.0 {
                 -h.normal
@@ -245,23 +246,18 @@ impl<'a> Frame<'a> {
                 h.normal
             };
             let ao = self.ambient_occlusion(h, n, rng);
-            let mut diffuse = V3::from([self.ambient * m.ambient * ao; 3]);
-            let mut spec = V3::default();
+            let mut c = b.ambient(n, v) * (self.ambient * ao);
             for &(l, lc) in &self.lights {
-                let ndl = n.dot(l).max(0.0);
-                if ndl <= 0.0 {
+                if n.dot(l) <= 0.0 {
                     continue;
                 }
                 let vis = self.light_visibility(h, n, l, rng);
                 if vis <= 0.0 {
                     continue;
                 }
-                diffuse = diffuse + lc * (ndl * m.diffuse * vis);
-                let hv = (l + v).normalize();
-                let s = n.dot(hv).max(0.0).powf(m.shininess);
-                spec = spec + lc * (s * m.specular * vis);
+                c = c + b.direct(n, v, l).hadamard(lc) * vis;
             }
-            base.hadamard(diffuse) + spec
+            c
         };
         c = c.lerp(base, style.emissive);
         (self.fog(c, h.position), rgba[3])
@@ -348,7 +344,7 @@ impl<'a> Frame<'a> {
                 break;
             }
             radiance = radiance + throughput.hadamard(base) * style.emissive;
-            let m = &style.material;
+            let b = Brdf::new(base, &style.material);
             let n = if h.normal.dot(d) > 0.0 {
                 -h.normal
             } else {
@@ -357,36 +353,37 @@ impl<'a> Frame<'a> {
             let v = -d;
             let p = h.position + n * self.eps;
             for &(l, lc) in &self.lights {
-                let ndl = n.dot(l);
-                if ndl <= 0.0
+                if n.dot(l) <= 0.0
                     || self
                         .tracer
                         .occluded_from(p, l, 0.0, f32::INFINITY, Some(&h))
                 {
                     continue;
                 }
-                let hv = (l + v).normalize();
-                let s = n.dot(hv).max(0.0).powf(m.shininess) * m.specular;
-                let f = base * (m.diffuse * ndl) + v3(s, s, s);
-                radiance = radiance + throughput.hadamard(f.hadamard(lc));
+                radiance = radiance + throughput.hadamard(b.direct(n, v, l).hadamard(lc));
             }
             if bounce >= max_bounces {
                 break;
             }
             bounce += 1;
-            let wd = m.diffuse * base.x.max(base.y).max(base.z);
-            let ws = m.specular.max(0.0);
+            // Pick the specular or diffuse lobe by their albedos; the specular one is
+            // sampled as a power-cosine lobe about the mirror direction, weighted by the
+            // split-sum albedo the raster engine uses for ambient light.
+            let env = b.env(n, v) * b.specular_k.max(0.0);
+            let diff = b.diffuse_color.hadamard(v3(1.0, 1.0, 1.0) - env) * b.diffuse_k.max(0.0);
+            let ws = env.x.max(env.y).max(env.z);
+            let wd = diff.x.max(diff.y).max(diff.z);
             let ps = if wd + ws > 0.0 { ws / (wd + ws) } else { 0.0 };
             if rng.uniform() < ps {
                 let r = reflect(d, n);
-                d = power_cosine(r, m.shininess, rng.uniform(), rng.uniform());
+                d = power_cosine(r, b.lobe_exponent(), rng.uniform(), rng.uniform());
                 if d.dot(n) <= 0.0 {
                     break;
                 }
-                throughput = throughput * (m.specular / ps);
+                throughput = throughput.hadamard(env * (1.0 / ps));
             } else {
                 d = cosine_hemisphere(n, rng.uniform(), rng.uniform());
-                throughput = throughput.hadamard(base * (m.diffuse / (1.0 - ps)));
+                throughput = throughput.hadamard(diff * (1.0 / (1.0 - ps)));
             }
             if bounce >= 3 {
                 let q = throughput

@@ -38,7 +38,7 @@ pub struct ObjectStyle {
     pub color_mode: u8,
     /// Colours (per-group and per-instance ones quantised to RGBA8 like its data texture).
     pub colors: Vec<[f32; 4]>,
-    /// Lighting material (shininess at least 1).
+    /// Lighting material.
     pub material: Material,
     /// Opacity in `[0, 1]`.
     pub alpha: f32,
@@ -219,8 +219,7 @@ impl Tracer {
                     }
                     _ => (0, vec![[1.0; 4]]),
                 };
-                let mut material = s.material;
-                material.shininess = material.shininess.max(1.0);
+                let material = s.material;
                 // Points and lines are never lit by the raster engine.
                 let pixel_sized = matches!(
                     o.primitive,

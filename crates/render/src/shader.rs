@@ -6,6 +6,7 @@ use crate::error::{RenderError, Result};
 /// The shader sources, by file name.
 pub const SOURCES: &[(&str, &str)] = &[
     ("common.wgsl", include_str!("shaders/common.wgsl")),
+    ("lighting.wgsl", include_str!("shaders/lighting.wgsl")),
     ("spheres.wgsl", include_str!("shaders/spheres.wgsl")),
     ("cylinders.wgsl", include_str!("shaders/cylinders.wgsl")),
     ("mesh.wgsl", include_str!("shaders/mesh.wgsl")),

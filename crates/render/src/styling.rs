@@ -25,8 +25,10 @@ pub const FLAG_XRAY_INVERTED: u32 = 64;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct ObjectUniforms {
-    /// Ambient, diffuse, specular, shininess.
+    /// Ambient, diffuse and specular multipliers, unused.
     pub material: [f32; 4],
+    /// Metalness, roughness, unused, unused.
+    pub pbr: [f32; 4],
     /// Alpha, emissive, size factor, pixel size.
     pub params: [f32; 4],
     /// Colour used in uniform mode.
@@ -73,7 +75,8 @@ pub fn object_uniforms(
         Xray::Inverted => f |= FLAG_XRAY_INVERTED,
     }
     ObjectUniforms {
-        material: [m.ambient, m.diffuse, m.specular, m.shininess.max(1.0)],
+        material: [m.ambient, m.diffuse, m.specular, 0.0],
+        pbr: [m.metalness, m.roughness, 0.0, 0.0],
         params: [
             style.alpha.clamp(0.0, 1.0),
             style.emissive.clamp(0.0, 1.0),

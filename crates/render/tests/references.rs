@@ -47,12 +47,12 @@ fn showcase_fog_dark_background() {
 
 #[test]
 fn materials_and_emissive() {
-    // Shininess, specular and emissive vary along the row.
+    // Specular strength, roughness and emissive vary along the row.
     let mut objects = Vec::new();
     for i in 0..4 {
         let mut st = Style::uniform([0.2, 0.5, 0.9, 1.0]);
         st.material.specular = [0.0, 0.3, 0.8, 0.3][i];
-        st.material.shininess = [1.0, 16.0, 64.0, 16.0][i];
+        st.material.roughness = [1.0, 0.5, 0.2, 0.5][i];
         st.emissive = if i == 3 { 1.0 } else { 0.0 };
         objects.push(spheres(vec![[i as f32 * 2.2 - 3.3, 0.0, 0.0]], 1.0, [0.0; 4]).with_style(st));
     }

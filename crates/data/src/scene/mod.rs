@@ -352,30 +352,31 @@ pub enum ColorSource {
     PerInstance(Vec<[f32; 4]>),
 }
 
-/// Blinn-Phong material parameters (metalness/roughness kept for a later PBR path).
+/// Physically based material (Mol*'s metalness/roughness model: GGX specular, Schlick
+/// Fresnel, energy-conserving Lambert diffuse), with multipliers on each light term.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
     /// Multiplier on the scene's ambient light.
     pub ambient: f32,
-    /// Multiplier on directional diffuse light.
+    /// Multiplier on diffuse light.
     pub diffuse: f32,
-    /// Specular strength.
+    /// Multiplier on the specular lobe (1 is physically based, 0 switches highlights off).
     pub specular: f32,
-    /// Blinn-Phong exponent.
-    pub shininess: f32,
-    /// Metalness (not used by the Blinn-Phong path yet).
+    /// Metalness in `[0, 1]`: 0 dielectric (white 4 % reflectance), 1 metal (no diffuse,
+    /// specular tinted by the base colour).
     pub metalness: f32,
-    /// Roughness (not used by the Blinn-Phong path yet).
+    /// Roughness in `[0, 1]`: 0 mirror-like small highlights, 1 matte wide ones (Mol*'s
+    /// default).
     pub roughness: f32,
 }
 
 impl Default for Material {
     fn default() -> Self {
+        // Mol*'s default ("matte"): metalness 0, roughness 1.
         Material {
             ambient: 1.0,
             diffuse: 1.0,
-            specular: 0.2,
-            shininess: 32.0,
+            specular: 1.0,
             metalness: 0.0,
             roughness: 1.0,
         }

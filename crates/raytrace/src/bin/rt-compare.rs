@@ -2,7 +2,7 @@
 //! set written by `sphere-set`, builds the BVH, renders the cases named on the command line
 //! at the set's shared camera and prints one JSON line per case.
 //!
-//! `rt-compare SET.sph OUTDIR CASE...`, cases: `plain` (1 spp, Blinn-Phong, no shadows),
+//! `rt-compare SET.sph OUTDIR CASE...`, cases: `plain` (1 spp, direct lighting, no shadows),
 //! `ao12` (1 spp, 12 AO samples, hard shadows), `tachyon` (12 spp × 12 AO samples, hard
 //! shadows: OVITO Tachyon's defaults). Timings exclude PNG encoding. `RT_AO_DISTANCE`
 //! sets the AO occluder distance (default 0: ferromol's own, a quarter of the scene radius).

@@ -1,5 +1,5 @@
 // Shared declarations: frame uniforms (group 0), object + instance data (group 1),
-// colour lookup from the style data texture, Blinn-Phong lighting and linear fog.
+// colour lookup from the style data texture, output helpers (lighting: lighting.wgsl).
 
 struct Frame {
     view: mat4x4<f32>,
@@ -18,8 +18,10 @@ struct Frame {
 };
 
 struct Object {
-    // ambient, diffuse, specular, shininess.
+    // x: ambient, y: diffuse, z: specular multipliers; w unused.
     material: vec4<f32>,
+    // x: metalness, y: roughness; zw unused.
+    pbr: vec4<f32>,
     // x: alpha, y: emissive, z: size factor, w: pixel size (points, lines).
     params: vec4<f32>,
     uniform_color: vec4<f32>,
@@ -115,47 +117,6 @@ fn view_depth(p: vec3<f32>) -> f32 {
     let z = frame.proj[2][2] * p.z + frame.proj[3][2];
     let w = frame.proj[2][3] * p.z + frame.proj[3][3];
     return z / w;
-}
-
-// Blinn-Phong with camera-fixed lights, then emissive mix and linear fog.
-fn shade(base: vec3<f32>, n_in: vec3<f32>, view_pos: vec3<f32>) -> vec3<f32> {
-    var c: vec3<f32>;
-    if (object.ids.w & FLAG_UNLIT) != 0u {
-        c = base;
-    } else {
-        let m = object.material;
-        var n = normalize(n_in);
-        // The eye direction; orthographic views look along -z everywhere.
-        var v = normalize(-view_pos);
-        if frame.proj[3][3] > 0.5 {
-            v = vec3<f32>(0.0, 0.0, 1.0);
-        }
-        if dot(n, v) < 0.0 {
-            n = -n;
-        }
-        var diffuse = vec3<f32>(frame.ambient_fog.x * m.x);
-        var spec = vec3<f32>(0.0);
-        let count = u32(frame.ambient_fog.y);
-        for (var i = 0u; i < 4u; i = i + 1u) {
-            if i >= count {
-                break;
-            }
-            let l = frame.light_dir[i].xyz;
-            let ndl = max(dot(n, l), 0.0);
-            diffuse = diffuse + frame.light_color[i].rgb * (ndl * m.y);
-            let h = normalize(l + v);
-            let s = select(0.0, pow(max(dot(n, h), 0.0), m.w), ndl > 0.0);
-            spec = spec + frame.light_color[i].rgb * (s * m.z);
-        }
-        c = base * diffuse + spec;
-    }
-    c = mix(c, base, object.params.y);
-    if frame.fog_color.a > 0.5 {
-        let d = -view_pos.z;
-        let f = clamp((d - frame.ambient_fog.z) / max(frame.ambient_fog.w - frame.ambient_fog.z, 1e-6), 0.0, 1.0);
-        c = mix(c, frame.fog_color.rgb, f);
-    }
-    return c;
 }
 
 // Final colour output with the object's opacity.

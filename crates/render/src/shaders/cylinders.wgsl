@@ -2,6 +2,7 @@
 // exact ray intersection with the tube, flat discs or hemispherical caps, true depth.
 // Each half takes the colour of its end's group (ball-and-stick bonds).
 #import common.wgsl
+#import lighting.wgsl
 
 const FLAG_CAP_FLAT: u32 = 4u;
 const FLAG_CAP_ROUND: u32 = 8u;

@@ -1,6 +1,7 @@
 // Triangle meshes: per-vertex normals (or flat normals from screen derivatives) and
 // per-vertex group colours interpolated across triangles (flat group ids for picking).
 #import common.wgsl
+#import lighting.wgsl
 
 struct VsOut {
     @builtin(position) position: vec4<f32>,

@@ -1,6 +1,7 @@
 // Sphere impostors: one camera-facing quad per sphere (instanced), exact ray-sphere
 // intersection per fragment, true depth written so spheres intersect everything exactly.
 #import common.wgsl
+#import lighting.wgsl
 
 struct VsOut {
     @builtin(position) position: vec4<f32>,

@@ -2,6 +2,7 @@
 //! exists), reference-image comparison and small scenes.
 #![allow(dead_code)]
 
+pub mod pbr_grid;
 pub mod raycast;
 
 use ferromol_data::scene::*;
