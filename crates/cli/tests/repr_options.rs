@@ -67,7 +67,13 @@ fn repeated_reprs_with_selections_and_themes_end_up_in_the_project() {
 fn presets_build_their_representations() {
     for (preset, want) in [
         ("default", &["CartoonRenderer", "BallAndStickRenderer"][..]),
-        ("surface", &["GaussianSurfaceRenderer", "AtomSelection"][..]),
+        (
+            "surface",
+            &[
+                "GaussianSurfaceRenderer",
+                r#""::repr::selection", "protein or nucleic""#,
+            ][..],
+        ),
         ("spacefill", &["SpacefillRenderer"][..]),
     ] {
         let out = out_path(&format!("{preset}.png"));

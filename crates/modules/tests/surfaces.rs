@@ -84,3 +84,99 @@ fn molecular_surface_module_makes_ses_and_sas() {
     let (_, bigger) = mesh_of(&h);
     assert!(bigger > sas_volume, "{bigger} vs {sas_volume}");
 }
+
+/// The one mesh object of the view.
+fn surface_object(h: &ScriptHost) -> ferromol_data::scene::RenderObject {
+    h.with_graph(|g| {
+        let v = g
+            .pull::<GetData<ViewCall>>("::view::view", FrameRequest::default())
+            .unwrap();
+        assert_eq!(v.data.objects.len(), 1);
+        v.data.objects[0].clone()
+    })
+}
+
+#[test]
+fn surfaces_take_the_shared_selection_overpaint_and_style_parameters() {
+    let file = format!(
+        "{}/../../testdata/structures/1hvr.pdb",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    for module in ["GaussianSurfaceRenderer", "MolecularSurface"] {
+        let h = host();
+        h.run_code(
+            &format!(
+                "{}mmSetParamValue(\"::loader::filename\", \"{file}\")",
+                PROJECT.replace("\"MolecularSurface\"", &format!("\"{module}\""))
+            ),
+            "p",
+        )
+        .unwrap();
+        let whole = surface_object(&h);
+        let Primitive::Mesh { positions: all, .. } = &whole.primitive else {
+            panic!("{module}: a mesh")
+        };
+        // Chain A only: a smaller surface whose groups index chain A's atoms.
+        h.run_code(
+            "mmSetParamValue(\"::repr::selection\", \"chain A and protein\")\n\
+             mmSetParamValue(\"::repr::overpaint::selection\", \"resid 25\")\n\
+             mmSetParamValue(\"::repr::overpaint::color\", \"#00ff00\")\n\
+             mmSetParamValue(\"::repr::style::alpha\", 0.5)\n\
+             mmSetParamValue(\"::repr::style::metalness\", 0.7)\n\
+             mmSetParamValue(\"::repr::style::roughness\", 0.3)\n\
+             mmSetParamValue(\"::repr::style::xray\", \"on\")",
+            "s",
+        )
+        .unwrap();
+        let o = surface_object(&h);
+        let Primitive::Mesh {
+            positions, groups, ..
+        } = &o.primitive
+        else {
+            panic!("{module}: a mesh")
+        };
+        assert!(
+            positions.len() > 1000 && positions.len() < all.len() * 3 / 4,
+            "{module}: {} of {} vertices",
+            positions.len(),
+            all.len()
+        );
+        let ColorSource::PerGroup(colors) = &o.style.color else {
+            panic!("{module}: per-atom colours")
+        };
+        // 1HVR's chain A protein: 913 ATOM records and the 9 atoms of its CSO residue.
+        assert_eq!(colors.len(), 922, "{module}");
+        let groups = groups.as_ref().expect("groups");
+        assert!(groups.iter().all(|&g| (g as usize) < colors.len()));
+        let green = colors
+            .iter()
+            .filter(|c| **c == [0.0, 1.0, 0.0, 1.0])
+            .count();
+        assert!(
+            (5..=20).contains(&green),
+            "{module}: {green} overpainted atoms"
+        );
+        assert!(
+            groups
+                .iter()
+                .any(|&g| colors[g as usize] == [0.0, 1.0, 0.0, 1.0]),
+            "{module}: no overpainted vertex"
+        );
+        assert_eq!(o.style.alpha, 0.5);
+        assert_eq!(o.style.material.metalness, 0.7);
+        assert_eq!(o.style.material.roughness, 0.3);
+        assert_eq!(o.flags.xray, ferromol_data::scene::Xray::On);
+        // An empty selection draws nothing rather than failing.
+        h.run_code(
+            "mmSetParamValue(\"::repr::selection\", \"resname NOPE\")",
+            "e",
+        )
+        .unwrap();
+        h.with_graph(|g| {
+            let v = g
+                .pull::<GetData<ViewCall>>("::view::view", FrameRequest::default())
+                .unwrap();
+            assert!(v.data.objects.is_empty(), "{module}");
+        });
+    }
+}

@@ -79,22 +79,11 @@ pub fn project(file: &Path, reprs: &[Repr], size: u32) -> String {
     for (i, r) in reprs.iter().enumerate() {
         let name = format!("r{i}");
         p += &format!("mmCreateModule('{}', '::{name}')\n", r.module);
-        if r.module == "GaussianSurfaceRenderer" || r.module == "MolecularSurface" {
-            // Surfaces without their own selection parameter get an AtomSelection in front.
-            p += &format!(
-                "mmCreateModule('AtomSelection', '::{name}_sel')\n\
-                 mmCreateCall('StructureCall', '::{name}_sel::input', '::loader::output')\n\
-                 mmCreateCall('StructureCall', '::{name}::input', '::{name}_sel::output')\n\
-                 mmSetParamValue('::{name}_sel::selection', '{}')\n",
-                r.selection
-            );
-        } else {
-            p += &format!(
-                "mmCreateCall('StructureCall', '::{name}::input', '::loader::output')\n\
-                 mmSetParamValue('::{name}::selection', '{}')\n",
-                r.selection
-            );
-        }
+        p += &format!(
+            "mmCreateCall('StructureCall', '::{name}::input', '::loader::output')\n\
+             mmSetParamValue('::{name}::selection', '{}')\n",
+            r.selection
+        );
         if let Some(t) = r.theme {
             p += &format!("mmSetParamValue('::{name}::color::theme', '{t}')\n");
         }

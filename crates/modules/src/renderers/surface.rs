@@ -1,26 +1,22 @@
-//! The surface renderers: Gaussian surface, and molecular surface (SES or SAS).
+//! The surface renderers: Gaussian surface, and molecular surface (SES or SAS). Both are
+//! [`StructureRepr`]s: their own `selection` (the atoms surfaced), `color::*`,
+//! `overpaint::*` and `style::*` parameters, the mesh cached apart from its colours.
 
-use super::scene_extent;
-use super::{bounds_of, Ports, ThemeParams};
-use crate::calls::StructureCall;
-use ferromol_compute::repr::{self, MolecularSurfaceRepr, SurfaceParams};
+use super::repr::{repr_extent, StructureRepr};
+use ferromol_compute::repr::{self, ColorTheme, MolecularSurfaceRepr, SurfaceParams};
 use ferromol_compute::surface::{GaussianParams, MolecularSurfaceKind, MolecularSurfaceParams};
 use ferromol_core::{
-    key_of, Context, Extent, FrameRequest, Memo, Module, ModuleBuilder, ModuleError, ModuleType,
-    Param, Versioned,
+    key_of, Context, Extent, FrameRequest, Module, ModuleBuilder, ModuleError, ModuleType, Param,
+    Versioned,
 };
-use ferromol_data::scene::RenderObject;
+use ferromol_data::scene::{Primitive, RenderObject};
 
 /// Gaussian surface: Mol*'s smooth molecular surface, coloured by the atom under each vertex.
 pub struct GaussianSurfaceRenderer {
-    ports: Ports<StructureCall>,
+    repr: StructureRepr,
     resolution: Param<f64>,
     smoothness: Param<f64>,
     radius_offset: Param<f64>,
-    alpha: Param<f64>,
-    theme: ThemeParams,
-    /// The mesh, rebuilt only when geometry parameters or the structure change.
-    mesh: Memo<ferromol_data::Mesh>,
 }
 
 impl Module for GaussianSurfaceRenderer {}
@@ -31,15 +27,16 @@ impl ModuleType for GaussianSurfaceRenderer {
         "Gaussian molecular surface (Mol*'s parameters), marching cubes";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        let ports = Ports::declare(
+        let repr = StructureRepr::declare(
             b,
-            "the structure to surface (first model)",
-            "the surface mesh",
+            "the surface mesh of the selected atoms (first model)",
+            "chain",
+            "all",
             Self::extent,
             Self::data,
         );
         GaussianSurfaceRenderer {
-            ports,
+            repr,
             resolution: b.float(
                 "resolution",
                 "grid spacing in Å; 0 picks Mol*'s automatic quality by atom count",
@@ -61,64 +58,61 @@ impl ModuleType for GaussianSurfaceRenderer {
                 -1.0,
                 10.0,
             ),
-            alpha: b.float("alpha", "opacity", 1.0, 0.0, 1.0),
-            theme: ThemeParams::declare(b, "chain"),
-            mesh: Memo::default(),
         }
     }
 }
 
 impl GaussianSurfaceRenderer {
-    scene_extent!();
+    repr_extent!();
 
     fn data(
         &mut self,
         ctx: &Context,
         r: FrameRequest,
     ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
-        let s = self.ports.input(ctx, r.frame)?;
         let gaussian = GaussianParams {
             resolution: ctx.param(&self.resolution) as f32,
             smoothness: ctx.param(&self.smoothness) as f32,
             radius_offset: ctx.param(&self.radius_offset) as f32,
         };
-        let theme = self.theme.get(ctx);
-        // Geometry depends on the structure and the three grid parameters only: recolouring
-        // or changing opacity reuses the mesh.
-        let geometry_key = key_of((
-            s.version,
+        let key = key_of((
             ctx.changed_at(&self.resolution),
             ctx.changed_at(&self.smoothness),
             ctx.changed_at(&self.radius_offset),
         ));
-        let params = SurfaceParams { gaussian, theme };
-        let mesh = self
-            .mesh
-            .get_or_try::<ModuleError>(geometry_key, s.version.frame, || {
-                Ok(repr::surface_mesh(&s.data, &params))
-            })?;
-        let alpha = ctx.param(&self.alpha) as f32;
-        let key = key_of((mesh.version, ctx.params_generation()));
-        self.ports.output(ctx, key, s.version.frame, || {
-            let mut o = repr::mesh_object(&s.data, (*mesh.data).clone(), theme);
-            o.style.alpha = alpha;
-            Ok(vec![o])
+        self.repr.data(ctx, r.frame, key, |s| {
+            // The theme here is a placeholder: `StructureRepr` paints the colours.
+            let params = SurfaceParams {
+                gaussian,
+                theme: ColorTheme::Auto,
+            };
+            surface_object(repr::surface_mesh(s, &params))
         })
     }
+}
+
+/// The mesh as an object with atom-index groups; an empty selection gives no object.
+fn surface_object(mesh: ferromol_data::Mesh) -> Vec<RenderObject> {
+    if mesh.triangles.is_empty() {
+        return Vec::new();
+    }
+    // Colours are painted per atom by `StructureRepr`; the object only carries the groups.
+    vec![RenderObject::new(Primitive::Mesh {
+        positions: mesh.positions,
+        normals: mesh.normals,
+        indices: mesh.triangles.iter().flatten().copied().collect(),
+        groups: mesh.groups,
+    })]
 }
 
 /// Molecular surface: Mol*'s solvent-excluded surface (`kind = ses`) or the solvent-accessible
 /// surface (`kind = sas`) for a probe radius, coloured by the atom under each vertex.
 pub struct MolecularSurfaceRenderer {
-    ports: Ports<StructureCall>,
+    repr: StructureRepr,
     kind: Param<String>,
     probe: Param<f64>,
     resolution: Param<f64>,
     probe_positions: Param<i64>,
-    alpha: Param<f64>,
-    theme: ThemeParams,
-    /// The mesh, rebuilt only when geometry parameters or the structure change.
-    mesh: Memo<ferromol_data::Mesh>,
 }
 
 impl Module for MolecularSurfaceRenderer {}
@@ -129,16 +123,17 @@ impl ModuleType for MolecularSurfaceRenderer {
         "solvent-excluded (Mol*'s molecular surface) or solvent-accessible surface, marching cubes";
 
     fn build(b: &mut ModuleBuilder<Self>) -> Self {
-        let ports = Ports::declare(
+        let repr = StructureRepr::declare(
             b,
-            "the structure to surface (first model)",
-            "the surface mesh",
+            "the surface mesh of the selected atoms (first model)",
+            "chain",
+            "all",
             Self::extent,
             Self::data,
         );
         let d = MolecularSurfaceParams::default();
         MolecularSurfaceRenderer {
-            ports,
+            repr,
             kind: b.enumeration(
                 "kind",
                 "ses: where the probe's surface reaches; sas: where its centre reaches",
@@ -166,27 +161,22 @@ impl ModuleType for MolecularSurfaceRenderer {
                 12,
                 90,
             ),
-            alpha: b.float("alpha", "opacity", 1.0, 0.0, 1.0),
-            theme: ThemeParams::declare(b, "chain"),
-            mesh: Memo::default(),
         }
     }
 }
 
 impl MolecularSurfaceRenderer {
-    scene_extent!();
+    repr_extent!();
 
     fn data(
         &mut self,
         ctx: &Context,
         r: FrameRequest,
     ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
-        let s = self.ports.input(ctx, r.frame)?;
         let kind = match ctx.param(&self.kind).as_str() {
             "sas" => MolecularSurfaceKind::Sas,
             _ => MolecularSurfaceKind::Ses,
         };
-        let theme = self.theme.get(ctx);
         let p = MolecularSurfaceRepr {
             kind,
             params: MolecularSurfaceParams {
@@ -194,26 +184,16 @@ impl MolecularSurfaceRenderer {
                 probe_radius: ctx.param(&self.probe) as f32,
                 probe_positions: ctx.param(&self.probe_positions).clamp(1, 1000) as usize,
             },
-            theme,
+            theme: ColorTheme::Auto,
         };
-        let geometry_key = key_of((
-            s.version,
+        let key = key_of((
             ctx.changed_at(&self.kind),
             ctx.changed_at(&self.probe),
             ctx.changed_at(&self.resolution),
             ctx.changed_at(&self.probe_positions),
         ));
-        let mesh = self
-            .mesh
-            .get_or_try::<ModuleError>(geometry_key, s.version.frame, || {
-                Ok(repr::molecular_surface_mesh(&s.data, &p))
-            })?;
-        let alpha = ctx.param(&self.alpha) as f32;
-        let key = key_of((mesh.version, ctx.params_generation()));
-        self.ports.output(ctx, key, s.version.frame, || {
-            let mut o = repr::mesh_object(&s.data, (*mesh.data).clone(), theme);
-            o.style.alpha = alpha;
-            Ok(vec![o])
+        self.repr.data(ctx, r.frame, key, |s| {
+            surface_object(repr::molecular_surface_mesh(s, &p))
         })
     }
 }
