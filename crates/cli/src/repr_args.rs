@@ -22,7 +22,7 @@ pub struct ReprArgs {
     pub repr: Vec<String>,
     /// Colour theme of every representation: auto, element, chain, entity, residue-name,
     /// secondary-structure, b-factor, occupancy, hydrophobicity, sequence-id, molecule-type,
-    /// model-index, uniform.
+    /// model-index, operator (each assembly or symmetry copy in its own colour), uniform.
     #[arg(long, value_name = "THEME", value_parser = clap::builder::PossibleValuesParser::new(ferromol_compute::repr::THEME_NAMES))]
     pub color: Option<String>,
     /// Size theme of sphere representations (spacefill, ball-and-stick): vdw, uniform,

@@ -131,3 +131,77 @@ fn assembly_coloured_by_operator_with_chain_labels() {
     let iou = inter as f64 / union.max(1) as f64;
     assert!(iou > 0.95, "GPU/CPU foreground IoU {iou}");
 }
+
+#[test]
+fn operator_colour_theme_matches_colour_by_operator() {
+    let dir = scratch("3jqh-theme");
+    let file = format!(
+        "{}/../../../shared/data/structures/3JQH.cif",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let render = |out: &Path, colouring: &[&str]| {
+        let mut args = vec![
+            "render",
+            file.as_str(),
+            "--width",
+            "240",
+            "--height",
+            "180",
+            "--repr",
+            "spacefill",
+            "--assembly",
+            "1",
+            "--no-ssao",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(colouring);
+        ferromol(&args)
+    };
+    let (theme, flag) = (dir.join("theme.png"), dir.join("flag.png"));
+    let (code, err) = render(&theme, &["--color", "operator"]);
+    if code != 0 && err.contains("no GPU adapter") && std::env::var_os("CI").is_none() {
+        eprintln!("SKIPPING (no GPU adapter and not in CI): {err}");
+        return;
+    }
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = render(&flag, &["--color-by-operator"]);
+    assert_eq!(code, 0, "{err}");
+    let (a, b) = (
+        ferromol_render::read_png(&theme).unwrap(),
+        ferromol_render::read_png(&flag).unwrap(),
+    );
+    let differing = a
+        .pixels
+        .chunks(4)
+        .zip(b.pixels.chunks(4))
+        .filter(|(x, y)| x.iter().zip(*y).any(|(p, q)| p.abs_diff(*q) > 2))
+        .count();
+    assert_eq!(differing, 0, "the theme and the Assembly flag colour alike");
+    let project = ferromol_render::read_png_project(&theme).unwrap();
+    assert!(
+        project.contains(r#""::repr::color::theme", "operator""#),
+        "{project}"
+    );
+    // Without the operator colouring the copies share their chain colour.
+    let plain = dir.join("plain.png");
+    let (code, err) = render(&plain, &[]);
+    assert_eq!(code, 0, "{err}");
+    let c = ferromol_render::read_png(&plain).unwrap();
+    let hue_bins = |img: &ferromol_render::RgbaImage| {
+        let mut hues = std::collections::HashSet::new();
+        for p in img.pixels.chunks(4) {
+            let (mx, mn) = (p[..3].iter().max().unwrap(), p[..3].iter().min().unwrap());
+            if mx - mn > 60 {
+                hues.insert((p[0] / 64, p[1] / 64, p[2] / 64));
+            }
+        }
+        hues.len()
+    };
+    assert!(
+        hue_bins(&a) > hue_bins(&c) + 3,
+        "{} vs {}",
+        hue_bins(&a),
+        hue_bins(&c)
+    );
+}

@@ -102,3 +102,40 @@ fn bad_assembly_and_selection_are_module_errors() {
         assert!(e.contains("selection `resname (`"), "{e}");
     });
 }
+
+#[test]
+fn operator_colour_theme_colours_each_assembly_copy() {
+    let h = host();
+    let p = project("3JQH.cif", "1", "protein").replace(
+        "mmSetParamValue(\"::assembly::color\", \"operator\")",
+        "mmSetParamValue(\"::assembly::color\", \"theme\")",
+    ) + "mmSetParamValue(\"::repr::color::theme\", \"operator\")\n";
+    h.run_code(&p, "p").unwrap();
+    let spheres = |h: &ScriptHost| {
+        h.with_graph(|g| {
+            let v = g
+                .pull::<GetData<ViewCall>>("::view::view", FrameRequest::default())
+                .unwrap();
+            v.data.objects[1].clone()
+        })
+    };
+    let o = spheres(&h);
+    assert_eq!(o.instances.len(), 24);
+    let ColorSource::PerInstance(c) = &o.style.color else {
+        panic!(
+            "operator theme gives per-instance colours: {:?}",
+            o.style.color
+        )
+    };
+    // The colour-blind-safe category palette, one entry per operator in order.
+    assert_eq!(c, &ferromol_compute::repr::operator_colors(24));
+    let distinct: std::collections::HashSet<[u32; 4]> =
+        c.iter().map(|x| x.map(f32::to_bits)).collect();
+    assert!(distinct.len() >= 6, "{} distinct colours", distinct.len());
+    // Back to the chain theme: per-atom colours again, same instances.
+    h.run_code("mmSetParamValue(\"::repr::color::theme\", \"chain\")", "c")
+        .unwrap();
+    let o = spheres(&h);
+    assert_eq!(o.instances.len(), 24);
+    assert!(matches!(o.style.color, ColorSource::PerGroup(_)));
+}

@@ -38,6 +38,9 @@ pub enum ColorTheme {
     MoleculeType,
     /// One colour per model.
     ModelIndex,
+    /// One colour per assembly or symmetry operator of each drawn copy (the colour-blind-safe
+    /// category palette, [`operator_colors`]); without instancing every atom takes the first.
+    Operator,
     /// One colour for all.
     Uniform([f32; 4]),
 }
@@ -56,6 +59,7 @@ pub const THEME_NAMES: &[&str] = &[
     "sequence-id",
     "molecule-type",
     "model-index",
+    "operator",
     "uniform",
 ];
 
@@ -76,6 +80,7 @@ impl ColorTheme {
             "sequence-id" | "rainbow" => SequenceId,
             "molecule-type" => MoleculeType,
             "model-index" => ModelIndex,
+            "operator" | "operator-name" => Operator,
             "uniform" => Uniform(uniform),
             _ => return None,
         })
@@ -198,6 +203,12 @@ fn normalized(v: f32, (lo, hi): (f32, f32)) -> f32 {
     }
 }
 
+/// The colours of `n` operators in the operator theme: the colour-blind-safe category
+/// palette, repeating past its end.
+pub fn operator_colors(n: usize) -> Vec<[f32; 4]> {
+    (0..n).map(category).collect()
+}
+
 /// The neutral grey of atoms a theme has no value for (ligands under hydrophobicity…).
 const NEUTRAL: [f32; 4] = [0.6, 0.6, 0.6, 1.0];
 
@@ -282,6 +293,8 @@ pub fn atom_colors(s: &Structure, theme: ColorTheme) -> Vec<[f32; 4]> {
         ColorTheme::MoleculeType => (0..n)
             .map(|i| rgba(MOLECULE_TYPE_COLORS[molecule_type(name_of(i))]))
             .collect(),
+        // Renderers give each copy its colour as per-instance colours.
+        ColorTheme::Operator => vec![category(0); n],
         ColorTheme::ModelIndex => {
             let mut model_of_chain = vec![0usize; s.chain_count()];
             for (m, range) in s.models.chains.iter().enumerate() {

@@ -25,7 +25,7 @@ pub use ball_and_stick::{ball_and_stick, BallAndStickParams};
 pub use cartoon::{
     cartoon_geometry_objects, cartoon_object, mesh_geometry, secondary_structure_colors,
 };
-pub use color::{atom_colors, secondary_structure_color, ColorTheme, THEME_NAMES};
+pub use color::{atom_colors, operator_colors, secondary_structure_color, ColorTheme, THEME_NAMES};
 pub use labels::{labels, LabelLevel, LabelParams};
 pub use lines::{lines_geometry, points_geometry};
 pub use paint::{paint, StyleOverrides};

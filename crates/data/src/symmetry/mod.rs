@@ -28,7 +28,8 @@ pub struct Instancing {
     pub source: String,
     /// The operators; renderers put them into `RenderObject::instances` in this order.
     pub operators: Vec<SymmetryOperator>,
-    /// Colour each copy by its operator ([`operator_palette`]) instead of the theme.
+    /// Colour each copy by its operator instead of the theme (renderers use the operator
+    /// theme's colour-blind-safe palette).
     pub color_by_operator: bool,
 }
 

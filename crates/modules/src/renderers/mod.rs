@@ -20,14 +20,14 @@ pub use structure::{BallAndStickRenderer, CartoonRenderer, SpacefillRenderer};
 pub use surface::{GaussianSurfaceRenderer, MolecularSurfaceRenderer};
 
 use crate::calls::SceneCall;
-use ferromol_compute::repr::ColorTheme;
+use ferromol_compute::repr::{operator_colors, ColorTheme};
 use ferromol_core::module::HandlerFn;
 use ferromol_core::{
     key_of, Aabb, CallerSlot, Color, Context, DataCall, GetData, GetExtent, Memo, ModuleBuilder,
     ModuleError, ModuleType, Param, Versioned,
 };
 use ferromol_data::scene::{math, ColorSource, RenderObject};
-use ferromol_data::symmetry::{operator_palette, Instancing};
+use ferromol_data::symmetry::Instancing;
 use ferromol_data::Structure;
 
 /// The colour-theme parameter every structure renderer has.
@@ -60,11 +60,13 @@ pub(crate) struct Ports<C> {
     memo: Memo<Vec<RenderObject>>,
     /// The copies the last input structure asks for (an assembly, crystal symmetry).
     instancing: Option<Instancing>,
+    /// Colour each copy by its operator: the renderer's colour theme is `operator`.
+    pub(crate) theme_by_operator: bool,
 }
 
 /// Draws `objects` once per operator of `inst` (after their own instances), coloured by
-/// operator where it asks.
-pub(crate) fn apply_instancing(objects: &mut [RenderObject], inst: &Instancing) {
+/// operator where the instancing or the renderer (`by_operator`) asks.
+pub(crate) fn apply_instancing(objects: &mut [RenderObject], inst: &Instancing, by_operator: bool) {
     let ops = inst.transforms();
     for o in objects {
         let own = o.instance_transforms();
@@ -74,8 +76,8 @@ pub(crate) fn apply_instancing(objects: &mut [RenderObject], inst: &Instancing) 
             .collect();
         // Labels keep their own colour: text in operator colours is hard to read.
         let text = matches!(o.primitive, ferromol_data::scene::Primitive::Text { .. });
-        if inst.color_by_operator && !text {
-            let colors = operator_palette(ops.len());
+        if (inst.color_by_operator || by_operator) && !text {
+            let colors = operator_colors(ops.len());
             o.style.color = ColorSource::PerInstance(
                 colors
                     .iter()
@@ -105,6 +107,7 @@ impl<C: DataCall> Ports<C> {
             frames: 1,
             memo: Memo::default(),
             instancing: None,
+            theme_by_operator: false,
         }
     }
 
@@ -138,12 +141,13 @@ impl<C: DataCall> Ports<C> {
         };
         let key = key_of((own_key, chained.as_ref().map(|c| c.version)));
         let instancing = self.instancing.clone();
+        let by_operator = self.theme_by_operator;
         self.memo.get_or_try(key, frame, || {
             let mut objects = own()?;
             // An empty selection gives empty objects; engines need not see them.
             objects.retain(|o| o.primitive.element_count() > 0);
             if let Some(inst) = &instancing {
-                apply_instancing(&mut objects, inst);
+                apply_instancing(&mut objects, inst, by_operator);
             }
             if let Some(c) = chained {
                 objects.extend(c.data.iter().cloned());

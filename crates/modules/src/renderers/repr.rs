@@ -122,6 +122,7 @@ impl StructureRepr {
                 Ok(c)
             })?;
         let overrides = self.style.get(ctx);
+        self.ports.theme_by_operator = theme == ferromol_compute::repr::ColorTheme::Operator;
         let own_key = key_of((geometry.version, colors.version, self.style.key(ctx)));
         self.ports.output(ctx, own_key, s.version.frame, || {
             // Colours come from the whole structure, so every representation of it agrees.
