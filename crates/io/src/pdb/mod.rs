@@ -1,5 +1,6 @@
 //! PDB format: reader and writer.
 
+mod biomt;
 pub mod hy36;
 mod read;
 mod write;

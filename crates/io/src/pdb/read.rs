@@ -8,6 +8,7 @@ use ferromol_data::{
     StructureBuilder, UnitCell,
 };
 
+use super::biomt::Remark350;
 use super::hy36;
 use crate::cif::num::{element_from_symbol, parse_f32, trim};
 use crate::{IoError, Result};
@@ -57,6 +58,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<Structure> {
         ss: Vec::new(),
         title: String::new(),
         id_code: String::new(),
+        remark350: Remark350::default(),
     };
     let mut line_no = 0u64;
     let mut start = 0usize;
@@ -89,6 +91,8 @@ struct Reader<'p> {
     ss: Vec<SecondaryRange>,
     title: String,
     id_code: String,
+    /// Biological assemblies from `REMARK 350`.
+    remark350: Remark350,
 }
 
 impl Reader<'_> {
@@ -122,6 +126,7 @@ impl Reader<'_> {
             }
             b"CONECT" => self.conect_line(line, no)?,
             b"CRYST1" => self.cryst1(line, no)?,
+            b"REMARK" if col(line, 6, 10) == b" 350" => self.remark350.line(self.path, line, no)?,
             b"HELIX " => self.helix(line),
             b"SHEET " => self.sheet(line),
             b"HEADER" => self.id_code = text(col(line, 62, 66)).to_string(),
@@ -297,7 +302,9 @@ impl Reader<'_> {
     }
 
     fn finish(self) -> Result<Structure> {
+        let assemblies = self.remark350.finish(self.path)?;
         let mut s = self.b.finish();
+        s.assemblies = assemblies;
         s.title = if self.title.is_empty() {
             self.id_code
         } else {
