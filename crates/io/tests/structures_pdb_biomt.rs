@@ -61,8 +61,7 @@ REMARK 350   BIOMT3   1  0.000000  0.000000  1.000000        0.00000
     );
     let last = text
         .lines()
-        .filter(|l| l.starts_with("REMARK 350   BIOMT3"))
-        .last()
+        .rfind(|l| l.starts_with("REMARK 350   BIOMT3"))
         .unwrap()
         .to_string();
     text.replacen(&last, &format!("{last}\n{}", extra.trim_end()), 1)
