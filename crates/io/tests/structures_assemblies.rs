@@ -171,7 +171,7 @@ fn file_operators_win_over_the_table_and_bad_ones_name_the_line() {
 }
 
 #[test]
-fn generators_with_different_operators_are_built_into_coordinates() {
+fn generators_with_different_operators_are_instanced_per_generator() {
     let (_, text) = read("1YJP.cif");
     // Chain A once, chain B (its waters) twice.
     let edited = text.replace(
@@ -182,9 +182,51 @@ fn generators_with_different_operators_are_built_into_coordinates() {
     let s = read_text("1YJP-gen.cif", &edited);
     let (a_atoms, b_atoms) = (atoms_of_chains(&s, &["A"]), atoms_of_chains(&s, &["B"]));
     let out = build_assembly(&s, &AssemblySpec::Id("1".into())).unwrap();
-    assert!(out.instancing.is_none());
-    assert_eq!(out.atom_count(), a_atoms + 2 * b_atoms);
+    // One copy of the coordinates; the copies are instances.
+    assert_eq!(out.atom_count(), a_atoms + b_atoms);
     assert_eq!(out.model_count(), 1);
+    let inst = out.instancing.as_ref().expect("instanced");
+    assert_eq!(inst.parts.len(), 2);
+    assert_eq!(inst.parts[0].chains, ["A"]);
+    assert_eq!(inst.parts[0].operators.len(), 1);
+    assert_eq!(inst.parts[1].chains, ["B"]);
+    assert_eq!(inst.parts[1].operators.len(), 2);
+    assert_eq!(inst.operators.len(), 3);
+}
+
+#[test]
+fn cartesian_product_generators_are_instanced_per_generator() {
+    let (_, text) = read("3JQH.cif");
+    let ops: String = (1..=24)
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    let row = format!(
+        "_pdbx_struct_assembly_gen.assembly_id       1 \n_pdbx_struct_assembly_gen.oper_expression   {ops} \n_pdbx_struct_assembly_gen.asym_id_list      A,B \n"
+    );
+    assert!(text.contains(&row), "3JQH's generator row");
+    // Chain A by the product (1-4)(5-6) (8 copies), chain B by operators 1 and 2.
+    let edited = text.replace(
+        &row,
+        "loop_\n_pdbx_struct_assembly_gen.assembly_id\n_pdbx_struct_assembly_gen.oper_expression\n_pdbx_struct_assembly_gen.asym_id_list\n1 '(1-4)(5-6)' A\n1 1,2 B\n",
+    );
+    let s = read_text("3JQH-product.cif", &edited);
+    let out = build_assembly(&s, &AssemblySpec::Id("1".into())).unwrap();
+    let inst = out.instancing.as_ref().expect("instanced");
+    let counts: Vec<(Vec<String>, usize)> = inst
+        .parts
+        .iter()
+        .map(|p| (p.chains.clone(), p.operators.len()))
+        .collect();
+    assert_eq!(
+        counts,
+        [(vec!["A".to_string()], 8), (vec!["B".to_string()], 2)]
+    );
+    assert_eq!(inst.operators.len(), 10);
+    assert_eq!(
+        out.atom_count(),
+        atoms_of_chains(&s, &["A"]) + atoms_of_chains(&s, &["B"])
+    );
 }
 
 #[test]

@@ -139,3 +139,69 @@ fn operator_colour_theme_colours_each_assembly_copy() {
     assert_eq!(o.instances.len(), 24);
     assert!(matches!(o.style.color, ColorSource::PerGroup(_)));
 }
+
+#[test]
+fn mixed_generator_assemblies_draw_one_geometry_per_generator() {
+    let path = format!(
+        "{}/../../../shared/data/structures/3JQH.cif",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap();
+    let ops: Vec<String> = (1..=24).map(|i| i.to_string()).collect();
+    let row = format!(
+        "_pdbx_struct_assembly_gen.assembly_id       1 \n_pdbx_struct_assembly_gen.oper_expression   {} \n_pdbx_struct_assembly_gen.asym_id_list      A,B \n",
+        ops.join(",")
+    );
+    assert!(text.contains(&row));
+    // Chain A by the product (1-4)(5-6), chain B (waters) by operators 1 and 2.
+    let edited = text.replace(
+        &row,
+        "loop_\n_pdbx_struct_assembly_gen.assembly_id\n_pdbx_struct_assembly_gen.oper_expression\n_pdbx_struct_assembly_gen.asym_id_list\n1 '(1-4)(5-6)' A\n1 1,2 B\n",
+    );
+    let dir = std::env::temp_dir().join(format!("ferromol-mixed-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("3JQH-mixed.cif");
+    std::fs::write(&file, edited).unwrap();
+    let h = host();
+    h.run_code(
+        &format!(
+            r#"
+mmCreateView("main", "View3D", "::view")
+mmCreateModule("StructureLoader", "::loader")
+mmCreateModule("Assembly", "::assembly")
+mmCreateModule("SpacefillRenderer", "::repr")
+mmCreateCall("StructureCall", "::assembly::input", "::loader::output")
+mmCreateCall("StructureCall", "::repr::input", "::assembly::output")
+mmCreateCall("SceneCall", "::view::objects", "::repr::objects")
+mmSetParamValue("::loader::filename", "{}")
+mmSetParamValue("::assembly::id", "1")
+mmSetParamValue("::repr::color::theme", "operator")
+"#,
+            file.display()
+        ),
+        "p",
+    )
+    .unwrap();
+    h.with_graph(|g| {
+        let v = g
+            .pull::<GetData<ViewCall>>("::view::view", FrameRequest::default())
+            .unwrap();
+        let objs = &v.data.objects;
+        assert_eq!(objs.len(), 2, "one sphere object per generator");
+        let count = |o: &ferromol_data::scene::RenderObject| match &o.primitive {
+            Primitive::Spheres { centers, .. } => centers.len(),
+            _ => panic!("spheres"),
+        };
+        // 3JQH: chain A 217 atoms (protein), chain B its 21 waters.
+        assert_eq!((count(&objs[0]), objs[0].instances.len()), (217, 8));
+        assert_eq!((count(&objs[1]), objs[1].instances.len()), (21, 2));
+        let all = ferromol_compute::repr::operator_colors(10);
+        for (o, range) in [(&objs[0], 0..8), (&objs[1], 8..10)] {
+            let ColorSource::PerInstance(c) = &o.style.color else {
+                panic!("per-operator colours")
+            };
+            assert_eq!(c, &all[range]);
+        }
+    });
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -31,6 +31,19 @@ pub struct Instancing {
     /// Colour each copy by its operator instead of the theme (renderers use the operator
     /// theme's colour-blind-safe palette).
     pub color_by_operator: bool,
+    /// Assemblies whose generators apply different operator lists to different chains: one
+    /// part per distinct list, each drawn as its chains' geometry with its operators.
+    /// `operators` is then every part's operators in order. Empty: `operators` apply to all.
+    pub parts: Vec<InstancePart>,
+}
+
+/// The chains of one generator group and the operators they are drawn with.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InstancePart {
+    /// Chains (label asym ids).
+    pub chains: Vec<String>,
+    /// The operators of these chains.
+    pub operators: Vec<SymmetryOperator>,
 }
 
 impl Instancing {
@@ -213,6 +226,7 @@ fn crystal_instancing(s: &Structure, spec: &AssemblySpec) -> Result<Instancing, 
         source,
         operators: out,
         color_by_operator: false,
+        parts: Vec::new(),
     })
 }
 
@@ -235,7 +249,7 @@ fn first_model_chains(s: &Structure, keep_chain: impl Fn(&str) -> bool) -> Struc
 
 /// `s` as `spec` asks: the chains it covers (first model) with [`Structure::instancing`] set
 /// to its operators. An assembly whose generators apply different operators to different
-/// chains cannot be one instance list; its copies are then built into the coordinates.
+/// chains gets one [`InstancePart`] per distinct operator list.
 pub fn build_assembly(s: &Structure, spec: &AssemblySpec) -> Result<Structure, AssemblyError> {
     match spec {
         AssemblySpec::Asym => {
@@ -284,26 +298,27 @@ pub fn build_assembly(s: &Structure, spec: &AssemblySpec) -> Result<Structure, A
                         source: format!("assembly {id}"),
                         operators: to_ops(ops),
                         color_by_operator: false,
+                        parts: Vec::new(),
                     });
                     Ok(out)
                 }
                 _ => {
-                    let mut out: Option<Structure> = None;
-                    for (chains, ops) in &groups {
-                        let part = first_model_chains(s, |c| chains.iter().any(|x| x == c));
-                        for op in to_ops(ops) {
-                            let mut copy = part.clone();
-                            for p in &mut copy.atoms.position {
-                                *p = math::transform_point(&op.matrix, *p);
-                            }
-                            match &mut out {
-                                None => out = Some(copy),
-                                Some(o) => append_chains(o, &copy),
-                            }
-                        }
-                    }
-                    let mut out = out.unwrap_or_default();
-                    out.instancing = None;
+                    let mut out = first_model_chains(s, |c| {
+                        groups.iter().any(|(ch, _)| ch.iter().any(|x| x == c))
+                    });
+                    let parts: Vec<InstancePart> = groups
+                        .iter()
+                        .map(|(chains, ops)| InstancePart {
+                            chains: chains.clone(),
+                            operators: to_ops(ops),
+                        })
+                        .collect();
+                    out.instancing = Some(Instancing {
+                        source: format!("assembly {id}"),
+                        operators: parts.iter().flat_map(|p| p.operators.clone()).collect(),
+                        color_by_operator: false,
+                        parts,
+                    });
                     Ok(out)
                 }
             }
@@ -314,22 +329,6 @@ pub fn build_assembly(s: &Structure, spec: &AssemblySpec) -> Result<Structure, A
             out.instancing = Some(inst);
             Ok(out)
         }
-    }
-}
-
-/// Appends `other`'s chains to `base`'s first model.
-fn append_chains(base: &mut Structure, other: &Structure) {
-    let models = base.model_count();
-    crate::merge::append_models(base, other);
-    if models == 0 {
-        return;
-    }
-    let end = base.chain_count() as u32;
-    base.models.number.truncate(1);
-    base.models.chains.truncate(1);
-    base.models.chains[0].end = end;
-    for m in &mut base.chains.model {
-        *m = 0;
     }
 }
 

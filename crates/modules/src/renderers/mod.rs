@@ -62,11 +62,19 @@ pub(crate) struct Ports<C> {
     instancing: Option<Instancing>,
     /// Colour each copy by its operator: the renderer's colour theme is `operator`.
     pub(crate) theme_by_operator: bool,
+    /// The renderer instanced the input's parts itself (per-generator assemblies).
+    pub(crate) parts_applied: bool,
 }
 
 /// Draws `objects` once per operator of `inst` (after their own instances), coloured by
-/// operator where the instancing or the renderer (`by_operator`) asks.
-pub(crate) fn apply_instancing(objects: &mut [RenderObject], inst: &Instancing, by_operator: bool) {
+/// operator where the instancing or the renderer (`by_operator`) asks; `first` is the place
+/// of `inst`'s first operator in the whole assembly, so its colours match there.
+pub(crate) fn apply_instancing(
+    objects: &mut [RenderObject],
+    inst: &Instancing,
+    by_operator: bool,
+    first: usize,
+) {
     let ops = inst.transforms();
     for o in objects {
         let own = o.instance_transforms();
@@ -77,7 +85,7 @@ pub(crate) fn apply_instancing(objects: &mut [RenderObject], inst: &Instancing, 
         // Labels keep their own colour: text in operator colours is hard to read.
         let text = matches!(o.primitive, ferromol_data::scene::Primitive::Text { .. });
         if (inst.color_by_operator || by_operator) && !text {
-            let colors = operator_colors(ops.len());
+            let colors = &operator_colors(first + ops.len())[first..];
             o.style.color = ColorSource::PerInstance(
                 colors
                     .iter()
@@ -108,7 +116,13 @@ impl<C: DataCall> Ports<C> {
             memo: Memo::default(),
             instancing: None,
             theme_by_operator: false,
+            parts_applied: false,
         }
+    }
+
+    /// The copies the last input structure asks for.
+    pub(crate) fn instancing(&self) -> Option<&Instancing> {
+        self.instancing.as_ref()
     }
 
     /// The input's payload for a frame (its frame count is remembered for `extent`).
@@ -142,12 +156,16 @@ impl<C: DataCall> Ports<C> {
         let key = key_of((own_key, chained.as_ref().map(|c| c.version)));
         let instancing = self.instancing.clone();
         let by_operator = self.theme_by_operator;
+        let parts_applied = self.parts_applied;
         self.memo.get_or_try(key, frame, || {
             let mut objects = own()?;
             // An empty selection gives empty objects; engines need not see them.
             objects.retain(|o| o.primitive.element_count() > 0);
-            if let Some(inst) = &instancing {
-                apply_instancing(&mut objects, inst, by_operator);
+            if let Some(inst) = instancing
+                .as_ref()
+                .filter(|i| !parts_applied || i.parts.is_empty())
+            {
+                apply_instancing(&mut objects, inst, by_operator, 0);
             }
             if let Some(c) = chained {
                 objects.extend(c.data.iter().cloned());

@@ -16,6 +16,7 @@ use ferromol_core::{
 };
 use ferromol_data::scene::RenderObject;
 use ferromol_data::select::Selection;
+use ferromol_data::symmetry::InstancePart;
 use ferromol_data::Structure;
 use std::sync::Arc;
 
@@ -25,6 +26,16 @@ pub(crate) struct Selected {
     pub(crate) structure: Arc<Structure>,
     /// For each selected atom its index in the input; `None` when everything is selected.
     pub(crate) atoms: Option<Vec<u32>>,
+}
+
+/// The geometry of the selected atoms of one instancing part (all of them without parts).
+pub(crate) struct Part {
+    objects: Vec<RenderObject>,
+    /// For each atom of the part its index among the selected atoms; `None`: all of them.
+    atoms: Option<Vec<u32>>,
+    /// The part's operators: its range in the instancing's operator list (`None`: the
+    /// instancing, if any, applies as a whole).
+    operators: Option<std::ops::Range<usize>>,
 }
 
 /// The shared part of a structure representation module.
@@ -37,7 +48,7 @@ pub(crate) struct StructureRepr {
     overpaint_color: Param<Color>,
     style: StyleParams,
     selected: Memo<Selected>,
-    geometry: Memo<Vec<RenderObject>>,
+    geometry: Memo<Vec<Part>>,
     colors: Memo<Vec<[f32; 4]>>,
 }
 
@@ -84,7 +95,7 @@ impl StructureRepr {
         ctx: &Context,
         frame: u32,
         geometry_key: u64,
-        build: impl FnOnce(&Structure) -> Vec<RenderObject>,
+        build: impl Fn(&Structure) -> Vec<RenderObject>,
     ) -> Result<Versioned<Vec<RenderObject>>, ModuleError> {
         let s = self.ports.input(ctx, frame)?;
         let text = ctx.param(&self.selection);
@@ -92,14 +103,46 @@ impl StructureRepr {
         let selected = self
             .selected
             .get_or_try(sel_key, s.version.frame, || select(ctx, &s.data, &text))?;
+        let inst_parts: Vec<InstancePart> = self
+            .ports
+            .instancing()
+            .map(|i| i.parts.clone())
+            .unwrap_or_default();
         let geometry = self.geometry.get_or_try::<ModuleError>(
             key_of((selected.version, geometry_key)),
             s.version.frame,
             || {
                 count_build(ctx.module_name());
-                Ok(build(&selected.data.structure))
+                let sel = &selected.data.structure;
+                if inst_parts.is_empty() {
+                    return Ok(vec![Part {
+                        objects: build(sel),
+                        atoms: None,
+                        operators: None,
+                    }]);
+                }
+                // One geometry per generator group, drawn with that group's operators.
+                let mut first_op = 0;
+                let mut parts = Vec::with_capacity(inst_parts.len());
+                for p in &inst_parts {
+                    let keep: Vec<bool> = (0..sel.atom_count())
+                        .map(|a| {
+                            let c = sel.residues.chain[sel.atoms.residue[a] as usize] as usize;
+                            p.chains.iter().any(|x| *x == sel.chains.label[c])
+                        })
+                        .collect();
+                    let sub = subset(sel, &keep);
+                    parts.push(Part {
+                        objects: build(&sub.structure),
+                        atoms: sub.atoms,
+                        operators: Some(first_op..first_op + p.operators.len()),
+                    });
+                    first_op += p.operators.len();
+                }
+                Ok(parts)
             },
         )?;
+        self.ports.parts_applied = true;
         let theme = self.theme.get(ctx);
         let overpaint = ctx.param(&self.overpaint);
         let overpaint_color = ctx.param(&self.overpaint_color).0;
@@ -122,7 +165,9 @@ impl StructureRepr {
                 Ok(c)
             })?;
         let overrides = self.style.get(ctx);
-        self.ports.theme_by_operator = theme == ferromol_compute::repr::ColorTheme::Operator;
+        let by_operator = theme == ferromol_compute::repr::ColorTheme::Operator;
+        self.ports.theme_by_operator = by_operator;
+        let instancing = self.ports.instancing().cloned();
         let own_key = key_of((geometry.version, colors.version, self.style.key(ctx)));
         self.ports.output(ctx, own_key, s.version.frame, || {
             // Colours come from the whole structure, so every representation of it agrees.
@@ -137,8 +182,24 @@ impl StructureRepr {
                     &mapped
                 }
             };
-            let mut objects = (*geometry.data).clone();
-            paint(&mut objects, table, &overrides);
+            let mut objects = Vec::new();
+            for part in geometry.data.iter() {
+                let mut objs = part.objects.clone();
+                match &part.atoms {
+                    None => paint(&mut objs, table, &overrides),
+                    Some(idx) => {
+                        let t: Vec<[f32; 4]> = idx.iter().map(|&a| table[a as usize]).collect();
+                        paint(&mut objs, &t, &overrides);
+                    }
+                }
+                if let (Some(range), Some(inst)) = (&part.operators, &instancing) {
+                    let mut one = inst.clone();
+                    one.operators = inst.operators[range.clone()].to_vec();
+                    one.parts.clear();
+                    super::apply_instancing(&mut objs, &one, by_operator, range.start);
+                }
+                objects.extend(objs);
+            }
             Ok(objects)
         })
     }
@@ -170,7 +231,18 @@ fn select(ctx: &Context, s: &Arc<Structure>, text: &str) -> Result<Selected, Mod
         });
     }
     let keep = parse(ctx, "selection", text)?.evaluate(s);
-    let sub = s.subset(&keep);
+    Ok(subset(s, &keep))
+}
+
+/// The atoms of `s` that `keep` marks, with their indices in `s`.
+fn subset(s: &Arc<Structure>, keep: &[bool]) -> Selected {
+    if keep.iter().all(|&k| k) {
+        return Selected {
+            structure: s.clone(),
+            atoms: None,
+        };
+    }
+    let sub = s.subset(keep);
     // The same walk as `subset` (models → chains → residues → atoms), so index i of the
     // subset is atoms[i] of the input.
     let mut atoms = Vec::with_capacity(sub.atom_count());
@@ -186,10 +258,10 @@ fn select(ctx: &Context, s: &Arc<Structure>, text: &str) -> Result<Selected, Mod
         }
     }
     debug_assert_eq!(atoms.len(), sub.atom_count());
-    Ok(Selected {
+    Selected {
         structure: Arc::new(sub),
         atoms: Some(atoms),
-    })
+    }
 }
 
 /// The `extent` handler of modules built on [`StructureRepr`] (in a field `repr`).
