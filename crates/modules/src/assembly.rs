@@ -51,19 +51,36 @@ impl ModuleType for Assembly {
     }
 }
 
-/// The bounds of `s` over all its instances.
+/// The bounds of `s` over all its instances (per generator part where it has parts).
 fn instanced_bounds(s: &Structure) -> Option<Aabb> {
     let b = aabb_of(s)?;
     let Some(inst) = &s.instancing else {
         return Some(b);
     };
-    let local = ferromol_data::scene::Aabb {
-        min: b.min,
-        max: b.max,
-    };
     let mut out = ferromol_data::scene::Aabb::empty();
-    for op in &inst.operators {
-        out.union(&local.transformed(&op.matrix));
+    if inst.parts.is_empty() {
+        let local = ferromol_data::scene::Aabb {
+            min: b.min,
+            max: b.max,
+        };
+        for op in &inst.operators {
+            out.union(&local.transformed(&op.matrix));
+        }
+    }
+    for part in &inst.parts {
+        let mut local = ferromol_data::scene::Aabb::empty();
+        for (a, p) in s.atoms.position.iter().enumerate() {
+            let c = s.residues.chain[s.atoms.residue[a] as usize] as usize;
+            if part.chains.iter().any(|x| *x == s.chains.label[c]) {
+                local.union(&ferromol_data::scene::Aabb { min: *p, max: *p });
+            }
+        }
+        if local.is_empty() {
+            continue;
+        }
+        for op in &part.operators {
+            out.union(&local.transformed(&op.matrix));
+        }
     }
     (!out.is_empty()).then_some(Aabb {
         min: out.min,
