@@ -22,7 +22,8 @@ pub use message::{Message, ObjectEntry, PickInfo, SceneSnapshot};
 pub use quant::Quantization;
 
 /// The protocol version this build speaks; peers with another version are refused.
-/// Version 2 gave objects content hashes and made `Remove` drop one id (`Order` moves them).
+/// Version 2 gave objects content hashes, made `Remove` drop one id (`Order` moves them)
+/// and dropped the Blinn-Phong `shininess` from materials.
 pub const VERSION: u16 = 2;
 
 /// The default limit on a decompressed message (bigger messages are refused unread).
