@@ -4,9 +4,10 @@
 use crate::error::{RenderError, Result};
 use crate::renderer::Renderer;
 
-/// Format of display textures: the renderer's RGBA8 bytes viewed as sRGB, which is how
-/// egui reads its own image textures (the colours are display values already).
-pub const DISPLAY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// Format of display textures: the renderer's RGBA8 display bytes as they are. egui 0.35
+/// samples its textures in gamma space and wants plain `Rgba8Unorm`; an sRGB view would
+/// decode the bytes once more and darken the whole view.
+pub const DISPLAY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// A `width × height` texture frames are copied into and a UI samples.
 pub fn display_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::Texture {
