@@ -6,12 +6,14 @@ use crate::context::RenderContext;
 use crate::error::{RenderError, Result};
 use crate::marking::{self, MarkingPass, MarkingSettings, Marks};
 use crate::objects::{self, GpuObject, Layouts, Pipelines, KINDS};
-use crate::picking::{self, PickHit};
 use crate::post::{FrameInputs, Post, PostSettings};
 use crate::target::{self, RgbaImage, Targets};
 use crate::tiles;
 use crate::transparency::{Transparency, TransparencySettings};
 use ferromol_data::scene::{math, Backfaces, Camera, ObjectFlags, Scene, Style};
+
+mod marks;
+mod pick;
 
 /// Default largest tile edge: bounds GPU memory for huge renders (16k and beyond).
 pub const DEFAULT_TILE_SIZE: u32 = 4096;
@@ -330,72 +332,6 @@ impl Renderer {
         Ok(())
     }
 
-    /// Chooses how marked groups look (default: Mol*'s pink highlight, green selection).
-    pub fn set_marking(&mut self, settings: MarkingSettings) {
-        self.marking_settings = settings;
-    }
-
-    /// The marking settings in use.
-    pub fn marking(&self) -> &MarkingSettings {
-        &self.marking_settings
-    }
-
-    /// How many groups each object's marks cover (largest group id + 1).
-    pub fn group_counts(&self) -> Vec<u32> {
-        self.marks.ranges.iter().map(|r| r.1).collect()
-    }
-
-    /// Replaces the marks of object `object_id`: `marks[g]` holds the
-    /// [`marking::MARK_HIGHLIGHT`] / [`marking::MARK_SELECT`] bits of group `g`. Only the
-    /// mark buffer is written (at the next frame), never geometry or styling.
-    pub fn set_marks(&mut self, object_id: usize, marks: &[u8]) -> Result<()> {
-        if !self.marks.set(object_id, marks) {
-            return Err(RenderError::InvalidScene(format!(
-                "no object {object_id} to mark (scene has {})",
-                self.objects.len()
-            )));
-        }
-        self.marks_dirty = true;
-        Ok(())
-    }
-
-    /// Removes every mark.
-    pub fn clear_marks(&mut self) {
-        self.marks.clear();
-        self.marks_dirty = true;
-    }
-
-    /// Encodes the marking pass over the colour target when anything visible is marked.
-    fn encode_marking(&mut self, enc: &mut wgpu::CommandEncoder, rect: Rect) {
-        if self.marks_dirty {
-            let (device, queue) = (&self.ctx.device, &self.ctx.queue);
-            self.stats.mark_bytes += self.marking.upload_marks(device, queue, &self.marks);
-            self.stats.mark_uploads += 1;
-            self.marks_dirty = false;
-        }
-        if !self.marking_settings.enabled || !self.marks.any() {
-            return;
-        }
-        let targets = self.targets.as_ref().expect("targets allocated");
-        let draws = self
-            .objects
-            .iter()
-            .zip(&self.marks.marked)
-            .filter(|(o, &m)| m && o.visible)
-            .map(|(o, _)| (&self.pipelines[o.kind as usize].pick, o));
-        self.marking.encode(
-            &self.ctx.device,
-            &self.ctx.queue,
-            enc,
-            &self.marking_settings,
-            &self.frame_bind_group,
-            draws,
-            &targets.color_view,
-            &targets.depth_view,
-            (rect.width, rect.height),
-        );
-    }
-
     fn ensure_targets(slot: &mut Option<Targets>, device: &wgpu::Device, w: u32, h: u32) {
         if slot.as_ref().is_none_or(|t| t.width < w || t.height < h) {
             *slot = Some(Targets::new(device, w, h));
@@ -653,74 +589,6 @@ impl Renderer {
     pub fn render_scene(&mut self, scene: &Scene, width: u32, height: u32) -> Result<RgbaImage> {
         self.set_scene(scene)?;
         self.render(width, height)
-    }
-
-    /// What is visible at pixel `(x, y)` of the last rendered size.
-    pub fn pick(&mut self, x: u32, y: u32) -> Result<Option<PickHit>> {
-        let (w, h) = self.last_size;
-        if w == 0 {
-            return Err(RenderError::InvalidScene(
-                "pick before any render: size unknown".into(),
-            ));
-        }
-        self.pick_at(x, y, w, h)
-    }
-
-    /// What is visible at pixel `(x, y)` of a `width × height` image (renders a 1×1 id tile).
-    pub fn pick_at(&mut self, x: u32, y: u32, width: u32, height: u32) -> Result<Option<PickHit>> {
-        if x >= width || y >= height {
-            return Ok(None);
-        }
-        self.draw_pick_tile(x, y, width, height)?;
-        let t = self.pick_targets.as_ref().expect("allocated above");
-        let tex = &t.pick.as_ref().expect("pick target made by draw_tile").0;
-        let bytes = target::read_texture(&self.ctx.device, &self.ctx.queue, tex, 1, 1, 16)?;
-        let texel: [u32; 4] = std::array::from_fn(|i| {
-            u32::from_le_bytes(bytes[i * 4..i * 4 + 4].try_into().expect("4 bytes"))
-        });
-        Ok(picking::decode(texel))
-    }
-
-    /// Starts a pick without waiting for the GPU (browsers cannot block on it): renders the
-    /// 1×1 id tile and maps its copy; [`picking::PendingPick::poll`] delivers the hit.
-    /// `None` for a pixel outside the image.
-    pub fn pick_async(
-        &mut self,
-        x: u32,
-        y: u32,
-        width: u32,
-        height: u32,
-    ) -> Result<Option<picking::PendingPick>> {
-        if x >= width || y >= height {
-            return Ok(None);
-        }
-        self.draw_pick_tile(x, y, width, height)?;
-        let t = self.pick_targets.as_ref().expect("allocated above");
-        let tex = &t.pick.as_ref().expect("pick target made by draw_tile").0;
-        Ok(Some(picking::PendingPick::start(
-            &self.ctx.device,
-            &self.ctx.queue,
-            tex,
-        )))
-    }
-
-    /// Renders and submits the 1×1 id tile at `(x, y)` of a `width × height` image.
-    fn draw_pick_tile(&mut self, x: u32, y: u32, width: u32, height: u32) -> Result<()> {
-        Self::ensure_targets(&mut self.pick_targets, &self.ctx.device, 1, 1);
-        let (enc, _) = self.draw_tile(
-            width,
-            height,
-            Rect {
-                x,
-                y,
-                width: 1,
-                height: 1,
-            },
-            true,
-            [0.0, 0.0],
-        )?;
-        self.ctx.queue.submit([enc.finish()]);
-        Ok(())
     }
 
     /// Encodes one tile of the colour (or id) pass into the cached targets: opaque objects,
