@@ -1,6 +1,6 @@
 //! Every composed WGSL variant parses and validates with naga (no GPU needed).
 
-use ferromol_render::post::SHADERS as POST_SHADERS;
+use ferromol_render::post::{DEPTH_AS_FLOAT, SHADERS as POST_SHADERS};
 use ferromol_render::shader::{compose, VARIANTS};
 use ferromol_render::transparency::OUTPUT_DEFINES;
 use wgpu::naga;
@@ -72,6 +72,8 @@ fn all_post_processing_shaders_validate() {
         let mut all = vec!["vs_main"];
         all.extend_from_slice(entries);
         check(file, &[], &all, &mut failures);
+        // The WebGL2 variant: depth read from unfilterable float bindings.
+        check(file, &[DEPTH_AS_FLOAT], &all, &mut failures);
     }
     assert_eq!(POST_SHADERS.len(), 8, "every post shader file is listed");
     check(

@@ -69,6 +69,12 @@ try {
       for (let i = 0; i < d.length; i += 4) {
         if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 30) all++;
       }
+      // Mean brightness of the molecule's pixels (ambient occlusion darkens contacts).
+      let lum = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 30) lum += d[i] + d[i + 1] + d[i + 2];
+      }
+      lum = all > 0 ? lum / (3 * all) : 0;
       let hit = 0, n = 0;
       for (let y = Math.floor(c.height / 3); y < Math.floor(2 * c.height / 3); y++) {
         for (let x = Math.floor(c.width / 3); x < Math.floor(2 * c.width / 3); x++) {
@@ -87,10 +93,19 @@ try {
           if (r < best) { best = r; near = [x, y]; }
         }
       }
-      return { fraction: hit / n, whole: all / (c.width * c.height), background: bg, width: c.width, height: c.height, molecule_pixel: near };
+      return { fraction: hit / n, whole: all / (c.width * c.height), luminance: lum, background: bg, width: c.width, height: c.height, molecule_pixel: near };
     }, png.toString("base64"));
   };
   result.before = await coverage(`page-${backend}.png`);
+
+  // The same frame without ambient occlusion, then with it again.
+  const redraw = async (on) => {
+    const n = await page.evaluate((on) => { window.ferromol.client.set_ssao(on); return window.ferromol.frames; }, on);
+    await page.waitForFunction((n) => window.ferromol.frames > n && !window.ferromol.client.needs_redraw(), n, { timeout: 60000, polling: 100 });
+  };
+  await redraw(false);
+  result.no_ssao = await coverage(`page-${backend}-no-ssao.png`);
+  await redraw(true);
 
   // Click the molecule: the client picks on the GPU, the server names the atom.
   if (result.before.molecule_pixel) {

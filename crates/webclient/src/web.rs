@@ -43,19 +43,19 @@ fn js_err(e: impl std::fmt::Display) -> JsValue {
     JsValue::from_str(&e.to_string())
 }
 
-/// The post chain a backend can run. WebGL2 has no storage or compute, but the chain is
-/// fragment-only; what it lacks are float colour targets without an extension (temporal
-/// accumulation) and cheap full-screen passes on software rasterisers, so it keeps FXAA
-/// and drops ambient occlusion and temporal samples.
+/// The post chain a backend can run. WebGL2 has no float colour targets without an
+/// extension (temporal accumulation) and runs on software rasterisers in the test, so it
+/// takes ambient occlusion with the cheaper FXAA and one sample; the post shaders read depth
+/// through float bindings there (`ferromol_render::post::post_defines`).
 fn post_for(backend: wgpu::Backend) -> (PostSettings, String) {
     if backend == wgpu::Backend::Gl {
         let post = PostSettings {
             antialias: ferromol_render::Antialias::Fxaa,
-            ..PostSettings::off()
+            ..PostSettings::default()
         };
         (
             post,
-            "WebGL2: FXAA on; ambient occlusion and temporal samples off".into(),
+            "WebGL2: ambient occlusion and FXAA on; temporal samples off".into(),
         )
     } else {
         (
@@ -190,6 +190,14 @@ impl Client {
     /// Which post effects run on this backend.
     pub fn post_effects(&self) -> String {
         self.post_note.clone()
+    }
+
+    /// Switches ambient occlusion on (the backend's default settings) or off, and redraws.
+    pub fn set_ssao(&mut self, on: bool) {
+        let mut post = self.renderer.post().clone();
+        post.ssao = on.then(ferromol_render::SsaoSettings::default);
+        self.renderer.set_post(post);
+        self.dirty = true;
     }
 
     /// Decodes and applies one binary frame from the server; returns what it was ("scene",

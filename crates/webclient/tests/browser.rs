@@ -133,6 +133,15 @@ fn check(result: &serde_json::Value) {
         before > 0.3,
         "the molecule covers {before:.3} of the canvas middle"
     );
+    // The default post chain's ambient occlusion darkens the molecule's contacts.
+    let with = result["before"]["luminance"].as_f64().expect("luminance");
+    let without = result["no_ssao"]["luminance"]
+        .as_f64()
+        .expect("luminance without");
+    assert!(
+        with < without - 2.0,
+        "ambient occlusion darkens the molecule (mean {with:.1} with, {without:.1} without)"
+    );
     assert_eq!(result["param_applied"], true);
     let full = result["before"]["whole"].as_f64().expect("coverage");
     let after = result["after"]["whole"].as_f64().expect("coverage after");
@@ -185,5 +194,14 @@ async fn webgl2_page_shows_molecule_and_edits_graph() {
         return;
     };
     assert_eq!(result["backend"], "webgl2");
+    // The post passes compile on WebGL2 (depth read through float bindings there).
+    let console = result["console"].to_string();
+    for bad in ["GPU error", "Shader", "shader", "panic"] {
+        assert!(
+            !console.contains(bad),
+            "no shader or GPU errors on WebGL2 ({bad}): {:#}",
+            result["console"]
+        );
+    }
     check(&result);
 }

@@ -19,7 +19,7 @@ mod timing;
 mod uniforms;
 
 pub use bloom::{BloomSettings, BloomSource, BLOOM_LEVELS};
-pub use chain::{FrameInputs, Post, SHADERS};
+pub use chain::{post_defines, FrameInputs, Post, DEPTH_AS_FLOAT, SHADERS};
 pub use dof::{DofSettings, FocusShape};
 pub use outline::OutlineSettings;
 pub use shadows::ShadowSettings;

@@ -37,14 +37,35 @@ struct Post {
 };
 
 @group(0) @binding(0) var<uniform> post: Post;
+// GLSL ES (WebGL2) turns `texture_depth_2d` into a shadow sampler, which `texelFetch`
+// cannot read, and a depth texture read without a sampler is incomplete there (GL's default
+// filter is linear); so there the depth textures are bound as unfilterable float textures
+// (WebGPU allows depth views there) and sampled at texel centres through a nearest sampler.
+#ifdef DEPTH_AS_FLOAT
+@group(0) @binding(1) var depth_tex: texture_2d<f32>;
+#else
 @group(0) @binding(1) var depth_tex: texture_depth_2d;
+#endif
 @group(0) @binding(2) var color_tex: texture_2d<f32>;
 @group(0) @binding(3) var aux_tex: texture_2d<f32>;
 @group(0) @binding(4) var lin: sampler;
 // The nearest transparent layer: depth of the nearest surface of any kind, and the opacity
 // of the transparent one there (a 1×1 stand-in when the frame has none).
+#ifdef DEPTH_AS_FLOAT
+@group(0) @binding(5) var layer_depth_tex: texture_2d<f32>;
+#else
 @group(0) @binding(5) var layer_depth_tex: texture_depth_2d;
+#endif
 @group(0) @binding(6) var layer_opacity_tex: texture_2d<f32>;
+#ifdef DEPTH_AS_FLOAT
+@group(0) @binding(7) var depth_nearest: sampler;
+
+// Texture coordinate of texel `q`'s centre in a texture of `size` texels (the shader
+// translator cannot pass textures to functions, so each depth texture has its own read).
+fn texel_uv(q: vec2<i32>, size: vec2<u32>) -> vec2<f32> {
+    return (vec2<f32>(q) + vec2<f32>(0.5)) / vec2<f32>(size);
+}
+#endif
 
 // One triangle covering the target.
 @vertex
@@ -59,7 +80,23 @@ fn clamp_px(p: vec2<i32>) -> vec2<i32> {
 }
 
 fn depth_at(p: vec2<i32>) -> f32 {
+#ifdef DEPTH_AS_FLOAT
+    let q = clamp_px(p);
+    let uv = texel_uv(q, textureDimensions(depth_tex));
+    return textureSampleLevel(depth_tex, depth_nearest, uv, 0.0).r;
+#else
     return textureLoad(depth_tex, clamp_px(p), 0);
+#endif
+}
+
+// Window depth of the nearest surface (transparent or not) at in-range pixel `q`.
+fn layer_depth_at(q: vec2<i32>) -> f32 {
+#ifdef DEPTH_AS_FLOAT
+    let uv = texel_uv(q, textureDimensions(layer_depth_tex));
+    return textureSampleLevel(layer_depth_tex, depth_nearest, uv, 0.0).r;
+#else
+    return textureLoad(layer_depth_tex, q, 0);
+#endif
 }
 
 // View-space position of pixel `p` (centre) at window depth `d`.
@@ -111,7 +148,7 @@ fn layer_opacity(p: vec2<i32>) -> f32 {
 // View-space position of the nearest surface (transparent or not) at pixel `p`.
 fn layer_view_pos_at(p: vec2<i32>) -> vec3<f32> {
     let q = clamp_px(p);
-    return view_pos(vec2<f32>(q) + vec2<f32>(0.5), textureLoad(layer_depth_tex, q, 0));
+    return view_pos(vec2<f32>(q) + vec2<f32>(0.5), layer_depth_at(q));
 }
 
 // The visible surface at `p` of the opaque image, or of the transparent layer.

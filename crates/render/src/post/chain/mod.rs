@@ -93,7 +93,7 @@ pub struct FrameInputs<'a> {
 /// Pipelines and textures of the post-processing chain.
 pub struct Post {
     layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
+    sampler: Samplers,
     uniforms: wgpu::Buffer,
     /// Per bloom level: uniforms of the downsampling and upsampling passes.
     level_uniforms: Vec<[wgpu::Buffer; 2]>,
@@ -149,6 +149,30 @@ pub const SHADERS: &[(&str, &[&str])] = &[
     ("post_accum.wgsl", &["fs_accum", "fs_resolve", "fs_copy"]),
 ];
 
+/// The chain's samplers: the linear one of every pass, and where depth is bound as float
+/// ([`DEPTH_AS_FLOAT`]) a nearest one for it at binding 7.
+struct Samplers {
+    lin: wgpu::Sampler,
+    depth: Option<wgpu::Sampler>,
+}
+
+/// Define reading the depth textures as unfilterable float textures (see [`post_defines`]).
+pub const DEPTH_AS_FLOAT: &str = "DEPTH_AS_FLOAT";
+
+/// Shader defines of the post passes on an adapter. wgpu's GL backend (WebGL2, GLES) goes
+/// through naga's GLSL output, where a `texture_depth_2d` is a shadow sampler that
+/// `texelFetch` cannot read, and a depth texture read without a sampler keeps GL's default
+/// linear filter, which leaves it incomplete (every read 0). There the depth textures are
+/// bound as unfilterable float textures and sampled through a nearest sampler instead.
+/// Every other backend keeps depth bindings and `textureLoad`.
+pub fn post_defines(info: &wgpu::AdapterInfo) -> &'static [&'static str] {
+    if info.backend == wgpu::Backend::Gl {
+        &[DEPTH_AS_FLOAT]
+    } else {
+        &[]
+    }
+}
+
 fn tex_entry(binding: u32, sample_type: wgpu::TextureSampleType) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
@@ -168,7 +192,7 @@ fn tex_entry(binding: u32, sample_type: wgpu::TextureSampleType) -> wgpu::BindGr
 fn post_bind_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
-    sampler: &wgpu::Sampler,
+    sampler: &Samplers,
     label: &str,
     ubuf: &wgpu::Buffer,
     depth: &wgpu::TextureView,
@@ -176,39 +200,46 @@ fn post_bind_group(
     (layer_depth, layer_opacity): (&wgpu::TextureView, &wgpu::TextureView),
 ) -> wgpu::BindGroup {
     let view = wgpu::BindingResource::TextureView;
+    let mut entries = vec![
+        wgpu::BindGroupEntry {
+            binding: 0,
+            resource: ubuf.as_entire_binding(),
+        },
+        wgpu::BindGroupEntry {
+            binding: 1,
+            resource: view(depth),
+        },
+        wgpu::BindGroupEntry {
+            binding: 2,
+            resource: view(color),
+        },
+        wgpu::BindGroupEntry {
+            binding: 3,
+            resource: view(aux),
+        },
+        wgpu::BindGroupEntry {
+            binding: 4,
+            resource: wgpu::BindingResource::Sampler(&sampler.lin),
+        },
+        wgpu::BindGroupEntry {
+            binding: 5,
+            resource: view(layer_depth),
+        },
+        wgpu::BindGroupEntry {
+            binding: 6,
+            resource: view(layer_opacity),
+        },
+    ];
+    if let Some(nearest) = &sampler.depth {
+        entries.push(wgpu::BindGroupEntry {
+            binding: 7,
+            resource: wgpu::BindingResource::Sampler(nearest),
+        });
+    }
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some(label),
         layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: ubuf.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: view(depth),
-            },
-            wgpu::BindGroupEntry {
-                binding: 2,
-                resource: view(color),
-            },
-            wgpu::BindGroupEntry {
-                binding: 3,
-                resource: view(aux),
-            },
-            wgpu::BindGroupEntry {
-                binding: 4,
-                resource: wgpu::BindingResource::Sampler(sampler),
-            },
-            wgpu::BindGroupEntry {
-                binding: 5,
-                resource: view(layer_depth),
-            },
-            wgpu::BindGroupEntry {
-                binding: 6,
-                resource: view(layer_opacity),
-            },
-        ],
+        entries: &entries,
     })
 }
 
@@ -262,32 +293,48 @@ impl Post {
     /// Creates the chain's pipelines on `device`.
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Post> {
         let float = wgpu::TextureSampleType::Float { filterable: true };
+        let defines = post_defines(&device.adapter_info());
+        let as_float = defines.contains(&DEPTH_AS_FLOAT);
+        let depth = if as_float {
+            wgpu::TextureSampleType::Float { filterable: false }
+        } else {
+            wgpu::TextureSampleType::Depth
+        };
+        let mut entries = vec![
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
+            tex_entry(1, depth),
+            tex_entry(2, float),
+            tex_entry(3, float),
+            wgpu::BindGroupLayoutEntry {
+                binding: 4,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+            // The transparent layer: nearest depth and its opacity.
+            tex_entry(5, depth),
+            tex_entry(6, float),
+        ];
+        if as_float {
+            entries.push(wgpu::BindGroupLayoutEntry {
+                binding: 7,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
+                count: None,
+            });
+        }
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("post"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                tex_entry(1, wgpu::TextureSampleType::Depth),
-                tex_entry(2, float),
-                tex_entry(3, float),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 4,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-                // The transparent layer: nearest depth and its opacity.
-                tex_entry(5, wgpu::TextureSampleType::Depth),
-                tex_entry(6, float),
-            ],
+            entries: &entries,
         });
         let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("post"),
@@ -295,7 +342,7 @@ impl Post {
             immediate_size: 0,
         });
         let module = |file: &'static str| {
-            shader::create_module(device, &ShaderVariant { file, defines: &[] })
+            shader::create_module_with(device, &ShaderVariant { file, defines: &[] }, defines)
         };
         let ssao = module("post_ssao.wgsl")?;
         let composite = module("post_composite.wgsl")?;
@@ -351,12 +398,20 @@ impl Post {
         };
         let rgba8 = wgpu::TextureFormat::Rgba8Unorm;
         Ok(Post {
-            sampler: device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("post"),
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            }),
+            sampler: Samplers {
+                lin: device.create_sampler(&wgpu::SamplerDescriptor {
+                    label: Some("post"),
+                    mag_filter: wgpu::FilterMode::Linear,
+                    min_filter: wgpu::FilterMode::Linear,
+                    ..Default::default()
+                }),
+                depth: as_float.then(|| {
+                    device.create_sampler(&wgpu::SamplerDescriptor {
+                        label: Some("post depth"),
+                        ..Default::default()
+                    })
+                }),
+            },
             uniforms: uniform_buffer(device),
             level_uniforms: (0..BLOOM_LEVELS)
                 .map(|_| [uniform_buffer(device), uniform_buffer(device)])
