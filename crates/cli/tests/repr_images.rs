@@ -189,15 +189,8 @@ fn coverage(img: &RgbaImage) -> f64 {
 
 #[test]
 fn every_representation_and_theme_matches_its_reference() {
-    let ctx = match RenderContext::new_headless() {
-        Ok(c) => c,
-        Err(e) => {
-            if std::env::var_os("CI").is_some() {
-                panic!("CI is set but no GPU adapter is available: {e}");
-            }
-            eprintln!("\n!!!!!!!! SKIPPING GPU TEST: {e} !!!!!!!!\n");
-            return;
-        }
+    let Some(ctx) = RenderContext::for_tests("representation images") else {
+        return;
     };
     let mut renderer = Renderer::new(&ctx).unwrap();
     renderer.set_post(PostSettings::off());

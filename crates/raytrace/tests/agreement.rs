@@ -24,20 +24,7 @@ const MIN_PICK_AGREEMENT: f64 = 0.98;
 const MAX_DEPTH_DIFF: f32 = 1e-3;
 
 fn context() -> Option<RenderContext> {
-    match RenderContext::new_headless_with(wgpu_backends()) {
-        Ok(c) => Some(c),
-        Err(e) => {
-            if std::env::var_os("CI").is_some() {
-                panic!("CI is set but no GPU adapter is available: {e}");
-            }
-            eprintln!("\n!!!!!!!! SKIPPING GPU AGREEMENT TEST: {e} !!!!!!!!\n");
-            None
-        }
-    }
-}
-
-fn wgpu_backends() -> wgpu::Backends {
-    wgpu::Backends::VULKAN
+    RenderContext::for_tests("agreement")
 }
 
 fn structure() -> ferromol_data::Structure {

@@ -31,15 +31,8 @@ fn image(seed: u8, w: u32, h: u32) -> BackgroundImage {
 
 #[test]
 fn cpu_backdrops_match_the_gpu() {
-    let ctx = match RenderContext::new_headless_with(wgpu::Backends::VULKAN) {
-        Ok(c) => c,
-        Err(e) => {
-            if std::env::var_os("CI").is_some() {
-                panic!("CI is set but no GPU adapter is available: {e}");
-            }
-            eprintln!("\n!!!!!!!! SKIPPING GPU BACKDROP TEST: {e} !!!!!!!!\n");
-            return;
-        }
+    let Some(ctx) = RenderContext::for_tests("backdrop") else {
+        return;
     };
     let (w, h) = (120, 80);
     let ball = RenderObject::new(Primitive::Spheres {

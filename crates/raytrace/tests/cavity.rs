@@ -18,16 +18,7 @@ const TOLERANCE: f64 = 0.10;
 const RADIUS: f32 = 8.0;
 
 fn context() -> Option<RenderContext> {
-    match RenderContext::new_headless_with(wgpu::Backends::VULKAN) {
-        Ok(c) => Some(c),
-        Err(e) => {
-            if std::env::var_os("CI").is_some() {
-                panic!("CI is set but no GPU adapter is available: {e}");
-            }
-            eprintln!("\n!!!!!!!! SKIPPING GPU CAVITY TEST: {e} !!!!!!!!\n");
-            None
-        }
-    }
+    RenderContext::for_tests("cavity")
 }
 
 fn protein() -> Scene {

@@ -16,16 +16,7 @@ const MAX_MEAN_DIFF: f32 = 2.0;
 const MAX_OUTLIERS: f64 = 0.02;
 
 fn context() -> Option<RenderContext> {
-    match RenderContext::new_headless_with(wgpu::Backends::VULKAN) {
-        Ok(c) => Some(c),
-        Err(e) => {
-            if std::env::var_os("CI").is_some() {
-                panic!("CI is set but no GPU adapter is available: {e}");
-            }
-            eprintln!("\n!!!!!!!! SKIPPING GPU MATERIAL AGREEMENT TEST: {e} !!!!!!!!\n");
-            None
-        }
-    }
+    RenderContext::for_tests("material agreement")
 }
 
 fn mean(d: &[[u8; 4]]) -> [f32; 3] {

@@ -14,16 +14,7 @@ const W: u32 = 320;
 const H: u32 = 240;
 
 fn context() -> Option<RenderContext> {
-    match RenderContext::new_headless_with(wgpu::Backends::VULKAN) {
-        Ok(c) => Some(c),
-        Err(e) => {
-            if std::env::var_os("CI").is_some() {
-                panic!("CI is set but no GPU adapter is available: {e}");
-            }
-            eprintln!("\n!!!!!!!! SKIPPING GPU TEXT AGREEMENT TEST: {e} !!!!!!!!\n");
-            None
-        }
-    }
+    RenderContext::for_tests("text agreement")
 }
 
 fn labels_scene(projection: Projection) -> Scene {

@@ -15,16 +15,7 @@ const H: u32 = 150;
 const MAX_MEAN_DIFF: f64 = 3.0;
 
 fn context() -> Option<RenderContext> {
-    match RenderContext::new_headless_with(wgpu::Backends::VULKAN) {
-        Ok(c) => Some(c),
-        Err(e) => {
-            if std::env::var_os("CI").is_some() {
-                panic!("CI is set but no GPU adapter is available: {e}");
-            }
-            eprintln!("\n!!!!!!!! SKIPPING GPU TRANSPARENCY AGREEMENT TEST: {e} !!!!!!!!\n");
-            None
-        }
-    }
+    RenderContext::for_tests("transparency agreement")
 }
 
 fn glass(backfaces: Backfaces, xray: Xray) -> Scene {

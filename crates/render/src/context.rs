@@ -62,6 +62,23 @@ impl RenderContext {
         pollster::block_on(Self::new_async(backends))
     }
 
+    /// The Vulkan context GPU tests run on (lavapipe in CI). Under `CI` a missing adapter
+    /// panics, so no GPU test is skipped silently there; elsewhere `what` is skipped with a
+    /// loud message and `None` is returned.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn for_tests(what: &str) -> Option<RenderContext> {
+        match Self::new_headless_with(wgpu::Backends::VULKAN) {
+            Ok(c) => Some(c),
+            Err(e) => {
+                if std::env::var_os("CI").is_some() {
+                    panic!("CI is set but no GPU adapter is available: {e}");
+                }
+                eprintln!("\n!!!!!!!! SKIPPING GPU TEST {what}: {e} !!!!!!!!\n");
+                None
+            }
+        }
+    }
+
     /// Creates a context asynchronously (the only way on the web).
     pub async fn new_async(backends: wgpu::Backends) -> Result<RenderContext> {
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {

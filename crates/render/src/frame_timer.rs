@@ -65,24 +65,7 @@ impl FrameTimer {
         enc.resolve_query_set(&self.set, 0..2, &self.resolve, 0);
         enc.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16);
         ctx.queue.submit([enc.finish()]);
-        let slice = self.read.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        ctx.device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: None,
-            })
-            .ok()?;
-        rx.recv().ok()?.ok()?;
-        let ticks: Vec<u64> = slice
-            .get_mapped_range()
-            .chunks(8)
-            .map(|c| u64::from_le_bytes(c.try_into().expect("8 bytes")))
-            .collect();
-        self.read.unmap();
+        let ticks = crate::timestamps::read_ticks(&ctx.device, &self.read)?;
         Some(ticks[1].saturating_sub(ticks[0]) as f64 * self.period * 1e-6)
     }
 }

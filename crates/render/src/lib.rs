@@ -16,6 +16,7 @@ pub mod context;
 pub mod display;
 pub mod error;
 pub mod frame_timer;
+mod layout;
 pub mod marking;
 pub mod objects;
 pub mod picking;
@@ -27,6 +28,7 @@ pub mod shader;
 pub mod styling;
 pub mod target;
 pub mod tiles;
+mod timestamps;
 pub mod transparency;
 pub mod view_params;
 

@@ -114,19 +114,6 @@ fn attachment(
         .create_view(&Default::default())
 }
 
-fn texture_entry(binding: u32, sample_type: wgpu::TextureSampleType) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type,
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    }
-}
-
 impl MarkingPass {
     /// Builds the composite pipeline and empty mark textures.
     pub fn new(device: &wgpu::Device) -> Result<MarkingPass> {
@@ -141,20 +128,11 @@ impl MarkingPass {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("marking"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                texture_entry(1, uint),
-                texture_entry(2, wgpu::TextureSampleType::Depth),
-                texture_entry(3, uint),
-                texture_entry(4, uint),
+                crate::layout::uniform_entry(0, wgpu::ShaderStages::FRAGMENT, false),
+                crate::layout::texture_entry(1, uint),
+                crate::layout::texture_entry(2, wgpu::TextureSampleType::Depth),
+                crate::layout::texture_entry(3, uint),
+                crate::layout::texture_entry(4, uint),
             ],
         });
         let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

@@ -187,30 +187,21 @@ pub struct InstanceUniforms {
     pub scale: [f32; 4],
 }
 
-fn uniform_entry(binding: u32, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: dynamic,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
 impl Layouts {
     /// Creates the layouts.
     pub fn new(device: &wgpu::Device) -> Layouts {
         let frame = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
-            entries: &[uniform_entry(0, false)],
+            entries: &[crate::layout::uniform_entry(
+                0,
+                wgpu::ShaderStages::VERTEX_FRAGMENT,
+                false,
+            )],
         });
         let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("object"),
             entries: &[
-                uniform_entry(0, false),
+                crate::layout::uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT, false),
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
                     visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
@@ -221,7 +212,7 @@ impl Layouts {
                     },
                     count: None,
                 },
-                uniform_entry(2, true),
+                crate::layout::uniform_entry(2, wgpu::ShaderStages::VERTEX_FRAGMENT, true),
             ],
         });
         let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

@@ -77,25 +77,7 @@ impl Timer {
 
     /// GPU milliseconds of each pass of the last frame (0 for those that did not run).
     pub fn read(&self, device: &wgpu::Device) -> Option<Vec<f64>> {
-        let slice = self.read.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: None,
-            })
-            .ok()?;
-        rx.recv().ok()?.ok()?;
-        let ticks: Vec<u64> = {
-            let data = slice.get_mapped_range();
-            data.chunks(8)
-                .map(|c| u64::from_le_bytes(c.try_into().expect("8 bytes")))
-                .collect()
-        };
-        self.read.unmap();
+        let ticks = crate::timestamps::read_ticks(device, &self.read)?;
         Some(
             (0..TIMED_PASSES.len())
                 .map(|i| {

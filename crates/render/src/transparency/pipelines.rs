@@ -98,22 +98,12 @@ pub struct ObjectPipelines {
     pipelines: HashMap<(Kind, Pass, Face), wgpu::RenderPipeline>,
 }
 
-fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable: false },
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    }
-}
-
 /// A bind group layout of `n` unfilterable float textures at bindings 0..n.
 pub fn textures_layout(device: &wgpu::Device, label: &str, n: u32) -> wgpu::BindGroupLayout {
-    let entries: Vec<_> = (0..n).map(texture_entry).collect();
+    let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
+    let entries: Vec<_> = (0..n)
+        .map(|b| crate::layout::texture_entry(b, unfilterable))
+        .collect();
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some(label),
         entries: &entries,

@@ -9,19 +9,9 @@ use ferromol_data::scene::*;
 use ferromol_render::{read_png, write_png, RenderContext, RgbaImage};
 use std::path::PathBuf;
 
-/// A Vulkan context (lavapipe in CI). Under `CI` a missing adapter fails the test;
-/// locally it prints a loud message and the test returns early.
+/// A Vulkan context (lavapipe in CI); see [`RenderContext::for_tests`].
 pub fn context() -> Option<RenderContext> {
-    match RenderContext::new_headless_with(wgpu::Backends::VULKAN) {
-        Ok(c) => Some(c),
-        Err(e) => {
-            if std::env::var_os("CI").is_some() {
-                panic!("CI is set but no GPU adapter is available: {e}");
-            }
-            eprintln!("\n!!!!!!!! SKIPPING GPU TEST: {e} !!!!!!!!\n");
-            None
-        }
-    }
+    RenderContext::for_tests("render")
 }
 
 /// Where failing image tests write `<name>.actual.png` and `<name>.diff.png`.

@@ -173,19 +173,6 @@ pub fn post_defines(info: &wgpu::AdapterInfo) -> &'static [&'static str] {
     }
 }
 
-fn tex_entry(binding: u32, sample_type: wgpu::TextureSampleType) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type,
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    }
-}
-
 /// The chain's one bind group layout filled in: uniforms, depth, two colour inputs, the
 /// sampler, and the transparent layer's depth and opacity.
 #[allow(clippy::too_many_arguments)]
@@ -311,9 +298,9 @@ impl Post {
                 },
                 count: None,
             },
-            tex_entry(1, depth),
-            tex_entry(2, float),
-            tex_entry(3, float),
+            crate::layout::texture_entry(1, depth),
+            crate::layout::texture_entry(2, float),
+            crate::layout::texture_entry(3, float),
             wgpu::BindGroupLayoutEntry {
                 binding: 4,
                 visibility: wgpu::ShaderStages::FRAGMENT,
@@ -321,8 +308,8 @@ impl Post {
                 count: None,
             },
             // The transparent layer: nearest depth and its opacity.
-            tex_entry(5, depth),
-            tex_entry(6, float),
+            crate::layout::texture_entry(5, depth),
+            crate::layout::texture_entry(6, float),
         ];
         if as_float {
             entries.push(wgpu::BindGroupLayoutEntry {
