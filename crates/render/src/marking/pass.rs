@@ -4,6 +4,7 @@
 
 use super::{MarkingSettings, Marks};
 use crate::error::Result;
+use crate::objects::draw_pass::{encode_draws, DrawTarget};
 use crate::objects::GpuObject;
 use crate::shader::{self, ShaderVariant};
 use crate::target::{COLOR_FORMAT, DEPTH_FORMAT, PICK_FORMAT};
@@ -256,36 +257,17 @@ impl MarkingPass {
         }
         let ids = self.ids.as_ref().expect("allocated above");
         {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("marking ids"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &ids.ids,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &ids.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_viewport(0.0, 0.0, size.0 as f32, size.1 as f32, 0.0, 1.0);
-            pass.set_scissor_rect(0, 0, size.0, size.1);
-            pass.set_bind_group(0, frame, &[]);
-            for (pipeline, o) in objects {
-                pass.set_pipeline(pipeline);
-                o.draw(&mut pass);
-            }
+            let target = DrawTarget {
+                label: "marking ids",
+                color: &ids.ids,
+                depth: &ids.depth,
+                depth_ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                },
+                size,
+            };
+            encode_draws(enc, &target, frame, objects);
         }
         let c = |rgb: [f32; 3]| [rgb[0], rgb[1], rgb[2], 1.0];
         let u = Uniforms {

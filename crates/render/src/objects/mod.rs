@@ -1,6 +1,7 @@
 //! One pipeline family per primitive, and the GPU side of a render object.
 
 pub mod cylinders;
+pub mod draw_pass;
 pub mod lines;
 pub mod mesh;
 pub mod points;

@@ -9,7 +9,6 @@
 pub mod bloom;
 mod chain;
 pub mod dof;
-pub mod emissive;
 pub mod fxaa;
 pub mod outline;
 pub mod shadows;

@@ -5,6 +5,7 @@ use crate::camera::{FrameUniforms, Rect};
 use crate::context::RenderContext;
 use crate::error::{RenderError, Result};
 use crate::marking::{self, MarkingPass, MarkingSettings, Marks};
+use crate::objects::draw_pass::{encode_draws, DrawTarget};
 use crate::objects::{self, GpuObject, Layouts, Pipelines, KINDS};
 use crate::post::{FrameInputs, Post, PostSettings};
 use crate::target::{self, RgbaImage, Targets};
@@ -570,16 +571,14 @@ impl Renderer {
             .flat_map(|g| g.1.iter().copied())
             .collect();
         let frame = &self.frame_bind_group;
-        crate::post::emissive::encode(enc, &sum, depth, size, frame, draws(&full).into_iter());
+        // Emissive objects are drawn again with their own pipelines against the colour
+        // pass's depth (less-or-equal), so exactly their visible fragments land; full
+        // strength goes straight into the sum, weaker ones per strength, added scaled.
+        let sum_target = DrawTarget::over_depth("emissive", &sum, depth, size);
+        encode_draws(enc, &sum_target, frame, draws(&full).into_iter());
         for (e, idx) in groups.iter().filter(|g| g.0 < 1.0) {
-            crate::post::emissive::encode(
-                enc,
-                &scratch,
-                depth,
-                size,
-                frame,
-                draws(idx).into_iter(),
-            );
+            let target = DrawTarget::over_depth("emissive", &scratch, depth, size);
+            encode_draws(enc, &target, frame, draws(idx).into_iter());
             self.post.add_emissive(&device, enc, depth, size, *e);
         }
         true
