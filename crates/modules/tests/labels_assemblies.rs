@@ -170,12 +170,16 @@ mmCreateView("main", "View3D", "::view")
 mmCreateModule("StructureLoader", "::loader")
 mmCreateModule("Assembly", "::assembly")
 mmCreateModule("SpacefillRenderer", "::repr")
+mmCreateModule("Labels", "::labels")
 mmCreateCall("StructureCall", "::assembly::input", "::loader::output")
 mmCreateCall("StructureCall", "::repr::input", "::assembly::output")
-mmCreateCall("SceneCall", "::view::objects", "::repr::objects")
+mmCreateCall("StructureCall", "::labels::input", "::assembly::output")
+mmCreateCall("SceneCall", "::labels::chain", "::repr::objects")
+mmCreateCall("SceneCall", "::view::objects", "::labels::objects")
 mmSetParamValue("::loader::filename", "{}")
 mmSetParamValue("::assembly::id", "1")
 mmSetParamValue("::repr::color::theme", "operator")
+mmSetParamValue("::labels::level", "chain")
 "#,
             file.display()
         ),
@@ -186,8 +190,16 @@ mmSetParamValue("::repr::color::theme", "operator")
         let v = g
             .pull::<GetData<ViewCall>>("::view::view", FrameRequest::default())
             .unwrap();
-        let objs = &v.data.objects;
+        // The labels' own objects come first, then the chained spheres'.
+        let (labels, objs) = v.data.objects.split_at(2);
         assert_eq!(objs.len(), 2, "one sphere object per generator");
+        // Each chain's label is drawn by its own generator's operators only.
+        let texts = |o: &ferromol_data::scene::RenderObject| match &o.primitive {
+            Primitive::Text { labels, .. } => labels.len(),
+            p => panic!("text, not {p:?}"),
+        };
+        assert_eq!((texts(&labels[0]), labels[0].instances.len()), (1, 8));
+        assert_eq!((texts(&labels[1]), labels[1].instances.len()), (1, 2));
         let count = |o: &ferromol_data::scene::RenderObject| match &o.primitive {
             Primitive::Spheres { centers, .. } => centers.len(),
             _ => panic!("spheres"),

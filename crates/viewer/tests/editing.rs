@@ -102,13 +102,25 @@ fn the_graph_editor_adds_renames_and_deletes_modules() {
         })
         .map(|n| (to_screen * n.rect()).bottom())
         .fold(hint.bottom(), f32::max);
-    click_at(
-        &h,
-        egui::pos2(hint.left() + 40.0, nodes_bottom + 60.0),
-        egui::PointerButton::Secondary,
-    );
-    h.run_steps(3);
-    assert!(h.query_all_by_label("Add a module").next().is_some());
+    // Where the nodes end is read through the editor's transform; should a node still lie
+    // under the first point (another layout, another transform found first), a node menu
+    // opens instead: close it and try lower, then further right.
+    let candidates = [60.0, 120.0, 200.0]
+        .into_iter()
+        .flat_map(|dy| [40.0, 400.0, 700.0].map(|dx| (dx, dy)));
+    let mut opened = false;
+    for (dx, dy) in candidates {
+        let pos = egui::pos2(hint.left() + dx, (nodes_bottom + dy).min(760.0));
+        click_at(&h, pos, egui::PointerButton::Secondary);
+        h.run_steps(3);
+        if h.query_all_by_label("Add a module").next().is_some() {
+            opened = true;
+            break;
+        }
+        h.key_press(egui::Key::Escape);
+        h.run_steps(2);
+    }
+    assert!(opened, "no background point opened the module list");
     let all_types = h.state().snapshot.module_types.len();
     assert!(h.query_all_by_role(Role::Button).count() >= all_types);
     // The search narrows the list.

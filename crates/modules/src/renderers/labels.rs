@@ -75,19 +75,7 @@ pub fn label_object(
     selection: &str,
     p: &LabelParams,
 ) -> Result<RenderObject, String> {
-    let keep = if selection.trim() == "all" {
-        None
-    } else {
-        let sel = Selection::parse(selection).map_err(|e| {
-            format!(
-                "selection `{selection}`: {} at column {} (`{}`)",
-                e.message,
-                e.column(selection),
-                e.token
-            )
-        })?;
-        Some(sel.evaluate(s))
-    };
+    let keep = selection_mask(s, selection)?;
     Ok(repr::labels(s, keep.as_deref(), p))
 }
 
@@ -116,10 +104,56 @@ impl Labels {
         };
         let selection = ctx.param(&self.selection);
         let key = key_of((s.version, ctx.params_generation()));
+        let instancing = self.ports.instancing().cloned();
+        let per_part = instancing.as_ref().is_some_and(|i| !i.parts.is_empty());
+        self.ports.parts_applied = per_part;
         self.ports.output(ctx, key, s.version.frame, || {
-            label_object(&s.data, &selection, &p)
-                .map(|o| vec![o])
-                .map_err(|e| ctx.error(e))
+            let Some(inst) = instancing.filter(|_| per_part) else {
+                return label_object(&s.data, &selection, &p)
+                    .map(|o| vec![o])
+                    .map_err(|e| ctx.error(e));
+            };
+            // Per-generator assemblies: each part's chains are labelled once and drawn
+            // with that part's operators only, as the other renderers draw them.
+            let keep = selection_mask(&s.data, &selection).map_err(|e| ctx.error(e))?;
+            let chain_of = |a: usize| {
+                let c = s.data.residues.chain[s.data.atoms.residue[a] as usize] as usize;
+                &s.data.chains.label[c]
+            };
+            let mut objects = Vec::with_capacity(inst.parts.len());
+            let mut first = 0;
+            for part in &inst.parts {
+                let mask: Vec<bool> = (0..s.data.atom_count())
+                    .map(|a| {
+                        keep.as_ref().is_none_or(|k| k[a])
+                            && part.chains.iter().any(|c| c == chain_of(a))
+                    })
+                    .collect();
+                let mut obj = vec![repr::labels(&s.data, Some(&mask), &p)];
+                let mut one = inst.clone();
+                one.operators = inst.operators[first..first + part.operators.len()].to_vec();
+                one.parts.clear();
+                super::apply_instancing(&mut obj, &one, false, first);
+                first += part.operators.len();
+                objects.extend(obj);
+            }
+            Ok(objects)
         })
     }
+}
+
+/// The atoms a selection text keeps (`None`: all), or the parse error as a message.
+fn selection_mask(s: &Structure, selection: &str) -> Result<Option<Vec<bool>>, String> {
+    if selection.trim() == "all" {
+        return Ok(None);
+    }
+    let sel = Selection::parse(selection).map_err(|e| {
+        format!(
+            "selection `{selection}`: {} at column {} (`{}`)",
+            e.message,
+            e.column(selection),
+            e.token
+        )
+    })?;
+    Ok(Some(sel.evaluate(s)))
 }
