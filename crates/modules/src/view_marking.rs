@@ -43,6 +43,12 @@ pub(crate) fn declare_marking(b: &mut ModuleBuilder<View3D>) {
         0.0,
         1.0,
     );
+    b.string(
+        "marking::selection",
+        "atoms drawn as selected, as a selection expression (`index 10:24`, `resname HEM`); \
+         `ferromol serve` writes browser clicks here",
+        "",
+    );
     b.float(
         "marking::ghost",
         "outline opacity of marked parts hidden behind other geometry",

@@ -18,13 +18,27 @@ pub mod wire;
 pub use envelope::{decode, encode, Compression, EncodeOptions, HEADER_LEN, MAGIC};
 pub use error::{ProtocolError, Result};
 pub use hash::content_hash;
-pub use message::{Message, ObjectEntry, PickInfo, SceneSnapshot};
+pub use message::{Message, ObjectEntry, PickInfo, SceneSnapshot, SelectMode};
 pub use quant::Quantization;
 
 /// The protocol version this build speaks; peers with another version are refused.
 /// Version 2 gave objects content hashes, made `Remove` drop one id (`Order` moves them)
-/// and dropped the Blinn-Phong `shininess` from materials.
-pub const VERSION: u16 = 2;
+/// and dropped the Blinn-Phong `shininess` from materials; version 3 added the shared
+/// selection (`Select`, `Marks`).
+pub const VERSION: u16 = 3;
+
+/// Sorted, disjoint half-open ranges covering the ascending ids `ids` (the `Marks` form).
+pub fn id_ranges(ids: impl IntoIterator<Item = u32>) -> Vec<std::ops::Range<u32>> {
+    let mut out: Vec<std::ops::Range<u32>> = Vec::new();
+    for id in ids {
+        match out.last_mut() {
+            Some(r) if id == r.end => r.end += 1,
+            Some(r) if id < r.end => {}
+            _ => out.push(id..id.saturating_add(1)),
+        }
+    }
+    out
+}
 
 /// The default limit on a decompressed message (bigger messages are refused unread).
 pub const DEFAULT_MAX_MESSAGE: usize = 512 << 20;

@@ -53,6 +53,40 @@ impl PickInfo {
     }
 }
 
+/// How a client's click changes the session's shared selection.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SelectMode {
+    /// Select the picked residue instead of what was selected (a plain click).
+    Replace,
+    /// Add the picked residue (shift-click).
+    Extend,
+    /// Remove the picked residue when any of it is selected, else add it (ctrl-click).
+    Toggle,
+    /// Select nothing (a click on the background); the picked element is ignored.
+    Clear,
+}
+
+impl SelectMode {
+    fn byte(self) -> u8 {
+        match self {
+            SelectMode::Replace => 0,
+            SelectMode::Extend => 1,
+            SelectMode::Toggle => 2,
+            SelectMode::Clear => 3,
+        }
+    }
+
+    fn from_byte(b: u8) -> Option<SelectMode> {
+        Some(match b {
+            0 => SelectMode::Replace,
+            1 => SelectMode::Extend,
+            2 => SelectMode::Toggle,
+            3 => SelectMode::Clear,
+            _ => return None,
+        })
+    }
+}
+
 /// A full scene as the server sends it on connect and after structural graph changes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneSnapshot {
@@ -140,6 +174,12 @@ pub enum Message {
         /// Atom, residue and chain, when the object was drawn from a structure.
         info: Option<PickInfo>,
     },
+    /// Server → client: the session's selection as sorted, disjoint half-open ranges of group
+    /// ids (atom indices); every object marks the groups it has that fall in them.
+    Marks {
+        /// The selected groups.
+        selected: Vec<std::ops::Range<u32>>,
+    },
     /// Client → server: set a module parameter (`::module::param`, MegaMol's string form).
     SetParam {
         /// Parameter path.
@@ -155,6 +195,18 @@ pub enum Message {
         instance: u32,
         /// Group id (atom, residue… as the representation assigned).
         group: u32,
+    },
+    /// Client → server: a click that changes the shared selection (answered to every client
+    /// with `Marks`).
+    Select {
+        /// Object id.
+        object: u32,
+        /// Instance index.
+        instance: u32,
+        /// Group id.
+        group: u32,
+        /// How the picked residue changes the selection.
+        mode: SelectMode,
     },
     /// Client → server: run Lua (the remote console).
     Lua {
@@ -193,9 +245,11 @@ impl Message {
             Message::Environment { .. } => 11,
             Message::Order(_) => 12,
             Message::Picked { .. } => 13,
+            Message::Marks { .. } => 14,
             Message::SetParam { .. } => 20,
             Message::Pick { .. } => 21,
             Message::Lua { .. } => 22,
+            Message::Select { .. } => 23,
         }
     }
 
@@ -260,6 +314,24 @@ impl Message {
             Message::Lua { request, code } => {
                 w.u32(*request);
                 w.str(code);
+            }
+            Message::Select {
+                object,
+                instance,
+                group,
+                mode,
+            } => {
+                w.u32(*object);
+                w.u32(*instance);
+                w.u32(*group);
+                w.u8(mode.byte());
+            }
+            Message::Marks { selected } => {
+                w.len(selected.len());
+                for r in selected {
+                    w.u32(r.start);
+                    w.u32(r.end);
+                }
             }
             Message::Reply { request, ok, text } => {
                 w.u32(*request);
@@ -402,6 +474,24 @@ impl Message {
                 request: r.u32("request")?,
                 code: r.str("lua code")?,
             },
+            23 => {
+                let object = r.u32("object")?;
+                let instance = r.u32("instance")?;
+                let group = r.u32("group")?;
+                let at = r.pos();
+                let b = r.u8("selection mode")?;
+                let mode = SelectMode::from_byte(b)
+                    .ok_or_else(|| ProtocolError::invalid(at, format!("selection mode {b}")))?;
+                Message::Select {
+                    object,
+                    instance,
+                    group,
+                    mode,
+                }
+            }
+            14 => Message::Marks {
+                selected: read_ranges(&mut r)?,
+            },
             k => {
                 return Err(ProtocolError::invalid(
                     0,
@@ -426,6 +516,29 @@ fn read_entry(r: &mut Reader) -> Result<ObjectEntry> {
         hash: r.u64("object hash")?,
         object: read_object(r)?,
     })
+}
+
+/// Reads `count` × (start, end) ranges, refusing empty, unsorted or overlapping ones (a
+/// client sizes per-object marks from them, so they must be a clean set).
+fn read_ranges(r: &mut Reader) -> Result<Vec<std::ops::Range<u32>>> {
+    let n = r.count(8, "selection ranges")?;
+    let mut out: Vec<std::ops::Range<u32>> = Vec::with_capacity(n);
+    for _ in 0..n {
+        let at = r.pos();
+        let start = r.u32("range start")?;
+        let end = r.u32("range end")?;
+        let after_previous = out.last().is_none_or(|p| start > p.end);
+        if start >= end || !after_previous {
+            return Err(ProtocolError::invalid(
+                at,
+                format!(
+                    "selection range {start}..{end} is empty, unsorted or touches the previous one"
+                ),
+            ));
+        }
+        out.push(start..end);
+    }
+    Ok(out)
 }
 
 fn write_pick_info(w: &mut Writer, i: &PickInfo) {

@@ -8,8 +8,9 @@ use ferromol_compute::repr::{
 };
 use ferromol_data::scene::{Camera, ColorSource, Fog, Lights, Primitive, RenderObject, Scene};
 use ferromol_protocol::{
-    content_hash, decode, encode, Compression, EncodeOptions, Message, ObjectEntry, PickInfo,
-    ProtocolError, Quantization, SceneSnapshot, DEFAULT_MAX_MESSAGE, HEADER_LEN,
+    content_hash, decode, encode, id_ranges, Compression, EncodeOptions, Message, ObjectEntry,
+    PickInfo, ProtocolError, Quantization, SceneSnapshot, SelectMode, DEFAULT_MAX_MESSAGE,
+    HEADER_LEN,
 };
 use std::path::Path;
 
@@ -292,6 +293,18 @@ fn every_message_kind_round_trips() {
             request: 3,
             code: "return 1 + 1".into(),
         },
+        Message::Select {
+            object: 1,
+            instance: 2,
+            group: 77,
+            mode: SelectMode::Toggle,
+        },
+        Message::Marks {
+            selected: vec![3..9, 12..13, 40..4000],
+        },
+        Message::Marks {
+            selected: Vec::new(),
+        },
         Message::Reply {
             request: 3,
             ok: true,
@@ -316,6 +329,48 @@ fn every_message_kind_round_trips() {
         let back = decode(&encode(&m, opts), DEFAULT_MAX_MESSAGE).expect("decodes");
         assert_eq!(back, m);
     }
+}
+
+#[test]
+fn selections_travel_as_clean_ranges() {
+    assert_eq!(
+        id_ranges([1, 2, 3, 7, 9, 10]),
+        vec![1..4, 7..8, 9..11],
+        "ascending ids fold into ranges"
+    );
+    assert!(id_ranges([]).is_empty());
+    // Unsorted, overlapping, touching or empty ranges and unknown modes are refused with
+    // the byte offset of the bad value.
+    for bad in [
+        vec![5..9, 2..3],
+        vec![1..5, 4..8],
+        vec![1..5, 5..8],
+        vec![3..3],
+    ] {
+        let frame = encode(
+            &Message::Marks {
+                selected: bad.clone(),
+            },
+            EncodeOptions::default(),
+        );
+        let e = decode(&frame, DEFAULT_MAX_MESSAGE).unwrap_err().to_string();
+        assert!(e.contains("selection range"), "{bad:?}: {e}");
+    }
+    let mut frame = encode(
+        &Message::Select {
+            object: 1,
+            instance: 0,
+            group: 2,
+            mode: SelectMode::Clear,
+        },
+        EncodeOptions {
+            compression: Compression::None,
+            ..Default::default()
+        },
+    );
+    *frame.last_mut().unwrap() = 9;
+    let e = decode(&frame, DEFAULT_MAX_MESSAGE).unwrap_err().to_string();
+    assert!(e.contains("selection mode 9"), "{e}");
 }
 
 #[test]

@@ -116,6 +116,8 @@ pub struct ViewerApp {
     pub(crate) source: Option<PathBuf>,
     pending: Vec<Pending>,
     opened_seen: u64,
+    /// The graph thread's selection generation last adopted.
+    selection_seen: u64,
     screenshot_dir: PathBuf,
     screenshots_taken: u32,
     screenshot_wait: Option<(PathBuf, (u32, u32), mpsc::Receiver<String>)>,
@@ -195,6 +197,7 @@ impl ViewerApp {
             source: None,
             pending: Vec::new(),
             opened_seen: 0,
+            selection_seen: 0,
             screenshot_dir: options.screenshot_dir,
             screenshots_taken: 0,
             screenshot_wait: None,
@@ -351,7 +354,12 @@ impl ViewerApp {
         let now = self.now;
         let mut messages = Vec::new();
         let mut new_home = None;
+        let mut adopted = None;
         self.graph.with_state(|s| {
+            if s.selection_generation != self.selection_seen {
+                self.selection_seen = s.selection_generation;
+                adopted = s.selection.as_ref().map(|(_, atoms)| Arc::clone(atoms));
+            }
             if s.snapshot.generation != self.snapshot.generation {
                 self.snapshot = Arc::clone(&s.snapshot);
             }
@@ -371,6 +379,12 @@ impl ViewerApp {
             self.source.clone_from(&s.source);
             messages.append(&mut s.messages);
         });
+        if let Some(atoms) = adopted {
+            if self.selection.atoms != *atoms {
+                self.selection.atoms = (*atoms).clone();
+                self.update_overlay();
+            }
+        }
         if let Some((c, b)) = new_home {
             self.camera.set_home(c, b);
             self.undo = UndoStack::default();
@@ -447,6 +461,7 @@ impl ViewerApp {
                     None if !extend => self.selection = Selection::default(),
                     None => {}
                 }
+                self.publish_selection();
                 self.update_overlay();
             }
             PickPurpose::Focus => {
@@ -460,6 +475,29 @@ impl ViewerApp {
                     }
                 }
             }
+        }
+    }
+
+    /// Writes the selection into the view's `marking::selection` parameter (graph state: Lua,
+    /// the console and saved projects see it).
+    pub(crate) fn publish_selection(&mut self) {
+        let Some(view) = self
+            .snapshot
+            .modules
+            .iter()
+            .find(|m| m.info.is_view)
+            .map(|m| m.name.clone())
+        else {
+            return;
+        };
+        let text = ferromol_data::select::index_expression(self.selection.atoms.iter().copied());
+        let path = format!("::{view}::marking::selection");
+        if self
+            .snapshot
+            .param(&path)
+            .is_some_and(|p| p.value != ParamValue::Text(text.clone()))
+        {
+            self.set_param_untracked(&path, ParamValue::Text(text));
         }
     }
 

@@ -132,6 +132,7 @@ fn greeting(options: EncodeOptions) -> Shared {
         params_text: RwLock::new("[]".into()),
         project: RwLock::new(String::new()),
         revision: 0.into(),
+        marks: RwLock::new(None),
     }
 }
 
@@ -172,6 +173,11 @@ fn bridge(
             } => {
                 tracing::debug!(object, group, "console pick");
                 let _ = reply.send(None);
+            }
+            // Nor a click; the viewer's selection is `marking::selection`, which the
+            // console can set directly.
+            Request::Select { object, group, .. } => {
+                tracing::debug!(object, group, "console select ignored")
             }
         }
     }

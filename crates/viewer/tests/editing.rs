@@ -277,9 +277,26 @@ fn clicking_residues_in_the_sequence_selects_them_and_shift_extends() {
     // A plain click starts over.
     click(&mut h, "A VAL 3", false);
     assert_eq!(selected(&h), vec![val3]);
+    // The selection is graph state: the view's `marking::selection` names its atoms.
+    let val3_atoms = s.residues.atoms[val3 as usize].clone();
+    let want = ferromol_data::select::index_expression(val3_atoms.map(|a| a as u32));
+    settle(&mut h, "the selection in the graph", |a| {
+        a.graph_param("::view::marking::selection").ok().as_deref() == Some(want.as_str())
+    });
     // Shift on a selected residue takes it out again.
     click(&mut h, "A VAL 3", true);
     assert!(selected(&h).is_empty());
+    // And the other way round: a selection written into the parameter (by Lua, the
+    // console or a project) becomes the viewer's selection.
+    h.state_mut().set_param(
+        "::view::marking::selection",
+        ferromol_core::ParamValue::Text("chain A and resid 2".into()),
+        false,
+    );
+    settle(&mut h, "the parameter's selection", |a| {
+        a.selection.has_residue(&s, gln2)
+            && a.selection.atoms.len() == s.residues.atoms[gln2 as usize].len()
+    });
 }
 
 #[test]

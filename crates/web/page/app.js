@@ -50,6 +50,10 @@ async function main() {
       if (what === "params") buildPanel(JSON.parse(client.params()), send, client);
       if (what === "notice") status(client.notice());
       if (what === "picked") showPick(client.picked_info());
+      if (what === "marks") {
+        state.marks = (state.marks || 0) + 1;
+        $("selection").textContent = `${client.selected_count()} atoms selected`;
+      }
       if (what === "scene") {
         syncFrame(client.frame());
         status(`${state.backend}: ${client.sphere_count()} spheres in ${client.object_count()} objects`);
@@ -78,7 +82,8 @@ async function main() {
 
   // Camera: rotate with the left button, pan with the others (or shift), zoom with the wheel.
   // A click (a press that barely moved) picks: the GPU says what is under the pointer, the
-  // server says which atom that is.
+  // server says which atom that is and selects its residue for every client (shift adds,
+  // ctrl toggles, a click on the background clears).
   let pressed = null;
   canvas.addEventListener("pointerdown", (e) => {
     canvas.setPointerCapture(e.pointerId);
@@ -90,7 +95,7 @@ async function main() {
     client.pointer_up();
     if (pressed && Math.hypot(e.offsetX - pressed[0], e.offsetY - pressed[1]) < 4) {
       const k = canvas.width / Math.max(1, canvas.clientWidth);
-      try { client.pick(e.offsetX * k, e.offsetY * k); } catch (err) { fail(err); }
+      try { client.pick(e.offsetX * k, e.offsetY * k, e.shiftKey, e.ctrlKey || e.metaKey); } catch (err) { fail(err); }
     }
     pressed = null;
   });
@@ -141,6 +146,8 @@ async function main() {
         if (pick.length) send(pick);
         else showPick(null);
       }
+      const select = client.take_select_message();
+      if (select) send(select);
       const cam = client.take_camera_message();
       if (cam) send(cam);
     } catch (e) { fail(e); }

@@ -5,9 +5,11 @@
 
 use ferromol_core::{FrameRequest, GetData, Graph};
 use ferromol_data::scene::{math, Primitive, RenderObject};
+use ferromol_data::select::Selection;
 use ferromol_data::Structure;
 use ferromol_modules::StructureCall;
 use ferromol_protocol::PickInfo;
+use std::ops::Range;
 
 /// An element drawn for an atom lies on or near its atom (sphere centre, bond half, cartoon
 /// surface); farther than this, the structure is not the one the object was drawn from.
@@ -107,6 +109,17 @@ pub fn describe(
     group: u32,
     frame: u32,
 ) -> Option<PickInfo> {
+    locate(g, object, instance, group, frame).map(|(info, _)| info)
+}
+
+/// Like [`describe`], with the atom range of the picked atom's residue (what a click selects).
+pub fn locate(
+    g: &Graph,
+    object: &RenderObject,
+    instance: u32,
+    group: u32,
+    frame: u32,
+) -> Option<(PickInfo, Range<u32>)> {
     let transforms = object.instance_transforms();
     let m = transforms
         .get(instance as usize)
@@ -119,7 +132,7 @@ pub fn describe(
     if points.is_empty() {
         return None;
     }
-    let mut best: Option<(f32, PickInfo)> = None;
+    let mut best: Option<(f32, PickInfo, Range<u32>)> = None;
     for path in structure_sources(g) {
         let Ok(got) = g.pull::<GetData<StructureCall>>(&path, FrameRequest { frame }) else {
             continue;
@@ -132,10 +145,27 @@ pub fn describe(
             .map(|p| math::length(math::sub(*p, info.position)))
             .fold(f32::INFINITY, f32::min);
         if d <= MAX_ATOM_DISTANCE && best.as_ref().is_none_or(|b| d < b.0) {
-            best = Some((d, info));
+            let residue = got.data.residues.atoms[info.residue as usize].clone();
+            best = Some((d, info, residue.start as u32..residue.end as u32));
         }
     }
-    best.map(|b| b.1)
+    best.map(|b| (b.1, b.2))
+}
+
+/// The atoms (group ids) that selection expression `text` names in the graph's first
+/// structure at frame `frame`, as sorted ranges; an empty text selects nothing.
+pub fn selection_ranges(g: &Graph, text: &str, frame: u32) -> Result<Vec<Range<u32>>, String> {
+    if text.trim().is_empty() {
+        return Ok(Vec::new());
+    }
+    let sel = Selection::parse(text).map_err(|e| format!("selection `{text}`: {e}"))?;
+    let Some(path) = structure_sources(g).into_iter().next() else {
+        return Err("the graph has no structure to select in".into());
+    };
+    let got = g
+        .pull::<GetData<StructureCall>>(&path, FrameRequest { frame })
+        .map_err(|e| e.to_string())?;
+    Ok(ferromol_protocol::id_ranges(sel.indices(&got.data)))
 }
 
 #[cfg(test)]

@@ -257,12 +257,18 @@ async fn client(mut socket: WebSocket, state: Arc<AppState>, with_scene: bool) {
         .read()
         .unwrap_or_else(|p| p.into_inner())
         .clone();
+    let marks = shared
+        .marks
+        .read()
+        .unwrap_or_else(|p| p.into_inner())
+        .clone();
     let greeting = [
-        WsMessage::Binary(hello.into()),
-        binary(&params),
-        binary(&snapshot),
+        Some(WsMessage::Binary(hello.into())),
+        Some(binary(&params)),
+        Some(binary(&snapshot)),
+        marks.map(|m| binary(&m)),
     ];
-    for m in greeting {
+    for m in greeting.into_iter().flatten() {
         if socket.send(m).await.is_err() {
             state.clients.fetch_sub(1, Ordering::AcqRel);
             return;
@@ -279,7 +285,14 @@ async fn client(mut socket: WebSocket, state: Arc<AppState>, with_scene: bool) {
                 Err(broadcast::error::RecvError::Lagged(_)) => {
                     // Too slow for the update stream: start it over from the full scene.
                     let snap = shared.snapshot.read().unwrap_or_else(|p| p.into_inner()).clone();
-                    if socket.send(binary(&snap)).await.is_err() {
+                    // The selection too: a `Marks` it missed may have cleared or changed it.
+                    let marks = shared.marks.read().unwrap_or_else(|p| p.into_inner()).clone();
+                    let marks = marks.unwrap_or_else(|| {
+                        Arc::new(encode(&Message::Marks { selected: Vec::new() }, state.session.options))
+                    });
+                    if socket.send(binary(&snap)).await.is_err()
+                        || socket.send(binary(&marks)).await.is_err()
+                    {
                         break;
                     }
                 }
@@ -357,6 +370,20 @@ async fn handle(socket: &mut WebSocket, state: &AppState, msg: Message) -> Resul
                 .send(WsMessage::Binary(answer.into()))
                 .await
                 .map_err(|e| e.to_string());
+        }
+        Message::Select {
+            object,
+            instance,
+            group,
+            mode,
+        } => {
+            send(Request::Select {
+                object,
+                instance,
+                group,
+                mode,
+            })?;
+            return Ok(());
         }
         Message::SetParam { path, value } => {
             let (tx, rx) = oneshot::channel();

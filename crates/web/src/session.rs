@@ -6,8 +6,9 @@ use crate::params::params_json;
 use ferromol_core::{FrameRequest, GetData};
 use ferromol_data::scene::{Camera, Scene};
 use ferromol_modules::ViewCall;
-use ferromol_protocol::{encode, EncodeOptions, Message, PickInfo, SceneSnapshot};
+use ferromol_protocol::{encode, EncodeOptions, Message, PickInfo, SceneSnapshot, SelectMode};
 use ferromol_script::ScriptHost;
+use std::ops::Range;
 use std::sync::mpsc;
 use std::sync::{Arc, RwLock};
 use std::time::Duration;
@@ -44,6 +45,17 @@ pub enum Request {
         /// Where the description goes (`None`: not drawn from a structure).
         reply: oneshot::Sender<Option<PickInfo>>,
     },
+    /// Someone clicked: change the shared selection (the view's `marking::selection`).
+    Select {
+        /// Object id.
+        object: u32,
+        /// Instance index.
+        instance: u32,
+        /// Group id.
+        group: u32,
+        /// How the picked residue changes the selection.
+        mode: SelectMode,
+    },
 }
 
 /// The state every connection reads: the latest full scene frame and the parameter list.
@@ -58,6 +70,8 @@ pub struct Shared {
     pub project: RwLock<String>,
     /// Scene revision.
     pub revision: std::sync::atomic::AtomicU64,
+    /// Encoded `Marks` message of the current selection (`None` while nothing is selected).
+    pub marks: RwLock<Option<Arc<Vec<u8>>>>,
 }
 
 /// Handles the server side uses to talk to the graph thread.
@@ -82,6 +96,10 @@ struct Graph {
     version: Option<ferromol_core::Version>,
     revision: u64,
     frame: u32,
+    /// The `marking::selection` text and frame `selected` was evaluated for.
+    selection_source: Option<(String, u32)>,
+    /// The selection as the clients have it.
+    selected: Vec<Range<u32>>,
 }
 
 fn view_name(host: &ScriptHost) -> Result<String, String> {
@@ -133,6 +151,89 @@ impl Graph {
             .with_graph(|g| crate::pick::describe(g, o, instance, group, self.frame))
     }
 
+    fn selection_path(&self) -> String {
+        format!("::{}::marking::selection", self.view)
+    }
+
+    /// Re-evaluates `marking::selection` when its text or the frame changed; returns the
+    /// `Marks` message to send when the selected atoms changed.
+    fn refresh_selection(&mut self) -> Option<Message> {
+        let text = self
+            .host
+            .with_graph(|g| g.param(&self.selection_path()))
+            .unwrap_or_default();
+        let source = (text, self.frame);
+        if self.selection_source.as_ref() == Some(&source) {
+            return None;
+        }
+        let ranges = self
+            .host
+            .with_graph(|g| crate::pick::selection_ranges(g, &source.0, source.1))
+            .unwrap_or_else(|e| {
+                tracing::warn!(error = %e, "marking::selection");
+                Vec::new()
+            });
+        self.selection_source = Some(source);
+        if ranges == self.selected {
+            return None;
+        }
+        self.selected = ranges.clone();
+        Some(Message::Marks { selected: ranges })
+    }
+
+    /// Applies a click to the selection by rewriting `marking::selection` (so it is graph
+    /// state every frontend, script and saved project sees).
+    fn select(
+        &mut self,
+        object: u32,
+        instance: u32,
+        group: u32,
+        mode: SelectMode,
+    ) -> Result<(), String> {
+        let _ = self.refresh_selection();
+        let residue = match mode {
+            SelectMode::Clear => 0..0,
+            _ => {
+                let Some(i) = self.tracked.ids.iter().position(|&id| id == object) else {
+                    return Err(format!("no object {object} to select in"));
+                };
+                let o = &self.scene.objects[i];
+                let found = self
+                    .host
+                    .with_graph(|g| crate::pick::locate(g, o, instance, group, self.frame));
+                match found {
+                    Some((_, r)) => r,
+                    // Not drawn from a structure: nothing to select.
+                    None => return Ok(()),
+                }
+            }
+        };
+        let cur = &self.selected;
+        let overlaps = cur
+            .iter()
+            .any(|r| r.start < residue.end && residue.start < r.end);
+        let ids: Vec<u32> = match mode {
+            SelectMode::Clear => Vec::new(),
+            SelectMode::Replace => residue.collect(),
+            SelectMode::Toggle if overlaps => cur
+                .iter()
+                .flat_map(|r| r.clone())
+                .filter(|i| !residue.contains(i))
+                .collect(),
+            SelectMode::Extend | SelectMode::Toggle => {
+                let mut v: Vec<u32> = cur.iter().flat_map(|r| r.clone()).chain(residue).collect();
+                v.sort_unstable();
+                v
+            }
+        };
+        let text = ferromol_data::select::index_expression(ids);
+        let path = self.selection_path();
+        self.host
+            .with_graph(|g| g.set_param(&path, &text))
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+
     fn set_camera(&mut self, c: &Camera) -> Result<(), String> {
         let v = |a: [f32; 3]| format!("{};{};{}", a[0], a[1], a[2]);
         let view = self.view.clone();
@@ -176,6 +277,8 @@ pub fn start(
                     version: None,
                     revision: 1,
                     frame: 0,
+                    selection_source: None,
+                    selected: Vec::new(),
                 };
                 g.scene = g.pull()?.unwrap_or_default();
                 g.tracked = Tracked::new(&g.scene);
@@ -185,6 +288,7 @@ pub fn start(
                     params_text: RwLock::new(String::new()),
                     project: RwLock::new(String::new()),
                     revision: 1.into(),
+                    marks: RwLock::new(None),
                 });
                 publish_params(&g, &shared, options);
                 Ok::<_, String>((g, shared))
@@ -268,6 +372,15 @@ fn run(
                     tracing::info!(object, group, atom = ?info.as_ref().map(|i| i.label()), "pick");
                     let _ = reply.send(info);
                 }
+                Request::Select {
+                    object,
+                    instance,
+                    group,
+                    mode,
+                } => match g.select(object, instance, group, mode) {
+                    Ok(()) => params_changed = true,
+                    Err(e) => tracing::warn!(error = %e, "selection from a client refused"),
+                },
             }
         }
         if params_changed {
@@ -296,6 +409,12 @@ fn run(
                     let _ = updates.send(Arc::new(encode(&m, options)));
                 }
             }
+        }
+        if let Some(m) = g.refresh_selection() {
+            let frame = Arc::new(encode(&m, options));
+            let keep = (!g.selected.is_empty()).then(|| frame.clone());
+            *shared.marks.write().unwrap_or_else(|p| p.into_inner()) = keep;
+            let _ = updates.send(frame);
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use ferromol_core::Graph;
 use ferromol_data::scene::{Primitive, Scene};
-use ferromol_protocol::{decode, encode, EncodeOptions, Message, DEFAULT_MAX_MESSAGE};
+use ferromol_protocol::{decode, encode, EncodeOptions, Message, SelectMode, DEFAULT_MAX_MESSAGE};
 use ferromol_script::{ScriptHost, ScriptOptions};
 use ferromol_web::diff::{self, SceneCopy};
 use ferromol_web::{run_console, serve, start, ServeConfig};
@@ -483,4 +483,87 @@ async fn the_console_reports_lua_errors_and_the_sandbox_holds() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("execute"), "the sandbox applies: {err}");
+}
+
+/// The next `Marks` message on `ws` (other messages are skipped).
+async fn next_marks(ws: &mut Ws) -> Vec<std::ops::Range<u32>> {
+    loop {
+        if let Message::Marks { selected } = next(ws).await {
+            return selected;
+        }
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn clicks_select_residues_for_every_client_through_the_view_parameter() {
+    let s = ferromol_modules::load_structure(
+        std::path::Path::new(&testdata("structures/1hvr.pdb")),
+        ferromol_modules::BondMode::None,
+    )
+    .expect("1hvr loads")
+    .0;
+    let residue_of = |atom: usize| {
+        let r = s.atoms.residue[atom] as usize;
+        let a = s.residues.atoms[r].clone();
+        a.start as u32..a.end as u32
+    };
+    let addr = start_server(spacefill_project(&pdb_loader()), None).await;
+    let url = format!("ws://{addr}/ws");
+    let mut a = connect(addr, "").await;
+    let mut b = connect(addr, "").await;
+    let copy = greeting(&mut a).await;
+    greeting(&mut b).await;
+    let id = copy.ids[0];
+    let click = |group: u32, mode: SelectMode| Message::Select {
+        object: id,
+        instance: 0,
+        group,
+        mode,
+    };
+    // Spacefill groups spheres by atom: clicking atom 100 selects its whole residue, and the
+    // other client is told too.
+    let first = residue_of(100);
+    send(&mut a, &click(100, SelectMode::Replace)).await;
+    assert_eq!(next_marks(&mut b).await, vec![first.clone()]);
+    assert_eq!(next_marks(&mut a).await, vec![first.clone()]);
+    let text = run_console(
+        &url,
+        None,
+        "return mmGetParamValue('::view::marking::selection')",
+    )
+    .await
+    .unwrap();
+    assert_eq!(text, format!("index {}:{}", first.start, first.end - 1));
+    // Shift-click adds a residue far away; ctrl-click on the first removes it again.
+    let second = residue_of(1000);
+    send(&mut a, &click(1000, SelectMode::Extend)).await;
+    assert_eq!(
+        next_marks(&mut b).await,
+        vec![first.clone(), second.clone()]
+    );
+    send(&mut a, &click(first.start + 1, SelectMode::Toggle)).await;
+    assert_eq!(next_marks(&mut b).await, vec![second.clone()]);
+    // The parameter is the selection: any expression set there reaches every client.
+    send(
+        &mut a,
+        &Message::SetParam {
+            path: "::view::marking::selection".into(),
+            value: "resname HOH".into(),
+        },
+    )
+    .await;
+    let water: Vec<u32> = (0..s.atoms.position.len() as u32)
+        .filter(|&i| s.residues.name[s.atoms.residue[i as usize] as usize] == "HOH")
+        .collect();
+    assert!(!water.is_empty());
+    let got = next_marks(&mut b).await;
+    assert_eq!(got, ferromol_protocol::id_ranges(water.iter().copied()));
+    // A client that connects now gets the selection right after the scene.
+    let mut c = connect(addr, "").await;
+    greeting(&mut c).await;
+    assert_eq!(next(&mut c).await, Message::Marks { selected: got });
+    // A click on the background clears it.
+    send(&mut c, &click(0, SelectMode::Clear)).await;
+    assert!(next_marks(&mut a).await.is_empty());
+    assert!(next_marks(&mut b).await.is_empty());
 }

@@ -93,7 +93,12 @@ try {
           if (r < best) { best = r; near = [x, y]; }
         }
       }
-      return { fraction: hit / n, whole: all / (c.width * c.height), luminance: lum, background: bg, width: c.width, height: c.height, molecule_pixel: near };
+      // Pixels in the selection's green (Mol*'s select colour: tint and outline).
+      let green = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (d[i + 1] > 120 && d[i + 1] - Math.max(d[i], d[i + 2]) > 70) green++;
+      }
+      return { fraction: hit / n, whole: all / (c.width * c.height), luminance: lum, green, background: bg, width: c.width, height: c.height, molecule_pixel: near };
     }, png.toString("base64"));
   };
   result.before = await coverage(`page-${backend}.png`);
@@ -119,6 +124,19 @@ try {
       info: window.ferromol.picked,
       shown: document.getElementById("pick").textContent,
     }));
+    // The click also selected the atom's residue for the whole session: the server wrote
+    // it into the view's marking::selection and sent Marks, which the page draws.
+    await page.waitForFunction(() => (window.ferromol.marks || 0) > 0, null, { timeout: 60000, polling: 100 });
+    const drawn = await page.evaluate(() => window.ferromol.frames);
+    await page.waitForFunction((n) => window.ferromol.frames > n && !window.ferromol.client.needs_redraw(), drawn, { timeout: 60000, polling: 100 });
+    result.selection = await page.evaluate(async () => {
+      const r = await fetch("/api/params" + location.search.replace(/backend=[^&]*&?/, ""));
+      const j = await r.json();
+      let param = null;
+      for (const m of j.modules) for (const q of m.params) if (q.path.endsWith("::marking::selection")) param = q.value;
+      return { count: window.ferromol.client.selected_count(), shown: document.getElementById("selection").textContent, param };
+    });
+    result.selected = await coverage(`page-${backend}-selected.png`);
   }
 
   // Edit a parameter in the page's panel; the server's graph must take it.

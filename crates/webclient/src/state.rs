@@ -24,6 +24,8 @@ pub enum Update {
     Notice,
     /// The server described a picked element.
     Picked,
+    /// The session's selection changed (only mark buffers change).
+    Marks,
 }
 
 /// The scene as the server last described it, plus the session's metadata.
@@ -43,12 +45,26 @@ pub struct ClientState {
     pub notice: Option<(bool, String)>,
     /// The last pick answer: object id, group, and what the server knows of it.
     pub picked: Option<(u32, u32, Option<PickInfo>)>,
+    /// The session's selection: sorted ranges of group ids every object marks.
+    pub selected: Vec<std::ops::Range<u32>>,
 }
 
 impl ClientState {
     /// The scene.
     pub fn scene(&self) -> &Scene {
         &self.copy.scene
+    }
+
+    /// The mark bits of an object with `count` groups: `bit` on every selected group.
+    pub fn object_marks(&self, count: u32, bit: u8) -> Vec<u8> {
+        let mut m = vec![0u8; count as usize];
+        for r in &self.selected {
+            let end = r.end.min(count);
+            if r.start < end {
+                m[r.start as usize..end as usize].fill(bit);
+            }
+        }
+        m
     }
 
     /// Applies one server message and says what must be redrawn.
@@ -78,12 +94,19 @@ impl ClientState {
                 self.picked = Some((*object, *group, info.clone()));
                 return Ok(Update::Picked);
             }
+            Message::Marks { selected } => {
+                self.selected = selected.clone();
+                return Ok(Update::Marks);
+            }
             Message::Scene(s) => {
                 self.revision = s.revision;
                 self.frame = s.frame;
             }
             Message::Positions { frame, .. } => self.frame = *frame,
-            Message::SetParam { .. } | Message::Pick { .. } | Message::Lua { .. } => {
+            Message::SetParam { .. }
+            | Message::Pick { .. }
+            | Message::Select { .. }
+            | Message::Lua { .. } => {
                 return Err(format!(
                     "the server sent a client-only message (kind {})",
                     msg.kind()
@@ -106,6 +129,20 @@ mod tests {
     use super::*;
     use ferromol_data::scene::{Camera, Primitive, RenderObject};
     use ferromol_protocol::{content_hash, ObjectEntry, SceneSnapshot};
+
+    #[test]
+    fn marks_cover_the_selected_groups_each_object_has() {
+        let mut st = ClientState::default();
+        let u = st
+            .handle(&Message::Marks {
+                selected: vec![1..3, 5..9],
+            })
+            .unwrap();
+        assert_eq!(u, Update::Marks);
+        assert_eq!(st.object_marks(7, 2), vec![0, 2, 2, 0, 0, 2, 2]);
+        assert_eq!(st.object_marks(2, 2), vec![0, 2]);
+        assert!(st.object_marks(0, 2).is_empty());
+    }
 
     fn spheres(n: usize, r: f32) -> RenderObject {
         RenderObject::new(Primitive::Spheres {

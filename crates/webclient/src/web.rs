@@ -4,7 +4,7 @@
 use crate::orbit::Orbit;
 use crate::state::{ClientState, Update};
 use ferromol_data::scene::Primitive;
-use ferromol_protocol::{decode, encode, EncodeOptions, Message, DEFAULT_MAX_MESSAGE};
+use ferromol_protocol::{decode, encode, EncodeOptions, Message, SelectMode, DEFAULT_MAX_MESSAGE};
 use ferromol_render::picking::PendingPick;
 use ferromol_render::{PostSettings, Presenter, RenderContext, Renderer};
 use std::sync::Arc;
@@ -37,6 +37,10 @@ pub struct Client {
     last_hit: Option<(u32, u32, u32)>,
     /// Whether a pick ended since the page last asked.
     pick_done: bool,
+    /// How the pick in flight changes the shared selection once it lands.
+    click_mode: SelectMode,
+    /// The Select message of the last finished click, until the page takes it.
+    select_out: Option<Vec<u8>>,
 }
 
 fn js_err(e: impl std::fmt::Display) -> JsValue {
@@ -172,6 +176,8 @@ pub async fn create_client(
         pending_pick: None,
         last_hit: None,
         pick_done: false,
+        click_mode: SelectMode::Replace,
+        select_out: None,
     })
 }
 
@@ -211,8 +217,10 @@ impl Client {
                 self.renderer
                     .sync_scene(self.state.scene(), reuse)
                     .map_err(js_err)?;
+                self.apply_marks()?;
                 self.dirty = true;
             }
+            Update::Marks => self.apply_marks()?,
             Update::Style(i) => {
                 let o = &self.state.scene().objects[*i];
                 self.renderer.update_style(*i, &o.style).map_err(js_err)?;
@@ -231,6 +239,7 @@ impl Client {
                 self.renderer
                     .sync_scene(self.state.scene(), &keep)
                     .map_err(js_err)?;
+                self.apply_marks()?;
                 self.dirty = true;
             }
             Update::Params | Update::Notice | Update::Nothing | Update::Picked => {}
@@ -243,17 +252,26 @@ impl Client {
             Update::Params => "params",
             Update::Notice => "notice",
             Update::Picked => "picked",
+            Update::Marks => "marks",
             Update::Nothing => "hello",
         }
         .into())
     }
 
     /// Starts a GPU pick at device pixel `(x, y)` of the canvas; [`Client::poll_pick`]
-    /// delivers it. Replaces a pick still in flight.
-    pub fn pick(&mut self, x: f32, y: f32) -> Result<(), JsValue> {
+    /// delivers it. Replaces a pick still in flight. Once it lands, the click changes the
+    /// shared selection: a plain click selects the picked residue, `extend` (shift) adds
+    /// it, `toggle` (ctrl) flips it, a click on the background clears the selection
+    /// ([`Client::take_select_message`]).
+    pub fn pick(&mut self, x: f32, y: f32, extend: bool, toggle: bool) -> Result<(), JsValue> {
         if x < 0.0 || y < 0.0 {
             return Ok(());
         }
+        self.click_mode = match (extend, toggle) {
+            (_, true) => SelectMode::Toggle,
+            (true, false) => SelectMode::Extend,
+            _ => SelectMode::Replace,
+        };
         let (w, h) = self.presenter.size();
         self.pending_pick = self
             .renderer
@@ -262,8 +280,19 @@ impl Client {
         if self.pending_pick.is_none() {
             self.last_hit = None;
             self.pick_done = true;
+            self.select_out = Some(self.select_message());
         }
         Ok(())
+    }
+
+    /// The Select message of the last finished click, once (`None` until a click lands).
+    pub fn take_select_message(&mut self) -> Option<Vec<u8>> {
+        self.select_out.take()
+    }
+
+    /// How many groups the session's selection covers (all objects together).
+    pub fn selected_count(&self) -> u32 {
+        self.state.selected.iter().map(|r| r.end - r.start).sum()
     }
 
     /// Once the pick started by [`Client::pick`] has come back from the GPU: the encoded Pick
@@ -283,6 +312,7 @@ impl Client {
             let id = *self.state.copy.ids.get(h.object as usize)?;
             Some((id, h.instance, h.group))
         });
+        self.select_out = Some(self.select_message());
         Ok(Some(match self.last_hit {
             Some((object, instance, group)) => encode(
                 &Message::Pick {
@@ -471,6 +501,37 @@ impl Client {
 }
 
 impl Client {
+    /// The Select message for the last pick and click mode (a miss clears).
+    fn select_message(&self) -> Vec<u8> {
+        let ((object, instance, group), mode) = match self.last_hit {
+            Some(hit) => (hit, self.click_mode),
+            None => ((0, 0, 0), SelectMode::Clear),
+        };
+        encode(
+            &Message::Select {
+                object,
+                instance,
+                group,
+                mode,
+            },
+            EncodeOptions::default(),
+        )
+    }
+
+    /// Writes the session's selection into every object's mark buffer.
+    fn apply_marks(&mut self) -> Result<(), JsValue> {
+        if self.state.selected.is_empty() {
+            self.renderer.clear_marks();
+        } else {
+            for (i, count) in self.renderer.group_counts().into_iter().enumerate() {
+                let marks = self.state.object_marks(count, ferromol_render::MARK_SELECT);
+                self.renderer.set_marks(i, &marks).map_err(js_err)?;
+            }
+        }
+        self.dirty = true;
+        Ok(())
+    }
+
     fn orbit(&self) -> Orbit {
         Orbit {
             viewport_height: self.presenter.size().1 as f32,

@@ -169,6 +169,25 @@ fn check(result: &serde_json::Value) {
     );
     assert!(!info["atom_name"].as_str().unwrap_or_default().is_empty());
     assert_eq!(pick["shown"], info["label"], "the page shows the atom");
+    // The click selected the atom's residue in the server's graph and the page marks it.
+    let sel = &result["selection"];
+    let param = sel["param"].as_str().unwrap_or_default();
+    assert!(
+        param.starts_with("index "),
+        "marking::selection = {param:?}"
+    );
+    let count = sel["count"].as_u64().unwrap_or(0);
+    assert!(
+        (1..=30).contains(&count),
+        "one residue's atoms are selected: {count} ({param})"
+    );
+    let green = |k: &str| result[k]["green"].as_u64().expect("green pixels");
+    assert!(
+        green("selected") > green("before") + 20,
+        "the selected residue is drawn in the select colour ({} → {} green pixels)",
+        green("before"),
+        green("selected")
+    );
 }
 
 /// WebGPU in headless chromium: Dawn on SwiftShader's Vulkan, the page composited through

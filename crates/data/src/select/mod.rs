@@ -118,6 +118,39 @@ impl FromStr for Selection {
     }
 }
 
+/// The shortest `index` expression naming exactly the ascending atom indices `ids`
+/// (`index 3 10:24`; empty for none): how frontends store a clicked selection as text.
+///
+/// ```
+/// use ferromol_data::select::index_expression;
+/// assert_eq!(index_expression([3, 10, 11, 12]), "index 3 10:12");
+/// assert_eq!(index_expression([]), "");
+/// ```
+pub fn index_expression(ids: impl IntoIterator<Item = u32>) -> String {
+    let mut runs: Vec<(u32, u32)> = Vec::new();
+    for i in ids {
+        match runs.last_mut() {
+            Some(r) if r.1.checked_add(1) == Some(i) => r.1 = i,
+            Some(r) if i <= r.1 => {}
+            _ => runs.push((i, i)),
+        }
+    }
+    if runs.is_empty() {
+        return String::new();
+    }
+    let parts: Vec<String> = runs
+        .iter()
+        .map(|&(a, b)| {
+            if a == b {
+                a.to_string()
+            } else {
+                format!("{a}:{b}")
+            }
+        })
+        .collect();
+    format!("index {}", parts.join(" "))
+}
+
 /// Parses and evaluates in one step.
 pub fn select(structure: &Structure, text: &str) -> Result<Vec<bool>, SelectError> {
     Ok(Selection::parse(text)?.evaluate(structure))

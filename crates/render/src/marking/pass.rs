@@ -37,6 +37,9 @@ pub struct MarkingPass {
     marks: (wgpu::Texture, u32, u32),
     ranges: (wgpu::Texture, u32, u32),
     ids: Option<Ids>,
+    /// Where depth is read as a float texture (GL: [`crate::post::DEPTH_AS_FLOAT`]), the
+    /// nearest sampler it is read through.
+    depth_sampler: Option<wgpu::Sampler>,
 }
 
 fn int_texture(
@@ -118,23 +121,44 @@ fn attachment(
 impl MarkingPass {
     /// Builds the composite pipeline and empty mark textures.
     pub fn new(device: &wgpu::Device) -> Result<MarkingPass> {
+        // The same depth reading as the post passes: GLSL cannot `textureLoad` a depth texture.
+        let defines = crate::post::post_defines(&device.adapter_info());
+        let as_float = defines.contains(&crate::post::DEPTH_AS_FLOAT);
         let module = shader::create_module(
             device,
             &ShaderVariant {
                 file: "marking.wgsl",
-                defines: &[],
+                defines,
             },
         )?;
         let uint = wgpu::TextureSampleType::Uint;
+        let depth = if as_float {
+            wgpu::TextureSampleType::Float { filterable: false }
+        } else {
+            wgpu::TextureSampleType::Depth
+        };
+        let mut entries = vec![
+            crate::layout::uniform_entry(0, wgpu::ShaderStages::FRAGMENT, false),
+            crate::layout::texture_entry(1, uint),
+            crate::layout::texture_entry(2, depth),
+            crate::layout::texture_entry(3, uint),
+            crate::layout::texture_entry(4, uint),
+        ];
+        let depth_sampler = as_float.then(|| {
+            entries.push(wgpu::BindGroupLayoutEntry {
+                binding: 5,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
+                count: None,
+            });
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("marking depth"),
+                ..Default::default()
+            })
+        });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("marking"),
-            entries: &[
-                crate::layout::uniform_entry(0, wgpu::ShaderStages::FRAGMENT, false),
-                crate::layout::texture_entry(1, uint),
-                crate::layout::texture_entry(2, wgpu::TextureSampleType::Depth),
-                crate::layout::texture_entry(3, uint),
-                crate::layout::texture_entry(4, uint),
-            ],
+            entries: &entries,
         });
         let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("marking"),
@@ -190,6 +214,7 @@ impl MarkingPass {
             marks: int_texture(device, wgpu::TextureFormat::R8Uint, 1, 1),
             ranges: int_texture(device, wgpu::TextureFormat::Rg32Uint, 1, 1),
             ids: None,
+            depth_sampler,
         })
     }
 
@@ -284,31 +309,38 @@ impl MarkingPass {
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
         let (marks, ranges) = (view(&self.marks.0), view(&self.ranges.0));
+        let mut entries = vec![
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: self.uniforms.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&ids.ids),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: wgpu::BindingResource::TextureView(depth),
+            },
+            wgpu::BindGroupEntry {
+                binding: 3,
+                resource: wgpu::BindingResource::TextureView(&marks),
+            },
+            wgpu::BindGroupEntry {
+                binding: 4,
+                resource: wgpu::BindingResource::TextureView(&ranges),
+            },
+        ];
+        if let Some(s) = &self.depth_sampler {
+            entries.push(wgpu::BindGroupEntry {
+                binding: 5,
+                resource: wgpu::BindingResource::Sampler(s),
+            });
+        }
         let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("marking"),
             layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: self.uniforms.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&ids.ids),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::TextureView(depth),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: wgpu::BindingResource::TextureView(&marks),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: wgpu::BindingResource::TextureView(&ranges),
-                },
-            ],
+            entries: &entries,
         });
         let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("marking composite"),

@@ -19,7 +19,14 @@ struct Marking {
 
 @group(0) @binding(0) var<uniform> u: Marking;
 @group(0) @binding(1) var ids: texture_2d<u32>;
+// GLSL (WebGL2) cannot `textureLoad` a depth texture: there it is read as an unfilterable
+// float texture through a nearest sampler, like the post passes do.
+#ifdef DEPTH_AS_FLOAT
+@group(0) @binding(2) var scene_depth: texture_2d<f32>;
+@group(0) @binding(5) var depth_nearest: sampler;
+#else
 @group(0) @binding(2) var scene_depth: texture_depth_2d;
+#endif
 @group(0) @binding(3) var marks: texture_2d<u32>;
 @group(0) @binding(4) var ranges: texture_2d<u32>;
 
@@ -30,6 +37,15 @@ const RANGES_WIDTH: u32 = 2048u;
 fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
     let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
     return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+fn scene_depth_at(p: vec2<i32>) -> f32 {
+#ifdef DEPTH_AS_FLOAT
+    let uv = (vec2<f32>(p) + vec2<f32>(0.5)) / vec2<f32>(textureDimensions(scene_depth));
+    return textureSampleLevel(scene_depth, depth_nearest, uv, 0.0).r;
+#else
+    return textureLoad(scene_depth, p, 0);
+#endif
 }
 
 struct Sample {
@@ -57,7 +73,7 @@ fn sample_at(p: vec2<i32>) -> Sample {
     let k = r.x + t.z;
     let w = u.sizes.w;
     s.mark = textureLoad(marks, vec2<i32>(i32(k % w), i32(k / w)), 0).x;
-    s.visible = bitcast<f32>(t.w) <= textureLoad(scene_depth, p, 0) + u.params.w;
+    s.visible = bitcast<f32>(t.w) <= scene_depth_at(p) + u.params.w;
     return s;
 }
 

@@ -9,6 +9,7 @@ use ferromol_modules::{StructureCall, ViewCall};
 use ferromol_render::transparency::TransparencySettings;
 use ferromol_render::PostSettings;
 use ferromol_script::{ScriptHost, ScriptOptions};
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
@@ -79,6 +80,10 @@ pub struct GraphState {
     pub problem: Option<String>,
     /// Messages for the log (error flag, text).
     pub messages: Vec<(bool, String)>,
+    /// The view's `marking::selection` evaluated on the pick structure: text and atoms.
+    pub selection: Option<(String, Arc<BTreeSet<u32>>)>,
+    /// Incremented whenever `selection` is re-evaluated.
+    pub selection_generation: u64,
 }
 
 /// The UI's handle on the graph thread.
@@ -116,6 +121,7 @@ impl GraphThread {
                     scene_hash: None,
                     post: None,
                     transparency: None,
+                    selection_source: None,
                     notified: 0,
                     lua: None,
                     allow_unsafe_lua,
@@ -175,6 +181,8 @@ struct Worker {
     scene_hash: Option<u64>,
     post: Option<PostSettings>,
     transparency: Option<TransparencySettings>,
+    /// Text, frame and structure the published selection was evaluated for.
+    selection_source: Option<(String, u32, usize)>,
     notified: u64,
     /// The console's Lua host, made on first use; the graph lives in it only while code runs.
     lua: Option<ScriptHost>,
@@ -383,6 +391,23 @@ impl Worker {
             .map(|e| e.frame_count)
             .unwrap_or(1);
         let pick = pick_source(graph, frame);
+        let selection_text = graph
+            .param(&format!("::{view}::marking::selection"))
+            .unwrap_or_default();
+        if let Some((text, atoms, problem)) = evaluate_selection(
+            &mut self.selection_source,
+            selection_text,
+            frame,
+            pick.as_ref(),
+        ) {
+            if let Some(why) = problem {
+                self.log(true, why);
+            }
+            self.edit(|s| {
+                s.selection = Some((text, Arc::new(atoms)));
+                s.selection_generation += 1;
+            });
+        }
         let post = post_settings(graph, &view);
         let transparency = transparency_settings(graph, &view);
         if self.transparency != Some(transparency) {
@@ -422,6 +447,36 @@ impl Worker {
 
 /// The structure of the first module offering a `StructureCall` that takes none itself (a
 /// loader), at `frame`: what picks and the sequence panel refer to.
+/// Evaluates the view's `marking::selection` text on the pick structure when the text, the
+/// frame or the structure changed since `seen` (so selections set from Lua, the console or a
+/// project show as the user's own clicks do): the atoms, or why the text is not a selection.
+fn evaluate_selection(
+    seen: &mut Option<(String, u32, usize)>,
+    text: String,
+    frame: u32,
+    pick: Option<&PickSource>,
+) -> Option<(String, BTreeSet<u32>, Option<String>)> {
+    let p = pick?;
+    let key = (text.clone(), frame, Arc::as_ptr(&p.structure) as usize);
+    if seen.as_ref() == Some(&key) {
+        return None;
+    }
+    *seen = Some(key);
+    if text.trim().is_empty() {
+        return Some((text, BTreeSet::new(), None));
+    }
+    Some(match ferromol_data::select::Selection::parse(&text) {
+        Ok(sel) => {
+            let atoms = sel.indices(&p.structure).into_iter().collect();
+            (text, atoms, None)
+        }
+        Err(e) => {
+            let why = format!("marking::selection `{text}`: {e}");
+            (text, BTreeSet::new(), Some(why))
+        }
+    })
+}
+
 fn pick_source(graph: &Graph, frame: u32) -> Option<PickSource> {
     let id = graph.module_ids().find(|&id| {
         let info = graph.info(id);

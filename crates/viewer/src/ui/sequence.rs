@@ -119,6 +119,7 @@ impl ViewerApp {
             } else {
                 self.selection.select_residue(s, r, extend);
             }
+            self.publish_selection();
             self.update_overlay();
         }
     }
