@@ -31,8 +31,9 @@ use rayon::prelude::*;
 use ferromol_data::residue::is_water;
 use ferromol_data::{Element, Structure};
 
-use crate::simd::BLOCK;
-use crate::NeighbourGrid;
+mod occlusion;
+
+use occlusion::{Cells, Occluder, Points};
 
 /// Above this many atoms the per-atom loop runs in parallel.
 const PARALLEL_MIN: usize = 512;
@@ -355,7 +356,7 @@ pub fn sasa_with(s: &Structure, opts: &SasaOptions) -> SasaResult {
     let n_atoms = s.atom_count();
     let mut per_atom = vec![0.0f32; n_atoms];
     let keep = selected(s, opts);
-    let sphere = golden_spiral(opts.points);
+    let points = Points::new(&golden_spiral(opts.points));
     let probe = if opts.probe.is_finite() {
         opts.probe.max(0.0)
     } else {
@@ -379,19 +380,24 @@ pub fn sasa_with(s: &Structure, opts: &SasaOptions) -> SasaResult {
             .iter()
             .map(|&a| atom_radius(s, a as usize) + probe)
             .collect();
-        let nb = Occluders::new(&pos, &rad);
-        let area = |k: usize, scratch: &mut Soa| -> f32 {
-            crate::simd::dispatch(|| atom_area(k, &pos, &rad, &nb, &sphere, scratch))
+        let cells = Cells::new(&pos, &rad);
+        // Atoms in cell order, so that neighbouring atoms read neighbouring memory.
+        let area = |a: usize, scratch: &mut Vec<Occluder>| -> f32 {
+            crate::simd::dispatch(|| cells.area(a, &points, scratch))
         };
-        let areas: Vec<f32> = if idx.len() >= PARALLEL_MIN {
+        let sorted: Vec<f32> = if idx.len() >= PARALLEL_MIN {
             (0..idx.len())
                 .into_par_iter()
-                .map_init(Soa::default, |s, k| area(k, s))
+                .map_init(Vec::new, |s, a| area(a, s))
                 .collect()
         } else {
-            let mut scratch = Soa::default();
-            (0..idx.len()).map(|k| area(k, &mut scratch)).collect()
+            let mut scratch = Vec::new();
+            (0..idx.len()).map(|a| area(a, &mut scratch)).collect()
         };
+        let mut areas = vec![0.0f32; idx.len()];
+        for (&k, v) in cells.order.iter().zip(sorted) {
+            areas[k as usize] = v;
+        }
         for (&a, v) in idx.iter().zip(areas) {
             per_atom[a as usize] = v;
         }
@@ -406,166 +412,6 @@ pub fn sasa_with(s: &Structure, opts: &SasaOptions) -> SasaResult {
         per_atom,
         per_residue,
         total,
-    }
-}
-
-/// Every atom's occluders: the other enlarged spheres that intersect its own, found once for
-/// all atoms from the neighbour grid's half-stencil pair search.
-struct Occluders {
-    /// `start[i]..start[i + 1]` indexes atom `i`'s occluders in `list`.
-    start: Vec<u32>,
-    /// (squared centre distance as bits, occluder index); positive floats order as their bits.
-    list: Vec<(u32, u32)>,
-}
-
-impl Occluders {
-    fn new(pos: &[[f32; 3]], rad: &[f32]) -> Occluders {
-        let r_max = rad.iter().copied().fold(0.0f32, f32::max);
-        let grid = NeighbourGrid::new(pos, 2.0 * r_max);
-        let pairs: Vec<(u32, u32, f32)> = grid.pairs_within_map(2.0 * r_max, |i, j, d2| {
-            let reach = rad[i as usize] + rad[j as usize];
-            (d2 < reach * reach).then_some((i, j, d2))
-        });
-        let n = pos.len();
-        let mut start = vec![0u32; n + 1];
-        for &(i, j, _) in &pairs {
-            start[i as usize + 1] += 1;
-            start[j as usize + 1] += 1;
-        }
-        for i in 0..n {
-            start[i + 1] += start[i];
-        }
-        let mut at = start.clone();
-        let mut list = vec![(0u32, 0u32); 2 * pairs.len()];
-        for &(i, j, d2) in &pairs {
-            let key = d2.max(0.0).to_bits();
-            list[at[i as usize] as usize] = (key, j);
-            at[i as usize] += 1;
-            list[at[j as usize] as usize] = (key, i);
-            at[j as usize] += 1;
-        }
-        Occluders { start, list }
-    }
-}
-
-/// One atom's occluders, nearest first, as columns padded to whole blocks of [`BLOCK`] with
-/// spheres that contain nothing.
-#[derive(Default)]
-struct Soa {
-    x: Vec<f32>,
-    y: Vec<f32>,
-    z: Vec<f32>,
-    r2: Vec<f32>,
-    order: Vec<(u32, u32)>,
-}
-
-impl Soa {
-    /// Index of an occluder containing `p` (squared distance below its squared radius),
-    /// trying `hint` first.
-    #[inline(always)]
-    fn find(&self, p: [f32; 3], hint: usize) -> Option<usize> {
-        let inside = |o: usize| {
-            let (dx, dy, dz) = (p[0] - self.x[o], p[1] - self.y[o], p[2] - self.z[o]);
-            dx * dx + dy * dy + dz * dz < self.r2[o]
-        };
-        if hint < self.x.len() && inside(hint) {
-            return Some(hint);
-        }
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::wide_vectors() {
-            // SAFETY: AVX2 was detected.
-            return unsafe { self.find_avx2(p) };
-        }
-        for b in (0..self.x.len()).step_by(BLOCK) {
-            let mut hit = 0u32;
-            for t in 0..BLOCK {
-                hit |= (inside(b + t) as u32) << t;
-            }
-            if hit != 0 {
-                return Some(b + hit.trailing_zeros() as usize);
-            }
-        }
-        None
-    }
-
-    /// [`Soa::find`]'s block scan with AVX2 (the same arithmetic in the same order).
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn find_avx2(&self, p: [f32; 3]) -> Option<usize> {
-        use std::arch::x86_64::*;
-        let n = self.x.len();
-        assert!(
-            n.is_multiple_of(BLOCK) && self.y.len() == n && self.z.len() == n && self.r2.len() == n
-        );
-        let (px, py, pz) = (
-            _mm256_set1_ps(p[0]),
-            _mm256_set1_ps(p[1]),
-            _mm256_set1_ps(p[2]),
-        );
-        for b in (0..n).step_by(BLOCK) {
-            // SAFETY: b + 8 ≤ n for every column (asserted above).
-            let hit = unsafe {
-                let dx = _mm256_sub_ps(px, _mm256_loadu_ps(self.x.as_ptr().add(b)));
-                let dy = _mm256_sub_ps(py, _mm256_loadu_ps(self.y.as_ptr().add(b)));
-                let dz = _mm256_sub_ps(pz, _mm256_loadu_ps(self.z.as_ptr().add(b)));
-                let d2 = _mm256_add_ps(
-                    _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)),
-                    _mm256_mul_ps(dz, dz),
-                );
-                let r2 = _mm256_loadu_ps(self.r2.as_ptr().add(b));
-                _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(d2, r2)) as u32
-            };
-            if hit != 0 {
-                return Some(b + hit.trailing_zeros() as usize);
-            }
-        }
-        None
-    }
-}
-
-/// Exposed area of atom `k` (enlarged radius `rad[k]`) among `pos`/`rad`.
-#[inline(always)]
-fn atom_area(
-    k: usize,
-    pos: &[[f32; 3]],
-    rad: &[f32],
-    nb: &Occluders,
-    sphere: &[[f32; 3]],
-    s: &mut Soa,
-) -> f32 {
-    let c = pos[k];
-    let r = rad[k];
-    // Occluders nearest first (ties by index), so that most points stop in the first block.
-    s.order.clear();
-    s.order
-        .extend_from_slice(&nb.list[nb.start[k] as usize..nb.start[k + 1] as usize]);
-    s.order.sort_unstable();
-    let padded = s.order.len().div_ceil(BLOCK) * BLOCK;
-    let col = |v: &mut Vec<f32>, f: &dyn Fn(usize) -> f32, pad: f32| {
-        v.clear();
-        v.extend(s.order.iter().map(|&(_, j)| f(j as usize)));
-        v.resize(padded, pad);
-    };
-    // Padding: a sphere at infinity of radius 0 never contains a point.
-    col(&mut s.x, &|j| pos[j][0], f32::INFINITY);
-    col(&mut s.y, &|j| pos[j][1], f32::INFINITY);
-    col(&mut s.z, &|j| pos[j][2], f32::INFINITY);
-    col(&mut s.r2, &|j| rad[j] * rad[j], 0.0);
-    let mut exposed = 0usize;
-    let mut last = 0usize;
-    for u in sphere {
-        let p = [c[0] + r * u[0], c[1] + r * u[1], c[2] + r * u[2]];
-        // Neighbouring test points tend to share their occluder: try the last one first.
-        match s.find(p, last) {
-            Some(j) => last = j,
-            None => exposed += 1,
-        }
-    }
-    let full = 4.0 * std::f32::consts::PI * r * r;
-    if sphere.is_empty() {
-        0.0
-    } else {
-        full * exposed as f32 / sphere.len() as f32
     }
 }
 
