@@ -33,7 +33,7 @@ use ferromol_data::{Element, Structure};
 
 mod occlusion;
 
-use occlusion::{Cells, Occluder, Points};
+use occlusion::{Cells, Occluders, Points};
 
 /// Above this many atoms the per-atom loop runs in parallel.
 const PARALLEL_MIN: usize = 512;
@@ -382,16 +382,16 @@ pub fn sasa_with(s: &Structure, opts: &SasaOptions) -> SasaResult {
             .collect();
         let cells = Cells::new(&pos, &rad);
         // Atoms in cell order, so that neighbouring atoms read neighbouring memory.
-        let area = |a: usize, scratch: &mut Vec<Occluder>| -> f32 {
+        let area = |a: usize, scratch: &mut Occluders| -> f32 {
             crate::simd::dispatch(|| cells.area(a, &points, scratch))
         };
         let sorted: Vec<f32> = if idx.len() >= PARALLEL_MIN {
             (0..idx.len())
                 .into_par_iter()
-                .map_init(Vec::new, |s, a| area(a, s))
+                .map_init(Occluders::default, |s, a| area(a, s))
                 .collect()
         } else {
-            let mut scratch = Vec::new();
+            let mut scratch = Occluders::default();
             (0..idx.len()).map(|a| area(a, &mut scratch)).collect()
         };
         let mut areas = vec![0.0f32; idx.len()];
