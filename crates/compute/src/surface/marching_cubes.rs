@@ -8,75 +8,15 @@
 //! memory order (x innermost), keeping vertex indices of the current and next plane's x/y
 //! edges and the layer's z edges. A slab also makes the vertices of its top plane, which the
 //! next slab owns; since both make them in the same order, the merge maps them onto the next
-//! slab's first vertices. Cells are grouped in 8³ blocks whose value range is precomputed, and
-//! blocks that do not straddle the iso level are skipped.
+//! slab's first vertices. Crossing edges and non-trivial cells are found a row at a time from
+//! precomputed inside bits ([`RowBits`]), so empty space costs a few word operations per row.
 
 use ferromol_data::{Mesh, Volume};
 use rayon::prelude::*;
 
 use super::density::NO_ATOM;
+use super::mc_bits::{low_bits, window, RowBits, CHUNK};
 use super::mc_tables::TABLES;
-
-/// Edge length, in cells, of the blocks used to skip empty space.
-const BLOCK: usize = 8;
-
-/// Marks the blocks of cells whose corner values straddle `iso`.
-struct Blocks {
-    n: [usize; 3],
-    active: Vec<bool>,
-}
-
-impl Blocks {
-    fn new(v: &Volume, iso: f32) -> Blocks {
-        let [nx, ny, nz] = v.dims;
-        let n = [nx - 1, ny - 1, nz - 1].map(|c| c.div_ceil(BLOCK));
-        let layer = n[0] * n[1];
-        let mut active = vec![false; layer * n[2]];
-        active
-            .par_chunks_mut(layer)
-            .enumerate()
-            .for_each(|(bz, out)| {
-                // Per block: whether some corner is inside, and whether some is not.
-                let mut any_in = vec![false; layer];
-                let mut any_out = vec![false; layer];
-                let z0 = bz * BLOCK;
-                let z1 = (z0 + BLOCK).min(nz - 1);
-                for z in z0..=z1 {
-                    for y in 0..ny {
-                        let row = &v.data[(z * ny + y) * nx..][..nx];
-                        // A sample on a block border belongs to the blocks on both sides.
-                        let by_hi = (y / BLOCK).min(n[1] - 1);
-                        let by_lo = if y % BLOCK == 0 && y > 0 {
-                            y / BLOCK - 1
-                        } else {
-                            by_hi
-                        };
-                        for bx in 0..n[0] {
-                            let x0 = bx * BLOCK;
-                            let x1 = (x0 + BLOCK).min(nx - 1);
-                            let inside = row[x0..=x1].iter().filter(|&&s| s > iso).count();
-                            let (a, b) = (inside > 0, inside <= x1 - x0);
-                            for by in by_lo..=by_hi {
-                                let c = by * n[0] + bx;
-                                any_in[c] |= a;
-                                any_out[c] |= b;
-                            }
-                        }
-                    }
-                }
-                for (o, (a, b)) in out.iter_mut().zip(any_in.iter().zip(&any_out)) {
-                    *o = *a && *b;
-                }
-            });
-        Blocks { n, active }
-    }
-
-    /// Whether the block holding cell (`bx` block, cell row `cy`, cell layer `cz`) is active.
-    #[inline]
-    fn get(&self, bx: usize, cy: usize, cz: usize) -> bool {
-        self.active[bx + self.n[0] * (cy / BLOCK + self.n[1] * (cz / BLOCK))]
-    }
-}
 
 /// What one slab produced, with local vertex indices.
 #[derive(Default)]
@@ -99,7 +39,7 @@ struct Ctx<'a> {
     nx: usize,
     ny: usize,
     nz: usize,
-    blocks: Blocks,
+    bits: RowBits,
     /// Inverse transpose of the grid axes: maps an index-space gradient to Cartesian.
     grad_map: [[f32; 3]; 3],
 }
@@ -142,8 +82,11 @@ impl Ctx<'_> {
         }
         let mut q = [i as f32, j as f32, k as f32];
         q[axis] += t;
-        out.positions
-            .push(self.v.voxel_to_cartesian(q[0], q[1], q[2]));
+        // `Volume::voxel_to_cartesian`, inlined (same arithmetic).
+        let (o, ax) = (&self.v.origin, &self.v.axes);
+        out.positions.push(std::array::from_fn(|c| {
+            o[c] + (q[0] * ax[0][c] + q[1] * ax[1][c] + q[2] * ax[2][c])
+        }));
         let ga = self.gradient(i, j, k);
         let gb = self.gradient(b[0], b[1], b[2]);
         let g: [f32; 3] = std::array::from_fn(|c| ga[c] + t * (gb[c] - ga[c]));
@@ -168,24 +111,6 @@ impl Ctx<'_> {
         (out.positions.len() - 1) as u32
     }
 
-    #[inline]
-    fn crosses(&self, a: f32, b: f32) -> bool {
-        (a > self.iso) != (b > self.iso)
-    }
-
-    /// Cell-index range along x covered by block `bx`, for samples (the last block also
-    /// covers the final sample, whose cells lie in it).
-    #[inline]
-    fn sample_range(&self, bx: usize) -> std::ops::Range<usize> {
-        let x0 = bx * BLOCK;
-        let x1 = if bx + 1 == self.blocks.n[0] {
-            self.nx
-        } else {
-            x0 + BLOCK
-        };
-        x0..x1
-    }
-
     /// Vertices on the x and y edges of plane `k`.
     #[inline(always)]
     fn plane(&self, out: &mut SlabOut, k: usize, ev: &mut [u32]) {
@@ -193,31 +118,26 @@ impl Ctx<'_> {
         let plane = nx * ny;
         let (xe, rest) = ev[ev_slot(0, k) * plane..].split_at_mut(plane);
         let ye = &mut rest[(ev_slot(1, k) - ev_slot(0, k) - 1) * plane..][..plane];
-        let cz = k.min(self.nz - 2);
         for j in 0..ny {
-            let cy = j.min(ny - 2);
-            let row = &self.v.data[(k * ny + j) * nx..][..nx];
-            for bx in 0..self.blocks.n[0] {
-                if !self.blocks.get(bx, cy, cz) {
-                    continue;
-                }
-                let x0 = bx * BLOCK;
-                for i in x0..(x0 + BLOCK).min(nx - 1) {
-                    if self.crosses(row[i], row[i + 1]) {
-                        xe[j * nx + i] = self.vertex(out, i, j, k, 0);
-                    }
+            let row = self.bits.row(j, k);
+            for q in (0..nx - 1).step_by(CHUNK) {
+                let w = window(row, q);
+                let mut e = (w ^ (w >> 1)) & low_bits((nx - 1 - q).min(CHUNK));
+                while e != 0 {
+                    let i = q + e.trailing_zeros() as usize;
+                    xe[j * nx + i] = self.vertex(out, i, j, k, 0);
+                    e &= e - 1;
                 }
             }
             if j + 1 < ny {
-                let up = &self.v.data[(k * ny + j + 1) * nx..][..nx];
-                for bx in 0..self.blocks.n[0] {
-                    if !self.blocks.get(bx, j, cz) {
-                        continue;
-                    }
-                    for i in self.sample_range(bx) {
-                        if self.crosses(row[i], up[i]) {
-                            ye[j * nx + i] = self.vertex(out, i, j, k, 1);
-                        }
+                // Bits past the row's end are 0 in both rows, so they never cross.
+                let up = self.bits.row(j + 1, k);
+                for (q, (&a, &b)) in row.iter().zip(up).enumerate() {
+                    let mut e = a ^ b;
+                    while e != 0 {
+                        let i = 64 * q + e.trailing_zeros() as usize;
+                        ye[j * nx + i] = self.vertex(out, i, j, k, 1);
+                        e &= e - 1;
                     }
                 }
             }
@@ -229,17 +149,13 @@ impl Ctx<'_> {
     fn z_edges(&self, out: &mut SlabOut, k: usize, ze: &mut [u32]) {
         let (nx, ny) = (self.nx, self.ny);
         for j in 0..ny {
-            let cy = j.min(ny - 2);
-            let lo = &self.v.data[(k * ny + j) * nx..][..nx];
-            let hi = &self.v.data[((k + 1) * ny + j) * nx..][..nx];
-            for bx in 0..self.blocks.n[0] {
-                if !self.blocks.get(bx, cy, k) {
-                    continue;
-                }
-                for i in self.sample_range(bx) {
-                    if self.crosses(lo[i], hi[i]) {
-                        ze[j * nx + i] = self.vertex(out, i, j, k, 2);
-                    }
+            let (lo, hi) = (self.bits.row(j, k), self.bits.row(j, k + 1));
+            for (q, (&a, &b)) in lo.iter().zip(hi).enumerate() {
+                let mut e = a ^ b;
+                while e != 0 {
+                    let i = 64 * q + e.trailing_zeros() as usize;
+                    ze[j * nx + i] = self.vertex(out, i, j, k, 2);
+                    e &= e - 1;
                 }
             }
         }
@@ -251,7 +167,6 @@ impl Ctx<'_> {
     fn cells(&self, out: &mut SlabOut, k: usize, ev: &[u32]) {
         let (nx, ny) = (self.nx, self.ny);
         let t = &*TABLES;
-        let iso = self.iso;
         let plane = nx * ny;
         // Where each of the 12 cube edges keeps its vertex index in `ev`, relative to the
         // cell's (i, j): one load per edge instead of a branch on the edge's axis.
@@ -264,27 +179,23 @@ impl Ctx<'_> {
             }
         });
         for j in 0..ny - 1 {
-            let r = |dj: usize, dk: usize| &self.v.data[((k + dk) * ny + j + dj) * nx..][..nx];
-            let (r00, r10, r01, r11) = (r(0, 0), r(1, 0), r(0, 1), r(1, 1));
-            for bx in 0..self.blocks.n[0] {
-                if !self.blocks.get(bx, j, k) {
-                    continue;
-                }
-                let x0 = bx * BLOCK;
-                for i in x0..(x0 + BLOCK).min(nx - 1) {
-                    let bit = |v: f32, s: u32| ((v > iso) as usize) << s;
-                    let case = bit(r00[i], 0)
-                        | bit(r00[i + 1], 1)
-                        | bit(r10[i], 2)
-                        | bit(r10[i + 1], 3)
-                        | bit(r01[i], 4)
-                        | bit(r01[i + 1], 5)
-                        | bit(r11[i], 6)
-                        | bit(r11[i + 1], 7);
-                    if case == 0 || case == 255 {
-                        continue;
-                    }
-                    let cell = &ev[j * nx + i..];
+            let (ra, rb) = (self.bits.row(j, k), self.bits.row(j + 1, k));
+            let (rc, rd) = (self.bits.row(j, k + 1), self.bits.row(j + 1, k + 1));
+            for q in (0..nx - 1).step_by(CHUNK) {
+                // Bit t of each window: the corner at x = q + t of the cell's four rows.
+                let (a, b, c, d) = (window(ra, q), window(rb, q), window(rc, q), window(rd, q));
+                let (any, all) = (a | b | c | d, a & b & c & d);
+                // Cells with a corner inside and a corner outside.
+                let mut live =
+                    (any | any >> 1) & !(all & all >> 1) & low_bits((nx - 1 - q).min(CHUNK));
+                while live != 0 {
+                    let s = live.trailing_zeros();
+                    live &= live - 1;
+                    let case = ((a >> s) & 3
+                        | ((b >> s) & 3) << 2
+                        | ((c >> s) & 3) << 4
+                        | ((d >> s) & 3) << 6) as usize;
+                    let cell = &ev[j * nx + q + s as usize..];
                     let edge = |e: u8| -> u32 { cell[off[e as usize]] };
                     for tri in &t.tris[t.offsets[case] as usize..t.offsets[case + 1] as usize] {
                         out.triangles.push(tri.map(edge));
@@ -298,16 +209,10 @@ impl Ctx<'_> {
     #[inline(always)]
     fn slab(&self, k0: usize, k1: usize, last: bool) -> SlabOut {
         let plane = self.nx * self.ny;
-        // Room for what the active blocks will likely make (a surface crossing a block of
-        // BLOCK³ cells cuts about 1.5 · BLOCK² edges), so the vectors rarely grow and copy;
-        // pages never written are never touched.
-        let layer = self.blocks.n[0] * self.blocks.n[1];
-        let (b0, b1) = (k0 / BLOCK, k1.div_ceil(BLOCK).min(self.blocks.n[2]));
-        let active = self.blocks.active[b0 * layer..b1 * layer]
-            .iter()
-            .filter(|&&a| a)
-            .count();
-        let verts = active * BLOCK * BLOCK * 3 / 2 + 64;
+        // Room for what the slab will likely make (about as many y and z edges cross as x
+        // edges), so the vectors rarely grow and copy; pages never written are never touched.
+        let x_cross: usize = self.bits.x_crossings[k0..=k1].iter().sum();
+        let verts = 3 * x_cross + 64;
         let mut out = SlabOut {
             positions: Vec::with_capacity(verts),
             normals: Vec::with_capacity(verts),
@@ -379,13 +284,13 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
         nx,
         ny,
         nz,
-        blocks: Blocks::new(v, iso),
+        bits: RowBits::new(v, iso),
         grad_map: inverse_transpose(&v.axes),
     };
     let layers = nz - 1;
     let threads = rayon::current_num_threads().max(1);
-    let blocks_z = layers.div_ceil(BLOCK);
-    let slab = BLOCK * blocks_z.div_ceil(threads * 4).max(1);
+    // A few slabs per thread for balance, each at least a few layers thick.
+    let slab = layers.div_ceil(threads * 4).max(8);
     let count = layers.div_ceil(slab);
     let slabs: Vec<SlabOut> = (0..count)
         .into_par_iter()

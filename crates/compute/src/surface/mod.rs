@@ -7,6 +7,7 @@
 
 pub mod density;
 pub mod marching_cubes;
+mod mc_bits;
 pub mod mc_tables;
 pub mod sas;
 pub mod ses;

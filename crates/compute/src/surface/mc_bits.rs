@@ -1,0 +1,132 @@
+//! Inside bits of a volume for marching cubes: for every grid row, bit `i` says whether sample
+//! `i` lies above the iso level, 64 samples to a word. Crossing edges and non-trivial cells
+//! of a row then come from a few word operations on neighbouring rows instead of one
+//! compare and branch per sample.
+
+use ferromol_data::Volume;
+use rayon::prelude::*;
+
+/// Samples per chunk of a row scan: a 64-bit window also holds the next sample, which the
+/// x edges and cells of the chunk's last position need.
+pub(super) const CHUNK: usize = 32;
+
+/// Inside bits of every row of a volume, with per-plane counts of crossing x edges.
+pub(super) struct RowBits {
+    /// Words per row, one more than the samples need (so 64-bit windows never run out).
+    words: usize,
+    /// Rows in memory order (y within z).
+    bits: Vec<u64>,
+    ny: usize,
+    /// Crossing x edges per plane, to size the output.
+    pub x_crossings: Vec<usize>,
+}
+
+impl RowBits {
+    /// The bits of `v` (dims ≥ 2 on each axis) at `iso`: `value > iso` (false for NaN).
+    pub fn new(v: &Volume, iso: f32) -> RowBits {
+        let [nx, ny, nz] = v.dims;
+        let words = nx.div_ceil(64) + 1;
+        let mut bits = vec![0u64; words * ny * nz];
+        let x_crossings: Vec<usize> = bits
+            .par_chunks_mut(words * ny)
+            .zip(v.data.par_chunks(nx * ny))
+            .map(|(out, plane)| {
+                crate::simd::dispatch(|| {
+                    let mut crossings = 0;
+                    for (w, row) in out.chunks_mut(words).zip(plane.chunks(nx)) {
+                        fill_row(w, row, iso);
+                        for q in (0..nx - 1).step_by(CHUNK) {
+                            let a = window(w, q);
+                            let e = (a ^ (a >> 1)) & low_bits((nx - 1 - q).min(CHUNK));
+                            crossings += e.count_ones() as usize;
+                        }
+                    }
+                    crossings
+                })
+            })
+            .collect();
+        RowBits {
+            words,
+            bits,
+            ny,
+            x_crossings,
+        }
+    }
+
+    /// Bits of row `j` of plane `k`.
+    #[inline(always)]
+    pub fn row(&self, j: usize, k: usize) -> &[u64] {
+        &self.bits[(k * self.ny + j) * self.words..][..self.words]
+    }
+}
+
+/// The `n` (≤ 64) lowest bits set.
+#[inline(always)]
+pub(super) fn low_bits(n: usize) -> u64 {
+    if n >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << n) - 1
+    }
+}
+
+/// 64 bits of `row` starting at bit `i` (`i` below the samples of the row).
+#[inline(always)]
+pub(super) fn window(row: &[u64], i: usize) -> u64 {
+    let (q, s) = (i / 64, i % 64);
+    // Shifting by 1 then by 63 - s gives 0 for s = 0 without a 64-bit shift.
+    (row[q] >> s) | ((row[q + 1] << 1) << (63 - s))
+}
+
+/// Sets the inside bits of one row of samples.
+#[inline(always)]
+fn fill_row(w: &mut [u64], row: &[f32], iso: f32) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::wide_vectors() {
+        // SAFETY: AVX2 was detected.
+        return unsafe { fill_row_avx2(w, row, iso) };
+    }
+    for (w, chunk) in w.iter_mut().zip(row.chunks(64)) {
+        *w = chunk
+            .iter()
+            .enumerate()
+            .fold(0, |m, (t, &v)| m | ((v > iso) as u64) << t);
+    }
+}
+
+/// [`fill_row`] with AVX2: one compare and mask per eight samples.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn fill_row_avx2(w: &mut [u64], row: &[f32], iso: f32) {
+    use std::arch::x86_64::*;
+    let vi = _mm256_set1_ps(iso);
+    for (w, chunk) in w.iter_mut().zip(row.chunks(64)) {
+        let mut m = 0u64;
+        let whole = chunk.len() / 8 * 8;
+        for b in (0..whole).step_by(8) {
+            // SAFETY: b + 8 ≤ chunk.len().
+            let v = unsafe { _mm256_loadu_ps(chunk.as_ptr().add(b)) };
+            let gt = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(v, vi)) as u32 as u64;
+            m |= gt << b;
+        }
+        for (t, &v) in chunk.iter().enumerate().skip(whole) {
+            m |= ((v > iso) as u64) << t;
+        }
+        *w = m;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn windows_read_across_words() {
+        let row = [0xF0F0_0000_0000_0001u64, 0x3, 0];
+        assert_eq!(window(&row, 0), row[0]);
+        assert_eq!(window(&row, 60) & 0xff, 0x3F);
+        assert_eq!(window(&row, 64), 3);
+        assert_eq!(low_bits(0), 0);
+        assert_eq!(low_bits(64), u64::MAX);
+    }
+}
