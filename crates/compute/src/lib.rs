@@ -10,6 +10,7 @@ pub mod axes;
 pub mod bonds;
 pub mod dssp;
 pub mod grid;
+mod pages;
 mod templates;
 
 pub use axes::principal_axes;

@@ -135,6 +135,73 @@ struct Footprint {
     hi: [usize; 3],
 }
 
+/// Every atom's 1-D factors, computed once and read by each chunk of planes the atom reaches:
+/// per footprint, `exp(k·d²)` along x, `d²` along x, then `exp(k·d²)` along y and z.
+struct Tables {
+    /// `start[i]..start[i + 1]`: footprint `i`'s values in `values`.
+    start: Vec<usize>,
+    values: Vec<f32>,
+}
+
+impl Tables {
+    fn new(
+        fp: &[Footprint],
+        positions: &[[f32; 3]],
+        rad: &[f32],
+        min: [f32; 3],
+        res: f32,
+        alpha: f32,
+    ) -> Tables {
+        let mut start = Vec::with_capacity(fp.len() + 1);
+        start.push(0);
+        for f in fp {
+            let w = |k: usize| f.hi[k] - f.lo[k];
+            start.push(start[start.len() - 1] + 2 * w(0) + w(1) + w(2));
+        }
+        let mut values = vec![0.0f32; start[fp.len()]];
+        // Disjoint pieces of a few hundred footprints, filled in parallel.
+        const PIECE: usize = 256;
+        let mut pieces = Vec::with_capacity(fp.len().div_ceil(PIECE));
+        let mut rest = values.as_mut_slice();
+        for p0 in (0..fp.len()).step_by(PIECE) {
+            let p1 = (p0 + PIECE).min(fp.len());
+            let (piece, tail) = std::mem::take(&mut rest).split_at_mut(start[p1] - start[p0]);
+            pieces.push((p0, p1, piece));
+            rest = tail;
+        }
+        pieces.into_par_iter().for_each(|(p0, p1, piece)| {
+            let mut out = piece.iter_mut();
+            for f in &fp[p0..p1] {
+                let c = positions[f.atom as usize];
+                let r = rad[f.atom as usize];
+                let k = -alpha / (r * r);
+                let d = |ax: usize, i: usize| min[ax] + i as f32 * res - c[ax];
+                let x = f.lo[0]..f.hi[0];
+                let vals = x.clone().map(|i| (k * d(0, i) * d(0, i)).exp());
+                let vals = vals.chain(x.map(|i| d(0, i) * d(0, i)));
+                let vals = vals.chain((f.lo[1]..f.hi[1]).map(|i| (k * d(1, i) * d(1, i)).exp()));
+                let vals = vals.chain((f.lo[2]..f.hi[2]).map(|i| (k * d(2, i) * d(2, i)).exp()));
+                // `vals` first: zip stops at its end without taking a slot from `out`.
+                for (v, o) in vals.zip(&mut out) {
+                    *o = v;
+                }
+            }
+        });
+        Tables { start, values }
+    }
+
+    /// Footprint `i`'s (`f`'s) factors along x, squared x offsets, factors along y and z.
+    #[inline(always)]
+    fn of(&self, i: usize, f: &Footprint) -> [&[f32]; 4] {
+        let t = &self.values[self.start[i]..self.start[i + 1]];
+        let (wx, wy) = (f.hi[0] - f.lo[0], f.hi[1] - f.lo[1]);
+        let (ex, t) = t.split_at(wx);
+        let (gx, t) = t.split_at(wx);
+        let (ey, ez) = t.split_at(wy);
+        [ex, gx, ey, ez]
+    }
+}
+
 /// Gaussian density of spheres `(positions[i], radii[i] + radius_offset)`, and per voxel the
 /// index of the atom contributing most (or [`NO_ATOM`]). The grid spacing is the requested
 /// resolution unless the grid would exceed [`MAX_VOXELS`] (see `Volume::axes` for the one used).
@@ -215,12 +282,20 @@ fn density_within(
     let max_depth = fp.iter().map(|f| f.hi[2] - f.lo[2]).max().unwrap_or(0);
 
     let plane = nx * ny;
+    let alpha = p.smoothness;
+    let tables = Tables::new(&fp, positions, &rad, min, res, alpha);
+    // Zeroed by the allocator (fresh pages, touched first by the slab that owns them); the ids
+    // are written when their chunk of planes is finished.
     let mut data = vec![0.0f32; plane * nz];
-    let mut ids = vec![NO_ATOM; plane * nz];
+    let mut ids = vec![0u32; plane * nz];
+    crate::pages::advise_huge(&data);
+    crate::pages::advise_huge(&ids);
     // A few slabs per thread for balance, but thick enough that atoms are not re-read often.
     let threads = rayon::current_num_threads().max(1);
     let slab = nz.div_ceil(threads * 4).max(4).min(nz.max(1));
-    let alpha = p.smoothness;
+    // Each slab runs in chunks of planes whose per-voxel maxima fit a small, reused buffer
+    // (about 512 KB) instead of a third grid.
+    let chunk = (131_072 / plane.max(1)).clamp(2, 16);
 
     let stats: Vec<(f32, f32, f64, f64)> = data
         .par_chunks_mut(slab * plane)
@@ -230,64 +305,63 @@ fn density_within(
             crate::simd::dispatch(|| {
                 let z0 = s * slab;
                 let z1 = (z0 + slab).min(nz);
-                // Largest single contribution per voxel, to pick the dominant atom.
-                let mut best = vec![0.0f32; dslab.len()];
-                let (mut fx, mut fy, mut fz, mut gx) =
-                    (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-                let first = fp.partition_point(|f| f.lo[2] + max_depth <= z0);
-                for f in &fp[first..] {
-                    if f.lo[2] >= z1 {
-                        break;
-                    }
-                    if f.hi[2] <= z0 {
-                        continue;
-                    }
-                    let a = f.atom as usize;
-                    let c = positions[a];
-                    let r = rad[a];
-                    let k = -alpha / (r * r);
-                    let cut = 4.0 * r * r;
-                    let fill = |out: &mut Vec<f32>, ax: usize| {
-                        out.clear();
-                        out.extend((f.lo[ax]..f.hi[ax]).map(|i| {
-                            let d = min[ax] + i as f32 * res - c[ax];
-                            (k * d * d).exp()
-                        }));
-                    };
-                    fill(&mut fx, 0);
-                    gx.clear();
-                    gx.extend((f.lo[0]..f.hi[0]).map(|i| {
-                        let d = min[0] + i as f32 * res - c[0];
-                        d * d
-                    }));
-                    fill(&mut fy, 1);
-                    fill(&mut fz, 2);
-                    let zb = f.lo[2].max(z0);
-                    let ze = f.hi[2].min(z1);
-                    for z in zb..ze {
-                        let dz = min[2] + z as f32 * res - c[2];
-                        let dz2 = dz * dz;
-                        let ez = fz[z - f.lo[2]];
-                        for y in f.lo[1]..f.hi[1] {
-                            let dy = min[1] + y as f32 * res - c[1];
-                            let rest = cut - dz2 - dy * dy;
-                            if rest < 0.0 {
-                                continue;
+                // Largest single contribution per voxel of the chunk, to pick the dominant atom.
+                let mut best = vec![0.0f32; chunk * plane];
+                // The atom of that contribution (meaningful where `best` > 0).
+                let mut who = vec![0u32; chunk * plane];
+                let mut stats = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
+                for c0 in (z0..z1).step_by(chunk) {
+                    let c1 = (c0 + chunk).min(z1);
+                    let best = &mut best[..(c1 - c0) * plane];
+                    let who = &mut who[..(c1 - c0) * plane];
+                    best.fill(0.0);
+                    let first = fp.partition_point(|f| f.lo[2] + max_depth <= c0);
+                    for (fi, f) in fp.iter().enumerate().skip(first) {
+                        if f.lo[2] >= c1 {
+                            break;
+                        }
+                        if f.hi[2] <= c0 {
+                            continue;
+                        }
+                        let a = f.atom as usize;
+                        let c = positions[a];
+                        let r = rad[a];
+                        let cut = 4.0 * r * r;
+                        let [fx, gx, fy, fz] = tables.of(fi, f);
+                        for z in f.lo[2].max(c0)..f.hi[2].min(c1) {
+                            let dz = min[2] + z as f32 * res - c[2];
+                            let dz2 = dz * dz;
+                            let ez = fz[z - f.lo[2]];
+                            for y in f.lo[1]..f.hi[1] {
+                                let dy = min[1] + y as f32 * res - c[1];
+                                let rest = cut - dz2 - dy * dy;
+                                if rest < 0.0 {
+                                    continue;
+                                }
+                                let (xb, xe) = (f.lo[0], f.hi[0]);
+                                let eyz = ez * fy[y - f.lo[1]];
+                                let dyz2 = dz2 + dy * dy;
+                                let row = (z - z0) * plane + y * nx;
+                                let brow = (z - c0) * plane + y * nx;
+                                let dr = &mut dslab[row + xb..row + xe];
+                                let br = &mut best[brow + xb..brow + xe];
+                                let ir = &mut who[brow + xb..brow + xe];
+                                add_row(dr, br, ir, fx, gx, dyz2, cut, eyz, f.atom);
                             }
-                            let (xb, xe) = (f.lo[0], f.hi[0]);
-                            let eyz = ez * fy[y - f.lo[1]];
-                            let dyz2 = dz2 + dy * dy;
-                            let row = (z - z0) * plane + y * nx;
-                            let ex = &fx[..xe - xb];
-                            let dx2 = &gx[..xe - xb];
-                            let dr = &mut dslab[row + xb..row + xe];
-                            let br = &mut best[row + xb..row + xe];
-                            let ir = &mut islab[row + xb..row + xe];
-                            add_row(dr, br, ir, ex, dx2, dyz2, cut, eyz, f.atom);
                         }
                     }
+                    let span = (c0 - z0) * plane..(c1 - z0) * plane;
+                    // A voxel got an id exactly when some contribution beat the initial 0. (Read
+                    // from `who`, not `islab`: a select of the stored value itself would compile
+                    // to a masked store, microcoded and slow on AMD cores.)
+                    let out = islab[span.clone()].iter_mut().zip(who.iter().zip(best.iter()));
+                    for (id, (&w, &b)) in out {
+                        *id = if b > 0.0 { w } else { NO_ATOM };
+                    }
+                    let (l, h, sm, sq) = slab_stats(&dslab[span]);
+                    stats = (stats.0.min(l), stats.1.max(h), stats.2 + sm, stats.3 + sq);
                 }
-                slab_stats(dslab)
+                stats
             })
         })
         .collect();
@@ -405,7 +479,7 @@ unsafe fn add_row_avx2(
         _mm256_set1_ps(cut),
         _mm256_set1_ps(eyz),
     );
-    let vatom = _mm256_castsi256_ps(_mm256_set1_epi32(atom as i32));
+    let vatom = _mm256_set1_epi32(atom as i32);
     let mut i = 0;
     while i + LANES <= n {
         // SAFETY: i + 8 ≤ n ≤ every slice's length (asserted above).
@@ -419,10 +493,15 @@ unsafe fn add_row_avx2(
             let pb = best.as_mut_ptr().add(i);
             let b = _mm256_loadu_ps(pb);
             let take = _mm256_cmp_ps::<_CMP_GT_OQ>(v, b);
-            _mm256_storeu_ps(pb, _mm256_blendv_ps(b, v, take));
-            let pi = ids.as_mut_ptr().add(i) as *mut f32;
-            let id = _mm256_loadu_ps(pi);
-            _mm256_storeu_ps(pi, _mm256_blendv_ps(id, vatom, take));
+            // Written without a blend of the loaded value: LLVM turns "store(blend(load p))"
+            // into a masked store, which is microcoded and slow on AMD cores. `max` is the
+            // same choice (`v > b ? v : b`, neither is NaN), and the id moves by
+            // `(atom - id) & take`.
+            _mm256_storeu_ps(pb, _mm256_max_ps(v, b));
+            let pi = ids.as_mut_ptr().add(i) as *mut __m256i;
+            let id = _mm256_loadu_si256(pi);
+            let step = _mm256_and_si256(_mm256_sub_epi32(vatom, id), _mm256_castps_si256(take));
+            _mm256_storeu_si256(pi, _mm256_add_epi32(id, step));
         }
         i += LANES;
     }
