@@ -6,10 +6,11 @@
 //!
 //! Work is split into slabs of cell layers run in parallel. Each slab scans its planes in
 //! memory order (x innermost), keeping vertex indices of the current and next plane's x/y
-//! edges and the layer's z edges. A slab also makes the vertices of its top plane, which the
-//! next slab owns; since both make them in the same order, the merge maps them onto the next
-//! slab's first vertices. Crossing edges and non-trivial cells are found a row at a time from
-//! precomputed inside bits ([`RowBits`]), so empty space costs a few word operations per row.
+//! edges and the layer's z edges. Crossing edges and non-trivial cells are found a row at a
+//! time from precomputed inside bits ([`RowBits`]), so empty space costs a few word operations
+//! per row, and the bits also count each slab's vertices beforehand: every slab writes its
+//! vertices straight into the final arrays at known offsets, and knows the final indices of
+//! its top plane's vertices (the next slab's first ones, made there in the same order).
 
 use ferromol_data::{Mesh, Volume};
 use rayon::prelude::*;
@@ -18,17 +19,18 @@ use super::density::NO_ATOM;
 use super::mc_bits::{low_bits, window, RowBits, CHUNK};
 use super::mc_tables::TABLES;
 
-/// What one slab produced, with local vertex indices.
-#[derive(Default)]
-struct SlabOut {
-    positions: Vec<[f32; 3]>,
-    normals: Vec<[f32; 3]>,
-    groups: Vec<u32>,
+/// One slab's share of the output: the slots of the vertices it owns in the final arrays,
+/// and its triangles (with final vertex indices).
+struct SlabOut<'a> {
+    positions: &'a mut [[f32; 3]],
+    normals: &'a mut [[f32; 3]],
+    /// Empty without ids.
+    groups: &'a mut [u32],
+    /// Slots filled so far.
+    next: usize,
+    /// Final index of the slab's first vertex.
+    base: u32,
     triangles: Vec<[u32; 3]>,
-    /// Vertices this slab owns; later ones belong to the next slab's first plane.
-    owned: usize,
-    /// How many vertices lie on the slab's first plane (made first).
-    first_plane: usize,
 }
 
 /// Shared, read-only context of one extraction.
@@ -84,9 +86,8 @@ impl Ctx<'_> {
         q[axis] += t;
         // `Volume::voxel_to_cartesian`, inlined (same arithmetic).
         let (o, ax) = (&self.v.origin, &self.v.axes);
-        out.positions.push(std::array::from_fn(|c| {
-            o[c] + (q[0] * ax[0][c] + q[1] * ax[1][c] + q[2] * ax[2][c])
-        }));
+        let p: [f32; 3] =
+            std::array::from_fn(|c| o[c] + (q[0] * ax[0][c] + q[1] * ax[1][c] + q[2] * ax[2][c]));
         let ga = self.gradient(i, j, k);
         let gb = self.gradient(b[0], b[1], b[2]);
         let g: [f32; 3] = std::array::from_fn(|c| ga[c] + t * (gb[c] - ga[c]));
@@ -97,7 +98,10 @@ impl Ctx<'_> {
         if len > 0.0 {
             n = n.map(|c| c / len);
         }
-        out.normals.push(n);
+        let slot = out.next;
+        out.next += 1;
+        out.positions[slot] = p;
+        out.normals[slot] = n;
         if let Some(ids) = self.ids {
             let ia = i + self.nx * (j + self.ny * k);
             let ib = b[0] + self.nx * (b[1] + self.ny * b[2]);
@@ -106,14 +110,24 @@ impl Ctx<'_> {
             } else {
                 (ids[ib], ids[ia])
             };
-            out.groups.push(if near == NO_ATOM { far } else { near });
+            out.groups[slot] = if near == NO_ATOM { far } else { near };
         }
-        (out.positions.len() - 1) as u32
+        out.base + slot as u32
     }
 
-    /// Vertices on the x and y edges of plane `k`.
+    /// Vertices on the x and y edges of plane `k`. With `borrowed`, the plane belongs to the
+    /// next slab, whose first vertices (from final index `borrowed`) it holds in the same
+    /// order: only their indices are recorded.
     #[inline(always)]
-    fn plane(&self, out: &mut SlabOut, k: usize, ev: &mut [u32]) {
+    fn plane(&self, out: &mut SlabOut, k: usize, ev: &mut [u32], borrowed: Option<u32>) {
+        let mut borrowed = borrowed;
+        let mut make = |out: &mut SlabOut, i: usize, j: usize, axis: usize| match &mut borrowed {
+            Some(next) => {
+                *next += 1;
+                *next - 1
+            }
+            None => self.vertex(out, i, j, k, axis),
+        };
         let (nx, ny) = (self.nx, self.ny);
         let plane = nx * ny;
         let (xe, rest) = ev[ev_slot(0, k) * plane..].split_at_mut(plane);
@@ -125,7 +139,7 @@ impl Ctx<'_> {
                 let mut e = (w ^ (w >> 1)) & low_bits((nx - 1 - q).min(CHUNK));
                 while e != 0 {
                     let i = q + e.trailing_zeros() as usize;
-                    xe[j * nx + i] = self.vertex(out, i, j, k, 0);
+                    xe[j * nx + i] = make(out, i, j, 0);
                     e &= e - 1;
                 }
             }
@@ -136,7 +150,7 @@ impl Ctx<'_> {
                     let mut e = a ^ b;
                     while e != 0 {
                         let i = 64 * q + e.trailing_zeros() as usize;
-                        ye[j * nx + i] = self.vertex(out, i, j, k, 1);
+                        ye[j * nx + i] = make(out, i, j, 1);
                         e &= e - 1;
                     }
                 }
@@ -205,37 +219,19 @@ impl Ctx<'_> {
         }
     }
 
-    /// Runs cell layers `k0..k1`; `last` says whether plane `k1` is owned here.
+    /// Runs cell layers `k0..k1` into `out`; `next` is the final index of the next slab's
+    /// first vertex (the first on plane `k1`), `None` for the last slab, which owns plane `k1`.
     #[inline(always)]
-    fn slab(&self, k0: usize, k1: usize, last: bool) -> SlabOut {
+    fn slab(&self, k0: usize, k1: usize, next: Option<u32>, out: &mut SlabOut) {
         let plane = self.nx * self.ny;
-        // Room for what the slab will likely make (about as many y and z edges cross as x
-        // edges), so the vectors rarely grow and copy; pages never written are never touched.
-        let x_cross: usize = self.bits.x_crossings[k0..=k1].iter().sum();
-        let verts = 3 * x_cross + 64;
-        let mut out = SlabOut {
-            positions: Vec::with_capacity(verts),
-            normals: Vec::with_capacity(verts),
-            groups: Vec::with_capacity(if self.ids.is_some() { verts } else { 0 }),
-            triangles: Vec::with_capacity(2 * verts),
-            ..SlabOut::default()
-        };
         let mut ev = vec![0u32; 5 * plane];
-        self.plane(&mut out, k0, &mut ev);
-        out.first_plane = out.positions.len();
-        out.owned = usize::MAX;
+        self.plane(out, k0, &mut ev, None);
         for k in k0..k1 {
-            self.z_edges(&mut out, k, &mut ev[ev_slot(2, k) * plane..][..plane]);
-            if k + 1 == k1 && !last {
-                out.owned = out.positions.len();
-            }
-            self.plane(&mut out, k + 1, &mut ev);
-            self.cells(&mut out, k, &ev);
+            self.z_edges(out, k, &mut ev[ev_slot(2, k) * plane..][..plane]);
+            self.plane(out, k + 1, &mut ev, if k + 1 == k1 { next } else { None });
+            self.cells(out, k, &ev);
         }
-        if out.owned == usize::MAX {
-            out.owned = out.positions.len();
-        }
-        out
+        debug_assert_eq!(out.next, out.positions.len());
     }
 }
 
@@ -292,76 +288,88 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
     // A few slabs per thread for balance, each at least a few layers thick.
     let slab = layers.div_ceil(threads * 4).max(8);
     let count = layers.div_ceil(slab);
-    let slabs: Vec<SlabOut> = (0..count)
-        .into_par_iter()
+    // Vertices each slab owns, counted from the inside bits: its planes' x and y edges (the
+    // top plane's only in the last slab) and its layers' z edges.
+    let bits = &ctx.bits;
+    let owned: Vec<usize> = (0..count)
         .map(|s| {
-            let k0 = s * slab;
-            let k1 = (k0 + slab).min(layers);
-            crate::simd::dispatch(|| ctx.slab(k0, k1, s + 1 == count))
+            let (k0, k1) = (s * slab, ((s + 1) * slab).min(layers));
+            let own: usize = (k0..k1).map(|k| bits.xy[k] + bits.z[k]).sum();
+            own + if s + 1 == count { bits.xy[k1] } else { 0 }
         })
         .collect();
-    merge(slabs, ids.is_some())
-}
-
-/// Concatenates slabs, mapping each slab's borrowed top-plane vertices onto the next slab's.
-fn merge(slabs: Vec<SlabOut>, groups: bool) -> Mesh {
-    let mut base = Vec::with_capacity(slabs.len() + 1);
-    let mut tri_base = Vec::with_capacity(slabs.len() + 1);
-    let (mut nv, mut nt) = (0usize, 0usize);
-    for s in &slabs {
-        base.push(nv);
-        tri_base.push(nt);
-        nv += s.owned;
-        nt += s.triangles.len();
-    }
-    base.push(nv);
-    tri_base.push(nt);
-    for w in slabs.windows(2) {
-        debug_assert_eq!(w[0].positions.len() - w[0].owned, w[1].first_plane);
-    }
+    let nv: usize = owned.iter().sum();
+    let groups = ids.is_some();
     let mut positions = vec![[0.0f32; 3]; nv];
     let mut normals = vec![[0.0f32; 3]; nv];
     let mut group = vec![0u32; if groups { nv } else { 0 }];
-    let mut triangles = vec![[0u32; 3]; nt];
+    for v in [&positions, &normals] {
+        crate::pages::advise_huge(v);
+    }
+    crate::pages::advise_huge(&group);
     // Disjoint output pieces per slab, filled in parallel.
-    let mut pieces = Vec::with_capacity(slabs.len());
+    let mut outs = Vec::with_capacity(count);
     {
-        let (mut p, mut n, mut g, mut t) = (
+        let (mut p, mut n, mut g) = (
             positions.as_mut_slice(),
             normals.as_mut_slice(),
             group.as_mut_slice(),
-            triangles.as_mut_slice(),
         );
-        for s in &slabs {
-            let (pa, pr) = std::mem::take(&mut p).split_at_mut(s.owned);
-            let (na, nr) = std::mem::take(&mut n).split_at_mut(s.owned);
-            let (ga, gr) = std::mem::take(&mut g).split_at_mut(if groups { s.owned } else { 0 });
-            let (ta, tr) = std::mem::take(&mut t).split_at_mut(s.triangles.len());
-            pieces.push((pa, na, ga, ta));
-            (p, n, g, t) = (pr, nr, gr, tr);
+        let mut base = 0;
+        for &own in &owned {
+            let (pa, pr) = std::mem::take(&mut p).split_at_mut(own);
+            let (na, nr) = std::mem::take(&mut n).split_at_mut(own);
+            let (ga, gr) = std::mem::take(&mut g).split_at_mut(if groups { own } else { 0 });
+            outs.push(SlabOut {
+                positions: pa,
+                normals: na,
+                groups: ga,
+                next: 0,
+                base: base as u32,
+                triangles: Vec::new(),
+            });
+            (p, n, g) = (pr, nr, gr);
+            base += own;
         }
     }
-    pieces
+    let bases: Vec<u32> = outs.iter().map(|o| o.base).collect();
+    let tris: Vec<Vec<[u32; 3]>> = outs
         .into_par_iter()
-        .zip(slabs.par_iter())
         .enumerate()
-        .for_each(|(i, ((pa, na, ga, ta), s))| {
-            pa.copy_from_slice(&s.positions[..s.owned]);
-            na.copy_from_slice(&s.normals[..s.owned]);
-            if groups {
-                ga.copy_from_slice(&s.groups[..s.owned]);
-            }
-            let (own, next) = (s.owned as u32, base[i + 1] as u32);
-            let b = base[i] as u32;
-            for (o, tri) in ta.iter_mut().zip(&s.triangles) {
-                *o = tri.map(|x| if x < own { b + x } else { next + (x - own) });
-            }
-        });
+        .map(|(s, mut out)| {
+            let k0 = s * slab;
+            let k1 = (k0 + slab).min(layers);
+            // About two triangles per vertex on a closed surface.
+            out.triangles.reserve(2 * out.positions.len() + 64);
+            let next = bases.get(s + 1).copied();
+            crate::simd::dispatch(|| ctx.slab(k0, k1, next, &mut out));
+            out.triangles
+        })
+        .collect();
     Mesh {
         positions,
         normals: Some(normals),
-        triangles,
+        triangles: concat(tris),
         groups: groups.then_some(group),
         colors: None,
     }
+}
+
+/// The slabs' triangles, in order, in one vector (copied in parallel).
+fn concat(parts: Vec<Vec<[u32; 3]>>) -> Vec<[u32; 3]> {
+    let nt = parts.iter().map(Vec::len).sum();
+    let mut all = vec![[0u32; 3]; nt];
+    crate::pages::advise_huge(&all);
+    let mut pieces = Vec::with_capacity(parts.len());
+    let mut rest = all.as_mut_slice();
+    for p in &parts {
+        let (a, r) = std::mem::take(&mut rest).split_at_mut(p.len());
+        pieces.push(a);
+        rest = r;
+    }
+    pieces
+        .into_par_iter()
+        .zip(parts.par_iter())
+        .for_each(|(a, p)| a.copy_from_slice(p));
+    all
 }

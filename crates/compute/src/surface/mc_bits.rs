@@ -10,15 +10,18 @@ use rayon::prelude::*;
 /// x edges and cells of the chunk's last position need.
 pub(super) const CHUNK: usize = 32;
 
-/// Inside bits of every row of a volume, with per-plane counts of crossing x edges.
+/// Inside bits of every row of a volume, with the number of crossing edges per plane and
+/// layer (so that each slab knows where its vertices go before making them).
 pub(super) struct RowBits {
     /// Words per row, one more than the samples need (so 64-bit windows never run out).
     words: usize,
     /// Rows in memory order (y within z).
     bits: Vec<u64>,
     ny: usize,
-    /// Crossing x edges per plane, to size the output.
-    pub x_crossings: Vec<usize>,
+    /// Crossing x and y edges of each plane.
+    pub xy: Vec<usize>,
+    /// Crossing z edges between each plane and the next.
+    pub z: Vec<usize>,
 }
 
 impl RowBits {
@@ -27,29 +30,41 @@ impl RowBits {
         let [nx, ny, nz] = v.dims;
         let words = nx.div_ceil(64) + 1;
         let mut bits = vec![0u64; words * ny * nz];
-        let x_crossings: Vec<usize> = bits
+        let xy: Vec<usize> = bits
             .par_chunks_mut(words * ny)
             .zip(v.data.par_chunks(nx * ny))
             .map(|(out, plane)| {
                 crate::simd::dispatch(|| {
-                    let mut crossings = 0;
                     for (w, row) in out.chunks_mut(words).zip(plane.chunks(nx)) {
                         fill_row(w, row, iso);
+                    }
+                    let rows: Vec<&[u64]> = out.chunks(words).collect();
+                    let mut n = 0;
+                    for (j, w) in rows.iter().enumerate() {
                         for q in (0..nx - 1).step_by(CHUNK) {
                             let a = window(w, q);
                             let e = (a ^ (a >> 1)) & low_bits((nx - 1 - q).min(CHUNK));
-                            crossings += e.count_ones() as usize;
+                            n += e.count_ones() as usize;
+                        }
+                        if let Some(up) = rows.get(j + 1) {
+                            n += crossings(w, up);
                         }
                     }
-                    crossings
+                    n
                 })
             })
+            .collect();
+        let plane = words * ny;
+        let z = (0..nz - 1)
+            .into_par_iter()
+            .map(|k| crossings(&bits[k * plane..][..plane], &bits[(k + 1) * plane..][..plane]))
             .collect();
         RowBits {
             words,
             bits,
             ny,
-            x_crossings,
+            xy,
+            z,
         }
     }
 
@@ -58,6 +73,11 @@ impl RowBits {
     pub fn row(&self, j: usize, k: usize) -> &[u64] {
         &self.bits[(k * self.ny + j) * self.words..][..self.words]
     }
+}
+
+/// Samples that differ between two rows (or planes) of bits.
+fn crossings(a: &[u64], b: &[u64]) -> usize {
+    a.iter().zip(b).map(|(x, y)| (x ^ y).count_ones() as usize).sum()
 }
 
 /// The `n` (≤ 64) lowest bits set.
