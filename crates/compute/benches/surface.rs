@@ -29,14 +29,23 @@ const SHARED: &str = concat!(
     "/../../../shared/data/structures"
 );
 
-/// CPU time of all threads of this process in ns (Linux `schedstat`; 0 elsewhere).
+/// CPU time of all threads of this process in ns (`CLOCK_PROCESS_CPUTIME_ID`, the clock of
+/// Python's `time.process_time`; 0 elsewhere). `/proc/self/task/*/schedstat`, used before,
+/// lags by up to a scheduler tick (4 ms here) for a running thread, as much as a whole
+/// marching-cubes run.
 fn cpu_ns() -> u64 {
-    let Ok(dir) = std::fs::read_dir("/proc/self/task") else {
-        return 0;
-    };
-    dir.filter_map(|e| std::fs::read_to_string(e.ok()?.path().join("schedstat")).ok())
-        .filter_map(|t| t.split_whitespace().next()?.parse::<u64>().ok())
-        .sum()
+    #[cfg(target_os = "linux")]
+    {
+        let mut t = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: `t` is a valid timespec to write to.
+        if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } == 0 {
+            return t.tv_sec as u64 * 1_000_000_000 + t.tv_nsec as u64;
+        }
+    }
+    0
 }
 
 /// Median (wall ms, CPU ms) of `runs` calls.

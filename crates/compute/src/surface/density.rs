@@ -294,8 +294,8 @@ fn density_within(
     let threads = rayon::current_num_threads().max(1);
     let slab = nz.div_ceil(threads * 4).max(4).min(nz.max(1));
     // Each slab runs in chunks of planes whose per-voxel maxima fit a small, reused buffer
-    // (about 512 KB) instead of a third grid.
-    let chunk = (131_072 / plane.max(1)).clamp(2, 16);
+    // (about 256 KB) instead of a third grid.
+    let chunk = (65_536 / plane.max(1)).clamp(2, 16);
 
     let stats: Vec<(f32, f32, f64, f64)> = data
         .par_chunks_mut(slab * plane)
@@ -521,6 +521,7 @@ unsafe fn add_row_avx2(
 
 /// (min, max, sum, sum of squares) of a slab, in eight lanes so it vectorises; partial sums
 /// are flushed to f64 every few thousand values to keep f32 rounding small.
+#[inline(always)]
 fn slab_stats(v: &[f32]) -> (f32, f32, f64, f64) {
     let (mut lo, mut hi, mut sum, mut sq) = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
     for block in v.chunks(4096) {
