@@ -152,7 +152,8 @@ impl Cells {
         let cell_of = |p: &[f32; 3]| -> [u32; 3] {
             std::array::from_fn(|k| (((p[k] - lo[k]) * inv) as usize).min(dims[k] - 1) as u32)
         };
-        let index = |c: [u32; 3]| c[0] as usize + dims[0] * (c[1] as usize + dims[1] * c[2] as usize);
+        let index =
+            |c: [u32; 3]| c[0] as usize + dims[0] * (c[1] as usize + dims[1] * c[2] as usize);
         let cells: Vec<[u32; 3]> = pos.iter().map(cell_of).collect();
         let mut start = vec![0u32; dims.iter().product::<usize>() + 1];
         for &c in &cells {
@@ -300,11 +301,7 @@ impl Cells {
             _mm256_set1_ps(c[1]),
             _mm256_set1_ps(c[2]),
         );
-        let (vr, vr2, vinv) = (
-            _mm256_set1_ps(r),
-            _mm256_set1_ps(r2),
-            _mm256_set1_ps(inv2r),
-        );
+        let (vr, vr2, vinv) = (_mm256_set1_ps(r), _mm256_set1_ps(r2), _mm256_set1_ps(inv2r));
         let mut out = occ.n;
         let mut b = range.start;
         while b < range.end {

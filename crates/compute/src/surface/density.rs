@@ -296,19 +296,19 @@ fn density_within(
     // Each slab runs in chunks of planes whose per-voxel maxima fit a small, reused buffer
     // (about 256 KB) instead of a third grid.
     let chunk = (65_536 / plane.max(1)).clamp(2, 16);
+    // Per thread, reused by its slabs: the largest single contribution per voxel of a chunk
+    // (to pick the dominant atom), reset per chunk, and its atom (meaningful where the
+    // contribution is > 0).
+    let scratch = || (vec![0.0f32; chunk * plane], vec![0u32; chunk * plane]);
 
     let stats: Vec<(f32, f32, f64, f64)> = data
         .par_chunks_mut(slab * plane)
         .zip(ids.par_chunks_mut(slab * plane))
         .enumerate()
-        .map(|(s, (dslab, islab))| {
+        .map_init(scratch, |(best, who), (s, (dslab, islab))| {
             crate::simd::dispatch(|| {
                 let z0 = s * slab;
                 let z1 = (z0 + slab).min(nz);
-                // Largest single contribution per voxel of the chunk, to pick the dominant atom.
-                let mut best = vec![0.0f32; chunk * plane];
-                // The atom of that contribution (meaningful where `best` > 0).
-                let mut who = vec![0u32; chunk * plane];
                 let mut stats = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
                 for c0 in (z0..z1).step_by(chunk) {
                     let c1 = (c0 + chunk).min(z1);
@@ -354,7 +354,9 @@ fn density_within(
                     // A voxel got an id exactly when some contribution beat the initial 0. (Read
                     // from `who`, not `islab`: a select of the stored value itself would compile
                     // to a masked store, microcoded and slow on AMD cores.)
-                    let out = islab[span.clone()].iter_mut().zip(who.iter().zip(best.iter()));
+                    let out = islab[span.clone()]
+                        .iter_mut()
+                        .zip(who.iter().zip(best.iter()));
                     for (id, (&w, &b)) in out {
                         *id = if b > 0.0 { w } else { NO_ATOM };
                     }

@@ -61,8 +61,10 @@ impl Ctx<'_> {
         let diff = |c: usize, n: usize, step: usize| -> f32 {
             let lo = if c > 0 { at - step } else { at };
             let hi = if c + 1 < n { at + step } else { at };
-            let span = (c + 1 < n) as u32 + (c > 0) as u32;
-            (d[hi] - d[lo]) / span.max(1) as f32
+            // Dividing by the span (2 inside, 1 on the border) is exactly multiplying by its
+            // power-of-two reciprocal, without a division's latency.
+            let half = c > 0 && c + 1 < n;
+            (d[hi] - d[lo]) * if half { 0.5 } else { 1.0 }
         };
         [
             diff(i, self.nx, sx),
@@ -222,14 +224,13 @@ impl Ctx<'_> {
     /// Runs cell layers `k0..k1` into `out`; `next` is the final index of the next slab's
     /// first vertex (the first on plane `k1`), `None` for the last slab, which owns plane `k1`.
     #[inline(always)]
-    fn slab(&self, k0: usize, k1: usize, next: Option<u32>, out: &mut SlabOut) {
+    fn slab(&self, k0: usize, k1: usize, next: Option<u32>, out: &mut SlabOut, ev: &mut [u32]) {
         let plane = self.nx * self.ny;
-        let mut ev = vec![0u32; 5 * plane];
-        self.plane(out, k0, &mut ev, None);
+        self.plane(out, k0, ev, None);
         for k in k0..k1 {
             self.z_edges(out, k, &mut ev[ev_slot(2, k) * plane..][..plane]);
-            self.plane(out, k + 1, &mut ev, if k + 1 == k1 { next } else { None });
-            self.cells(out, k, &ev);
+            self.plane(out, k + 1, ev, if k + 1 == k1 { next } else { None });
+            self.cells(out, k, ev);
         }
         debug_assert_eq!(out.next, out.positions.len());
     }
@@ -333,16 +334,19 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
         }
     }
     let bases: Vec<u32> = outs.iter().map(|o| o.base).collect();
+    // Vertex-index planes, reused by the slabs a thread runs: an entry is only read for a
+    // crossing edge, which its slab has just written, so stale entries are harmless.
+    let scratch = || vec![0u32; 5 * nx * ny];
     let tris: Vec<Vec<[u32; 3]>> = outs
         .into_par_iter()
         .enumerate()
-        .map(|(s, mut out)| {
+        .map_init(scratch, |ev, (s, mut out)| {
             let k0 = s * slab;
             let k1 = (k0 + slab).min(layers);
             // About two triangles per vertex on a closed surface.
             out.triangles.reserve(2 * out.positions.len() + 64);
             let next = bases.get(s + 1).copied();
-            crate::simd::dispatch(|| ctx.slab(k0, k1, next, &mut out));
+            crate::simd::dispatch(|| ctx.slab(k0, k1, next, &mut out, ev));
             out.triangles
         })
         .collect();

@@ -57,7 +57,12 @@ impl RowBits {
         let plane = words * ny;
         let z = (0..nz - 1)
             .into_par_iter()
-            .map(|k| crossings(&bits[k * plane..][..plane], &bits[(k + 1) * plane..][..plane]))
+            .map(|k| {
+                crossings(
+                    &bits[k * plane..][..plane],
+                    &bits[(k + 1) * plane..][..plane],
+                )
+            })
             .collect();
         RowBits {
             words,
@@ -77,7 +82,10 @@ impl RowBits {
 
 /// Samples that differ between two rows (or planes) of bits.
 fn crossings(a: &[u64], b: &[u64]) -> usize {
-    a.iter().zip(b).map(|(x, y)| (x ^ y).count_ones() as usize).sum()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x ^ y).count_ones() as usize)
+        .sum()
 }
 
 /// The `n` (≤ 64) lowest bits set.
