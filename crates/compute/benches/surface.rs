@@ -29,10 +29,12 @@ const SHARED: &str = concat!(
     "/../../../shared/data/structures"
 );
 
-/// CPU time of all threads of this process in ns (`CLOCK_PROCESS_CPUTIME_ID`, the clock of
-/// Python's `time.process_time`; 0 elsewhere). `/proc/self/task/*/schedstat`, used before,
-/// lags by up to a scheduler tick (4 ms here) for a running thread, as much as a whole
-/// marching-cubes run.
+/// CPU time of the calling thread in ns (`CLOCK_THREAD_CPUTIME_ID`; 0 elsewhere than Linux).
+/// The one-thread figures run the whole kernel on the calling worker of a one-thread pool, so
+/// this is exactly its CPU time, page faults included. A per-process clock would also count
+/// the global pool's idle workers spinning after the all-thread runs, and
+/// `/proc/self/task/*/schedstat`, used before, lags by up to a scheduler tick (4 ms here)
+/// for a running thread, as much as a whole marching-cubes run.
 fn cpu_ns() -> u64 {
     #[cfg(target_os = "linux")]
     {
@@ -41,7 +43,7 @@ fn cpu_ns() -> u64 {
             tv_nsec: 0,
         };
         // SAFETY: `t` is a valid timespec to write to.
-        if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } == 0 {
+        if unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0 {
             return t.tv_sec as u64 * 1_000_000_000 + t.tv_nsec as u64;
         }
     }

@@ -236,6 +236,40 @@ impl Ctx<'_> {
     }
 }
 
+impl Ctx<'_> {
+    /// [`Ctx::slab`], compiled for AVX2 + FMA when the CPU has them. (Through
+    /// `simd::dispatch` the closure was too large for LLVM to inline into the wider function,
+    /// so it ran as baseline code; a `target_feature` function inlines `slab` itself.)
+    fn slab_dispatch(
+        &self,
+        k0: usize,
+        k1: usize,
+        next: Option<u32>,
+        out: &mut SlabOut,
+        ev: &mut [u32],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::wide_vectors() {
+            // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
+            return unsafe { self.slab_avx2(k0, k1, next, out, ev) };
+        }
+        self.slab(k0, k1, next, out, ev)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn slab_avx2(
+        &self,
+        k0: usize,
+        k1: usize,
+        next: Option<u32>,
+        out: &mut SlabOut,
+        ev: &mut [u32],
+    ) {
+        self.slab(k0, k1, next, out, ev)
+    }
+}
+
 /// Plane of a slab's vertex-index buffer holding the vertices of `axis`'s edges (0: x, 1: y,
 /// starting in plane `k`; 2: z, between planes `k` and `k + 1`): x and y edges alternate
 /// between two planes by parity, so a cell layer sees its bottom and top planes at once.
@@ -346,7 +380,7 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
             // About two triangles per vertex on a closed surface.
             out.triangles.reserve(2 * out.positions.len() + 64);
             let next = bases.get(s + 1).copied();
-            crate::simd::dispatch(|| ctx.slab(k0, k1, next, &mut out, ev));
+            ctx.slab_dispatch(k0, k1, next, &mut out, ev);
             out.triangles
         })
         .collect();
