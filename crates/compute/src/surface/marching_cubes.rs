@@ -6,89 +6,31 @@
 //!
 //! Work is split into slabs of cell layers run in parallel. Each slab scans its planes in
 //! memory order (x innermost), keeping vertex indices of the current and next plane's x/y
-//! edges and the layer's z edges. A slab also makes the vertices of its top plane, which the
-//! next slab owns; since both make them in the same order, the merge maps them onto the next
-//! slab's first vertices. Cells are grouped in 8³ blocks whose value range is precomputed, and
-//! blocks that do not straddle the iso level are skipped.
+//! edges and the layer's z edges. Crossing edges and non-trivial cells are found a row at a
+//! time from precomputed inside bits ([`RowBits`]), so empty space costs a few word operations
+//! per row, and the bits also count each slab's vertices beforehand: every slab writes its
+//! vertices straight into the final arrays at known offsets, and knows the final indices of
+//! its top plane's vertices (the next slab's first ones, made there in the same order).
 
 use ferromol_data::{Mesh, Volume};
 use rayon::prelude::*;
 
 use super::density::NO_ATOM;
+use super::mc_bits::{low_bits, window, RowBits, CHUNK};
 use super::mc_tables::TABLES;
 
-/// Edge length, in cells, of the blocks used to skip empty space.
-const BLOCK: usize = 8;
-
-/// Marks the blocks of cells whose corner values straddle `iso`.
-struct Blocks {
-    n: [usize; 3],
-    active: Vec<bool>,
-}
-
-impl Blocks {
-    fn new(v: &Volume, iso: f32) -> Blocks {
-        let [nx, ny, nz] = v.dims;
-        let n = [nx - 1, ny - 1, nz - 1].map(|c| c.div_ceil(BLOCK));
-        let layer = n[0] * n[1];
-        let mut active = vec![false; layer * n[2]];
-        active
-            .par_chunks_mut(layer)
-            .enumerate()
-            .for_each(|(bz, out)| {
-                // Per block: whether some corner is inside, and whether some is not.
-                let mut any_in = vec![false; layer];
-                let mut any_out = vec![false; layer];
-                let z0 = bz * BLOCK;
-                let z1 = (z0 + BLOCK).min(nz - 1);
-                for z in z0..=z1 {
-                    for y in 0..ny {
-                        let row = &v.data[(z * ny + y) * nx..][..nx];
-                        // A sample on a block border belongs to the blocks on both sides.
-                        let by_hi = (y / BLOCK).min(n[1] - 1);
-                        let by_lo = if y % BLOCK == 0 && y > 0 {
-                            y / BLOCK - 1
-                        } else {
-                            by_hi
-                        };
-                        for bx in 0..n[0] {
-                            let x0 = bx * BLOCK;
-                            let x1 = (x0 + BLOCK).min(nx - 1);
-                            let inside = row[x0..=x1].iter().filter(|&&s| s > iso).count();
-                            let (a, b) = (inside > 0, inside <= x1 - x0);
-                            for by in by_lo..=by_hi {
-                                let c = by * n[0] + bx;
-                                any_in[c] |= a;
-                                any_out[c] |= b;
-                            }
-                        }
-                    }
-                }
-                for (o, (a, b)) in out.iter_mut().zip(any_in.iter().zip(&any_out)) {
-                    *o = *a && *b;
-                }
-            });
-        Blocks { n, active }
-    }
-
-    /// Whether the block holding cell (`bx` block, cell row `cy`, cell layer `cz`) is active.
-    #[inline]
-    fn get(&self, bx: usize, cy: usize, cz: usize) -> bool {
-        self.active[bx + self.n[0] * (cy / BLOCK + self.n[1] * (cz / BLOCK))]
-    }
-}
-
-/// What one slab produced, with local vertex indices.
-#[derive(Default)]
-struct SlabOut {
-    positions: Vec<[f32; 3]>,
-    normals: Vec<[f32; 3]>,
-    groups: Vec<u32>,
+/// One slab's share of the output: the slots of the vertices it owns in the final arrays,
+/// and its triangles (with final vertex indices).
+struct SlabOut<'a> {
+    positions: &'a mut [[f32; 3]],
+    normals: &'a mut [[f32; 3]],
+    /// Empty without ids.
+    groups: &'a mut [u32],
+    /// Slots filled so far.
+    next: usize,
+    /// Final index of the slab's first vertex.
+    base: u32,
     triangles: Vec<[u32; 3]>,
-    /// Vertices this slab owns; later ones belong to the next slab's first plane.
-    owned: usize,
-    /// How many vertices lie on the slab's first plane (made first).
-    first_plane: usize,
 }
 
 /// Shared, read-only context of one extraction.
@@ -99,7 +41,7 @@ struct Ctx<'a> {
     nx: usize,
     ny: usize,
     nz: usize,
-    blocks: Blocks,
+    bits: RowBits,
     /// Inverse transpose of the grid axes: maps an index-space gradient to Cartesian.
     grad_map: [[f32; 3]; 3],
 }
@@ -119,8 +61,10 @@ impl Ctx<'_> {
         let diff = |c: usize, n: usize, step: usize| -> f32 {
             let lo = if c > 0 { at - step } else { at };
             let hi = if c + 1 < n { at + step } else { at };
-            let span = (c + 1 < n) as u32 + (c > 0) as u32;
-            (d[hi] - d[lo]) / span.max(1) as f32
+            // Dividing by the span (2 inside, 1 on the border) is exactly multiplying by its
+            // power-of-two reciprocal, without a division's latency.
+            let half = c > 0 && c + 1 < n;
+            (d[hi] - d[lo]) * if half { 0.5 } else { 1.0 }
         };
         [
             diff(i, self.nx, sx),
@@ -142,8 +86,10 @@ impl Ctx<'_> {
         }
         let mut q = [i as f32, j as f32, k as f32];
         q[axis] += t;
-        out.positions
-            .push(self.v.voxel_to_cartesian(q[0], q[1], q[2]));
+        // `Volume::voxel_to_cartesian`, inlined (same arithmetic).
+        let (o, ax) = (&self.v.origin, &self.v.axes);
+        let p: [f32; 3] =
+            std::array::from_fn(|c| o[c] + (q[0] * ax[0][c] + q[1] * ax[1][c] + q[2] * ax[2][c]));
         let ga = self.gradient(i, j, k);
         let gb = self.gradient(b[0], b[1], b[2]);
         let g: [f32; 3] = std::array::from_fn(|c| ga[c] + t * (gb[c] - ga[c]));
@@ -154,7 +100,10 @@ impl Ctx<'_> {
         if len > 0.0 {
             n = n.map(|c| c / len);
         }
-        out.normals.push(n);
+        let slot = out.next;
+        out.next += 1;
+        out.positions[slot] = p;
+        out.normals[slot] = n;
         if let Some(ids) = self.ids {
             let ia = i + self.nx * (j + self.ny * k);
             let ib = b[0] + self.nx * (b[1] + self.ny * b[2]);
@@ -163,61 +112,48 @@ impl Ctx<'_> {
             } else {
                 (ids[ib], ids[ia])
             };
-            out.groups.push(if near == NO_ATOM { far } else { near });
+            out.groups[slot] = if near == NO_ATOM { far } else { near };
         }
-        (out.positions.len() - 1) as u32
+        out.base + slot as u32
     }
 
-    #[inline]
-    fn crosses(&self, a: f32, b: f32) -> bool {
-        (a > self.iso) != (b > self.iso)
-    }
-
-    /// Cell-index range along x covered by block `bx`, for samples (the last block also
-    /// covers the final sample, whose cells lie in it).
-    #[inline]
-    fn sample_range(&self, bx: usize) -> std::ops::Range<usize> {
-        let x0 = bx * BLOCK;
-        let x1 = if bx + 1 == self.blocks.n[0] {
-            self.nx
-        } else {
-            x0 + BLOCK
-        };
-        x0..x1
-    }
-
-    /// Vertices on the x and y edges of plane `k`.
+    /// Vertices on the x and y edges of plane `k`. With `borrowed`, the plane belongs to the
+    /// next slab, whose first vertices (from final index `borrowed`) it holds in the same
+    /// order: only their indices are recorded.
     #[inline(always)]
-    fn plane(&self, out: &mut SlabOut, k: usize, ev: &mut [u32]) {
+    fn plane(&self, out: &mut SlabOut, k: usize, ev: &mut [u32], borrowed: Option<u32>) {
+        let mut borrowed = borrowed;
+        let mut make = |out: &mut SlabOut, i: usize, j: usize, axis: usize| match &mut borrowed {
+            Some(next) => {
+                *next += 1;
+                *next - 1
+            }
+            None => self.vertex(out, i, j, k, axis),
+        };
         let (nx, ny) = (self.nx, self.ny);
         let plane = nx * ny;
         let (xe, rest) = ev[ev_slot(0, k) * plane..].split_at_mut(plane);
         let ye = &mut rest[(ev_slot(1, k) - ev_slot(0, k) - 1) * plane..][..plane];
-        let cz = k.min(self.nz - 2);
         for j in 0..ny {
-            let cy = j.min(ny - 2);
-            let row = &self.v.data[(k * ny + j) * nx..][..nx];
-            for bx in 0..self.blocks.n[0] {
-                if !self.blocks.get(bx, cy, cz) {
-                    continue;
-                }
-                let x0 = bx * BLOCK;
-                for i in x0..(x0 + BLOCK).min(nx - 1) {
-                    if self.crosses(row[i], row[i + 1]) {
-                        xe[j * nx + i] = self.vertex(out, i, j, k, 0);
-                    }
+            let row = self.bits.row(j, k);
+            for q in (0..nx - 1).step_by(CHUNK) {
+                let w = window(row, q);
+                let mut e = (w ^ (w >> 1)) & low_bits((nx - 1 - q).min(CHUNK));
+                while e != 0 {
+                    let i = q + e.trailing_zeros() as usize;
+                    xe[j * nx + i] = make(out, i, j, 0);
+                    e &= e - 1;
                 }
             }
             if j + 1 < ny {
-                let up = &self.v.data[(k * ny + j + 1) * nx..][..nx];
-                for bx in 0..self.blocks.n[0] {
-                    if !self.blocks.get(bx, j, cz) {
-                        continue;
-                    }
-                    for i in self.sample_range(bx) {
-                        if self.crosses(row[i], up[i]) {
-                            ye[j * nx + i] = self.vertex(out, i, j, k, 1);
-                        }
+                // Bits past the row's end are 0 in both rows, so they never cross.
+                let up = self.bits.row(j + 1, k);
+                for (q, (&a, &b)) in row.iter().zip(up).enumerate() {
+                    let mut e = a ^ b;
+                    while e != 0 {
+                        let i = 64 * q + e.trailing_zeros() as usize;
+                        ye[j * nx + i] = make(out, i, j, 1);
+                        e &= e - 1;
                     }
                 }
             }
@@ -229,17 +165,13 @@ impl Ctx<'_> {
     fn z_edges(&self, out: &mut SlabOut, k: usize, ze: &mut [u32]) {
         let (nx, ny) = (self.nx, self.ny);
         for j in 0..ny {
-            let cy = j.min(ny - 2);
-            let lo = &self.v.data[(k * ny + j) * nx..][..nx];
-            let hi = &self.v.data[((k + 1) * ny + j) * nx..][..nx];
-            for bx in 0..self.blocks.n[0] {
-                if !self.blocks.get(bx, cy, k) {
-                    continue;
-                }
-                for i in self.sample_range(bx) {
-                    if self.crosses(lo[i], hi[i]) {
-                        ze[j * nx + i] = self.vertex(out, i, j, k, 2);
-                    }
+            let (lo, hi) = (self.bits.row(j, k), self.bits.row(j, k + 1));
+            for (q, (&a, &b)) in lo.iter().zip(hi).enumerate() {
+                let mut e = a ^ b;
+                while e != 0 {
+                    let i = 64 * q + e.trailing_zeros() as usize;
+                    ze[j * nx + i] = self.vertex(out, i, j, k, 2);
+                    e &= e - 1;
                 }
             }
         }
@@ -251,7 +183,6 @@ impl Ctx<'_> {
     fn cells(&self, out: &mut SlabOut, k: usize, ev: &[u32]) {
         let (nx, ny) = (self.nx, self.ny);
         let t = &*TABLES;
-        let iso = self.iso;
         let plane = nx * ny;
         // Where each of the 12 cube edges keeps its vertex index in `ev`, relative to the
         // cell's (i, j): one load per edge instead of a branch on the edge's axis.
@@ -264,27 +195,23 @@ impl Ctx<'_> {
             }
         });
         for j in 0..ny - 1 {
-            let r = |dj: usize, dk: usize| &self.v.data[((k + dk) * ny + j + dj) * nx..][..nx];
-            let (r00, r10, r01, r11) = (r(0, 0), r(1, 0), r(0, 1), r(1, 1));
-            for bx in 0..self.blocks.n[0] {
-                if !self.blocks.get(bx, j, k) {
-                    continue;
-                }
-                let x0 = bx * BLOCK;
-                for i in x0..(x0 + BLOCK).min(nx - 1) {
-                    let bit = |v: f32, s: u32| ((v > iso) as usize) << s;
-                    let case = bit(r00[i], 0)
-                        | bit(r00[i + 1], 1)
-                        | bit(r10[i], 2)
-                        | bit(r10[i + 1], 3)
-                        | bit(r01[i], 4)
-                        | bit(r01[i + 1], 5)
-                        | bit(r11[i], 6)
-                        | bit(r11[i + 1], 7);
-                    if case == 0 || case == 255 {
-                        continue;
-                    }
-                    let cell = &ev[j * nx + i..];
+            let (ra, rb) = (self.bits.row(j, k), self.bits.row(j + 1, k));
+            let (rc, rd) = (self.bits.row(j, k + 1), self.bits.row(j + 1, k + 1));
+            for q in (0..nx - 1).step_by(CHUNK) {
+                // Bit t of each window: the corner at x = q + t of the cell's four rows.
+                let (a, b, c, d) = (window(ra, q), window(rb, q), window(rc, q), window(rd, q));
+                let (any, all) = (a | b | c | d, a & b & c & d);
+                // Cells with a corner inside and a corner outside.
+                let mut live =
+                    (any | any >> 1) & !(all & all >> 1) & low_bits((nx - 1 - q).min(CHUNK));
+                while live != 0 {
+                    let s = live.trailing_zeros();
+                    live &= live - 1;
+                    let case = ((a >> s) & 3
+                        | ((b >> s) & 3) << 2
+                        | ((c >> s) & 3) << 4
+                        | ((d >> s) & 3) << 6) as usize;
+                    let cell = &ev[j * nx + q + s as usize..];
                     let edge = |e: u8| -> u32 { cell[off[e as usize]] };
                     for tri in &t.tris[t.offsets[case] as usize..t.offsets[case + 1] as usize] {
                         out.triangles.push(tri.map(edge));
@@ -294,43 +221,52 @@ impl Ctx<'_> {
         }
     }
 
-    /// Runs cell layers `k0..k1`; `last` says whether plane `k1` is owned here.
+    /// Runs cell layers `k0..k1` into `out`; `next` is the final index of the next slab's
+    /// first vertex (the first on plane `k1`), `None` for the last slab, which owns plane `k1`.
     #[inline(always)]
-    fn slab(&self, k0: usize, k1: usize, last: bool) -> SlabOut {
+    fn slab(&self, k0: usize, k1: usize, next: Option<u32>, out: &mut SlabOut, ev: &mut [u32]) {
         let plane = self.nx * self.ny;
-        // Room for what the active blocks will likely make (a surface crossing a block of
-        // BLOCK³ cells cuts about 1.5 · BLOCK² edges), so the vectors rarely grow and copy;
-        // pages never written are never touched.
-        let layer = self.blocks.n[0] * self.blocks.n[1];
-        let (b0, b1) = (k0 / BLOCK, k1.div_ceil(BLOCK).min(self.blocks.n[2]));
-        let active = self.blocks.active[b0 * layer..b1 * layer]
-            .iter()
-            .filter(|&&a| a)
-            .count();
-        let verts = active * BLOCK * BLOCK * 3 / 2 + 64;
-        let mut out = SlabOut {
-            positions: Vec::with_capacity(verts),
-            normals: Vec::with_capacity(verts),
-            groups: Vec::with_capacity(if self.ids.is_some() { verts } else { 0 }),
-            triangles: Vec::with_capacity(2 * verts),
-            ..SlabOut::default()
-        };
-        let mut ev = vec![0u32; 5 * plane];
-        self.plane(&mut out, k0, &mut ev);
-        out.first_plane = out.positions.len();
-        out.owned = usize::MAX;
+        self.plane(out, k0, ev, None);
         for k in k0..k1 {
-            self.z_edges(&mut out, k, &mut ev[ev_slot(2, k) * plane..][..plane]);
-            if k + 1 == k1 && !last {
-                out.owned = out.positions.len();
-            }
-            self.plane(&mut out, k + 1, &mut ev);
-            self.cells(&mut out, k, &ev);
+            self.z_edges(out, k, &mut ev[ev_slot(2, k) * plane..][..plane]);
+            self.plane(out, k + 1, ev, if k + 1 == k1 { next } else { None });
+            self.cells(out, k, ev);
         }
-        if out.owned == usize::MAX {
-            out.owned = out.positions.len();
+        debug_assert_eq!(out.next, out.positions.len());
+    }
+}
+
+impl Ctx<'_> {
+    /// [`Ctx::slab`], compiled for AVX2 + FMA when the CPU has them. (Through
+    /// `simd::dispatch` the closure was too large for LLVM to inline into the wider function,
+    /// so it ran as baseline code; a `target_feature` function inlines `slab` itself.)
+    fn slab_dispatch(
+        &self,
+        k0: usize,
+        k1: usize,
+        next: Option<u32>,
+        out: &mut SlabOut,
+        ev: &mut [u32],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::wide_vectors() {
+            // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
+            return unsafe { self.slab_avx2(k0, k1, next, out, ev) };
         }
-        out
+        self.slab(k0, k1, next, out, ev)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn slab_avx2(
+        &self,
+        k0: usize,
+        k1: usize,
+        next: Option<u32>,
+        out: &mut SlabOut,
+        ev: &mut [u32],
+    ) {
+        self.slab(k0, k1, next, out, ev)
     }
 }
 
@@ -379,84 +315,99 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
         nx,
         ny,
         nz,
-        blocks: Blocks::new(v, iso),
+        bits: RowBits::new(v, iso),
         grad_map: inverse_transpose(&v.axes),
     };
     let layers = nz - 1;
     let threads = rayon::current_num_threads().max(1);
-    let blocks_z = layers.div_ceil(BLOCK);
-    let slab = BLOCK * blocks_z.div_ceil(threads * 4).max(1);
+    // A few slabs per thread for balance, each at least a few layers thick.
+    let slab = layers.div_ceil(threads * 4).max(8);
     let count = layers.div_ceil(slab);
-    let slabs: Vec<SlabOut> = (0..count)
-        .into_par_iter()
+    // Vertices each slab owns, counted from the inside bits: its planes' x and y edges (the
+    // top plane's only in the last slab) and its layers' z edges.
+    let bits = &ctx.bits;
+    let owned: Vec<usize> = (0..count)
         .map(|s| {
-            let k0 = s * slab;
-            let k1 = (k0 + slab).min(layers);
-            crate::simd::dispatch(|| ctx.slab(k0, k1, s + 1 == count))
+            let (k0, k1) = (s * slab, ((s + 1) * slab).min(layers));
+            let own: usize = (k0..k1).map(|k| bits.xy[k] + bits.z[k]).sum();
+            own + if s + 1 == count { bits.xy[k1] } else { 0 }
         })
         .collect();
-    merge(slabs, ids.is_some())
-}
-
-/// Concatenates slabs, mapping each slab's borrowed top-plane vertices onto the next slab's.
-fn merge(slabs: Vec<SlabOut>, groups: bool) -> Mesh {
-    let mut base = Vec::with_capacity(slabs.len() + 1);
-    let mut tri_base = Vec::with_capacity(slabs.len() + 1);
-    let (mut nv, mut nt) = (0usize, 0usize);
-    for s in &slabs {
-        base.push(nv);
-        tri_base.push(nt);
-        nv += s.owned;
-        nt += s.triangles.len();
-    }
-    base.push(nv);
-    tri_base.push(nt);
-    for w in slabs.windows(2) {
-        debug_assert_eq!(w[0].positions.len() - w[0].owned, w[1].first_plane);
-    }
+    let nv: usize = owned.iter().sum();
+    let groups = ids.is_some();
     let mut positions = vec![[0.0f32; 3]; nv];
     let mut normals = vec![[0.0f32; 3]; nv];
     let mut group = vec![0u32; if groups { nv } else { 0 }];
-    let mut triangles = vec![[0u32; 3]; nt];
+    for v in [&positions, &normals] {
+        crate::pages::advise_huge(v);
+    }
+    crate::pages::advise_huge(&group);
     // Disjoint output pieces per slab, filled in parallel.
-    let mut pieces = Vec::with_capacity(slabs.len());
+    let mut outs = Vec::with_capacity(count);
     {
-        let (mut p, mut n, mut g, mut t) = (
+        let (mut p, mut n, mut g) = (
             positions.as_mut_slice(),
             normals.as_mut_slice(),
             group.as_mut_slice(),
-            triangles.as_mut_slice(),
         );
-        for s in &slabs {
-            let (pa, pr) = std::mem::take(&mut p).split_at_mut(s.owned);
-            let (na, nr) = std::mem::take(&mut n).split_at_mut(s.owned);
-            let (ga, gr) = std::mem::take(&mut g).split_at_mut(if groups { s.owned } else { 0 });
-            let (ta, tr) = std::mem::take(&mut t).split_at_mut(s.triangles.len());
-            pieces.push((pa, na, ga, ta));
-            (p, n, g, t) = (pr, nr, gr, tr);
+        let mut base = 0;
+        for &own in &owned {
+            let (pa, pr) = std::mem::take(&mut p).split_at_mut(own);
+            let (na, nr) = std::mem::take(&mut n).split_at_mut(own);
+            let (ga, gr) = std::mem::take(&mut g).split_at_mut(if groups { own } else { 0 });
+            outs.push(SlabOut {
+                positions: pa,
+                normals: na,
+                groups: ga,
+                next: 0,
+                base: base as u32,
+                triangles: Vec::new(),
+            });
+            (p, n, g) = (pr, nr, gr);
+            base += own;
         }
     }
-    pieces
+    let bases: Vec<u32> = outs.iter().map(|o| o.base).collect();
+    // Vertex-index planes, reused by the slabs a thread runs: an entry is only read for a
+    // crossing edge, which its slab has just written, so stale entries are harmless.
+    let scratch = || vec![0u32; 5 * nx * ny];
+    let tris: Vec<Vec<[u32; 3]>> = outs
         .into_par_iter()
-        .zip(slabs.par_iter())
         .enumerate()
-        .for_each(|(i, ((pa, na, ga, ta), s))| {
-            pa.copy_from_slice(&s.positions[..s.owned]);
-            na.copy_from_slice(&s.normals[..s.owned]);
-            if groups {
-                ga.copy_from_slice(&s.groups[..s.owned]);
-            }
-            let (own, next) = (s.owned as u32, base[i + 1] as u32);
-            let b = base[i] as u32;
-            for (o, tri) in ta.iter_mut().zip(&s.triangles) {
-                *o = tri.map(|x| if x < own { b + x } else { next + (x - own) });
-            }
-        });
+        .map_init(scratch, |ev, (s, mut out)| {
+            let k0 = s * slab;
+            let k1 = (k0 + slab).min(layers);
+            // About two triangles per vertex on a closed surface.
+            out.triangles.reserve(2 * out.positions.len() + 64);
+            let next = bases.get(s + 1).copied();
+            ctx.slab_dispatch(k0, k1, next, &mut out, ev);
+            out.triangles
+        })
+        .collect();
     Mesh {
         positions,
         normals: Some(normals),
-        triangles,
+        triangles: concat(tris),
         groups: groups.then_some(group),
         colors: None,
     }
+}
+
+/// The slabs' triangles, in order, in one vector (copied in parallel).
+fn concat(parts: Vec<Vec<[u32; 3]>>) -> Vec<[u32; 3]> {
+    let nt = parts.iter().map(Vec::len).sum();
+    let mut all = vec![[0u32; 3]; nt];
+    crate::pages::advise_huge(&all);
+    let mut pieces = Vec::with_capacity(parts.len());
+    let mut rest = all.as_mut_slice();
+    for p in &parts {
+        let (a, r) = std::mem::take(&mut rest).split_at_mut(p.len());
+        pieces.push(a);
+        rest = r;
+    }
+    pieces
+        .into_par_iter()
+        .zip(parts.par_iter())
+        .for_each(|(a, p)| a.copy_from_slice(p));
+    all
 }
