@@ -54,6 +54,19 @@ fn sync_scene_uploads_only_new_objects_and_matches_a_full_upload() {
         ferromol_render::write_png(&output_dir().join("sync_scene.diff.png"), &diff, None).ok();
     }
     assert_eq!(bad, 0, "incremental and full uploads draw the same");
+    // The mark buffers follow the new list: the rebuilt green row can be selected.
+    assert_eq!(
+        r.group_counts(),
+        vec![5, 6, 5],
+        "marks sized for the new objects"
+    );
+    r.set_marks(1, &[ferromol_render::MARK_SELECT; 6]).unwrap();
+    let marked = r.render(120, 120).unwrap();
+    assert!(
+        diff_images(&marked, &full, 0).0 > 0,
+        "the selected row is drawn marked"
+    );
+    r.clear_marks();
     // Picks name the new indices; the non-blocking pick agrees with the blocking one.
     let (rx, ry) = project(&b.camera, 120, 120, [-4.0, 0.6, 0.0]);
     let hit = r.pick(rx, ry).unwrap().expect("red sphere");

@@ -537,27 +537,28 @@ async fn clicks_select_residues_for_every_client_through_the_view_parameter() {
     // Shift-click adds a residue far away; ctrl-click on the first removes it again.
     let second = residue_of(1000);
     send(&mut a, &click(1000, SelectMode::Extend)).await;
-    assert_eq!(
-        next_marks(&mut b).await,
-        vec![first.clone(), second.clone()]
-    );
+    let both = vec![first.clone(), second.clone()];
+    assert_eq!(next_marks(&mut b).await, both);
+    assert_eq!(next_marks(&mut a).await, both);
     send(&mut a, &click(first.start + 1, SelectMode::Toggle)).await;
     assert_eq!(next_marks(&mut b).await, vec![second.clone()]);
+    assert_eq!(next_marks(&mut a).await, vec![second.clone()]);
     // The parameter is the selection: any expression set there reaches every client.
     send(
         &mut a,
         &Message::SetParam {
             path: "::view::marking::selection".into(),
-            value: "resname HOH".into(),
+            value: "resname XK2".into(),
         },
     )
     .await;
-    let water: Vec<u32> = (0..s.atoms.position.len() as u32)
-        .filter(|&i| s.residues.name[s.atoms.residue[i as usize] as usize] == "HOH")
+    let ligand: Vec<u32> = (0..s.atoms.position.len() as u32)
+        .filter(|&i| s.residues.name[s.atoms.residue[i as usize] as usize] == "XK2")
         .collect();
-    assert!(!water.is_empty());
+    assert!(!ligand.is_empty());
     let got = next_marks(&mut b).await;
-    assert_eq!(got, ferromol_protocol::id_ranges(water.iter().copied()));
+    assert_eq!(got, ferromol_protocol::id_ranges(ligand.iter().copied()));
+    assert_eq!(next_marks(&mut a).await, got);
     // A client that connects now gets the selection right after the scene.
     let mut c = connect(addr, "").await;
     greeting(&mut c).await;

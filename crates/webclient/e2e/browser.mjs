@@ -28,8 +28,9 @@ if (backend === "webgpu") {
 if (process.env.FERROMOL_CHROMIUM_ARGS) args.push(...process.env.FERROMOL_CHROMIUM_ARGS.split(" "));
 const browser = await chromium.launch({ executablePath, headless: true, args });
 const result = { backend_requested: backend, console: [] };
+let page = null;
 try {
-  const page = await browser.newPage({ viewport: { width: 800, height: 600 }, acceptDownloads: true });
+  page = await browser.newPage({ viewport: { width: 800, height: 600 }, acceptDownloads: true });
   page.on("console", (m) => result.console.push(`${m.type()}: ${m.text()}`.slice(0, 400)));
   page.on("pageerror", (e) => result.console.push(`pageerror: ${e.message}`.slice(0, 400)));
   const t0 = Date.now();
@@ -126,9 +127,10 @@ try {
     }));
     // The click also selected the atom's residue for the whole session: the server wrote
     // it into the view's marking::selection and sent Marks, which the page draws.
-    await page.waitForFunction(() => (window.ferromol.marks || 0) > 0, null, { timeout: 60000, polling: 100 });
-    const drawn = await page.evaluate(() => window.ferromol.frames);
-    await page.waitForFunction((n) => window.ferromol.frames > n && !window.ferromol.client.needs_redraw(), drawn, { timeout: 60000, polling: 100 });
+    // (The page draws on demand: the marks' redraw may already be done when this looks.)
+    await page.waitForFunction(() => (window.ferromol.marks || 0) > 0 && !window.ferromol.client.needs_redraw(),
+      null, { timeout: 60000, polling: 100 });
+    await page.waitForTimeout(300);
     result.selection = await page.evaluate(async () => {
       const r = await fetch("/api/params" + location.search.replace(/backend=[^&]*&?/, ""));
       const j = await r.json();
@@ -168,6 +170,14 @@ try {
 } catch (e) {
   result.ok = false;
   result.failure = String(e && e.message ? e.message : e).slice(0, 2000);
+  // Where the page stood when it failed.
+  if (page) result.page_state = await page.evaluate(() => ({
+    marks: window.ferromol.marks || 0,
+    frames: window.ferromol.frames,
+    messages: window.ferromol.messages,
+    error: window.ferromol.error || null,
+    needs_redraw: window.ferromol.client ? window.ferromol.client.needs_redraw() : null,
+  })).catch((err) => String(err));
 } finally {
   await browser.close();
 }

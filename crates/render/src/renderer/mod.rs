@@ -219,15 +219,7 @@ impl Renderer {
             self.stats.geometry_bytes += o.geometry_bytes;
         }
         self.flags = scene.objects.iter().map(|o| o.flags).collect();
-        let counts: Vec<u32> = scene
-            .objects
-            .iter()
-            .map(|o| marking::group_count(&o.primitive))
-            .collect();
-        self.marks = Marks::new(&counts);
-        self.stats.mark_bytes += self.marking.upload_ranges(device, queue, &self.marks);
-        self.stats.mark_uploads += 1;
-        self.marks_dirty = true;
+        self.reset_marks(scene);
         self.settings = Scene {
             objects: Vec::new(),
             ..scene.clone()
@@ -296,11 +288,28 @@ impl Renderer {
         self.objects = objects;
         self.emissive = scene.objects.iter().map(|o| o.style.emissive).collect();
         self.flags = scene.objects.iter().map(|o| o.flags).collect();
+        // Marks follow object indices, which the new list may have moved: the caller marks
+        // again (a browser client does so after every sync).
+        self.reset_marks(scene);
         self.settings = Scene {
             objects: Vec::new(),
             ..scene.clone()
         };
         Ok(())
+    }
+
+    /// Sizes the mark buffers for `scene`'s objects, all unmarked.
+    fn reset_marks(&mut self, scene: &Scene) {
+        let counts: Vec<u32> = scene
+            .objects
+            .iter()
+            .map(|o| marking::group_count(&o.primitive))
+            .collect();
+        let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+        self.marks = Marks::new(&counts);
+        self.stats.mark_bytes += self.marking.upload_ranges(device, queue, &self.marks);
+        self.stats.mark_uploads += 1;
+        self.marks_dirty = true;
     }
 
     /// Replaces the camera only.
