@@ -8,7 +8,7 @@
 
 use super::density::NO_ATOM;
 use super::ses::MolecularSurfaceParams;
-use super::slabs::{fill, Grid, Slab};
+use super::slabs::{fill, Grid, Slab, SlabOp};
 use ferromol_data::Volume;
 
 /// SAS field of atoms `positions` with van der Waals radii `vdw` (isosurface at 0, inside
@@ -33,44 +33,64 @@ pub fn sas_field(
     let mut data = vec![-margin; grid.len()];
     let mut ids = vec![NO_ATOM; grid.len()];
     let atoms: Vec<u32> = (0..positions.len() as u32).collect();
-    let [nx, ny, _] = grid.dims;
+    let op = SasOp {
+        grid: &grid,
+        positions,
+        radii: &radii,
+        margin,
+    };
     fill(
         &grid,
         &atoms,
         |&a| grid.span(2, positions[a as usize][2], radii[a as usize] + margin),
         &mut data,
         &mut ids,
-        |&a, slab: &mut Slab| {
-            let c = positions[a as usize];
-            let r = radii[a as usize];
-            let reach = r + margin;
-            let (zb, ze) = grid.span(2, c[2], reach);
-            let (yb, ye) = grid.span(1, c[1], reach);
-            for z in zb.max(slab.z0)..ze.min(slab.z1) {
-                let dz = grid.coord(2, z) - c[2];
-                for y in yb..ye {
-                    let dy = grid.coord(1, y) - c[1];
-                    let dyz2 = dy * dy + dz * dz;
-                    if dyz2 >= reach * reach {
-                        continue;
-                    }
-                    let (xb, xe) = grid.span(0, c[0], (reach * reach - dyz2).sqrt());
-                    let row = ((z - slab.z0) * ny + y) * nx;
-                    let (d, id) = (
-                        &mut slab.data[row + xb..row + xe],
-                        &mut slab.ids[row + xb..],
-                    );
-                    for (k, (v, i)) in d.iter_mut().zip(id).enumerate() {
-                        let dx = grid.coord(0, xb + k) - c[0];
-                        let s = r - (dx * dx + dyz2).sqrt();
-                        if s > *v {
-                            *v = s;
-                            *i = a;
-                        }
+        &op,
+    );
+    (grid.into_volume(data), ids)
+}
+
+/// One atom's `R - d` written where it is the largest so far.
+struct SasOp<'a> {
+    grid: &'a Grid,
+    positions: &'a [[f32; 3]],
+    radii: &'a [f32],
+    margin: f32,
+}
+
+impl SlabOp<u32> for SasOp<'_> {
+    #[inline(always)]
+    fn apply(&self, &a: &u32, slab: &mut Slab) {
+        let grid = self.grid;
+        let [nx, ny, _] = grid.dims;
+        let c = self.positions[a as usize];
+        let r = self.radii[a as usize];
+        let reach = r + self.margin;
+        let (zb, ze) = grid.span(2, c[2], reach);
+        let (yb, ye) = grid.span(1, c[1], reach);
+        for z in zb.max(slab.z0)..ze.min(slab.z1) {
+            let dz = grid.coord(2, z) - c[2];
+            for y in yb..ye {
+                let dy = grid.coord(1, y) - c[1];
+                let dyz2 = dy * dy + dz * dz;
+                if dyz2 >= reach * reach {
+                    continue;
+                }
+                let (xb, xe) = grid.span(0, c[0], (reach * reach - dyz2).sqrt());
+                let row = ((z - slab.z0) * ny + y) * nx;
+                let (d, id) = (
+                    &mut slab.data[row + xb..row + xe],
+                    &mut slab.ids[row + xb..],
+                );
+                for (k, (v, i)) in d.iter_mut().zip(id).enumerate() {
+                    let dx = grid.coord(0, xb + k) - c[0];
+                    let s = r - (dx * dx + dyz2).sqrt();
+                    if s > *v {
+                        *v = s;
+                        *i = a;
                     }
                 }
             }
-        },
-    );
-    (grid.into_volume(data), ids)
+        }
+    }
 }

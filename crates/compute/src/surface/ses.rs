@@ -26,7 +26,7 @@
 use rayon::prelude::*;
 
 use super::density::NO_ATOM;
-use super::slabs::{fill, Grid, Slab};
+use super::slabs::{fill, Grid, Slab, SlabOp};
 use crate::simd::{Balls, BLOCK};
 use crate::NeighbourGrid;
 use ferromol_data::Volume;
@@ -139,7 +139,7 @@ impl<'a> Spheres<'a> {
     /// Whether `p` lies strictly inside a neighbour of sphere `i` other than neighbour slot
     /// `skip` (`usize::MAX`: none);
     /// `hint` is the neighbour slot that buried the last point, tried first and updated.
-    #[inline]
+    #[inline(always)]
     fn buried(&self, i: usize, p: [f32; 3], skip: usize, hint: &mut usize) -> bool {
         let r = self.range(i);
         if r.contains(hint) && *hint != skip && self.nb.inside(*hint, p) {
@@ -156,6 +156,18 @@ impl<'a> Spheres<'a> {
 }
 
 impl Spheres<'_> {
+    /// Whether the projection onto sphere `i` of the point at offset `w` (length `d`) from its
+    /// centre is exposed (in no neighbour); a point at the centre projects nowhere and counts
+    /// as exposed, as in Mol*.
+    #[inline(always)]
+    fn exposed(&self, i: usize, w: [f32; 3], d: f32, hint: &mut usize) -> bool {
+        d == 0.0 || {
+            let (c, k) = (self.centres[i], self.radii[i] / d);
+            let q = [c[0] + w[0] * k, c[1] + w[1] * k, c[2] + w[2] * k];
+            !self.buried(i, q, usize::MAX, hint)
+        }
+    }
+
     /// Whether one neighbour of sphere `i` (not `skip`) contains the whole circle of centre
     /// `mid`, unit normal `axis` and radius `r`: then every probe position on it is buried, and
     /// one test replaces `probe_positions` of them. The farthest point of the circle from a
@@ -216,62 +228,102 @@ pub fn ses_field(
 /// Pass 1: distance to the exposed part of each enlarged sphere.
 fn project_points(grid: &Grid, s: &Spheres, data: &mut [f32], ids: &mut [u32]) {
     let atoms: Vec<u32> = (0..s.centres.len() as u32).collect();
-    let [nx, ny, _] = grid.dims;
     fill(
         grid,
         &atoms,
         |&a| grid.span(2, s.centres[a as usize][2], s.radii[a as usize]),
         data,
         ids,
-        |&a, slab: &mut Slab| {
-            let i = a as usize;
-            let c = s.centres[i];
-            let rad = s.radii[i];
-            let r2 = rad * rad;
-            let (zb, ze) = grid.span(2, c[2], rad);
-            let (yb, ye) = grid.span(1, c[1], rad);
-            let mut hint = usize::MAX;
-            for z in zb.max(slab.z0)..ze.min(slab.z1) {
-                let dz = grid.coord(2, z) - c[2];
-                for y in yb..ye {
-                    let dy = grid.coord(1, y) - c[1];
-                    let dyz2 = dy * dy + dz * dz;
-                    if dyz2 >= r2 {
+        &Project { grid, s },
+    );
+}
+
+/// Pass 1's per-atom work.
+struct Project<'a> {
+    grid: &'a Grid,
+    s: &'a Spheres<'a>,
+}
+
+impl SlabOp<u32> for Project<'_> {
+    #[inline(always)]
+    fn apply(&self, &a: &u32, slab: &mut Slab) {
+        let (grid, s) = (self.grid, self.s);
+        let [nx, ny, _] = grid.dims;
+        let i = a as usize;
+        let c = s.centres[i];
+        let rad = s.radii[i];
+        let r2 = rad * rad;
+        let (zb, ze) = grid.span(2, c[2], rad);
+        let (yb, ye) = grid.span(1, c[1], rad);
+        let mut hint = usize::MAX;
+        for z in zb.max(slab.z0)..ze.min(slab.z1) {
+            let dz = grid.coord(2, z) - c[2];
+            for y in yb..ye {
+                let dy = grid.coord(1, y) - c[1];
+                let dyz2 = dy * dy + dz * dz;
+                if dyz2 >= r2 {
+                    continue;
+                }
+                let (xb, xe) = grid.span(0, c[0], (r2 - dyz2).sqrt());
+                let row = ((z - slab.z0) * ny + y) * nx;
+                #[cfg(target_arch = "x86_64")]
+                if nx >= LANES && crate::simd::wide_vectors() {
+                    // Windows of eight points: the sign flips and the `dd < v` tests in
+                    // vectors, the projections only for the points that pass.
+                    let mut x0 = xb;
+                    while x0 < xe {
+                        let base = x0.min(nx - LANES);
+                        let vals: &mut [f32; LANES] = (&mut slab.data
+                            [row + base..row + base + LANES])
+                            .try_into()
+                            .unwrap();
+                        let mut dd = [0.0f32; LANES];
+                        let w = Window {
+                            base,
+                            live: x0..xe,
+                            dyz2,
+                            dyz_axis: 0.0,
+                        };
+                        // SAFETY: AVX2 was detected (`wide_vectors`).
+                        let mut cand =
+                            unsafe { sphere_window_avx2(grid, c[0], rad, &w, vals, &mut dd) };
+                        while cand != 0 {
+                            let k = cand.trailing_zeros() as usize;
+                            cand &= cand - 1;
+                            let x = base + k;
+                            let dx = grid.coord(0, x) - c[0];
+                            if s.exposed(i, [dx, dy, dz], (dx * dx + dyz2).sqrt(), &mut hint) {
+                                vals[k] = dd[k];
+                                slab.ids[row + x] = a;
+                            }
+                        }
+                        x0 = base + LANES;
+                    }
+                    continue;
+                }
+                for x in xb..xe {
+                    let dx = grid.coord(0, x) - c[0];
+                    let d2 = dx * dx + dyz2;
+                    if d2 >= r2 {
                         continue;
                     }
-                    let (xb, xe) = grid.span(0, c[0], (r2 - dyz2).sqrt());
-                    let row = ((z - slab.z0) * ny + y) * nx;
-                    for x in xb..xe {
-                        let dx = grid.coord(0, x) - c[0];
-                        let d2 = dx * dx + dyz2;
-                        if d2 >= r2 {
-                            continue;
-                        }
-                        let v = &mut slab.data[row + x];
-                        if *v < 0.0 {
-                            *v = -*v;
-                        }
-                        let d = d2.sqrt();
-                        let dd = rad - d;
-                        if dd >= *v {
-                            continue;
-                        }
-                        // The point's projection onto the sphere; a point at the centre
-                        // projects nowhere and counts as exposed, as in Mol*.
-                        let exposed = d == 0.0 || {
-                            let k = rad / d;
-                            let q = [c[0] + dx * k, c[1] + dy * k, c[2] + dz * k];
-                            !s.buried(i, q, usize::MAX, &mut hint)
-                        };
-                        if exposed {
-                            *v = dd;
-                            slab.ids[row + x] = a;
-                        }
+                    let v = &mut slab.data[row + x];
+                    if *v < 0.0 {
+                        *v = -*v;
+                    }
+                    let d = d2.sqrt();
+                    let dd = rad - d;
+                    if dd >= *v {
+                        continue;
+                    }
+                    if s.exposed(i, [dx, dy, dz], d, &mut hint) {
+                        *v = dd;
+                        slab.ids[row + x] = a;
                     }
                 }
             }
-        },
-    );
+        }
+    }
 }
 
 /// A unit vector perpendicular to `v` (Mol*'s `normalToLine`, normalised).
@@ -368,69 +420,256 @@ fn free_probes(s: &Spheres, positions: usize) -> Vec<Probe> {
 }
 
 /// Pass 2: distance to the free probe centres near each point.
+///
+/// Only points within `reach` of a probe are updated, not Mol*'s whole box of
+/// `max(5, 2 + ⌊probe / res⌋)` cells: a grid point whose value comes from a probe closer than
+/// the probe radius (outside the SES) has its axis neighbours within `probe + resolution` of
+/// that probe, so every value on an edge the isosurface crosses is kept; points farther than
+/// that from every probe are inside the SES either way. The sphere is a sixth of the box.
 fn project_torii(grid: &Grid, probe: f32, probes: &[Probe], data: &mut [f32], ids: &mut [u32]) {
-    let [nx, ny, _] = grid.dims;
-    let inv = 1.0 / grid.res;
-    let ng = 5usize.max(2 + (probe * inv).floor() as usize);
-    // Mol*'s box: from the cell holding the probe, ng cells down and ng + 1 up.
-    let range = |c: f32, k: usize| {
-        let i = super::density::floor((c - grid.min[k]) * inv) as i64;
-        let b = (i - ng as i64).max(0) as usize;
-        let e = (i + ng as i64 + 2).clamp(0, grid.dims[k] as i64) as usize;
-        (b.min(grid.dims[k]), e)
-    };
-    // Only points within `reach` of a probe are updated, not Mol*'s whole box: a grid point
-    // whose value comes from a probe closer than the probe radius (outside the SES) has its
-    // axis neighbours within `probe + resolution` of that probe, so every value on an edge
-    // the isosurface crosses is kept; points farther than that from every probe are inside
-    // the SES either way. The sphere is a sixth of the box.
+    let ng = 5usize.max(2 + (probe / grid.res).floor() as usize);
     let reach = (ng as f32 * grid.res).min(probe + 1.05 * grid.res);
-    let reach2 = reach * reach;
-    fill(
+    let op = Torus {
         grid,
-        probes,
-        |pr| range(pr.p[2], 2),
-        data,
-        ids,
-        |pr, slab: &mut Slab| {
-            let p = pr.p;
-            let (zb, ze) = range(p[2], 2);
-            let (yb, ye) = range(p[1], 1);
-            let (xb, xe) = range(p[0], 0);
-            for z in zb.max(slab.z0)..ze.min(slab.z1) {
-                let dz = p[2] - grid.coord(2, z);
-                for y in yb..ye {
-                    let dy = p[1] - grid.coord(1, y);
-                    let dyz2 = dy * dy + dz * dz;
-                    if dyz2 >= reach2 {
+        inv: 1.0 / grid.res,
+        ng,
+        reach2: reach * reach,
+    };
+    fill(grid, probes, |pr| op.range(pr.p[2], 2), data, ids, &op);
+}
+
+/// Pass 2's per-probe work.
+struct Torus<'a> {
+    grid: &'a Grid,
+    inv: f32,
+    ng: usize,
+    reach2: f32,
+}
+
+impl Torus<'_> {
+    /// Mol*'s box along axis `k`: from the cell holding the probe, ng cells down and ng + 1
+    /// up.
+    #[inline(always)]
+    fn range(&self, c: f32, k: usize) -> (usize, usize) {
+        let grid = self.grid;
+        let i = super::density::floor((c - grid.min[k]) * self.inv) as i64;
+        let b = (i - self.ng as i64).max(0) as usize;
+        let e = (i + self.ng as i64 + 2).clamp(0, grid.dims[k] as i64) as usize;
+        (b.min(grid.dims[k]), e)
+    }
+}
+
+impl SlabOp<Probe> for Torus<'_> {
+    #[inline(always)]
+    fn apply(&self, pr: &Probe, slab: &mut Slab) {
+        let grid = self.grid;
+        let [nx, ny, _] = grid.dims;
+        let reach2 = self.reach2;
+        let p = pr.p;
+        let (zb, ze) = self.range(p[2], 2);
+        let (yb, ye) = self.range(p[1], 1);
+        let (xb, xe) = self.range(p[0], 0);
+        for z in zb.max(slab.z0)..ze.min(slab.z1) {
+            let dz = p[2] - grid.coord(2, z);
+            for y in yb..ye {
+                let dy = p[1] - grid.coord(1, y);
+                let dyz2 = dy * dy + dz * dz;
+                if dyz2 >= reach2 {
+                    continue;
+                }
+                let (sb, se) = grid.span(0, p[0], (reach2 - dyz2).sqrt());
+                let (sb, se) = (sb.max(xb), se.min(xe));
+                if sb >= se {
+                    continue;
+                }
+                let dyz_axis = dy * pr.axis[1] + dz * pr.axis[2];
+                let row = ((z - slab.z0) * ny + y) * nx;
+                if nx < LANES {
+                    for x in sb..se {
+                        let (v, id) = (&mut slab.data[row + x], &mut slab.ids[row + x]);
+                        torus_point(grid, pr, x, dyz2, dyz_axis, true, v, id);
+                    }
+                    continue;
+                }
+                // Whole windows of eight points (a row of the reach sphere is at most eight
+                // points at the default 0.5 Å and 1.4 Å), lanes outside `sb..se` masked: a
+                // fixed-width body has no scalar remainder loop, which cost more than the
+                // vector part on these short rows.
+                let mut x0 = sb;
+                while x0 < se {
+                    let base = x0.min(nx - LANES);
+                    let vals: &mut [f32; LANES] = (&mut slab.data[row + base..row + base + LANES])
+                        .try_into()
+                        .unwrap();
+                    let who: &mut [u32; LANES] = (&mut slab.ids[row + base..row + base + LANES])
+                        .try_into()
+                        .unwrap();
+                    let w = Window {
+                        base,
+                        live: x0..se,
+                        dyz2,
+                        dyz_axis,
+                    };
+                    #[cfg(target_arch = "x86_64")]
+                    if crate::simd::wide_vectors() {
+                        // SAFETY: AVX2 was detected (`wide_vectors`).
+                        unsafe { torus_window_avx2(grid, pr, &w, vals, who) };
+                        x0 = base + LANES;
                         continue;
                     }
-                    let (sb, se) = grid.span(0, p[0], (reach2 - dyz2).sqrt());
-                    let (sb, se) = (sb.max(xb), se.min(xe));
-                    if sb >= se {
-                        continue;
+                    for k in 0..LANES {
+                        let x = base + k;
+                        let live = w.live.contains(&x);
+                        torus_point(grid, pr, x, dyz2, dyz_axis, live, &mut vals[k], &mut who[k]);
                     }
-                    let dyz_axis = dy * pr.axis[1] + dz * pr.axis[2];
-                    let row = ((z - slab.z0) * ny + y) * nx;
-                    let vals = &mut slab.data[row + sb..row + se];
-                    let who = &mut slab.ids[row + sb..row + se];
-                    // Branch-free so that the row vectorises.
-                    for (k, (v, id)) in vals.iter_mut().zip(who.iter_mut()).enumerate() {
-                        let dx = p[0] - grid.coord(0, sb + k);
-                        let d2 = dx * dx + dyz2;
-                        let cur = *v;
-                        let take = cur > 0.0 && d2 < cur * cur;
-                        // The grid point lies past the probe towards b when (p - g)·(b - a) < 0.
-                        let near = if dx * pr.axis[0] + dyz_axis < 0.0 {
-                            pr.b
-                        } else {
-                            pr.a
-                        };
-                        *v = if take { d2.sqrt() } else { cur };
-                        *id = if take { near } else { *id };
-                    }
+                    x0 = base + LANES;
                 }
             }
-        },
+        }
+    }
+}
+
+/// Points per window of pass 2's rows.
+const LANES: usize = 8;
+
+/// Pass 2 at grid point `x` of a row: the probe's distance where it is nearer than the value
+/// (and `live`), with the nearer atom of the probe's pair; branch-free so that rows vectorise.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn torus_point(
+    grid: &Grid,
+    pr: &Probe,
+    x: usize,
+    dyz2: f32,
+    dyz_axis: f32,
+    live: bool,
+    v: &mut f32,
+    id: &mut u32,
+) {
+    let dx = pr.p[0] - grid.coord(0, x);
+    let d2 = dx * dx + dyz2;
+    let cur = *v;
+    let take = live && cur > 0.0 && d2 < cur * cur;
+    // The grid point lies past the probe towards b when (p - g)·(b - a) < 0.
+    let near = if dx * pr.axis[0] + dyz_axis < 0.0 {
+        pr.b
+    } else {
+        pr.a
+    };
+    *v = if take { d2.sqrt() } else { cur };
+    *id = if take { near } else { *id };
+}
+
+/// A window of [`LANES`] points of one pass-2 row.
+struct Window {
+    /// First point of the window.
+    base: usize,
+    /// The points the probe updates.
+    live: std::ops::Range<usize>,
+    dyz2: f32,
+    dyz_axis: f32,
+}
+
+/// [`torus_point`] on a whole window with AVX2: the same operations in the same order, so the
+/// values are bit-identical to the baseline build.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn torus_window_avx2(
+    grid: &Grid,
+    pr: &Probe,
+    w: &Window,
+    vals: &mut [f32; LANES],
+    who: &mut [u32; LANES],
+) {
+    use std::arch::x86_64::*;
+    let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let idx = _mm256_add_epi32(_mm256_set1_epi32(w.base as i32), lane);
+    // `grid.coord`: min + i · res.
+    let gx = _mm256_add_ps(
+        _mm256_set1_ps(grid.min[0]),
+        _mm256_mul_ps(_mm256_cvtepi32_ps(idx), _mm256_set1_ps(grid.res)),
     );
+    let dx = _mm256_sub_ps(_mm256_set1_ps(pr.p[0]), gx);
+    let d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_set1_ps(w.dyz2));
+    // SAFETY: `vals` and `who` hold eight elements each.
+    let cur = unsafe { _mm256_loadu_ps(vals.as_ptr()) };
+    let ids = unsafe { _mm256_loadu_si256(who.as_ptr().cast()) };
+    let live = _mm256_and_si256(
+        _mm256_cmpgt_epi32(idx, _mm256_set1_epi32(w.live.start as i32 - 1)),
+        _mm256_cmpgt_epi32(_mm256_set1_epi32(w.live.end as i32), idx),
+    );
+    let take = _mm256_and_ps(
+        _mm256_castsi256_ps(live),
+        _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_GT_OQ>(cur, _mm256_setzero_ps()),
+            _mm256_cmp_ps::<_CMP_LT_OQ>(d2, _mm256_mul_ps(cur, cur)),
+        ),
+    );
+    let side = _mm256_add_ps(
+        _mm256_mul_ps(dx, _mm256_set1_ps(pr.axis[0])),
+        _mm256_set1_ps(w.dyz_axis),
+    );
+    let to_b = _mm256_cmp_ps::<_CMP_LT_OQ>(side, _mm256_setzero_ps());
+    let near = _mm256_blendv_ps(
+        _mm256_castsi256_ps(_mm256_set1_epi32(pr.a as i32)),
+        _mm256_castsi256_ps(_mm256_set1_epi32(pr.b as i32)),
+        to_b,
+    );
+    let v = _mm256_blendv_ps(cur, _mm256_sqrt_ps(d2), take);
+    let id = _mm256_blendv_ps(_mm256_castsi256_ps(ids), near, take);
+    // SAFETY: as above.
+    unsafe {
+        _mm256_storeu_ps(vals.as_mut_ptr(), v);
+        _mm256_storeu_si256(who.as_mut_ptr().cast(), _mm256_castps_si256(id));
+    }
+}
+
+/// Pass 1's vector part on a window with AVX2, in the baseline's operations and order: flips
+/// the sign of the window's points inside sphere `(c, rad)` (x coordinate `cx`), writes
+/// `rad - d` to `dd`, and returns the mask of the points inside whose `rad - d` is below their
+/// value (those needing the projection test).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn sphere_window_avx2(
+    grid: &Grid,
+    cx: f32,
+    rad: f32,
+    w: &Window,
+    vals: &mut [f32; LANES],
+    dd: &mut [f32; LANES],
+) -> u32 {
+    use std::arch::x86_64::*;
+    let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let idx = _mm256_add_epi32(_mm256_set1_epi32(w.base as i32), lane);
+    let gx = _mm256_add_ps(
+        _mm256_set1_ps(grid.min[0]),
+        _mm256_mul_ps(_mm256_cvtepi32_ps(idx), _mm256_set1_ps(grid.res)),
+    );
+    let dx = _mm256_sub_ps(gx, _mm256_set1_ps(cx));
+    let d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_set1_ps(w.dyz2));
+    let live = _mm256_and_si256(
+        _mm256_cmpgt_epi32(idx, _mm256_set1_epi32(w.live.start as i32 - 1)),
+        _mm256_cmpgt_epi32(_mm256_set1_epi32(w.live.end as i32), idx),
+    );
+    let inside = _mm256_and_ps(
+        _mm256_castsi256_ps(live),
+        _mm256_cmp_ps::<_CMP_LT_OQ>(d2, _mm256_set1_ps(rad * rad)),
+    );
+    // SAFETY: `vals` and `dd` hold eight elements each.
+    let cur = unsafe { _mm256_loadu_ps(vals.as_ptr()) };
+    let flip = _mm256_and_ps(
+        inside,
+        _mm256_cmp_ps::<_CMP_LT_OQ>(cur, _mm256_setzero_ps()),
+    );
+    let v = _mm256_xor_ps(cur, _mm256_and_ps(flip, _mm256_set1_ps(-0.0)));
+    let r = _mm256_sub_ps(_mm256_set1_ps(rad), _mm256_sqrt_ps(d2));
+    let cand = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(r, v));
+    // SAFETY: as above.
+    unsafe {
+        _mm256_storeu_ps(vals.as_mut_ptr(), v);
+        _mm256_storeu_ps(dd.as_mut_ptr(), r);
+    }
+    _mm256_movemask_ps(cand) as u32
 }

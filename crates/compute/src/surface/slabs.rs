@@ -105,15 +105,24 @@ pub(crate) struct Slab<'a> {
     pub ids: &'a mut [u32],
 }
 
-/// Applies `apply(item, slab)` for every item whose z range `z_range(item)` (half-open)
-/// overlaps the slab, slabs in parallel; items are visited in the order given.
+/// The work one item does on one slab. A trait with an `#[inline(always)]` method instead of
+/// a closure: a closure's body, called from both the baseline and the AVX2 copy of the slab
+/// loop, was too large for LLVM to inline into the `target_feature` function, so it ran as
+/// baseline code.
+pub(crate) trait SlabOp<T>: Sync {
+    /// Applies `item` to the planes of `slab`.
+    fn apply(&self, item: &T, slab: &mut Slab);
+}
+
+/// Applies `op` for every item whose z range `z_range(item)` (half-open) overlaps the slab,
+/// slabs in parallel; items are visited in the order given.
 pub(crate) fn fill<T: Sync>(
     grid: &Grid,
     items: &[T],
     z_range: impl Fn(&T) -> (usize, usize) + Sync,
     data: &mut [f32],
     ids: &mut [u32],
-    apply: impl Fn(&T, &mut Slab) + Sync,
+    op: &impl SlabOp<T>,
 ) {
     let [nx, ny, nz] = grid.dims;
     let plane = nx * ny;
@@ -145,16 +154,38 @@ pub(crate) fn fill<T: Sync>(
                 data: d,
                 ids: i,
             };
-            crate::simd::dispatch(|| {
-                for &(a, b, idx) in &order[first..] {
-                    if a as usize >= z1 {
-                        break;
-                    }
-                    if (b as usize) <= z0 {
-                        continue;
-                    }
-                    apply(&items[idx as usize], &mut view);
-                }
-            });
+            let order = &order[first..];
+            #[cfg(target_arch = "x86_64")]
+            if crate::simd::wide_vectors() {
+                // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
+                return unsafe { run_avx2(items, order, &mut view, op) };
+            }
+            run(items, order, &mut view, op)
         });
+}
+
+/// One slab's items in order (`order`: first plane, end plane, item index).
+#[inline(always)]
+fn run<T>(items: &[T], order: &[(u32, u32, u32)], view: &mut Slab, op: &impl SlabOp<T>) {
+    for &(a, b, idx) in order {
+        if a as usize >= view.z1 {
+            break;
+        }
+        if (b as usize) <= view.z0 {
+            continue;
+        }
+        op.apply(&items[idx as usize], view);
+    }
+}
+
+/// [`run`] compiled for AVX2 + FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn run_avx2<T>(
+    items: &[T],
+    order: &[(u32, u32, u32)],
+    view: &mut Slab,
+    op: &impl SlabOp<T>,
+) {
+    run(items, order, view, op)
 }
