@@ -401,15 +401,35 @@ fn free_probes(s: &Spheres, positions: usize) -> Vec<Probe> {
                 if s.circle_buried(a, mid, axis, r_int, slot) {
                     continue;
                 }
-                for (&co, &si) in cos.iter().zip(&sin) {
-                    let p = std::array::from_fn(|k| mid[k] + r_int * (co * n1[k] + si * n2[k]));
+                let probe = |p| Probe {
+                    p,
+                    axis,
+                    a: a as u32,
+                    b: b as u32,
+                };
+                let at = |t: usize| -> [f32; 3] {
+                    let (co, si) = (cos[t], sin[t]);
+                    std::array::from_fn(|k| mid[k] + r_int * (co * n1[k] + si * n2[k]))
+                };
+                #[cfg(target_arch = "x86_64")]
+                if positions <= CIRCLE && crate::simd::wide_vectors() {
+                    let mut ring = Ring::default();
+                    for t in 0..positions {
+                        let p = at(t);
+                        (ring.x[t], ring.y[t], ring.z[t]) = (p[0], p[1], p[2]);
+                    }
+                    // SAFETY: AVX2 was detected (`wide_vectors`).
+                    let hit =
+                        unsafe { ring_buried_avx2(&s.nb, s.range(a), slot, &ring, positions) };
+                    for t in (0..positions).filter(|t| hit & 1 << t == 0) {
+                        out.push(probe([ring.x[t], ring.y[t], ring.z[t]]));
+                    }
+                    continue;
+                }
+                for t in 0..positions {
+                    let p = at(t);
                     if !s.buried(a, p, slot, &mut hint) {
-                        out.push(Probe {
-                            p,
-                            axis,
-                            a: a as u32,
-                            b: b as u32,
-                        });
+                        out.push(probe(p));
                     }
                 }
             }
@@ -417,6 +437,67 @@ fn free_probes(s: &Spheres, positions: usize) -> Vec<Probe> {
         })
         .collect();
     per_atom.into_iter().flatten().collect()
+}
+
+/// Most probe positions per circle tested at once (four AVX2 vectors).
+const CIRCLE: usize = 32;
+
+/// The probe positions of one circle, by coordinate.
+#[derive(Default)]
+struct Ring {
+    x: [f32; CIRCLE],
+    y: [f32; CIRCLE],
+    z: [f32; CIRCLE],
+}
+
+/// Bit `t` set for each of the first `n` positions of `ring` that a sphere of `range` other
+/// than slot `skip` contains (the test of `Balls::inside`, in its order of operations), all
+/// positions against one sphere at a time; stops once every position is buried.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn ring_buried_avx2(
+    nb: &Balls,
+    range: std::ops::Range<usize>,
+    skip: usize,
+    ring: &Ring,
+    n: usize,
+) -> u32 {
+    use std::arch::x86_64::*;
+    let all = if n >= 32 { u32::MAX } else { (1u32 << n) - 1 };
+    let load = |a: &[f32; CIRCLE], k: usize| {
+        // SAFETY: k < 4, so the eight lanes lie within the array.
+        unsafe { _mm256_loadu_ps(a.as_ptr().add(8 * k)) }
+    };
+    let px: [__m256; 4] = std::array::from_fn(|k| load(&ring.x, k));
+    let py: [__m256; 4] = std::array::from_fn(|k| load(&ring.y, k));
+    let pz: [__m256; 4] = std::array::from_fn(|k| load(&ring.z, k));
+    let mut hit = 0u32;
+    for o in range {
+        if o == skip {
+            continue;
+        }
+        let (qx, qy, qz) = (
+            _mm256_set1_ps(nb.x[o]),
+            _mm256_set1_ps(nb.y[o]),
+            _mm256_set1_ps(nb.z[o]),
+        );
+        let r2 = _mm256_set1_ps(nb.r2[o]);
+        for k in 0..4 {
+            let dx = _mm256_sub_ps(px[k], qx);
+            let dy = _mm256_sub_ps(py[k], qy);
+            let dz = _mm256_sub_ps(pz[k], qz);
+            let d2 = _mm256_add_ps(
+                _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)),
+                _mm256_mul_ps(dz, dz),
+            );
+            let m = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(d2, r2)) as u32;
+            hit |= m << (8 * k);
+        }
+        if hit & all == all {
+            break;
+        }
+    }
+    hit & all
 }
 
 /// Pass 2: distance to the free probe centres near each point.
