@@ -98,14 +98,22 @@ impl<'a> Spheres<'a> {
         // Per sphere, neighbours nearest first: they bury the largest caps, so the search for
         // a burying sphere usually ends in the first block (ties by index, so every run
         // visits them alike).
+        // Sorted as keys `d² bits · 2³² + j`: a non-negative f32 orders as its bits, so this is
+        // the (d², index) order with each distance computed once.
+        let mut keys = Vec::new();
         for i in 0..n {
             let c = centres[i];
-            let d2 = |j: u32| {
+            let run = &mut nb_index[count[i] as usize..count[i + 1] as usize];
+            keys.clear();
+            keys.extend(run.iter().map(|&j| {
                 let q = centres[j as usize];
-                (q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2) + (q[2] - c[2]).powi(2)
-            };
-            nb_index[count[i] as usize..count[i + 1] as usize]
-                .sort_unstable_by(|&a, &b| d2(a).total_cmp(&d2(b)).then(a.cmp(&b)));
+                let d2 = (q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2) + (q[2] - c[2]).powi(2);
+                (u64::from(d2.to_bits()) << 32) | u64::from(j)
+            }));
+            keys.sort_unstable();
+            for (slot, k) in run.iter_mut().zip(&keys) {
+                *slot = *k as u32;
+            }
         }
         // Runs padded to whole blocks, so every block test is one full-width vector.
         let mut start = vec![0u32; n + 1];
