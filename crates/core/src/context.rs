@@ -124,6 +124,19 @@ impl<'g> Context<'g> {
         self.with_params(|s| s.generation())
     }
 
+    /// Generation of the newest change to this module's parameters outside the groups
+    /// `skip` (name prefixes such as `marking::`): what a module keys its output on when some
+    /// of its parameters are read by frontends, not by its own computation.
+    pub fn params_generation_except(&self, skip: &[&str]) -> u64 {
+        self.with_params(|s| {
+            (0..s.specs().len())
+                .filter(|&i| !skip.iter().any(|g| s.specs()[i].name.starts_with(g)))
+                .map(|i| s.changed_at(i))
+                .max()
+                .unwrap_or(0)
+        })
+    }
+
     /// Generation at which one parameter last changed (0 = never).
     pub fn changed_at<T>(&self, p: &Param<T>) -> u64 {
         self.with_params(|s| s.changed_at(p.index))

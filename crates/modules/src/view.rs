@@ -41,6 +41,16 @@ pub struct View3D {
     memo: Memo<Scene>,
 }
 
+/// Parameters of `View3D` (groups or names) that frontends read and the composed scene does not
+/// depend on (`transparency::backfaces` and `::xray` do: they override object flags).
+const FRONTEND_GROUPS: &[&str] = &[
+    "marking::",
+    "post::",
+    "quality::",
+    "transparency::mode",
+    "transparency::dpoit_iterations",
+];
+
 impl Module for View3D {}
 
 fn vec3(
@@ -311,7 +321,13 @@ impl View3D {
         let frame = ctx.param(&self.frame) as u32;
         let objects = ctx.data(&self.objects, frame)?;
         self.frames = ctx.extent(&self.objects, frame)?.frame_count.max(1);
-        let key = key_of((objects.version, ctx.params_generation()));
+        // Marks, post effects, the compositing mode and the CPU engine's quality are read by
+        // the frontends from the parameters; changing them must not make a new scene (a
+        // viewer would upload all geometry again for a click).
+        let key = key_of((
+            objects.version,
+            ctx.params_generation_except(FRONTEND_GROUPS),
+        ));
         let aspect = ctx.param(&self.width) as f32 / ctx.param(&self.height).max(1) as f32;
         self.memo.get_or_try(key, objects.version.frame, || {
             let mut scene = Scene {

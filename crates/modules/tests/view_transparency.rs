@@ -7,7 +7,8 @@ use ferromol_modules::ViewCall;
 use ferromol_script::{ScriptHost, ScriptOptions};
 use std::sync::Arc;
 
-fn scene_after(lua: &str) -> Arc<Scene> {
+/// 1hvr as `renderer` drawn by a view, with `lua` run after the project.
+fn host(renderer: &str, lua: &str) -> ScriptHost {
     let h = ScriptHost::new(
         Graph::new(Arc::new(ferromol_modules::registry())),
         ScriptOptions::default(),
@@ -17,7 +18,7 @@ fn scene_after(lua: &str) -> Arc<Scene> {
         r#"
 mmCreateView("main", "View3D", "::view")
 mmCreateModule("StructureLoader", "::loader")
-mmCreateModule("BallAndStickRenderer", "::repr")
+mmCreateModule("{renderer}", "::repr")
 mmCreateCall("StructureCall", "::repr::input", "::loader::output")
 mmCreateCall("SceneCall", "::view::objects", "::repr::objects")
 mmSetParamValue("::loader::filename", "{}/../../testdata/structures/1hvr.pdb")
@@ -26,7 +27,11 @@ mmSetParamValue("::loader::filename", "{}/../../testdata/structures/1hvr.pdb")
         env!("CARGO_MANIFEST_DIR")
     );
     h.run_code(&project, "p").unwrap();
-    h.with_graph(|g| {
+    h
+}
+
+fn scene_after(lua: &str) -> Arc<Scene> {
+    host("BallAndStickRenderer", lua).with_graph(|g| {
         g.pull::<GetData<ViewCall>>("::view::view", FrameRequest::default())
             .unwrap()
             .data
@@ -77,4 +82,35 @@ fn bad_transparency_values_are_refused() {
             "p"
         )
         .is_err());
+}
+
+#[test]
+fn frontend_parameters_keep_the_scene_and_scene_parameters_renew_it() {
+    let h = host("SpacefillRenderer", "");
+    let version = || {
+        h.with_graph(|g| {
+            g.pull::<GetData<ViewCall>>("::view::view", FrameRequest::default())
+                .unwrap()
+                .version
+        })
+    };
+    let first = version();
+    // Read by frontends only: a click's selection, marking colours, post effects, the
+    // compositing mode and the CPU engine's quality make no new scene.
+    for (p, v) in [
+        ("marking::selection", "index 3:9"),
+        ("marking::select_color", "#ff0000"),
+        ("post::ssao", "false"),
+        ("transparency::mode", "blended"),
+        ("quality::samples", "4"),
+    ] {
+        h.with_graph(|g| g.set_param(&format!("::view::{p}"), v).unwrap());
+        assert_eq!(version(), first, "{p} renewed the scene");
+    }
+    // Scene parameters do.
+    h.with_graph(|g| g.set_param("::view::transparency::xray", "on").unwrap());
+    let second = version();
+    assert_ne!(second, first, "x-ray overrides object flags");
+    h.with_graph(|g| g.set_param("::view::camera::fov", "30").unwrap());
+    assert_ne!(version(), second, "the camera is part of the scene");
 }

@@ -332,6 +332,8 @@ fn every_message_kind_round_trips() {
 }
 
 #[test]
+// One-range vectors are selections of one range, not mistaken `vec![a; n]`s.
+#[allow(clippy::single_range_in_vec_init)]
 fn selections_travel_as_clean_ranges() {
     assert_eq!(
         id_ranges([1, 2, 3, 7, 9, 10]),

@@ -279,7 +279,7 @@ fn clicking_residues_in_the_sequence_selects_them_and_shift_extends() {
     assert_eq!(selected(&h), vec![val3]);
     // The selection is graph state: the view's `marking::selection` names its atoms.
     let val3_atoms = s.residues.atoms[val3 as usize].clone();
-    let want = ferromol_data::select::index_expression(val3_atoms.map(|a| a as u32));
+    let want = ferromol_data::select::index_expression(val3_atoms);
     settle(&mut h, "the selection in the graph", |a| {
         a.graph_param("::view::marking::selection").ok().as_deref() == Some(want.as_str())
     });

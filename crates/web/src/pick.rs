@@ -146,7 +146,7 @@ pub fn locate(
             .fold(f32::INFINITY, f32::min);
         if d <= MAX_ATOM_DISTANCE && best.as_ref().is_none_or(|b| d < b.0) {
             let residue = got.data.residues.atoms[info.residue as usize].clone();
-            best = Some((d, info, residue.start as u32..residue.end as u32));
+            best = Some((d, info, residue));
         }
     }
     best.map(|b| (b.1, b.2))

@@ -504,8 +504,7 @@ async fn clicks_select_residues_for_every_client_through_the_view_parameter() {
     .0;
     let residue_of = |atom: usize| {
         let r = s.atoms.residue[atom] as usize;
-        let a = s.residues.atoms[r].clone();
-        a.start as u32..a.end as u32
+        s.residues.atoms[r].clone()
     };
     let addr = start_server(spacefill_project(&pdb_loader()), None).await;
     let url = format!("ws://{addr}/ws");
@@ -523,6 +522,7 @@ async fn clicks_select_residues_for_every_client_through_the_view_parameter() {
     // Spacefill groups spheres by atom: clicking atom 100 selects its whole residue, and the
     // other client is told too.
     let first = residue_of(100);
+    let builds = ferromol_modules::geometry_builds("repr");
     send(&mut a, &click(100, SelectMode::Replace)).await;
     assert_eq!(next_marks(&mut b).await, vec![first.clone()]);
     assert_eq!(next_marks(&mut a).await, vec![first.clone()]);
@@ -534,6 +534,11 @@ async fn clicks_select_residues_for_every_client_through_the_view_parameter() {
     .await
     .unwrap();
     assert_eq!(text, format!("index {}:{}", first.start, first.end - 1));
+    assert_eq!(
+        ferromol_modules::geometry_builds("repr"),
+        builds,
+        "a selection rebuilds no representation"
+    );
     // Shift-click adds a residue far away; ctrl-click on the first removes it again.
     let second = residue_of(1000);
     send(&mut a, &click(1000, SelectMode::Extend)).await;
