@@ -67,4 +67,17 @@ fn selecting_and_hovering_only_update_marks() {
     assert_eq!(after.geometry_uploads, before.geometry_uploads);
     assert_eq!(after.geometry_bytes, before.geometry_bytes);
     assert_eq!(after.style_uploads, before.style_uploads);
+    // A post effect is a view parameter the frontend reads: it redraws, uploads nothing.
+    assert!(!h.state().frame().unwrap().outlines);
+    h.state_mut().set_param(
+        "::view::post::outline",
+        ferromol_core::ParamValue::Bool(true),
+        false,
+    );
+    settle(&mut h, "a frame with outlines", |a| {
+        a.frame().is_some_and(|f| f.outlines) && !a.working()
+    });
+    let post = h.state().render_uploads();
+    assert_eq!(post.geometry_uploads, before.geometry_uploads);
+    assert_eq!(post.style_uploads, before.style_uploads);
 }

@@ -418,11 +418,15 @@ impl Worker {
         match pulled {
             Ok(v) => {
                 let scene = v.data;
-                // Post settings are view parameters, not scene data: a change redraws too.
-                if self.scene_hash != Some(v.version.hash) || self.post.as_ref() != Some(&post) {
+                // Post settings are view parameters, not scene data: a change redraws with
+                // the GPU objects as they are.
+                if self.scene_hash != Some(v.version.hash) {
                     self.scene_hash = Some(v.version.hash);
                     self.post = Some(post.clone());
                     self.sink.set_scene(Arc::clone(&scene), post);
+                } else if self.post.as_ref() != Some(&post) {
+                    self.post = Some(post.clone());
+                    self.sink.set_post(post);
                 }
                 let bounds = scene.bounds();
                 self.edit(|s| {

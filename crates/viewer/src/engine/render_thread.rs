@@ -34,6 +34,8 @@ pub struct Frame {
     pub number: u64,
     /// How transparent objects were composited.
     pub transparency: TransparencySettings,
+    /// Whether the post chain drew outlines (tests see post settings arrive).
+    pub outlines: bool,
 }
 
 /// What a pick found: the hit and the world point under the cursor.
@@ -264,6 +266,17 @@ impl SceneSink {
         self.shared.wake.notify_all();
     }
 
+    /// Replaces the post-processing chain (the view's `post::*`) and keeps the scene's GPU
+    /// objects.
+    pub fn set_post(&self, post: PostSettings) {
+        let mut i = self.shared.input.lock().unwrap_or_else(|p| p.into_inner());
+        if i.post != post {
+            i.post = post;
+            i.dirty = true;
+            self.shared.wake.notify_all();
+        }
+    }
+
     /// Replaces how transparent objects are composited (the view's `transparency::*`).
     pub fn set_transparency(&self, settings: TransparencySettings) {
         let mut i = self.shared.input.lock().unwrap_or_else(|p| p.into_inner());
@@ -434,6 +447,7 @@ fn run(shared: Arc<Shared>, waker: Waker, gpu: Option<RenderContext>) {
         renderer.set_marking(marking);
         let camera = camera.unwrap_or_else(|| scene.camera.clone());
         renderer.set_camera(&camera);
+        let outlines = post.outline.is_some();
         renderer.set_post(post);
         let transparency = shared
             .input
@@ -460,6 +474,7 @@ fn run(shared: Arc<Shared>, waker: Waker, gpu: Option<RenderContext>) {
                         gpu_ms,
                         number: frames,
                         transparency,
+                        outlines,
                     };
                     drawn = Some((camera.clone(), size));
                     let uploads = renderer.stats();
