@@ -2,9 +2,8 @@
 //! spawned processes even when an assertion fails.
 #![allow(dead_code)]
 
-use std::path::Path;
 use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Whether `tool` is on the `PATH`.
 pub fn have(tool: &str) -> bool {
@@ -33,34 +32,37 @@ pub fn display() -> Option<(String, Option<Reaper>)> {
     if !have("Xvfb") {
         return None;
     }
-    let n = (0..200)
-        .map(|i| 90 + (std::process::id() as usize + i) % 400)
-        .find(|n| {
-            !Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
-                && !Path::new(&format!("/tmp/.X{n}-lock")).exists()
-        })?;
-    let child = Command::new("Xvfb")
+    // `-displayfd` lets Xvfb pick a free display itself and print its number once it
+    // accepts connections: tests starting servers side by side cannot race for one number,
+    // and nobody connects before the server is up.
+    let mut child = Command::new("Xvfb")
         .args([
-            &format!(":{n}"),
+            "-displayfd",
+            "1",
             "-screen",
             "0",
             "1280x800x24",
             "-nolisten",
             "tcp",
         ])
-        .stdout(Stdio::null())
+        .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
         .ok()?;
+    let stdout = child.stdout.take()?;
     let reaper = Reaper(child);
-    let socket = format!("/tmp/.X11-unix/X{n}");
-    let start = Instant::now();
-    while !Path::new(&socket).exists() {
-        assert!(
-            start.elapsed() < Duration::from_secs(20),
-            "Xvfb :{n} did not start"
-        );
-        std::thread::sleep(Duration::from_millis(100));
-    }
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        let _ = std::io::BufRead::read_line(&mut std::io::BufReader::new(stdout), &mut line);
+        let _ = tx.send(line);
+    });
+    let line = rx
+        .recv_timeout(Duration::from_secs(20))
+        .expect("Xvfb did not report a display within 20 s");
+    let n: u32 = line
+        .trim()
+        .parse()
+        .unwrap_or_else(|_| panic!("Xvfb reported no display number: {line:?}"));
     Some((format!(":{n}"), Some(reaper)))
 }
