@@ -28,17 +28,7 @@ pub use quant::Quantization;
 pub const VERSION: u16 = 3;
 
 /// Sorted, disjoint half-open ranges covering the ascending ids `ids` (the `Marks` form).
-pub fn id_ranges(ids: impl IntoIterator<Item = u32>) -> Vec<std::ops::Range<u32>> {
-    let mut out: Vec<std::ops::Range<u32>> = Vec::new();
-    for id in ids {
-        match out.last_mut() {
-            Some(r) if id == r.end => r.end += 1,
-            Some(r) if id < r.end => {}
-            _ => out.push(id..id.saturating_add(1)),
-        }
-    }
-    out
-}
+pub use ferromol_data::select::id_ranges;
 
 /// The default limit on a decompressed message (bigger messages are refused unread).
 pub const DEFAULT_MAX_MESSAGE: usize = 512 << 20;

@@ -5,7 +5,7 @@
 
 use ferromol_core::{FrameRequest, GetData, Graph};
 use ferromol_data::scene::{math, Primitive, RenderObject};
-use ferromol_data::select::Selection;
+use ferromol_data::select;
 use ferromol_data::Structure;
 use ferromol_modules::StructureCall;
 use ferromol_protocol::PickInfo;
@@ -158,14 +158,15 @@ pub fn selection_ranges(g: &Graph, text: &str, frame: u32) -> Result<Vec<Range<u
     if text.trim().is_empty() {
         return Ok(Vec::new());
     }
-    let sel = Selection::parse(text).map_err(|e| format!("selection `{text}`: {e}"))?;
     let Some(path) = structure_sources(g).into_iter().next() else {
         return Err("the graph has no structure to select in".into());
     };
     let got = g
         .pull::<GetData<StructureCall>>(&path, FrameRequest { frame })
         .map_err(|e| e.to_string())?;
-    Ok(ferromol_protocol::id_ranges(sel.indices(&got.data)))
+    let atoms =
+        select::indices_of(&got.data, text).map_err(|e| format!("selection `{text}`: {e}"))?;
+    Ok(select::id_ranges(atoms))
 }
 
 #[cfg(test)]

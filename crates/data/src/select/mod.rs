@@ -118,6 +118,24 @@ impl FromStr for Selection {
     }
 }
 
+/// Sorted, disjoint half-open ranges covering the ascending ids `ids` (duplicates folded).
+///
+/// ```
+/// use ferromol_data::select::id_ranges;
+/// assert_eq!(id_ranges([1, 2, 3, 7, 9, 10]), vec![1..4, 7..8, 9..11]);
+/// ```
+pub fn id_ranges(ids: impl IntoIterator<Item = u32>) -> Vec<std::ops::Range<u32>> {
+    let mut out: Vec<std::ops::Range<u32>> = Vec::new();
+    for id in ids {
+        match out.last_mut() {
+            Some(r) if id == r.end => r.end += 1,
+            Some(r) if id < r.end => {}
+            _ => out.push(id..id.saturating_add(1)),
+        }
+    }
+    out
+}
+
 /// The shortest `index` expression naming exactly the ascending atom indices `ids`
 /// (`index 3 10:24`; empty for none): how frontends store a clicked selection as text.
 ///
@@ -127,28 +145,26 @@ impl FromStr for Selection {
 /// assert_eq!(index_expression([]), "");
 /// ```
 pub fn index_expression(ids: impl IntoIterator<Item = u32>) -> String {
-    let mut runs: Vec<(u32, u32)> = Vec::new();
-    for i in ids {
-        match runs.last_mut() {
-            Some(r) if r.1.checked_add(1) == Some(i) => r.1 = i,
-            Some(r) if i <= r.1 => {}
-            _ => runs.push((i, i)),
-        }
-    }
-    if runs.is_empty() {
-        return String::new();
-    }
-    let parts: Vec<String> = runs
+    let parts: Vec<String> = id_ranges(ids)
         .iter()
-        .map(|&(a, b)| {
-            if a == b {
-                a.to_string()
-            } else {
-                format!("{a}:{b}")
-            }
+        .map(|r| match r.end - r.start {
+            1 => r.start.to_string(),
+            _ => format!("{}:{}", r.start, r.end - 1),
         })
         .collect();
+    if parts.is_empty() {
+        return String::new();
+    }
     format!("index {}", parts.join(" "))
+}
+
+/// The atoms of `structure` that `text` selects, ascending; blank text selects none (an
+/// unset selection parameter).
+pub fn indices_of(structure: &Structure, text: &str) -> Result<Vec<u32>, SelectError> {
+    if text.trim().is_empty() {
+        return Ok(Vec::new());
+    }
+    Ok(Selection::parse(text)?.indices(structure))
 }
 
 /// Parses and evaluates in one step.

@@ -466,19 +466,15 @@ fn evaluate_selection(
         return None;
     }
     *seen = Some(key);
-    if text.trim().is_empty() {
-        return Some((text, BTreeSet::new(), None));
-    }
-    Some(match ferromol_data::select::Selection::parse(&text) {
-        Ok(sel) => {
-            let atoms = sel.indices(&p.structure).into_iter().collect();
-            (text, atoms, None)
-        }
-        Err(e) => {
-            let why = format!("marking::selection `{text}`: {e}");
-            (text, BTreeSet::new(), Some(why))
-        }
-    })
+    Some(
+        match ferromol_data::select::indices_of(&p.structure, &text) {
+            Ok(atoms) => (text, atoms.into_iter().collect(), None),
+            Err(e) => {
+                let why = format!("marking::selection `{text}`: {e}");
+                (text, BTreeSet::new(), Some(why))
+            }
+        },
+    )
 }
 
 fn pick_source(graph: &Graph, frame: u32) -> Option<PickSource> {
