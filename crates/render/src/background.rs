@@ -40,21 +40,13 @@ fn layers(
         .first()
         .map_or((1, 1), |i| (i.width.max(1), i.height.max(1)));
     let n = images.len().max(1) as u32;
-    let size = wgpu::Extent3d {
-        width: w,
-        height: h,
-        depth_or_array_layers: n,
-    };
-    let t = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("background"),
-        size,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8Unorm,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
+    let t = crate::texture::texture_layers(
+        device,
+        "background",
+        (w, h, n),
+        wgpu::TextureFormat::Rgba8Unorm,
+        crate::texture::DATA_USAGE,
+    );
     for (i, img) in images.iter().enumerate() {
         queue.write_texture(
             wgpu::TexelCopyTextureInfo {

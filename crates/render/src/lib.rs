@@ -27,6 +27,7 @@ pub mod renderer;
 pub mod shader;
 pub mod styling;
 pub mod target;
+pub mod texture;
 pub mod tiles;
 mod timestamps;
 pub mod transparency;

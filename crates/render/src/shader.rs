@@ -10,6 +10,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("spheres.wgsl", include_str!("shaders/spheres.wgsl")),
     ("cylinders.wgsl", include_str!("shaders/cylinders.wgsl")),
     ("mesh.wgsl", include_str!("shaders/mesh.wgsl")),
+    ("flat.wgsl", include_str!("shaders/flat.wgsl")),
     ("points.wgsl", include_str!("shaders/points.wgsl")),
     ("lines.wgsl", include_str!("shaders/lines.wgsl")),
     ("text.wgsl", include_str!("shaders/text.wgsl")),

@@ -120,20 +120,13 @@ pub fn create_color_texture(
     colors: &[[f32; 4]],
 ) -> wgpu::Texture {
     let (w, h) = color_texture_size(colors.len());
-    let tex = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("style colors"),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8Unorm,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
+    let tex = crate::texture::texture_2d(
+        device,
+        "style colors",
+        (w, h),
+        wgpu::TextureFormat::Rgba8Unorm,
+        crate::texture::DATA_USAGE,
+    );
     write_color_texture(queue, &tex, colors);
     tex
 }

@@ -1,6 +1,7 @@
 //! Offscreen render targets (colour, depth, pick ids) and their readback with row padding.
 
 use crate::error::{RenderError, Result};
+use crate::texture::{texture_2d, texture_with_view, Tex, TARGET_USAGE};
 
 /// Colour target format: linear RGBA8, colours written as given (like Mol*'s canvas).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -57,40 +58,15 @@ pub struct Targets {
     /// Depth texture view (also read by post-processing).
     pub depth_view: wgpu::TextureView,
     /// Pick-id texture (created on first use).
-    pub pick: Option<(wgpu::Texture, wgpu::TextureView)>,
-}
-
-fn texture(
-    device: &wgpu::Device,
-    w: u32,
-    h: u32,
-    format: wgpu::TextureFormat,
-    label: &str,
-) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::COPY_SRC
-            | wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    })
+    pub pick: Option<Tex>,
 }
 
 impl Targets {
     /// Allocates colour and depth targets of `width × height`.
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Targets {
-        let color = texture(device, width, height, COLOR_FORMAT, "color");
+        let color = texture_2d(device, "color", (width, height), COLOR_FORMAT, TARGET_USAGE);
         let color_view = color.create_view(&Default::default());
-        let depth = texture(device, width, height, DEPTH_FORMAT, "depth");
+        let depth = texture_2d(device, "depth", (width, height), DEPTH_FORMAT, TARGET_USAGE);
         let depth_view = depth.create_view(&Default::default());
         Targets {
             width,
@@ -106,9 +82,14 @@ impl Targets {
     /// The pick target, allocated on first use.
     pub fn pick_view(&mut self, device: &wgpu::Device) -> &wgpu::TextureView {
         if self.pick.is_none() {
-            let t = texture(device, self.width, self.height, PICK_FORMAT, "pick");
-            let v = t.create_view(&Default::default());
-            self.pick = Some((t, v));
+            let size = (self.width, self.height);
+            self.pick = Some(texture_with_view(
+                device,
+                "pick",
+                size,
+                PICK_FORMAT,
+                TARGET_USAGE,
+            ));
         }
         &self.pick.as_ref().expect("just created").1
     }

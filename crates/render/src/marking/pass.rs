@@ -8,6 +8,7 @@ use crate::objects::draw_pass::{encode_draws, DrawTarget};
 use crate::objects::GpuObject;
 use crate::shader::{self, ShaderVariant};
 use crate::target::{COLOR_FORMAT, DEPTH_FORMAT, PICK_FORMAT};
+use crate::texture::{texture_2d, DATA_USAGE};
 
 /// Row width of the marks and ranges textures (must match `marking.wgsl`).
 const TEXTURE_WIDTH: u32 = 2048;
@@ -48,20 +49,7 @@ fn int_texture(
     w: u32,
     h: u32,
 ) -> (wgpu::Texture, u32, u32) {
-    let t = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("marks"),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
+    let t = texture_2d(device, "marks", (w, h), format, DATA_USAGE);
     (t, w, h)
 }
 
@@ -100,22 +88,8 @@ fn attachment(
     size: (u32, u32),
     format: wgpu::TextureFormat,
 ) -> wgpu::TextureView {
-    device
-        .create_texture(&wgpu::TextureDescriptor {
-            label: Some("marking ids"),
-            size: wgpu::Extent3d {
-                width: size.0,
-                height: size.1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        })
-        .create_view(&Default::default())
+    let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+    texture_2d(device, "marking ids", size, format, usage).create_view(&Default::default())
 }
 
 impl MarkingPass {

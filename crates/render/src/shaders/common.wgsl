@@ -120,6 +120,15 @@ fn view_depth(p: vec3<f32>) -> f32 {
 }
 
 // Final colour output with the object's opacity.
+// Linear depth fog between the frame's fog start and end (view-space distances), when on.
+fn fog(rgb: vec3<f32>, view_z: f32) -> vec3<f32> {
+    if frame.fog_color.a <= 0.5 {
+        return rgb;
+    }
+    let f = clamp((-view_z - frame.ambient_fog.z) / max(frame.ambient_fog.w - frame.ambient_fog.z, 1e-6), 0.0, 1.0);
+    return mix(rgb, frame.fog_color.rgb, f);
+}
+
 fn out_color(rgb: vec3<f32>, a: f32) -> vec4<f32> {
     return vec4<f32>(rgb, a * object.params.x);
 }

@@ -90,10 +90,5 @@ fn shade(base: vec3<f32>, n_in: vec3<f32>, view_pos: vec3<f32>) -> vec3<f32> {
         c = pbr_light(base, n, v);
     }
     c = mix(c, base, object.params.y);
-    if frame.fog_color.a > 0.5 {
-        let d = -view_pos.z;
-        let f = clamp((d - frame.ambient_fog.z) / max(frame.ambient_fog.w - frame.ambient_fog.z, 1e-6), 0.0, 1.0);
-        c = mix(c, frame.fog_color.rgb, f);
-    }
-    return c;
+    return fog(c, view_pos.z);
 }

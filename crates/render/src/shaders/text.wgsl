@@ -111,12 +111,7 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     if c.a < 0.0 {
         discard;
     }
-    var rgb = c.rgb;
-    if frame.fog_color.a > 0.5 {
-        let f = clamp((-in.view_z - frame.ambient_fog.z) / max(frame.ambient_fog.w - frame.ambient_fog.z, 1e-6), 0.0, 1.0);
-        rgb = mix(rgb, frame.fog_color.rgb, f);
-    }
-    return out_color(rgb, c.a);
+    return out_color(fog(c.rgb, in.view_z), c.a);
 }
 
 @fragment

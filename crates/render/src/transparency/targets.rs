@@ -14,29 +14,11 @@ pub const PEEL_COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Fl
 /// Opacity of the nearest transparent layer.
 pub const OPACITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
 
-/// A texture with its default view.
-pub type Tex = (wgpu::Texture, wgpu::TextureView);
+pub use crate::texture::Tex;
 
 fn make(device: &wgpu::Device, w: u32, h: u32, format: wgpu::TextureFormat, label: &str) -> Tex {
-    let t = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC
-            | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
-    let v = t.create_view(&Default::default());
-    (t, v)
+    let usage = crate::texture::TARGET_USAGE | wgpu::TextureUsages::COPY_DST;
+    crate::texture::texture_with_view(device, label, (w, h), format, usage)
 }
 
 /// WBOIT's two targets.

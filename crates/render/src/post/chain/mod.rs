@@ -11,7 +11,7 @@ use crate::shader::{self, ShaderVariant};
 use crate::target::COLOR_FORMAT;
 use ferromol_data::scene::Mat4;
 
-type Tex = (wgpu::Texture, wgpu::TextureView);
+use crate::texture::{texture_2d, texture_with_view, Tex, DATA_USAGE, TARGET_USAGE};
 
 /// Post-processing textures of one size (at least the drawn size).
 struct PostTargets {
@@ -34,24 +34,7 @@ struct BloomTargets {
 }
 
 fn make(device: &wgpu::Device, w: u32, h: u32, f: wgpu::TextureFormat) -> Tex {
-    let t = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("post"),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: f,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let v = t.create_view(&Default::default());
-    (t, v)
+    texture_with_view(device, "post", (w, h), f, TARGET_USAGE)
 }
 
 /// Size of bloom level `k` (level 0 is half the drawn size, rounded up so partial blocks at
@@ -247,16 +230,13 @@ fn area_texture(device: &wgpu::Device, queue: &wgpu::Queue) -> Tex {
         height: n,
         depth_or_array_layers: 1,
     };
-    let t = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("smaa area"),
-        size,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8Unorm,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
+    let t = texture_2d(
+        device,
+        "smaa area",
+        (n, n),
+        wgpu::TextureFormat::Rgba8Unorm,
+        DATA_USAGE,
+    );
     queue.write_texture(
         wgpu::TexelCopyTextureInfo {
             texture: &t,
