@@ -112,6 +112,17 @@ fn max_diff(a: &[[f32; 3]], b: &[[f32; 3]]) -> f32 {
         .fold(0.0, f32::max)
 }
 
+/// Writes `frame` as a fuzzing seed into the folder `FERROMOL_FUZZ_SEEDS` names, if set
+/// (see `crates/protocol/fuzz/README.md`); the scene seed is the first object only, so the
+/// fuzzer's inputs stay small.
+fn seed(name: &str, frame: &[u8]) {
+    if let Some(dir) = std::env::var_os("FERROMOL_FUZZ_SEEDS") {
+        let dir = Path::new(&dir);
+        std::fs::create_dir_all(dir).expect("seed folder");
+        std::fs::write(dir.join(name), frame).expect("write seed");
+    }
+}
+
 #[test]
 fn scene_round_trips_within_the_quantization_bound() {
     let scene = protein_scene();
@@ -326,7 +337,9 @@ fn every_message_kind_round_trips() {
             quantization: Quantization::Float32,
             ..Default::default()
         };
-        let back = decode(&encode(&m, opts), DEFAULT_MAX_MESSAGE).expect("decodes");
+        let frame = encode(&m, opts);
+        seed(&format!("kind-{}", m.kind()), &frame);
+        let back = decode(&frame, DEFAULT_MAX_MESSAGE).expect("decodes");
         assert_eq!(back, m);
     }
 }
@@ -390,6 +403,7 @@ fn malformed_frames_are_refused_without_panicking() {
                 ..Default::default()
             },
         );
+        seed(&format!("scene-{compression:?}"), &frame);
         // Every truncation fails.
         for cut in (0..frame.len()).step_by(7) {
             assert!(
