@@ -177,6 +177,7 @@ pub struct TimedBarrier {
     cv: Condvar,
 }
 impl TimedBarrier {
+    /// Waits until `parties` callers have arrived; false when `timeout` passed first.
     pub fn wait(&self, parties: usize, timeout: Duration) -> bool {
         let mut n = self.state.lock().unwrap();
         *n += 1;
@@ -189,6 +190,7 @@ impl TimedBarrier {
         !res.timed_out()
     }
 }
+/// The barrier [`Rendezvous`] instances meet at.
 pub static BARRIER: TimedBarrier = TimedBarrier {
     state: Mutex::new(0),
     cv: Condvar::new(),
