@@ -39,6 +39,25 @@ mmSetParamValue("::labels::selection", "{labels}")
     )
 }
 
+const GREEN: [f32; 4] = [0.0, 1.0, 0.0, 1.0];
+
+/// Checks that `c` colours every copy by `by_op` except the same groups in each copy, which
+/// keep the overpaint green; returns how many groups are overpainted.
+fn overpainted_per_copy(c: &ColorSource, by_op: &[[f32; 4]]) -> usize {
+    let ColorSource::PerInstanceGroup { groups, colors } = c else {
+        panic!("operator theme under overpaint: per instance and group, not {c:?}")
+    };
+    let n = *groups as usize;
+    assert_eq!(colors.len(), n * by_op.len());
+    let painted: Vec<bool> = colors[..n].iter().map(|c| *c == GREEN).collect();
+    for (copy, op) in colors.chunks(n).zip(by_op) {
+        for (c, p) in copy.iter().zip(&painted) {
+            assert_eq!(c, if *p { &GREEN } else { op });
+        }
+    }
+    painted.iter().filter(|p| **p).count()
+}
+
 #[test]
 fn assembly_instances_reach_every_renderer() {
     let h = host();
@@ -132,6 +151,28 @@ fn operator_colour_theme_colours_each_assembly_copy() {
     let distinct: std::collections::HashSet<[u32; 4]> =
         c.iter().map(|x| x.map(f32::to_bits)).collect();
     assert!(distinct.len() >= 6, "{} distinct colours", distinct.len());
+    // Overpaint on top of the operator theme: the painted atoms are green in every copy.
+    h.run_code(
+        "mmSetParamValue('::repr::overpaint::selection', 'name CA') \
+         mmSetParamValue('::repr::overpaint::color', '#00FF00')",
+        "o",
+    )
+    .unwrap();
+    let o = spheres(&h);
+    assert_eq!(o.instances.len(), 24);
+    let painted =
+        overpainted_per_copy(&o.style.color, &ferromol_compute::repr::operator_colors(24));
+    let Primitive::Spheres { centers, .. } = &o.primitive else {
+        panic!("spheres")
+    };
+    // 3JQH's chain A: 27 residues, one CA each, of 217 + 21 atoms.
+    assert_eq!((painted, centers.len()), (27, 238));
+    h.run_code("mmSetParamValue('::repr::overpaint::selection', '')", "o")
+        .unwrap();
+    assert!(matches!(
+        spheres(&h).style.color,
+        ColorSource::PerInstance(_)
+    ));
     // Back to the chain theme: per-atom colours again, same instances.
     h.run_code("mmSetParamValue(\"::repr::color::theme\", \"chain\")", "c")
         .unwrap();
@@ -179,6 +220,8 @@ mmCreateCall("SceneCall", "::view::objects", "::labels::objects")
 mmSetParamValue("::loader::filename", "{}")
 mmSetParamValue("::assembly::id", "1")
 mmSetParamValue("::repr::color::theme", "operator")
+mmSetParamValue("::repr::overpaint::selection", "name CA")
+mmSetParamValue("::repr::overpaint::color", '#00FF00')
 mmSetParamValue("::labels::level", "chain")
 "#,
             file.display()
@@ -208,12 +251,12 @@ mmSetParamValue("::labels::level", "chain")
         assert_eq!((count(&objs[0]), objs[0].instances.len()), (217, 8));
         assert_eq!((count(&objs[1]), objs[1].instances.len()), (21, 2));
         let all = ferromol_compute::repr::operator_colors(10);
-        for (o, range) in [(&objs[0], 0..8), (&objs[1], 8..10)] {
-            let ColorSource::PerInstance(c) = &o.style.color else {
-                panic!("per-operator colours")
-            };
-            assert_eq!(c, &all[range]);
-        }
+        // Each generator's copies take their own operators' colours, CA atoms stay green.
+        assert_eq!(overpainted_per_copy(&objs[0].style.color, &all[0..8]), 27);
+        let ColorSource::PerInstance(c) = &objs[1].style.color else {
+            panic!("waters have no CA: per-operator colours")
+        };
+        assert_eq!(c, &all[8..10]);
     });
     std::fs::remove_dir_all(&dir).ok();
 }

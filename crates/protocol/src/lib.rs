@@ -24,8 +24,8 @@ pub use quant::Quantization;
 /// The protocol version this build speaks; peers with another version are refused.
 /// Version 2 gave objects content hashes, made `Remove` drop one id (`Order` moves them)
 /// and dropped the Blinn-Phong `shininess` from materials; version 3 added the shared
-/// selection (`Select`, `Marks`).
-pub const VERSION: u16 = 3;
+/// selection (`Select`, `Marks`); version 4 the per-instance-group colours (colour tag 3).
+pub const VERSION: u16 = 4;
 
 /// Sorted, disjoint half-open ranges covering the ascending ids `ids` (the `Marks` form).
 pub use ferromol_data::select::id_ranges;

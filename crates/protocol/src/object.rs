@@ -293,7 +293,7 @@ fn read_colors8(r: &mut Reader) -> Result<Vec<[f32; 4]>> {
         .collect())
 }
 
-/// Writes a style; per-group and per-instance colours go as RGBA8.
+/// Writes a style; all but a uniform colour go as RGBA8.
 pub fn write_style(w: &mut Writer, s: &Style) {
     match &s.color {
         ColorSource::Uniform(c) => {
@@ -307,6 +307,11 @@ pub fn write_style(w: &mut Writer, s: &Style) {
         ColorSource::PerInstance(c) => {
             w.u8(2);
             write_colors8(w, c);
+        }
+        ColorSource::PerInstanceGroup { groups, colors } => {
+            w.u8(3);
+            w.u32(*groups);
+            write_colors8(w, colors);
         }
     }
     w.f32(s.size_factor);
@@ -325,6 +330,20 @@ pub fn read_style(r: &mut Reader) -> Result<Style> {
         0 => ColorSource::Uniform(r.vec4("uniform colour")?),
         1 => ColorSource::PerGroup(read_colors8(r)?),
         2 => ColorSource::PerInstance(read_colors8(r)?),
+        3 => {
+            let groups = r.u32("colours per instance")?;
+            let colors = read_colors8(r)?;
+            if groups == 0 || colors.len() % groups as usize != 0 {
+                return Err(ProtocolError::invalid(
+                    at,
+                    format!(
+                        "{} per-instance-group colours are not whole instances of {groups}",
+                        colors.len()
+                    ),
+                ));
+            }
+            ColorSource::PerInstanceGroup { groups, colors }
+        }
         t => {
             return Err(ProtocolError::invalid(
                 at,

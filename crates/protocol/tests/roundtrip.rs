@@ -112,6 +112,17 @@ fn max_diff(a: &[[f32; 3]], b: &[[f32; 3]]) -> f32 {
         .fold(0.0, f32::max)
 }
 
+/// A style with `n` colours (exact in RGBA8), `groups` per instance.
+fn per_copy_style(groups: u32, n: usize) -> ferromol_data::scene::Style {
+    ferromol_data::scene::Style {
+        color: ColorSource::PerInstanceGroup {
+            groups,
+            colors: (0..n).map(|i| [i as f32 / 255.0, 1.0, 0.0, 1.0]).collect(),
+        },
+        ..Default::default()
+    }
+}
+
 /// Writes `frame` as a fuzzing seed into the folder `FERROMOL_FUZZ_SEEDS` names, if set
 /// (see `crates/protocol/fuzz/README.md`); the scene seed is the first object only, so the
 /// fuzzer's inputs stay small.
@@ -259,6 +270,12 @@ fn every_message_kind_round_trips() {
             id: 5,
             hash: 0xfeed_beef_0123_4567,
             style: obj.style.clone(),
+            flags: obj.flags,
+        },
+        Message::Style {
+            id: 6,
+            hash: 1,
+            style: per_copy_style(2, 4),
             flags: obj.flags,
         },
         Message::Positions {
@@ -444,6 +461,20 @@ fn malformed_frames_are_refused_without_panicking() {
     bomb[8..12].copy_from_slice(&(400u32 << 20).to_le_bytes());
     bomb[12..16].copy_from_slice(&8u32.to_le_bytes());
     assert!(decode(&bomb, DEFAULT_MAX_MESSAGE).is_err());
+    // Per-instance-group colours that are not whole copies.
+    let ragged = encode(
+        &Message::Style {
+            id: 1,
+            hash: 0,
+            style: per_copy_style(3, 4),
+            flags: Default::default(),
+        },
+        EncodeOptions::default(),
+    );
+    let err = decode(&ragged, DEFAULT_MAX_MESSAGE)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("not whole instances of 3"), "{err}");
     // A forged element count larger than the bytes behind it.
     let tiny = encode(
         &Message::Positions {

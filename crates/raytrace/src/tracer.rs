@@ -34,10 +34,9 @@ type LocalBest = (f32, V3, u32, u32, usize);
 
 /// The styling of one object, resolved the way the raster engine resolves it.
 pub struct ObjectStyle {
-    /// 0 uniform, 1 per group, 2 per instance (as the raster engine's colour mode).
-    pub color_mode: u8,
-    /// Colours (per-group and per-instance ones quantised to RGBA8 like its data texture).
-    pub colors: Vec<[f32; 4]>,
+    /// Colours by group and instance; all but a uniform colour quantised to RGBA8 like the
+    /// raster engine's data texture, and never empty.
+    pub colors: ColorSource,
     /// Lighting material.
     pub material: Material,
     /// Opacity in `[0, 1]`.
@@ -80,12 +79,7 @@ impl ObjectStyle {
     /// The RGBA colour of `group` in `instance`.
     #[inline]
     pub fn color(&self, instance: u32, group: u32) -> [f32; 4] {
-        let idx = match self.color_mode {
-            0 => 0,
-            1 => group as usize,
-            _ => instance as usize,
-        };
-        self.colors[idx.min(self.colors.len() - 1)]
+        self.colors.colors()[self.colors.index(instance, group)]
     }
 }
 
@@ -209,15 +203,10 @@ impl Tracer {
             .iter()
             .map(|o| {
                 let s = &o.style;
-                let (mode, colors) = match &s.color {
-                    ColorSource::Uniform(c) => (0, vec![*c]),
-                    ColorSource::PerGroup(v) if !v.is_empty() => {
-                        (1, v.iter().map(|&c| quantize(c)).collect())
-                    }
-                    ColorSource::PerInstance(v) if !v.is_empty() => {
-                        (2, v.iter().map(|&c| quantize(c)).collect())
-                    }
-                    _ => (0, vec![[1.0; 4]]),
+                let colors = match &s.color {
+                    ColorSource::Uniform(c) => ColorSource::Uniform(*c),
+                    c if c.colors().is_empty() => ColorSource::Uniform([1.0; 4]),
+                    c => c.map(quantize),
                 };
                 let material = s.material;
                 // Points and lines are never lit by the raster engine.
@@ -226,7 +215,6 @@ impl Tracer {
                     Primitive::Points { .. } | Primitive::Lines { .. }
                 ) || crate::text::is_text(o);
                 ObjectStyle {
-                    color_mode: mode,
                     colors,
                     material,
                     alpha: s.alpha.clamp(0.0, 1.0),

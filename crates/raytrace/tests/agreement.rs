@@ -162,11 +162,18 @@ fn instanced() -> Scene {
         groups: None,
     })
     .with_style(Style {
-        color: ColorSource::PerInstance(vec![
-            [0.9, 0.2, 0.2, 1.0],
-            [0.2, 0.9, 0.2, 1.0],
-            [0.9, 0.9, 0.2, 1.0],
-        ]),
+        // Each copy colours its two cylinders its own way (per instance and group).
+        color: ColorSource::PerInstanceGroup {
+            groups: 2,
+            colors: vec![
+                [0.9, 0.2, 0.2, 1.0],
+                [0.2, 0.2, 0.9, 1.0],
+                [0.2, 0.9, 0.2, 1.0],
+                [0.9, 0.5, 0.1, 1.0],
+                [0.9, 0.9, 0.2, 1.0],
+                [0.6, 0.2, 0.9, 1.0],
+            ],
+        },
         ..Style::default()
     });
     caps.instances = transforms(-1.2);

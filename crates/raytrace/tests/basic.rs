@@ -400,3 +400,56 @@ fn large_png_streams_in_bands() {
     assert_eq!(px(0, 0), [255, 255, 255, 255]);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn colours_per_instance_and_group() {
+    // Two spheres (groups 0 and 1), drawn twice; each copy colours them its own way.
+    let mut o = RenderObject::new(Primitive::Spheres {
+        centers: vec![[-2.0, 0.0, 0.0], [2.0, 0.0, 0.0]],
+        radii: vec![0.8],
+        groups: None,
+    })
+    .with_style(Style {
+        color: ColorSource::PerInstanceGroup {
+            groups: 2,
+            colors: vec![
+                [0.9, 0.1, 0.1, 1.0],
+                [0.1, 0.9, 0.1, 1.0],
+                [0.1, 0.1, 0.9, 1.0],
+                [0.9, 0.1, 0.1, 1.0],
+            ],
+        },
+        ..Style::default()
+    });
+    o.instances = vec![
+        math::translation([0.0, 2.0, 0.0]),
+        math::translation([0.0, -2.0, 0.0]),
+    ];
+    let mut scene = Scene {
+        objects: vec![o],
+        ..Scene::default()
+    };
+    scene.fit_camera(1.0);
+    let (w, h) = (64, 64);
+    let t = Tracer::new(&scene);
+    let img = t.render(w, h, &RenderOptions::default(), None);
+    // (instance, group) → red, green / blue, red: the pixel's strongest channel.
+    let want = [[0usize, 1], [2, 0]];
+    let mut seen = [[false; 2]; 2];
+    for y in 0..h {
+        for x in 0..w {
+            let Some(p) = t.pick(x, y, w, h) else {
+                continue;
+            };
+            let px = &img.pixels[4 * (y * w + x) as usize..][..3];
+            let strongest = (0..3).max_by_key(|&k| px[k]).unwrap();
+            let (i, g) = (p.instance as usize, p.group as usize);
+            assert_eq!(
+                strongest, want[i][g],
+                "instance {i} group {g} at ({x}, {y})"
+            );
+            seen[i][g] = true;
+        }
+    }
+    assert_eq!(seen, [[true; 2]; 2]);
+}

@@ -45,7 +45,16 @@ pub fn style_colors(style: &Style) -> (u32, Vec<[f32; 4]>) {
         ColorSource::Uniform(c) => (0, vec![*c]),
         ColorSource::PerGroup(v) if !v.is_empty() => (1, v.clone()),
         ColorSource::PerInstance(v) if !v.is_empty() => (2, v.clone()),
+        ColorSource::PerInstanceGroup { colors, .. } if !colors.is_empty() => (3, colors.clone()),
         _ => (0, vec![[1.0; 4]]),
+    }
+}
+
+/// Colours per instance of a per-instance-group style (1 otherwise).
+fn groups_per_instance(style: &Style) -> u32 {
+    match &style.color {
+        ColorSource::PerInstanceGroup { groups, .. } => (*groups).max(1),
+        _ => 1,
     }
 }
 
@@ -90,7 +99,7 @@ pub fn object_uniforms(
             COLOR_TEXTURE_WIDTH.min(colors.len() as u32),
             f,
         ],
-        counts: [colors.len() as u32, 0, 0, 0],
+        counts: [colors.len() as u32, groups_per_instance(style), 0, 0],
     }
 }
 

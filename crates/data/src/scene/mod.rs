@@ -350,6 +350,56 @@ pub enum ColorSource {
     PerGroup(Vec<[f32; 4]>),
     /// One colour per instance.
     PerInstance(Vec<[f32; 4]>),
+    /// One colour per group in each instance (Mol*'s `groupInstance`), instance-major: group
+    /// `g` of instance `i` at `i · groups + g`; group ids past `groups` take the instance's
+    /// last colour, instances past the end the last instance's. For themes that depend on the
+    /// copy, such as the operator theme, combined with per-group overpaint.
+    PerInstanceGroup {
+        /// Colours per instance (at least 1).
+        groups: u32,
+        /// `instances · groups` colours.
+        colors: Vec<[f32; 4]>,
+    },
+}
+
+impl ColorSource {
+    /// The colour list [`ColorSource::index`] indexes.
+    pub fn colors(&self) -> &[[f32; 4]] {
+        match self {
+            ColorSource::Uniform(c) => std::slice::from_ref(c),
+            ColorSource::PerGroup(c) | ColorSource::PerInstance(c) => c,
+            ColorSource::PerInstanceGroup { colors, .. } => colors,
+        }
+    }
+
+    /// The same layout with every colour mapped by `f`.
+    pub fn map(&self, f: impl Fn([f32; 4]) -> [f32; 4]) -> ColorSource {
+        let all = |c: &[[f32; 4]]| c.iter().map(|&c| f(c)).collect();
+        match self {
+            ColorSource::Uniform(c) => ColorSource::Uniform(f(*c)),
+            ColorSource::PerGroup(c) => ColorSource::PerGroup(all(c)),
+            ColorSource::PerInstance(c) => ColorSource::PerInstance(all(c)),
+            ColorSource::PerInstanceGroup { groups, colors } => ColorSource::PerInstanceGroup {
+                groups: *groups,
+                colors: all(colors),
+            },
+        }
+    }
+
+    /// Where the colour of `group` in `instance` sits in the colour list (0 for uniform).
+    pub fn index(&self, instance: u32, group: u32) -> usize {
+        let (i, g) = (instance as usize, group as usize);
+        match self {
+            ColorSource::Uniform(_) => 0,
+            ColorSource::PerGroup(c) => g.min(c.len().saturating_sub(1)),
+            ColorSource::PerInstance(c) => i.min(c.len().saturating_sub(1)),
+            ColorSource::PerInstanceGroup { groups, colors } => {
+                let n = (*groups as usize).max(1);
+                let last = colors.len().saturating_sub(1);
+                (i.min(last / n) * n + g.min(n - 1)).min(last)
+            }
+        }
+    }
 }
 
 /// Physically based material (Mol*'s metalness/roughness model: GGX specular, Schlick
@@ -695,5 +745,34 @@ impl Scene {
         if !b.is_empty() {
             self.camera.fit_bounds(&b, aspect);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ColorSource;
+
+    #[test]
+    fn colour_index_clamps_like_the_engines() {
+        let c = |n: usize| vec![[0.0; 4]; n];
+        assert_eq!(ColorSource::Uniform([1.0; 4]).index(5, 7), 0);
+        assert_eq!(ColorSource::PerGroup(c(3)).index(9, 1), 1);
+        assert_eq!(ColorSource::PerGroup(c(3)).index(0, 8), 2);
+        assert_eq!(ColorSource::PerInstance(c(2)).index(4, 0), 1);
+        let ig = ColorSource::PerInstanceGroup {
+            groups: 3,
+            colors: c(6),
+        };
+        assert_eq!(ig.index(0, 2), 2);
+        assert_eq!(ig.index(1, 0), 3);
+        // Group ids past the copy's colours take its last, copies past the end the last copy.
+        assert_eq!(ig.index(0, 9), 2);
+        assert_eq!(ig.index(7, 1), 4);
+        assert_eq!(ig.colors().len(), 6);
+        let bad = ColorSource::PerInstanceGroup {
+            groups: 0,
+            colors: c(2),
+        };
+        assert_eq!(bad.index(1, 1), 1);
     }
 }

@@ -82,9 +82,11 @@ pub(crate) fn apply_instancing(
             .iter()
             .flat_map(|m| own.iter().map(move |k| math::mul(m, k)))
             .collect();
-        // Labels keep their own colour: text in operator colours is hard to read.
+        // Labels keep their own colour: text in operator colours is hard to read. Objects
+        // already coloured per copy and group (`operator_colors_over`) keep theirs.
         let text = matches!(o.primitive, ferromol_data::scene::Primitive::Text { .. });
-        if (inst.color_by_operator || by_operator) && !text {
+        let per_copy = matches!(o.style.color, ColorSource::PerInstanceGroup { .. });
+        if (inst.color_by_operator || by_operator) && !text && !per_copy {
             let colors = &operator_colors(first + ops.len())[first..];
             o.style.color = ColorSource::PerInstance(
                 colors
@@ -93,6 +95,46 @@ pub(crate) fn apply_instancing(
                     .collect(),
             );
         }
+    }
+}
+
+/// Colours `objects` (per-group colours, groups indexing `painted`) by operator for the `ops`
+/// copies `apply_instancing` will make, keeping the colour of every group `painted` marks in
+/// all copies: the operator theme under overpaint. `first` is as for `apply_instancing`.
+pub(crate) fn operator_colors_over(
+    objects: &mut [RenderObject],
+    ops: usize,
+    first: usize,
+    painted: &[bool],
+) {
+    let by_op = &operator_colors(first + ops)[first..];
+    for o in objects {
+        let text = matches!(o.primitive, ferromol_data::scene::Primitive::Text { .. });
+        let ColorSource::PerGroup(table) = &o.style.color else {
+            continue;
+        };
+        // With nothing of its own painted, per-instance colours say the same, smaller.
+        if text || !painted.iter().take(table.len()).any(|p| *p) {
+            continue;
+        }
+        let own = o.instance_transforms().len();
+        let mut colors = Vec::with_capacity(ops * own * table.len());
+        for c in by_op {
+            for _ in 0..own {
+                let copy = table.iter().enumerate();
+                colors.extend(copy.map(|(g, t)| {
+                    if painted.get(g) == Some(&true) {
+                        *t
+                    } else {
+                        *c
+                    }
+                }));
+            }
+        }
+        o.style.color = ColorSource::PerInstanceGroup {
+            groups: table.len() as u32,
+            colors,
+        };
     }
 }
 

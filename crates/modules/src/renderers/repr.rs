@@ -49,7 +49,8 @@ pub(crate) struct StructureRepr {
     style: StyleParams,
     selected: Memo<Selected>,
     geometry: Memo<Vec<Part>>,
-    colors: Memo<Vec<[f32; 4]>>,
+    /// Per-atom colours, and which atoms the overpaint selection took (empty when none).
+    colors: Memo<(Vec<[f32; 4]>, Vec<bool>)>,
 }
 
 impl StructureRepr {
@@ -156,13 +157,17 @@ impl StructureRepr {
             .colors
             .get_or_try::<ModuleError>(color_key, s.version.frame, || {
                 let mut c = ferromol_compute::repr::atom_colors(&s.data, theme);
+                let mut painted = Vec::new();
                 if !overpaint.trim().is_empty() {
-                    let keep = parse(ctx, "overpaint::selection", &overpaint)?.evaluate(&s.data);
-                    for (c, _) in c.iter_mut().zip(keep).filter(|(_, k)| *k) {
+                    painted = parse(ctx, "overpaint::selection", &overpaint)?.evaluate(&s.data);
+                    for (c, _) in c.iter_mut().zip(&painted).filter(|(_, k)| **k) {
                         *c = overpaint_color;
                     }
+                    if !painted.contains(&true) {
+                        painted.clear();
+                    }
                 }
-                Ok(c)
+                Ok((c, painted))
             })?;
         let overrides = self.style.get(ctx);
         let by_operator = theme == ferromol_compute::repr::ColorTheme::Operator;
@@ -171,38 +176,65 @@ impl StructureRepr {
         let own_key = key_of((geometry.version, colors.version, self.style.key(ctx)));
         self.ports.output(ctx, own_key, s.version.frame, || {
             // Colours come from the whole structure, so every representation of it agrees.
+            let (all, all_painted) = &*colors.data;
             let mapped;
-            let table: &[[f32; 4]] = match &selected.data.atoms {
-                None => &colors.data,
+            let (table, painted): (&[[f32; 4]], &[bool]) = match &selected.data.atoms {
+                None => (all, all_painted),
                 Some(idx) => {
-                    mapped = idx
-                        .iter()
-                        .map(|&a| colors.data[a as usize])
-                        .collect::<Vec<_>>();
-                    &mapped
+                    mapped = (pick(all, idx), pick(all_painted, idx));
+                    (&mapped.0, &mapped.1)
                 }
             };
+            // Copies coloured by operator keep the overpaint: per instance and group.
+            let by_copy = instancing
+                .as_ref()
+                .filter(|i| (by_operator || i.color_by_operator) && !painted.is_empty());
             let mut objects = Vec::new();
             for part in geometry.data.iter() {
                 let mut objs = part.objects.clone();
-                match &part.atoms {
-                    None => paint(&mut objs, table, &overrides),
-                    Some(idx) => {
-                        let t: Vec<[f32; 4]> = idx.iter().map(|&a| table[a as usize]).collect();
-                        paint(&mut objs, &t, &overrides);
+                let part_painted = match &part.atoms {
+                    None => {
+                        paint(&mut objs, table, &overrides);
+                        std::borrow::Cow::Borrowed(painted)
                     }
-                }
-                if let (Some(range), Some(inst)) = (&part.operators, &instancing) {
-                    let mut one = inst.clone();
-                    one.operators = inst.operators[range.clone()].to_vec();
-                    one.parts.clear();
-                    super::apply_instancing(&mut objs, &one, by_operator, range.start);
+                    Some(idx) => {
+                        paint(&mut objs, &pick(table, idx), &overrides);
+                        std::borrow::Cow::Owned(pick(painted, idx))
+                    }
+                };
+                match (&part.operators, &instancing) {
+                    (Some(range), Some(inst)) => {
+                        let mut one = inst.clone();
+                        one.operators = inst.operators[range.clone()].to_vec();
+                        one.parts.clear();
+                        if by_copy.is_some() {
+                            let n = one.transforms().len();
+                            super::operator_colors_over(&mut objs, n, range.start, &part_painted);
+                        }
+                        super::apply_instancing(&mut objs, &one, by_operator, range.start);
+                    }
+                    // `Ports::output` instances these; their colours per copy are made here.
+                    (None, _) => {
+                        if let Some(inst) = by_copy {
+                            let n = inst.transforms().len();
+                            super::operator_colors_over(&mut objs, n, 0, &part_painted);
+                        }
+                    }
+                    (Some(_), None) => {}
                 }
                 objects.extend(objs);
             }
             Ok(objects)
         })
     }
+}
+
+/// `v`'s entries at `idx` (nothing from an empty `v`, an unused mask).
+fn pick<T: Copy>(v: &[T], idx: &[u32]) -> Vec<T> {
+    if v.is_empty() {
+        return Vec::new();
+    }
+    idx.iter().map(|&a| v[a as usize]).collect()
 }
 
 /// The selection `text` of parameter `param`, or an error naming the column.

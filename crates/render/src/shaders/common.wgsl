@@ -25,10 +25,10 @@ struct Object {
     // x: alpha, y: emissive, z: size factor, w: pixel size (points, lines).
     params: vec4<f32>,
     uniform_color: vec4<f32>,
-    // x: object id, y: colour mode (0 uniform, 1 per group, 2 per instance),
-    // z: colour texture width, w: flags (1 flat, 2 unlit).
+    // x: object id, y: colour mode (0 uniform, 1 per group, 2 per instance, 3 per group in
+    // each instance), z: colour texture width, w: flags (1 flat, 2 unlit).
     ids: vec4<u32>,
-    // x: number of colours in the texture.
+    // x: number of colours in the texture, y: colours per instance (mode 3).
     counts: vec4<u32>,
 };
 
@@ -76,6 +76,10 @@ fn group_color(group: u32) -> vec4<f32> {
     var idx = group;
     if mode == 2u {
         idx = instance.ids.x;
+    } else if mode == 3u {
+        // As `ColorSource::index`: group and instance clamped to the table.
+        let n = max(object.counts.y, 1u);
+        idx = min(instance.ids.x, (object.counts.x - 1u) / n) * n + min(group, n - 1u);
     }
     idx = min(idx, object.counts.x - 1u);
     let w = object.ids.z;
