@@ -286,3 +286,66 @@ fn raster_and_ray_traced_images_agree() {
         );
     }
 }
+
+#[test]
+fn both_engines_colour_per_instance_and_group() {
+    // Two spheres (groups 0 and 1), drawn twice; each copy colours them its own way.
+    let mut o = RenderObject::new(Primitive::Spheres {
+        centers: vec![[-2.0, 0.0, 0.0], [2.0, 0.0, 0.0]],
+        radii: vec![0.8],
+        groups: None,
+    })
+    .with_style(Style {
+        color: ColorSource::PerInstanceGroup {
+            groups: 2,
+            colors: vec![
+                [0.9, 0.1, 0.1, 1.0],
+                [0.1, 0.9, 0.1, 1.0],
+                [0.1, 0.1, 0.9, 1.0],
+                [0.9, 0.1, 0.1, 1.0],
+            ],
+        },
+        ..Style::default()
+    });
+    o.instances = vec![
+        math::translation([0.0, 2.0, 0.0]),
+        math::translation([0.0, -2.0, 0.0]),
+    ];
+    let mut scene = Scene {
+        objects: vec![o],
+        ..Scene::default()
+    };
+    scene.fit_camera(1.0);
+    let (w, h) = (64, 64);
+    let tracer = Tracer::new(&scene);
+    let mut images = vec![(
+        "ray traced",
+        tracer.render(w, h, &RenderOptions::default(), None).pixels,
+    )];
+    if let Some(ctx) = context() {
+        let mut gpu = Renderer::new(&ctx).expect("renderer");
+        gpu.set_post(ferromol_render::PostSettings::off());
+        images.push((
+            "raster",
+            gpu.render_scene(&scene, w, h).expect("render").pixels,
+        ));
+    }
+    // (instance, group) → red, green / blue, red: each pixel's strongest channel.
+    let want = [[0usize, 1], [2, 0]];
+    for (engine, pixels) in images {
+        let mut seen = [[0usize; 2]; 2];
+        for y in 0..h {
+            for x in 0..w {
+                let Some(p) = tracer.pick(x, y, w, h) else {
+                    continue;
+                };
+                let px = &pixels[4 * (y * w + x) as usize..][..3];
+                let strongest = (0..3).max_by_key(|&k| px[k]).unwrap();
+                let (i, g) = (p.instance as usize, p.group as usize);
+                seen[i][g] += (strongest == want[i][g]) as usize;
+            }
+        }
+        // Every copy's every sphere shows its colour (edge pixels may blend).
+        assert!(seen.iter().flatten().all(|&n| n > 20), "{engine}: {seen:?}");
+    }
+}

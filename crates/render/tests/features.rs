@@ -145,46 +145,6 @@ fn restyling_does_not_upload_geometry() {
 }
 
 #[test]
-fn colours_per_instance_and_group() {
-    let Some(ctx) = context() else { return };
-    // Two spheres (groups 0 and 1), drawn twice; each copy colours them its own way.
-    let mut o = RenderObject::new(Primitive::Spheres {
-        centers: vec![[-2.0, 0.0, 0.0], [2.0, 0.0, 0.0]],
-        radii: vec![0.8],
-        groups: None,
-    })
-    .with_style(Style {
-        color: ColorSource::PerInstanceGroup {
-            groups: 2,
-            colors: vec![
-                [0.9, 0.1, 0.1, 1.0],
-                [0.1, 0.9, 0.1, 1.0],
-                [0.1, 0.1, 0.9, 1.0],
-                [0.9, 0.1, 0.1, 1.0],
-            ],
-        },
-        ..Style::default()
-    });
-    o.instances = vec![
-        math::translation([0.0, 2.0, 0.0]),
-        math::translation([0.0, -2.0, 0.0]),
-    ];
-    let s = scene(vec![o], front_camera(12.0, Projection::Orthographic));
-    let mut r = Renderer::new(&ctx).unwrap();
-    r.set_post(PostSettings::off());
-    let img = r.render_scene(&s, 120, 120).unwrap();
-    let at = |p: [f32; 3]| {
-        let (x, y) = project(&s.camera, 120, 120, p);
-        dominant(img.pixel(x, y))
-    };
-    // (instance, group) → red, green / blue, red.
-    assert_eq!(at([-2.0, 2.0, 0.0]), 0);
-    assert_eq!(at([2.0, 2.0, 0.0]), 1);
-    assert_eq!(at([-2.0, -2.0, 0.0]), 2);
-    assert_eq!(at([2.0, -2.0, 0.0]), 0);
-}
-
-#[test]
 fn instances_transform_every_primitive() {
     let Some(ctx) = context() else { return };
     let shift = math::translation([3.0, 0.0, 0.0]);
