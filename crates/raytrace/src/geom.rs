@@ -110,7 +110,7 @@ impl Spheres {
     }
 
     #[inline(always)]
-    fn intersect_impl<const AVX: bool>(
+    pub(crate) fn intersect_impl<const AVX: bool>(
         &self,
         r: &LocalRay,
         tmin: f32,
@@ -132,20 +132,24 @@ impl Spheres {
                 }
                 false
             });
-        best.map(|(t, i)| {
-            let (c, rad) = self.data.get(i);
-            let p = r.o + r.d * t;
-            LocalHit {
-                t,
-                normal: ((p - c) * (1.0 / rad)).normalize(),
-                group: self.groups[i],
-                element: i as u32,
-            }
-        })
+        best.map(|(t, i)| self.local_hit(r, t, i))
+    }
+
+    /// The hit of `r` at distance `t` on sphere `i` (BVH order).
+    #[inline(always)]
+    pub(crate) fn local_hit(&self, r: &LocalRay, t: f32, i: usize) -> LocalHit {
+        let (c, rad) = self.data.get(i);
+        let p = r.o + r.d * t;
+        LocalHit {
+            t,
+            normal: ((p - c) * (1.0 / rad)).normalize(),
+            group: self.groups[i],
+            element: i as u32,
+        }
     }
 
     #[inline(always)]
-    fn occluded_impl<const AVX: bool>(
+    pub(crate) fn occluded_impl<const AVX: bool>(
         &self,
         r: &LocalRay,
         tmin: f32,
@@ -179,7 +183,7 @@ impl Spheres {
         hit
     }
 
-    avx2_dispatch!(fn intersect / intersect_avx2 / intersect_impl
+    avx2_dispatch!(pub(crate) fn intersect / intersect_avx2 / intersect_impl
         (&self, r: &LocalRay, tmin: f32, tmax: f32) -> Option<LocalHit>);
     avx2_dispatch!(pub(crate) fn occluded / occluded_avx2 / occluded_impl
         (&self, r: &LocalRay, tmin: f32, tmax: f32, near: u32) -> bool);

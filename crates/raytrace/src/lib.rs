@@ -38,6 +38,7 @@ pub mod wide;
 pub use tracer::{Hit, Tracer};
 pub mod options;
 pub mod packet;
+pub mod packet_hit;
 pub mod pixel;
 pub mod png_out;
 pub mod render;

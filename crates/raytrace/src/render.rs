@@ -82,6 +82,9 @@ pub fn to_u8(v: f32) -> u8 {
 impl Frame<'_> {
     /// Linear RGBA of every pixel of `t` for pass `pass`, row-major.
     pub fn tile(&self, t: Tile, pass: u32) -> Vec<[f32; 4]> {
+        if let Some(s) = self.batch_spheres() {
+            return self.tile_batched(s, t, pass);
+        }
         let mut out = Vec::with_capacity((t.w * t.h) as usize);
         for y in t.y..t.y + t.h {
             for x in t.x..t.x + t.w {

@@ -11,6 +11,16 @@ use crate::tracer::{CameraRays, Hit, Tracer};
 use crate::vec3::{v3, V3};
 use ferromol_data::scene::math;
 
+mod batch;
+
+/// A hit prepared for lighting ([`Frame::surface_prep`]).
+struct Surf {
+    rgba: [f32; 4],
+    base: V3,
+    /// Material, viewer-facing normal and view direction; `None` for unlit styles.
+    lit: Option<(Brdf, V3, V3)>,
+}
+
 /// Layers a ray may pass through transparent surfaces before it stops.
 const MAX_LAYERS: u32 = 32;
 
@@ -238,12 +248,22 @@ impl<'a> Frame<'a> {
 
     /// The surface colour and alpha at a hit, lit like the raster engine's `shade`.
     fn surface(&self, h: &Hit, rng: &mut Rng) -> (V3, f32) {
+        let s = self.surface_prep(h);
+        let ao = match &s.lit {
+            Some((_, n, _)) => self.ambient_occlusion(h, *n, rng),
+            None => 1.0,
+        };
+        let n = s.lit.as_ref().map_or(h.normal, |l| l.1);
+        self.surface_finish(h, &s, ao, |_, l| self.light_visibility(h, n, l, rng))
+    }
+
+    /// What lighting a hit needs: its colour and, unless unlit, material, normal (facing
+    /// the viewer) and view direction.
+    fn surface_prep(&self, h: &Hit) -> Surf {
         let style = &self.tracer.styles[h.object as usize];
         let rgba = self.base_color(h);
         let base = v3(rgba[0], rgba[1], rgba[2]);
-        let mut c = if style.unlit {
-            base
-        } else {
+        let lit = (!style.unlit).then(|| {
             let b = Brdf::new(base, &style.material);
             let v = self.view_dir(h.position);
             let n = if h.normal.dot(v) < 0.0 {
@@ -251,22 +271,41 @@ impl<'a> Frame<'a> {
             } else {
                 h.normal
             };
-            let ao = self.ambient_occlusion(h, n, rng);
-            let mut c = b.ambient(n, v) * (self.ambient * ao);
-            for &(l, lc) in &self.lights {
-                if n.dot(l) <= 0.0 {
-                    continue;
+            (b, n, v)
+        });
+        Surf { rgba, base, lit }
+    }
+
+    /// The lit colour and alpha of a prepared hit, given its ambient occlusion and
+    /// `vis(light index, direction)`, asked only for lights above the horizon.
+    fn surface_finish(
+        &self,
+        h: &Hit,
+        s: &Surf,
+        ao: f32,
+        mut vis: impl FnMut(usize, V3) -> f32,
+    ) -> (V3, f32) {
+        let style = &self.tracer.styles[h.object as usize];
+        let mut c = match &s.lit {
+            None => s.base,
+            Some((b, n, v)) => {
+                let (n, v) = (*n, *v);
+                let mut c = b.ambient(n, v) * (self.ambient * ao);
+                for (i, &(l, lc)) in self.lights.iter().enumerate() {
+                    if n.dot(l) <= 0.0 {
+                        continue;
+                    }
+                    let vis = vis(i, l);
+                    if vis <= 0.0 {
+                        continue;
+                    }
+                    c = c + b.direct(n, v, l).hadamard(lc) * vis;
                 }
-                let vis = self.light_visibility(h, n, l, rng);
-                if vis <= 0.0 {
-                    continue;
-                }
-                c = c + b.direct(n, v, l).hadamard(lc) * vis;
+                c
             }
-            c
         };
-        c = c.lerp(base, style.emissive);
-        (self.fog(c, h.position), rgba[3])
+        c = c.lerp(s.base, style.emissive);
+        (self.fog(c, h.position), s.rgba[3])
     }
 
     /// Shaded / AO primary ray with front-to-back blending through transparent objects.

@@ -30,7 +30,7 @@ pub struct Hit {
 }
 
 /// The nearest hit while tracing: t, local normal, group, element, instance slot.
-type LocalBest = (f32, V3, u32, u32, usize);
+pub(crate) type LocalBest = (f32, V3, u32, u32, usize);
 
 /// The styling of one object, resolved the way the raster engine resolves it.
 pub struct ObjectStyle {
@@ -410,7 +410,7 @@ impl Tracer {
 
     /// The world-space hit from the nearest local one.
     #[inline]
-    fn world_hit(&self, o: V3, d: V3, (t, n, group, element, k): LocalBest) -> Hit {
+    pub(crate) fn world_hit(&self, o: V3, d: V3, (t, n, group, element, k): LocalBest) -> Hit {
         let inst = &self.instances[k];
         let normal = if inst.identity {
             n
@@ -503,7 +503,7 @@ impl Tracer {
 
 /// Whether AO rays are traced as packets; `FERROMOL_RT_NO_PACKETS` turns them off (for
 /// the paired benchmark and the agreement tests), checked once.
-fn packets_on() -> bool {
+pub(crate) fn packets_on() -> bool {
     use std::sync::OnceLock;
     static ON: OnceLock<bool> = OnceLock::new();
     *ON.get_or_init(|| std::env::var_os("FERROMOL_RT_NO_PACKETS").is_none())

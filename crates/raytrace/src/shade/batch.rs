@@ -1,0 +1,251 @@
+//! Tiles traced in packets: the camera rays of a 4 × 4 pixel block (1 sample per pixel) or
+//! of one pixel's samples go through the BVH together ([`crate::packet_hit`]), then their
+//! shadow rays (one packet per light) and short AO sets (fewer than
+//! [`crate::packet::PACKET_MIN`] rays per hit; larger sets keep their shared-origin
+//! packets). Only for scenes where that changes nothing: one untransformed, opaque sphere
+//! object, no pixel primitives or labels, no path tracing or soft shadows. Every ray gets
+//! its single-ray answer and the shading runs the same code in the same order, so the
+//! image equals the ray-by-ray one.
+
+use super::{finish, Frame, Surf};
+use crate::geom::{Geometry, LocalRay, Spheres, NO_ELEMENT};
+use crate::options::{Mode, Shadows};
+use crate::packet::PACKET_MIN;
+use crate::packet_hit::{Rays, RAYS};
+use crate::render::Tile;
+use crate::sample::{cosine_hemisphere, Rng};
+use crate::tracer::Hit;
+use crate::vec3::v3;
+
+/// Side of the pixel blocks traced together at one sample per pixel.
+const BLOCK: u32 = 4;
+/// Lights the shading uses (the raster engine's first four).
+const LIGHTS: usize = 4;
+
+/// One camera ray of a job: its tile pixel, image position and sample index.
+#[derive(Clone, Copy)]
+struct Sample {
+    at: usize,
+    x: u32,
+    y: u32,
+    s: u32,
+}
+
+impl<'a> Frame<'a> {
+    /// The sphere object when this frame's tiles may be traced in packets.
+    pub(crate) fn batch_spheres(&self) -> Option<&'a Spheres> {
+        let tr = self.tracer;
+        let modes = matches!(self.opts.mode, Mode::Shaded | Mode::AmbientOcclusion { .. })
+            && matches!(self.opts.shadows, Shadows::Off | Shadows::Hard);
+        if !modes || self.overlay.is_some() || self.text.is_some() || !crate::tracer::packets_on()
+        {
+            return None;
+        }
+        let [inst] = tr.instances.as_slice() else {
+            return None;
+        };
+        let obj = inst.object as usize;
+        match &tr.geometry[obj] {
+            Geometry::Spheres(s) if inst.identity && !tr.styles[obj].transparent() => Some(s),
+            _ => None,
+        }
+    }
+
+    /// [`Frame::tile`] traced in packets (see the module notes); `s` from
+    /// [`Frame::batch_spheres`].
+    pub(crate) fn tile_batched(&self, s: &Spheres, t: Tile, pass: u32) -> Vec<[f32; 4]> {
+        let n = self.opts.samples_per_pixel.max(1);
+        let mut out = vec![[0.0f32; 4]; (t.w * t.h) as usize];
+        let mut job = Vec::with_capacity(RAYS);
+        if n == 1 {
+            for by in (0..t.h).step_by(BLOCK as usize) {
+                for bx in (0..t.w).step_by(BLOCK as usize) {
+                    job.clear();
+                    for y in by..(by + BLOCK).min(t.h) {
+                        for x in bx..(bx + BLOCK).min(t.w) {
+                            let at = (y * t.w + x) as usize;
+                            let (x, y) = (t.x + x, t.y + y);
+                            job.push(Sample { at, x, y, s: 0 });
+                        }
+                    }
+                    self.trace_job(s, &job, n, pass, &mut out);
+                }
+            }
+        } else {
+            for y in 0..t.h {
+                for x in 0..t.w {
+                    let at = (y * t.w + x) as usize;
+                    for first in (0..n).step_by(RAYS) {
+                        job.clear();
+                        job.extend((first..n.min(first + RAYS as u32)).map(|s| Sample {
+                            at,
+                            x: t.x + x,
+                            y: t.y + y,
+                            s,
+                        }));
+                        self.trace_job(s, &job, n, pass, &mut out);
+                    }
+                }
+            }
+        }
+        // As `Frame::pixel`: the samples summed in order, then divided.
+        for c in &mut out {
+            *c = c.map(|v| v / n as f32);
+        }
+        out
+    }
+
+    /// Traces and shades the camera rays of `job` (at most [`RAYS`]), adding each colour
+    /// to its pixel in `out`.
+    fn trace_job(&self, s: &Spheres, job: &[Sample], n: u32, pass: u32, out: &mut [[f32; 4]]) {
+        let m = job.len();
+        let jitter = n > 1;
+        let mut rays = Rays::default();
+        let mut rngs: [Rng; RAYS] = std::array::from_fn(|j| {
+            let q = job[j.min(m - 1)];
+            Rng::in_pixel(self.opts.seed, q.x, q.y, pass, q.s, n)
+        });
+        let mut bgs = [[0.0f32; 4]; RAYS];
+        for (j, q) in job.iter().enumerate() {
+            let rng = &mut rngs[j];
+            let (jx, jy) = if jitter {
+                (rng.uniform(), rng.uniform())
+            } else {
+                (0.5, 0.5)
+            };
+            let (o, d, far) = self.cam.ray(q.x as f32 + jx, q.y as f32 + jy);
+            bgs[j] = self.backdrop.at(q.x as f32 + jx, q.y as f32 + jy, d);
+            rays.push(o, d, 0.0, far);
+        }
+        let mut elem = [NO_ELEMENT; RAYS];
+        s.intersect_rays(&mut rays, &mut elem);
+        let hits: [Option<Hit>; RAYS] = std::array::from_fn(|j| {
+            (j < m && elem[j] != NO_ELEMENT).then(|| {
+                let (o, d) = (rays.origin(j), rays.dir(j));
+                let lh = s.local_hit(&LocalRay { o, d }, rays.tmax[j], elem[j] as usize);
+                self.tracer
+                    .world_hit(o, d, (lh.t, lh.normal, lh.group, lh.element, 0))
+            })
+        });
+        let surfs: [Option<Surf>; RAYS] =
+            std::array::from_fn(|j| hits[j].as_ref().map(|h| self.surface_prep(h)));
+        let ao = self.batch_ao(&hits, &surfs, &mut rngs);
+        let vis = self.batch_shadows(s, &hits, &surfs);
+        for (j, q) in job.iter().enumerate() {
+            let c = match (&hits[j], &surfs[j]) {
+                (Some(h), Some(sf)) => {
+                    let (c, a) = self.surface_finish(h, sf, ao[j], |i, _| vis[j][i]);
+                    finish(v3(0.0, 0.0, 0.0) + c * 1.0, 0.0 + a * 1.0)
+                }
+                _ => {
+                    let bg = bgs[j];
+                    finish(v3(0.0, 0.0, 0.0) + v3(bg[0], bg[1], bg[2]) * 1.0, 0.0 + bg[3] * 1.0)
+                }
+            };
+            let acc = &mut out[q.at];
+            for k in 0..4 {
+                acc[k] += c[k];
+            }
+        }
+    }
+
+    /// Ambient occlusion of each lit hit: sets of at least [`PACKET_MIN`] rays as in the
+    /// single-ray path (shared-origin packets), smaller ones pooled into packets.
+    fn batch_ao(
+        &self,
+        hits: &[Option<Hit>; RAYS],
+        surfs: &[Option<Surf>; RAYS],
+        rngs: &mut [Rng; RAYS],
+    ) -> [f32; RAYS] {
+        let mut ao = [1.0f32; RAYS];
+        let ns = match self.opts.mode {
+            Mode::AmbientOcclusion { samples, .. } => samples.max(1),
+            _ => return ao,
+        };
+        let Some(s) = self.batch_spheres() else {
+            return ao;
+        };
+        let mut open = [0u32; RAYS];
+        let mut rays = Rays::default();
+        let mut owner = [0usize; RAYS];
+        let mut near = [NO_ELEMENT; RAYS];
+        let flush = |rays: &mut Rays, owner: &[usize; RAYS], near: &[u32; RAYS], open: &mut [u32; RAYS]| {
+            let blocked = s.occluded_rays(rays, near);
+            for (k, &j) in owner.iter().enumerate().take(rays.len) {
+                open[j] += u32::from(blocked >> k & 1 == 0);
+            }
+            *rays = Rays::default();
+        };
+        for j in 0..RAYS {
+            let (Some(h), Some(Surf { lit: Some((_, n, _)), .. })) = (&hits[j], &surfs[j]) else {
+                continue;
+            };
+            if ns >= PACKET_MIN as u32 {
+                ao[j] = self.ambient_occlusion(h, *n, &mut rngs[j]);
+                continue;
+            }
+            let o = h.position + *n * self.eps;
+            let set = rngs[j].lattice_set(ns);
+            for k in 0..ns {
+                let (u1, u2) = set.point(k);
+                if rays.is_full() {
+                    flush(&mut rays, &owner, &near, &mut open);
+                }
+                owner[rays.len] = j;
+                near[rays.len] = h.element;
+                rays.push(o, cosine_hemisphere(*n, u1, u2), 0.0, self.ao_distance);
+            }
+        }
+        if rays.len > 0 {
+            flush(&mut rays, &owner, &near, &mut open);
+        }
+        if ns < PACKET_MIN as u32 {
+            for j in 0..RAYS {
+                if matches!(&surfs[j], Some(Surf { lit: Some(_), .. })) {
+                    ao[j] = open[j] as f32 / ns as f32;
+                }
+            }
+        }
+        ao
+    }
+
+    /// Light visibility (1 or 0) per hit and light, one packet of shadow rays per light.
+    fn batch_shadows(
+        &self,
+        s: &Spheres,
+        hits: &[Option<Hit>; RAYS],
+        surfs: &[Option<Surf>; RAYS],
+    ) -> [[f32; LIGHTS]; RAYS] {
+        let mut vis = [[1.0f32; LIGHTS]; RAYS];
+        if self.opts.shadows != Shadows::Hard {
+            return vis;
+        }
+        for (i, &(l, _)) in self.lights.iter().enumerate().take(LIGHTS) {
+            let mut rays = Rays::default();
+            let mut owner = [0usize; RAYS];
+            let mut near = [NO_ELEMENT; RAYS];
+            for j in 0..RAYS {
+                let (Some(h), Some(Surf { lit: Some((_, n, _)), .. })) = (&hits[j], &surfs[j])
+                else {
+                    continue;
+                };
+                if n.dot(l) <= 0.0 {
+                    continue;
+                }
+                owner[rays.len] = j;
+                near[rays.len] = h.element;
+                rays.push(h.position + *n * self.eps, l, 0.0, f32::INFINITY);
+            }
+            if rays.len == 0 {
+                continue;
+            }
+            let blocked = s.occluded_rays(&mut rays, &near);
+            for (k, &j) in owner.iter().enumerate().take(rays.len) {
+                if blocked >> k & 1 == 1 {
+                    vis[j][i] = 0.0;
+                }
+            }
+        }
+        vis
+    }
+}
