@@ -40,7 +40,13 @@ pub struct Rays {
 
 impl Default for Rays {
     fn default() -> Self {
-        let rb = RayBox::new(V3::default(), crate::vec3::v3(1.0, 0.0, 0.0));
+        // Unused slots are never read: a constant, not `RayBox::new` (three divisions each).
+        let rb = RayBox {
+            o: V3::default(),
+            inv: V3::default(),
+            oi: V3::default(),
+            near: [0, 2, 4],
+        };
         Rays {
             tmax: [0.0; RAYS],
             tmin: [0.0; RAYS],
@@ -302,22 +308,16 @@ impl Spheres {
         // Rays leaving a sphere are mostly blocked by its neighbours in leaf order (as for
         // single rays): those are tested first, ray by ray.
         let mut blocked = 0u32;
-        for k in 0..p.len {
-            if near[k] == NO_ELEMENT {
+        for (k, &e) in near.iter().enumerate().take(p.len) {
+            if e == NO_ELEMENT {
                 continue;
             }
-            let lo = (near[k] as usize).saturating_sub(NEAR_WINDOW);
+            let lo = (e as usize).saturating_sub(NEAR_WINDOW);
             for start in [lo, lo + WIDTH] {
                 let count = WIDTH.min(n.saturating_sub(start));
                 if count > 0
                     && simd::spheres_any::<AVX>(
-                        &self.data,
-                        p.rb[k].o,
-                        p.d[k],
-                        start,
-                        count,
-                        p.tmin[k],
-                        p.tmax[k],
+                        &self.data, p.rb[k].o, p.d[k], start, count, p.tmin[k], p.tmax[k],
                     )
                 {
                     blocked |= 1 << k;
@@ -408,7 +408,10 @@ mod tests {
                 let want2 = sph.intersect(&ray, start.tmin[k], start.tmax[k]);
                 assert_eq!(h1[k], want.map_or(NO_ELEMENT, |h| h.element));
                 assert_eq!(h2[k], want2.map_or(NO_ELEMENT, |h| h.element));
-                assert_eq!(q.tmax[k].to_bits(), want2.map_or(start.tmax[k], |h| h.t).to_bits());
+                assert_eq!(
+                    q.tmax[k].to_bits(),
+                    want2.map_or(start.tmax[k], |h| h.t).to_bits()
+                );
                 if let Some(h) = want {
                     assert_eq!(p.tmax[k].to_bits(), h.t.to_bits());
                     hits += 1;
@@ -438,6 +441,9 @@ mod tests {
                 }
             }
         }
-        assert!(hits > 2000 && blocked > 300 && open > 300, "{hits} {blocked} {open}");
+        assert!(
+            hits > 2000 && blocked > 300 && open > 300,
+            "{hits} {blocked} {open}"
+        );
     }
 }

@@ -59,9 +59,30 @@ impl Rng {
     /// `pass · n + s`), sharing one lattice shift with the pixel's other samples of that pass.
     #[inline]
     pub fn in_pixel(seed: u64, x: u32, y: u32, pass: u32, s: u32, n: u32) -> Rng {
-        let mut rng = Rng::new(seed, x, y, pass.wrapping_mul(n).wrapping_add(s));
+        Rng::in_pixel_with(seed, x, y, pass, s, n, Rng::pixel_shift(seed, x, y, pass))
+    }
+
+    /// The lattice shift the samples of pixel `(x, y)` share in pass `pass`.
+    #[inline]
+    pub fn pixel_shift(seed: u64, x: u32, y: u32, pass: u32) -> (f32, f32) {
         let mut shared = Rng::new(seed ^ 0x5851_f42d_4c95_7f2d, x, y, pass);
-        rng.stratum = (s, n, (shared.uniform(), shared.uniform()));
+        (shared.uniform(), shared.uniform())
+    }
+
+    /// [`Rng::in_pixel`] with the pixel's [`Rng::pixel_shift`] already drawn (the same
+    /// generator; the shift is computed once for all samples of a pixel).
+    #[inline]
+    pub fn in_pixel_with(
+        seed: u64,
+        x: u32,
+        y: u32,
+        pass: u32,
+        s: u32,
+        n: u32,
+        shift: (f32, f32),
+    ) -> Rng {
+        let mut rng = Rng::new(seed, x, y, pass.wrapping_mul(n).wrapping_add(s));
+        rng.stratum = (s, n, shift);
         rng
     }
 

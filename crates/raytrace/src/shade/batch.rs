@@ -37,8 +37,7 @@ impl<'a> Frame<'a> {
         let tr = self.tracer;
         let modes = matches!(self.opts.mode, Mode::Shaded | Mode::AmbientOcclusion { .. })
             && matches!(self.opts.shadows, Shadows::Off | Shadows::Hard);
-        if !modes || self.overlay.is_some() || self.text.is_some() || !crate::tracer::packets_on()
-        {
+        if !modes || self.overlay.is_some() || self.text.is_some() || !crate::tracer::packets_on() {
             return None;
         }
         let [inst] = tr.instances.as_slice() else {
@@ -101,9 +100,17 @@ impl<'a> Frame<'a> {
         let m = job.len();
         let jitter = n > 1;
         let mut rays = Rays::default();
+        // Jobs of several samples are one pixel's: its lattice shift is drawn once.
+        let q0 = job[0];
+        let shift = Rng::pixel_shift(self.opts.seed, q0.x, q0.y, pass);
         let mut rngs: [Rng; RAYS] = std::array::from_fn(|j| {
             let q = job[j.min(m - 1)];
-            Rng::in_pixel(self.opts.seed, q.x, q.y, pass, q.s, n)
+            let shift = if m > 1 && n == 1 {
+                Rng::pixel_shift(self.opts.seed, q.x, q.y, pass)
+            } else {
+                shift
+            };
+            Rng::in_pixel_with(self.opts.seed, q.x, q.y, pass, q.s, n, shift)
         });
         let mut bgs = [[0.0f32; 4]; RAYS];
         for (j, q) in job.iter().enumerate() {
@@ -139,7 +146,10 @@ impl<'a> Frame<'a> {
                 }
                 _ => {
                     let bg = bgs[j];
-                    finish(v3(0.0, 0.0, 0.0) + v3(bg[0], bg[1], bg[2]) * 1.0, 0.0 + bg[3] * 1.0)
+                    finish(
+                        v3(0.0, 0.0, 0.0) + v3(bg[0], bg[1], bg[2]) * 1.0,
+                        0.0 + bg[3] * 1.0,
+                    )
                 }
             };
             let acc = &mut out[q.at];
@@ -169,15 +179,23 @@ impl<'a> Frame<'a> {
         let mut rays = Rays::default();
         let mut owner = [0usize; RAYS];
         let mut near = [NO_ELEMENT; RAYS];
-        let flush = |rays: &mut Rays, owner: &[usize; RAYS], near: &[u32; RAYS], open: &mut [u32; RAYS]| {
-            let blocked = s.occluded_rays(rays, near);
-            for (k, &j) in owner.iter().enumerate().take(rays.len) {
-                open[j] += u32::from(blocked >> k & 1 == 0);
-            }
-            *rays = Rays::default();
-        };
+        let flush =
+            |rays: &mut Rays, owner: &[usize; RAYS], near: &[u32; RAYS], open: &mut [u32; RAYS]| {
+                let blocked = s.occluded_rays(rays, near);
+                for (k, &j) in owner.iter().enumerate().take(rays.len) {
+                    open[j] += u32::from(blocked >> k & 1 == 0);
+                }
+                *rays = Rays::default();
+            };
         for j in 0..RAYS {
-            let (Some(h), Some(Surf { lit: Some((_, n, _)), .. })) = (&hits[j], &surfs[j]) else {
+            let (
+                Some(h),
+                Some(Surf {
+                    lit: Some((_, n, _)),
+                    ..
+                }),
+            ) = (&hits[j], &surfs[j])
+            else {
                 continue;
             };
             if ns >= PACKET_MIN as u32 {
@@ -225,7 +243,13 @@ impl<'a> Frame<'a> {
             let mut owner = [0usize; RAYS];
             let mut near = [NO_ELEMENT; RAYS];
             for j in 0..RAYS {
-                let (Some(h), Some(Surf { lit: Some((_, n, _)), .. })) = (&hits[j], &surfs[j])
+                let (
+                    Some(h),
+                    Some(Surf {
+                        lit: Some((_, n, _)),
+                        ..
+                    }),
+                ) = (&hits[j], &surfs[j])
                 else {
                     continue;
                 };
@@ -247,5 +271,94 @@ impl<'a> Frame<'a> {
             }
         }
         vis
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::options::{Mode, RenderOptions, Shadows};
+    use crate::render::Tile;
+    use crate::shade::Frame;
+    use crate::tracer::Tracer;
+    use ferromol_data::scene::{Primitive, Projection, RenderObject, Scene, Style};
+
+    /// Packet-traced tiles equal the ray-by-ray pixels bit for bit: 1 and 13 samples,
+    /// plain, hard shadows, small (pooled) and large (shared-origin) AO sets, both cameras.
+    #[test]
+    fn batched_tiles_equal_single_rays() {
+        if !crate::tracer::packets_on() {
+            return; // `FERROMOL_RT_NO_PACKETS`: no batched path to compare
+        }
+        let mut s = 3u64;
+        let mut rnd = || {
+            s = crate::sample::mix64(s.wrapping_add(0x9e37_79b9_7f4a_7c15));
+            (s >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let centers: Vec<[f32; 3]> = (0..3000)
+            .map(|_| [rnd() * 20.0, rnd() * 20.0, rnd() * 20.0])
+            .collect();
+        let radii: Vec<f32> = (0..3000).map(|_| 0.4 + 0.6 * rnd()).collect();
+        let obj = RenderObject::new(Primitive::Spheres {
+            centers,
+            radii,
+            groups: None,
+        })
+        .with_style(Style::uniform([0.7, 0.5, 0.3, 1.0]));
+        let mut scene = Scene {
+            objects: vec![obj],
+            ..Scene::default()
+        };
+        let (w, h) = (37, 29);
+        scene.fit_camera(w as f32 / h as f32);
+        let mut ortho = scene.clone();
+        ortho.camera.projection = Projection::Orthographic;
+        let cases = [
+            (Mode::Shaded, Shadows::Off, 1),
+            (Mode::Shaded, Shadows::Hard, 1),
+            (ao(2), Shadows::Hard, 1),
+            (ao(6), Shadows::Hard, 1),
+            (ao(1), Shadows::Hard, 13),
+            (ao(3), Shadows::Off, 5),
+        ];
+        for sc in [&scene, &ortho] {
+            let tracer = Tracer::new(sc);
+            for &(mode, shadows, spp) in &cases {
+                let opts = RenderOptions {
+                    mode,
+                    shadows,
+                    samples_per_pixel: spp,
+                    seed: 9,
+                    ..RenderOptions::default()
+                };
+                let frame = Frame::new(&tracer, w, h, &opts);
+                let sph = frame.batch_spheres().expect("a batchable scene");
+                let t = Tile {
+                    x: 3,
+                    y: 2,
+                    w: w - 5,
+                    h: h - 3,
+                };
+                let got = frame.tile_batched(sph, t, 1);
+                let mut k = 0;
+                for y in t.y..t.y + t.h {
+                    for x in t.x..t.x + t.w {
+                        let want = frame.pixel(x, y, 1);
+                        assert_eq!(
+                            got[k].map(f32::to_bits),
+                            want.map(f32::to_bits),
+                            "{mode:?} {x} {y}"
+                        );
+                        k += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    fn ao(samples: u32) -> Mode {
+        Mode::AmbientOcclusion {
+            samples,
+            distance: 0.0,
+        }
     }
 }
