@@ -145,6 +145,19 @@ mod avx {
     use super::*;
     use std::arch::x86_64::*;
 
+    /// [`Rays::reaching`] with AVX2 (two compares of the sixteen `tmax`); only for code
+    /// compiled with AVX2 + FMA.
+    #[inline(always)]
+    pub unsafe fn reaching(p: &Rays, rays: u32, t: f32) -> u32 {
+        let tv = _mm256_set1_ps(t);
+        let lo = _mm256_load_ps(p.tmax.as_ptr());
+        let hi = _mm256_load_ps(p.tmax.as_ptr().add(8));
+        // Not less than (unordered true): the scalar test keeps the ray unless `tmax < t`.
+        let keep_lo = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_NLT_UQ>(lo, tv)) as u32;
+        let keep_hi = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_NLT_UQ>(hi, tv)) as u32;
+        rays & (keep_lo | keep_hi << 8)
+    }
+
     /// [`kids_scalar`] with AVX2 (the arithmetic of [`simd::node_hits_avx2`] per ray, the
     /// node's rows loaded once); only for code compiled with AVX2 + FMA.
     #[inline(always)]
@@ -197,6 +210,17 @@ mod avx {
     }
 }
 
+/// [`Rays::reaching`] with AVX2 when `AVX` (only from code compiled with AVX2 + FMA).
+#[inline(always)]
+fn reaching<const AVX: bool>(p: &Rays, rays: u32, t: f32) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: `AVX` is only set from code compiled with AVX2 + FMA.
+        return unsafe { avx::reaching(p, rays, t) };
+    }
+    p.reaching(rays, t)
+}
+
 impl Spheres {
     /// Visits the leaves the rays of `p` may reach, nearest child first; `leaf(first,
     /// count, live, p)` tests the rays `live` and returns the rays that are done (any hit).
@@ -222,7 +246,7 @@ impl Spheres {
         loop {
             let mut live = cur.rays & !done;
             if CLOSEST {
-                live = p.reaching(live, cur.t);
+                live = reaching::<AVX>(p, live, cur.t);
             }
             if live != 0 {
                 if cur.count > 0 {
