@@ -4,7 +4,7 @@
 //!
 //! Both sides surface every atom of the first model with the same van der Waals radii (Mol*'s
 //! `VdwRadius` table is the one `Element::vdw_radius` follows); Gaussian: radius offset 0,
-//! smoothness 1.5; SES: probe 1.4 Å, 30 probe positions. Mol* evaluates the Gaussian with an
+//! smoothness 1.5; SES: probe 1.4 Å (Mol*'s 30 probe positions). Mol* evaluates the Gaussian with an
 //! approximate `exp`, ferromol with an exact one.
 
 use std::path::Path;
@@ -52,7 +52,6 @@ fn gaussian_and_ses_within_3_percent_of_molstar() {
                 &MolecularSurfaceParams {
                     resolution: res,
                     probe_radius: 1.4,
-                    probe_positions: 30,
                 },
             ),
             other => panic!("kind {other}"),

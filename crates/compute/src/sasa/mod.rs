@@ -31,7 +31,7 @@ use rayon::prelude::*;
 use ferromol_data::residue::is_water;
 use ferromol_data::{Element, Structure};
 
-mod occlusion;
+pub(crate) mod occlusion;
 
 use occlusion::{Cells, Occluders, Points};
 

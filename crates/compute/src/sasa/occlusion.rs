@@ -18,11 +18,13 @@ const MARGIN: f32 = 1e-3;
 /// centres and thresholds `t` (see the module docs). The columns hold `n` occluders and are
 /// kept at least [`BLOCK`] longer, so that whole-block stores past the end stay in bounds.
 #[derive(Default)]
-pub(super) struct Occluders {
+pub(crate) struct Occluders {
     x: Vec<f32>,
     y: Vec<f32>,
     z: Vec<f32>,
     t: Vec<f32>,
+    /// Sorted index of each occluder's atom.
+    id: Vec<u32>,
     n: usize,
 }
 
@@ -36,12 +38,79 @@ impl Occluders {
             for c in [&mut self.x, &mut self.y, &mut self.z, &mut self.t] {
                 c.resize(len, 0.0);
             }
+            self.id.resize(len, 0);
         }
+    }
+
+    /// Number of occluders.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Occluder `o`: the offset `w` of its centre, its threshold `t` (see the module docs)
+    /// and its sorted atom index.
+    #[inline]
+    pub fn get(&self, o: usize) -> ([f32; 3], f32, u32) {
+        ([self.x[o], self.y[o], self.z[o]], self.t[o], self.id[o])
+    }
+
+    /// The first occluder (in order) other than slots `skip` that covers unit point `u`.
+    #[inline(always)]
+    pub fn first_cover(&self, u: [f32; 3], skip: [usize; 2]) -> Option<usize> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::wide_vectors() {
+            // SAFETY: AVX2 was detected.
+            return unsafe { self.first_cover_avx2(u, skip) };
+        }
+        (0..self.n).find(|&o| !skip.contains(&o) && self.covers(o, u[0], u[1], u[2]))
+    }
+
+    /// [`Occluders::first_cover`] eight occluders at a time, in the same arithmetic.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn first_cover_avx2(&self, u: [f32; 3], skip: [usize; 2]) -> Option<usize> {
+        use std::arch::x86_64::*;
+        // The columns hold at least BLOCK slots past the last occluder (`reserve`).
+        let n = self.n;
+        assert!(self.x.len() >= n + BLOCK && self.y.len() == self.x.len());
+        assert!(self.z.len() == self.x.len() && self.t.len() == self.x.len());
+        let (ux, uy, uz) = (
+            _mm256_set1_ps(u[0]),
+            _mm256_set1_ps(u[1]),
+            _mm256_set1_ps(u[2]),
+        );
+        let mut b = 0;
+        while b < n {
+            // SAFETY: b < n, so b + 8 ≤ every column's length (asserted above).
+            let hit = unsafe {
+                let d = _mm256_add_ps(
+                    _mm256_add_ps(
+                        _mm256_mul_ps(ux, _mm256_loadu_ps(self.x.as_ptr().add(b))),
+                        _mm256_mul_ps(uy, _mm256_loadu_ps(self.y.as_ptr().add(b))),
+                    ),
+                    _mm256_mul_ps(uz, _mm256_loadu_ps(self.z.as_ptr().add(b))),
+                );
+                let t = _mm256_loadu_ps(self.t.as_ptr().add(b));
+                _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(d, t)) as u32
+            };
+            let mut hit = hit & ((1u64 << (n - b).min(BLOCK)) - 1) as u32;
+            for s in skip {
+                if s.wrapping_sub(b) < BLOCK {
+                    hit &= !(1 << (s - b));
+                }
+            }
+            if hit != 0 {
+                return Some(b + hit.trailing_zeros() as usize);
+            }
+            b += BLOCK;
+        }
+        None
     }
 
     /// Whether unit point `(x, y, z)` of the atom lies inside occluder `o`.
     #[inline(always)]
-    fn covers(&self, o: usize, x: f32, y: f32, z: f32) -> bool {
+    pub fn covers(&self, o: usize, x: f32, y: f32, z: f32) -> bool {
         x * self.x[o] + y * self.y[o] + z * self.z[o] > self.t[o]
     }
 }
@@ -68,7 +137,7 @@ static COMPRESS: [[u32; BLOCK]; 256] = {
 
 /// The unit test points in columns padded to whole blocks of [`BLOCK`] (padding lanes are
 /// never counted).
-pub(super) struct Points {
+pub(crate) struct Points {
     x: Vec<f32>,
     y: Vec<f32>,
     z: Vec<f32>,
@@ -93,6 +162,12 @@ impl Points {
         }
     }
 
+    /// Unit point `k`.
+    #[inline]
+    pub fn point(&self, k: usize) -> [f32; 3] {
+        [self.x[k], self.y[k], self.z[k]]
+    }
+
     /// Bit mask of the lanes of the block starting at point `b` that hold real points.
     #[inline(always)]
     fn valid(&self, b: usize) -> u32 {
@@ -102,7 +177,7 @@ impl Points {
 
 /// The atoms (centres, enlarged radii) sorted into cubic cells at least as wide as the
 /// largest radius, x fastest, so that the atoms of a row of cells are contiguous.
-pub(super) struct Cells {
+pub(crate) struct Cells {
     x: Vec<f32>,
     y: Vec<f32>,
     z: Vec<f32>,
@@ -214,6 +289,35 @@ impl Cells {
         full * (pts.n - buried) as f32 / pts.n as f32
     }
 
+    /// Centre and enlarged radius of sorted atom `a`.
+    #[inline]
+    pub fn sphere(&self, a: usize) -> ([f32; 3], f32) {
+        ([self.x[a], self.y[a], self.z[a]], self.r[a])
+    }
+
+    /// Calls `f(occ, k)` for each point `k` of `pts` on sorted atom `a`'s sphere that no other
+    /// sphere covers (the exposed test points, in order), `occ` holding the atom's occluders.
+    #[inline(always)]
+    pub fn exposed(
+        &self,
+        a: usize,
+        pts: &Points,
+        occ: &mut Occluders,
+        f: impl FnMut(&Occluders, usize),
+    ) {
+        if pts.n == 0 {
+            return;
+        }
+        occ.n = 0;
+        self.occluders(a, occ);
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::wide_vectors() {
+            // SAFETY: AVX2 was detected.
+            return unsafe { exposed_avx2(occ, pts, f) };
+        }
+        exposed_scalar(occ, pts, f)
+    }
+
     /// Appends sorted atom `a`'s occluders, the other spheres that intersect its own, to `occ`.
     /// Rows of cells, and cells at a row's ends, farther than `r + r_max` are skipped.
     #[inline(always)]
@@ -274,6 +378,7 @@ impl Cells {
                 occ.y[o] = w[1];
                 occ.z[o] = w[2];
                 occ.t[o] = (r2 + d2 - rj * rj) * inv2r;
+                occ.id[o] = j as u32;
                 occ.n += 1;
             }
         }
@@ -292,7 +397,7 @@ impl Cells {
         // Stores start at occ.n + (selected so far) ≤ occ.n + range.len().
         let room = occ.n + range.len() + BLOCK;
         assert!(occ.x.len() >= room && occ.y.len() >= room);
-        assert!(occ.z.len() >= room && occ.t.len() >= room);
+        assert!(occ.z.len() >= room && occ.t.len() >= room && occ.id.len() >= room);
         let c = [self.x[a], self.y[a], self.z[a]];
         let r = self.r[a];
         let (r2, inv2r) = (r * r, 0.5 / r);
@@ -340,6 +445,14 @@ impl Cells {
                 _mm256_storeu_ps(occ.y.as_mut_ptr().add(out), pack(wy));
                 _mm256_storeu_ps(occ.z.as_mut_ptr().add(out), pack(wz));
                 _mm256_storeu_ps(occ.t.as_mut_ptr().add(out), pack(t));
+                let idx = _mm256_add_epi32(
+                    _mm256_set1_epi32(b as i32),
+                    _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+                );
+                _mm256_storeu_si256(
+                    occ.id.as_mut_ptr().add(out).cast(),
+                    _mm256_permutevar8x32_epi32(idx, perm),
+                );
             }
             out += hit.count_ones() as usize;
             b += BLOCK;
@@ -454,6 +567,80 @@ unsafe fn buried_avx2(occ: &Occluders, pts: &Points) -> usize {
         b += if pair { 2 * BLOCK } else { BLOCK };
     }
     buried
+}
+
+/// [`Cells::exposed`]'s test one point at a time; each point tries the occluder that covered
+/// the previous one first (a verdict does not depend on the order).
+fn exposed_scalar(occ: &Occluders, pts: &Points, mut f: impl FnMut(&Occluders, usize)) {
+    let mut last = 0;
+    for p in 0..pts.n {
+        let (x, y, z) = (pts.x[p], pts.y[p], pts.z[p]);
+        if last < occ.n && occ.covers(last, x, y, z) {
+            continue;
+        }
+        match (0..occ.n).find(|&o| occ.covers(o, x, y, z)) {
+            Some(j) => last = j,
+            None => f(occ, p),
+        }
+    }
+}
+
+/// [`exposed_scalar`] with AVX2: a block of eight points against one occluder at a time, in
+/// the same arithmetic, stopping at the first occluder after which the whole block is covered
+/// (the next block starts its round there, as in [`buried_avx2`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn exposed_avx2(occ: &Occluders, pts: &Points, mut f: impl FnMut(&Occluders, usize)) {
+    use std::arch::x86_64::*;
+    let n = occ.n;
+    assert!(pts.x.len() >= pts.n.div_ceil(BLOCK) * BLOCK);
+    assert!(pts.y.len() == pts.x.len() && pts.z.len() == pts.x.len());
+    assert!(occ.x.len() >= n && occ.y.len() >= n && occ.z.len() >= n && occ.t.len() >= n);
+    let mut start = 0;
+    let mut b = 0;
+    while b < pts.n {
+        let valid = pts.valid(b);
+        // SAFETY: b + 8 ≤ the point columns' length (asserted above).
+        let (ux, uy, uz) = unsafe {
+            (
+                _mm256_loadu_ps(pts.x.as_ptr().add(b)),
+                _mm256_loadu_ps(pts.y.as_ptr().add(b)),
+                _mm256_loadu_ps(pts.z.as_ptr().add(b)),
+            )
+        };
+        let mut acc = _mm256_setzero_ps();
+        let mut j = start;
+        for _ in 0..n {
+            // SAFETY: j < n ≤ every occluder column's length.
+            let (wx, wy, wz, t) = unsafe {
+                (
+                    _mm256_broadcast_ss(occ.x.get_unchecked(j)),
+                    _mm256_broadcast_ss(occ.y.get_unchecked(j)),
+                    _mm256_broadcast_ss(occ.z.get_unchecked(j)),
+                    _mm256_broadcast_ss(occ.t.get_unchecked(j)),
+                )
+            };
+            let d = _mm256_add_ps(
+                _mm256_add_ps(_mm256_mul_ps(ux, wx), _mm256_mul_ps(uy, wy)),
+                _mm256_mul_ps(uz, wz),
+            );
+            acc = _mm256_or_ps(acc, _mm256_cmp_ps::<_CMP_GT_OQ>(d, t));
+            if _mm256_movemask_ps(acc) as u32 | !valid == u32::MAX {
+                start = j;
+                break;
+            }
+            j += 1;
+            if j == n {
+                j = 0;
+            }
+        }
+        let mut open = !(_mm256_movemask_ps(acc) as u32) & valid;
+        while open != 0 {
+            f(occ, b + open.trailing_zeros() as usize);
+            open &= open - 1;
+        }
+        b += BLOCK;
+    }
 }
 
 #[cfg(test)]

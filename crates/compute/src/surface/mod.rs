@@ -9,6 +9,7 @@ pub mod density;
 pub mod marching_cubes;
 mod mc_bits;
 pub mod mc_tables;
+mod sampling;
 pub mod sas;
 pub mod ses;
 mod slabs;

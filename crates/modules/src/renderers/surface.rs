@@ -112,7 +112,6 @@ pub struct MolecularSurfaceRenderer {
     kind: Param<String>,
     probe: Param<f64>,
     resolution: Param<f64>,
-    probe_positions: Param<i64>,
 }
 
 impl Module for MolecularSurfaceRenderer {}
@@ -154,13 +153,6 @@ impl ModuleType for MolecularSurfaceRenderer {
                 0.0,
                 20.0,
             ),
-            probe_positions: b.int(
-                "probe_positions",
-                "probe positions tested per circle where two enlarged atoms meet (SES)",
-                d.probe_positions as i64,
-                12,
-                90,
-            ),
         }
     }
 }
@@ -182,7 +174,6 @@ impl MolecularSurfaceRenderer {
             params: MolecularSurfaceParams {
                 resolution: ctx.param(&self.resolution) as f32,
                 probe_radius: ctx.param(&self.probe) as f32,
-                probe_positions: ctx.param(&self.probe_positions).clamp(1, 1000) as usize,
             },
             theme: ColorTheme::Auto,
         };
@@ -190,7 +181,6 @@ impl MolecularSurfaceRenderer {
             ctx.changed_at(&self.kind),
             ctx.changed_at(&self.probe),
             ctx.changed_at(&self.resolution),
-            ctx.changed_at(&self.probe_positions),
         ));
         self.repr.data(ctx, r.frame, key, |s| {
             surface_object(repr::molecular_surface_mesh(s, &p))

@@ -1,0 +1,313 @@
+//! Points on the solvent-accessible surface `∂F` (the exposed part of the enlarged spheres)
+//! for the SES field: Shrake–Rupley test points, plus points on the creases where two
+//! spheres meet.
+//!
+//! Test points alone leave the creases unsampled: the nearest test point to a crease lies up
+//! to a spacing away from it on either sphere, and a grid point whose nearest point of `∂F` is
+//! on the crease (the re-entrant part of the SES) would see a distance too large by a fraction
+//! of that spacing, a first-order error that fills the grooves between atoms. So every exposed
+//! test point within a spacing of another sphere is also projected onto the circle where the
+//! two spheres meet, and that point is kept when no third sphere contains it: the creases are
+//! then sampled as densely as the spheres, and the error is second order, as for Mol*'s probe
+//! positions on those circles.
+
+use rayon::prelude::*;
+
+use super::density::floor;
+use crate::sasa::golden_spiral;
+use crate::sasa::occlusion::{Cells, Occluders, Points};
+
+/// A point of `∂F` and the atoms whose grid points it gives an id: `atom`, or `other` for the
+/// grid points past the plane where `atom`'s and `other`'s spheres meet (normal to `axis`;
+/// `axis` is zero and `other == atom` for a test point far from every other sphere).
+pub(super) struct Sample {
+    pub p: [f32; 3],
+    pub atom: u32,
+    pub other: u32,
+    /// Unit vector from `atom`'s centre to `other`'s.
+    pub axis: [f32; 3],
+    /// Signed distance along `axis` from `p` to the plane dividing the two atoms' grid points
+    /// (0 at a crease point, which lies on it).
+    pub plane: f32,
+}
+
+/// Atoms per parallel task.
+const CHUNK: usize = 64;
+
+/// The points of `∂F` for spheres `(centres[i], radii[i])`: per sphere a golden spiral of
+/// about one point per `spacing² · √3 / 2` of area (a hexagonal lattice's cell), the exposed
+/// ones kept, and their crease projections; in an order that does not depend on the thread
+/// count.
+pub(super) fn surface_points(centres: &[[f32; 3]], radii: &[f32], spacing: f32) -> Vec<Sample> {
+    let cells = Cells::new(centres, radii);
+    let cell_area = spacing * spacing * 3f32.sqrt() / 2.0;
+    // One point set per distinct radius (a structure has a handful of elements).
+    let mut sets: Vec<(f32, Points)> = Vec::new();
+    let set_of: Vec<u32> = cells
+        .order
+        .iter()
+        .map(|&a| {
+            let r = radii[a as usize];
+            let k = sets.iter().position(|(q, _)| *q == r).unwrap_or_else(|| {
+                let n = (4.0 * std::f32::consts::PI * r * r / cell_area).ceil() as usize;
+                sets.push((r, Points::new(&golden_spiral(n.max(12)))));
+                sets.len() - 1
+            });
+            k as u32
+        })
+        .collect();
+    // Crease points from test points up to 1.5 spacings away: from one only, the creases
+    // bordering small patches (narrower than a spacing) went unsampled, and the grooves
+    // they bound filled in.
+    let near = 1.5 * spacing;
+    let n = cells.order.len();
+    let chunks: Vec<Vec<Sample>> = (0..n)
+        .into_par_iter()
+        .step_by(CHUNK)
+        .map_init(
+            || (Occluders::default(), CreaseScratch::default()),
+            |(occ, scratch), first| {
+                let mut out = Vec::new();
+                for a in first..(first + CHUNK).min(n) {
+                    let pts = &sets[set_of[a] as usize].1;
+                    let (c, r) = cells.sphere(a);
+                    let atom = cells.order[a];
+                    scratch.circles.clear();
+                    scratch.seen.clear();
+                    crate::simd::dispatch(|| {
+                        cells.exposed(a, pts, occ, |occ, k| {
+                            let u = pts.point(k);
+                            let nearest = crease_points(occ, r, u, near, scratch, |q, j, axis| {
+                                out.push(Sample {
+                                    p: std::array::from_fn(|i| c[i] + q[i]),
+                                    atom,
+                                    other: cells.order[occ.get(j).2 as usize],
+                                    axis,
+                                    plane: 0.0,
+                                });
+                            });
+                            // Near a crease, the grid points past the two spheres' common
+                            // plane take the other atom, as from the crease points.
+                            let (other, axis, plane) = match nearest {
+                                Some(j) => {
+                                    let circle = &scratch.circles[j];
+                                    let ax = circle.axis;
+                                    let along = r * dot(u, ax);
+                                    let id = cells.order[occ.get(j).2 as usize];
+                                    (id, ax, circle.h - along)
+                                }
+                                None => (atom, [0.0; 3], 0.0),
+                            };
+                            out.push(Sample {
+                                p: std::array::from_fn(|i| c[i] + r * u[i]),
+                                atom,
+                                other,
+                                axis,
+                                plane,
+                            });
+                        })
+                    });
+                }
+                out
+            },
+        )
+        .collect();
+    chunks.into_iter().flatten().collect()
+}
+
+/// Dot product.
+#[inline(always)]
+fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The crease points for exposed unit point `u` of a sphere of radius `r` with occluders
+/// `occ`, offsets from the sphere's centre, passed to `out` with the other sphere's occluder
+/// slot. When the sphere `j` nearest to `r · u` has its surface within `near`: the point of
+/// the circle where the two spheres meet nearest to it, if no third sphere contains it; else,
+/// once per pair (`seen`), the exposed points where `j` and the first sphere `o` containing it
+/// meet the sphere (the corners of `∂F`, where three spheres meet).
+fn crease_points(
+    occ: &Occluders,
+    r: f32,
+    u: [f32; 3],
+    near: f32,
+    scratch: &mut CreaseScratch,
+    mut out: impl FnMut([f32; 3], usize, [f32; 3]),
+) -> Option<usize> {
+    // `t - u·w` is `(|p - c_o|² - R_o²) / 2r`: below `bound_o = near (2 R_o + near) / 2r`
+    // exactly when sphere o's surface lies within `near` of the point.
+    if scratch.circles.is_empty() {
+        scratch.circles.extend((0..occ.len()).map(|o| {
+            let (w, t, _) = occ.get(o);
+            let d2 = dot(w, w);
+            let ro = (r * r + d2 - 2.0 * r * t).max(0.0).sqrt();
+            let d = d2.sqrt();
+            let h = r * t / d;
+            Circle {
+                bound: near * (2.0 * ro + near) / (2.0 * r),
+                axis: w.map(|v| v / d),
+                h,
+                rho: (r * r - h * h).max(0.0).sqrt(),
+            }
+        }));
+    }
+    let mut nearest = None;
+    let mut best = f32::INFINITY;
+    for j in 0..occ.len() {
+        let (w, t, _) = occ.get(j);
+        let c = &scratch.circles[j];
+        let m = t - dot(u, w);
+        if m < c.bound && c.rho > 0.0 {
+            crease_with(occ, c, r, u, j, near, &mut scratch.seen, &mut out);
+            if m < best {
+                (best, nearest) = (m, Some(j));
+            }
+        }
+    }
+    nearest
+}
+
+/// The circle where a sphere meets occluder `o`, in the sphere's frame: its plane `h` from
+/// the centre along the unit `axis` towards the occluder, its radius `rho` (0: none), and the
+/// bound of `t - u·w` within which a test point lies `near` the occluder's surface.
+struct Circle {
+    bound: f32,
+    axis: [f32; 3],
+    h: f32,
+    rho: f32,
+}
+
+/// Per-atom state of [`crease_points`]: each occluder's circle, and the keys of the crease
+/// cells and corners already sampled.
+#[derive(Default)]
+struct CreaseScratch {
+    circles: Vec<Circle>,
+    seen: KeySet,
+}
+
+/// A set of `u64` keys, emptied in O(1) (open addressing; a slot counts only when stamped with
+/// the current generation).
+#[derive(Default)]
+struct KeySet {
+    slots: Vec<(u64, u32)>,
+    generation: u32,
+    len: usize,
+}
+
+impl KeySet {
+    /// Empties the set.
+    fn clear(&mut self) {
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.slots.iter_mut().for_each(|s| s.1 = 0);
+            self.generation = 1;
+        }
+        self.len = 0;
+    }
+
+    /// Adds `key`; false when it was already there.
+    fn insert(&mut self, key: u64) -> bool {
+        if 2 * (self.len + 1) > self.slots.len() {
+            let old = std::mem::take(&mut self.slots);
+            let live: Vec<u64> = old
+                .iter()
+                .filter(|s| s.1 == self.generation)
+                .map(|s| s.0)
+                .collect();
+            self.slots = vec![(0, 0); (2 * old.len()).max(256)];
+            self.generation = 1;
+            self.len = 0;
+            for k in live {
+                self.insert(k);
+            }
+        }
+        let mask = self.slots.len() - 1;
+        let mut i = (key.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 40) as usize & mask;
+        loop {
+            let slot = &mut self.slots[i];
+            if slot.1 != self.generation {
+                *slot = (key, self.generation);
+                self.len += 1;
+                return true;
+            }
+            if slot.0 == key {
+                return false;
+            }
+            i = (i + 1) & mask;
+        }
+    }
+}
+
+/// [`crease_points`] for the sphere of occluder slot `j`.
+#[allow(clippy::too_many_arguments)]
+fn crease_with(
+    occ: &Occluders,
+    c: &Circle,
+    r: f32,
+    u: [f32; 3],
+    j: usize,
+    near: f32,
+    seen: &mut KeySet,
+    out: &mut impl FnMut([f32; 3], usize, [f32; 3]),
+) {
+    let (w, t, _) = occ.get(j);
+    let d2 = dot(w, w);
+    let (axis, h) = (c.axis, c.h);
+    let p = u.map(|v| v * r);
+    let along = dot(p, axis);
+    let perp = [
+        p[0] - along * axis[0],
+        p[1] - along * axis[1],
+        p[2] - along * axis[2],
+    ];
+    let l = dot(perp, perp).sqrt();
+    if l <= 0.0 {
+        return;
+    }
+    let k = c.rho / l;
+    let q: [f32; 3] = std::array::from_fn(|i| h * axis[i] + k * perp[i]);
+    // One crease point per pair and cell of `1.5 · near` (test points near one another
+    // project to nearly the same point, and a crease point serves the grid points within the
+    // probe radius of it, so a sparser crease sampling than the spheres' costs little).
+    let inv = 1.0 / (1.5 * near);
+    let cell = q.map(|v| (floor(v * inv) as i64 + 2048).clamp(0, 4095) as u64);
+    let key = (j as u64) << 36 | cell[0] << 24 | cell[1] << 12 | cell[2];
+    if !seen.insert(key) {
+        return;
+    }
+    let covering = |q: [f32; 3], skip: [usize; 2]| occ.first_cover(q.map(|v| v / r), skip);
+    let Some(o) = covering(q, [j, j]) else {
+        return out(q, j, axis);
+    };
+    let key = 1 << 63 | (j as u64) << 31 | o as u64;
+    if !seen.insert(key) {
+        return;
+    }
+    // The corners: `x · w_j = r t_j`, `x · w_o = r t_o` and `|x| = r`.
+    let (wo, to, _) = occ.get(o);
+    let (a, b, c) = (d2, dot(w, wo), dot(wo, wo));
+    let det = a * c - b * b;
+    let n = [
+        w[1] * wo[2] - w[2] * wo[1],
+        w[2] * wo[0] - w[0] * wo[2],
+        w[0] * wo[1] - w[1] * wo[0],
+    ];
+    let n2 = dot(n, n);
+    if !(det > 1e-6 * a * c && n2 > 0.0) {
+        return;
+    }
+    let (al, be) = (r * (t * c - to * b) / det, r * (to * a - t * b) / det);
+    let x0: [f32; 3] = std::array::from_fn(|i| al * w[i] + be * wo[i]);
+    let g2 = (r * r - dot(x0, x0)) / n2;
+    if g2 < 0.0 {
+        return;
+    }
+    let g = g2.sqrt();
+    for sign in [1.0f32, -1.0] {
+        let x: [f32; 3] = std::array::from_fn(|i| x0[i] + sign * g * n[i]);
+        if covering(x, [j, o]).is_none() {
+            out(x, j, axis);
+        }
+    }
+}
