@@ -2,32 +2,32 @@
 //! probe radius (Mol*'s convention: inside above the iso level).
 //!
 //! Every atom is enlarged to `R = vdW + probe`. The union of the enlarged spheres is the
-//! solvent-accessible volume; its complement `F` is where probe centres can be, and the SES
-//! is the boundary of everything a probe in `F` cannot touch: a point `x` is inside the SES
-//! exactly when `dist(x, F) > probe`. For `x` inside the union, `dist(x, F)` is the distance to
-//! the union's boundary `∂F`, the exposed part of the enlarged spheres (the SAS). So the field
-//! is:
+//! solvent-accessible volume; its complement `F` is where probe centres can be, and a point
+//! `x` is inside the SES exactly when `dist(x, F) > probe`. For `x` inside the union,
+//! `dist(x, F)` is the distance to the union's boundary `∂F` (the SAS: the exposed caps of the
+//! enlarged spheres). So the field is:
 //!
-//! 1. `-1001` ("outside") at grid points no enlarged sphere contains: they lie in `F`;
-//! 2. at the points inside the union, the distance to the nearest of a dense set of points
-//!    on `∂F`, clamped to `reach = probe + 1.25 · resolution` (points deeper than that are
-//!    inside the SES and no crossing edge of marching cubes touches them).
+//! 1. 0 at grid points no enlarged sphere contains (they lie in `F`), decided on a coarser
+//!    grid ([`mark_inside`]);
+//! 2. at the points inside the union, the distance to the nearest of a dense set of points on
+//!    `∂F` ([`super::sampling`]: the exposed Shrake–Rupley test points of every sphere, and
+//!    points on the creases and corners where two or three spheres meet), clamped to
+//!    `reach = probe + resolution` (points deeper than that are inside the SES and no crossing
+//!    edge of marching cubes touches them).
 //!
-//! The points on `∂F` are Shrake–Rupley test points: per atom a golden spiral on its enlarged
-//! sphere, its count in proportion to the sphere's area (spacing [`sample_spacing`]), each kept
-//! when no other enlarged sphere contains it (`sasa`'s occlusion kernel). Each kept point then
-//! lowers the values of the inside grid points within `reach` of it to their distance from it
-//! (eight points of a grid row at a time). Sampling only overestimates the distance, by about
-//! `a² / (2 · probe)` for a grid point whose nearest point of `∂F` lies `a` from the nearest
-//! sample: at the default spacing a few hundredths of an Å. The whole field is one pass over
-//! the atoms and one over the sampled points, instead of Mol*'s per-point projections and
-//! per-circle probe placement; it is the exact SES of the sampled `∂F`, so the crevices
-//! between two spheres (Mol*'s tori, which it samples with 30 probe positions per circle) come
-//! out of the same distance.
+//! Each sampled point lowers the squared values of the grid points within `reach` of it (a
+//! fixed stencil of grid rows, eight points at a time, [`Splat`]); a final pass takes the
+//! square roots. Sampling only overestimates the distance: by `a² / 2d` for a grid point `d`
+//! from `∂F` whose nearest point of it lies `a` from the nearest sample, about 0.01 Å at the
+//! default 1 Å spacing on convex caps; the crease and corner points keep the re-entrant parts
+//! (Mol*'s tori, which it samples with 30 probe positions per circle) to the same order.
+//! Against Mol*'s exact projections plus sampled probes this is one pass over the atoms, one
+//! over the sampled points and no per-grid-point visibility test.
 //!
-//! Per point the id is the atom whose sampled point is nearest. Both passes run over z-slabs
-//! in parallel (see `slabs`), and each voxel sees its updates in the same order on any number
-//! of threads, so the field does not depend on the thread count.
+//! Per point the id is the atom of the nearest sampled point, or, past the plane where that
+//! atom's sphere meets its nearest neighbour's (near a crease), the neighbour. Both passes run
+//! over z-slabs in parallel (see `slabs`), and each voxel sees its updates in the same order on
+//! any number of threads, so the field does not depend on the thread count.
 
 use rayon::prelude::*;
 
@@ -58,13 +58,14 @@ impl Default for MolecularSurfaceParams {
 /// `-1001` there; any value below the probe radius gives the same surface.)
 const OUTSIDE: f32 = 0.0;
 
-/// How far past the probe radius, in grid spacings, the sampled distance is exact: a grid
-/// point on an edge the isosurface crosses lies within one spacing of it, plus a margin for
-/// the sampling error.
+/// How far past the probe radius, in grid spacings, the sampled distance is kept: a grid point
+/// on an edge the isosurface crosses lies within one spacing of it. (A point whose sampled
+/// distance exceeds `reach` keeps `reach`, still inside the SES.)
 const REACH_CELLS: f32 = 1.0;
 
-/// Spacing in Å of the test points on the enlarged spheres for grid spacing `res`: finer than
-/// the grid, so that the sampling error stays far below it, but not below 0.25 Å.
+/// Spacing in Å of the test points on the enlarged spheres for grid spacing `res`: two grid
+/// spacings, at most 1 Å (the area and volume then stay within 1.4 % of Mol*'s on the
+/// reference structures at 0.5 and 1 Å) and at least 0.25 Å.
 pub fn sample_spacing(res: f32) -> f32 {
     (2.0 * res).clamp(0.25, 1.0)
 }
@@ -186,10 +187,12 @@ fn mark_inside(
 /// Points per window of the splat's rows.
 const LANES: usize = 8;
 
-/// One sampled point lowering the inside values within `reach` to its distance.
+/// One sampled point lowering the inside (squared) values within `reach` to its squared
+/// distance.
 ///
-/// The update is `v = d` where `0 < d < v`: inside values never exceed `reach`, so it only
-/// changes points within `reach` of the sample, and any point may be offered it. Each sample
+/// The update is `v = min(v, d²)`: inside values never exceed `reach²` and outside ones are 0,
+/// so it only changes inside points within `reach` of the sample, and any point may be offered
+/// it. Each sample
 /// therefore visits a fixed stencil of grid rows around its cell, each as whole windows of
 /// eight points (shifted to stay inside the grid), with no per-row bounds to compute.
 struct Splat<'a> {
@@ -206,6 +209,7 @@ struct Splat<'a> {
 }
 
 impl<'a> Splat<'a> {
+    /// The stencil of samples reaching `reach` on `grid`.
     fn new(grid: &'a Grid, reach: f32) -> Splat<'a> {
         // A point `j` cells from the sample's cell (the sample at fraction `f ∈ [0, 1)` of it)
         // lies at least `j - 1` cells away for j ≥ 1 and `-j` for j ≤ 0.
@@ -249,6 +253,11 @@ impl SlabOp<Sample> for Splat<'_> {
             return;
         }
         let rows = &self.rows[self.plane[(lo + m) as usize]..self.plane[(hi + m) as usize]];
+        #[cfg(target_arch = "x86_64")]
+        if nx >= LANES && self.windows <= MAX_WINDOWS && crate::simd::wide_vectors() {
+            // SAFETY: AVX2 was detected (`wide_vectors`).
+            return unsafe { self.rows_avx2(s, slab, rows, [ix, iy, iz]) };
+        }
         for &(dy, dz) in rows {
             let (y, z) = (iy + dy, iz + dz);
             if y < 0 || y >= ny as i32 {
@@ -268,22 +277,93 @@ impl SlabOp<Sample> for Splat<'_> {
                 continue;
             }
             for w in 0..self.windows {
-                let first = ix + self.x_lo + (w * LANES) as i32;
-                let base = (first.max(0) as usize).min(nx - LANES);
-                let vals: &mut [f32; LANES] = (&mut slab.data[row + base..row + base + LANES])
-                    .try_into()
-                    .unwrap();
-                let who: &mut [u32; LANES] = (&mut slab.ids[row + base..row + base + LANES])
-                    .try_into()
-                    .unwrap();
-                #[cfg(target_arch = "x86_64")]
-                if crate::simd::wide_vectors() {
-                    // SAFETY: AVX2 was detected (`wide_vectors`).
-                    unsafe { splat_window_avx2(grid, s, base, dyz2, dyz_axis, vals, who) };
-                    continue;
+                let base = self.window_base(ix, w);
+                for x in base..base + LANES {
+                    let (v, id) = (&mut slab.data[row + x], &mut slab.ids[row + x]);
+                    splat_point(grid, s, x, dyz2, dyz_axis, v, id);
                 }
-                for k in 0..LANES {
-                    splat_point(grid, s, base + k, dyz2, dyz_axis, &mut vals[k], &mut who[k]);
+            }
+        }
+    }
+}
+
+/// Most windows per row the AVX2 splat keeps in registers (rows of up to 32 points).
+const MAX_WINDOWS: usize = 4;
+
+impl Splat<'_> {
+    /// First point of window `w` of a row for a sample in cell `ix` (`nx ≥ LANES`), shifted
+    /// to stay inside the grid.
+    #[inline(always)]
+    fn window_base(&self, ix: i32, w: usize) -> usize {
+        let first = ix + self.x_lo + (w * LANES) as i32;
+        (first.max(0) as usize).min(self.grid.dims[0] - LANES)
+    }
+
+    /// The splat's `rows` with AVX2, in [`splat_point`]'s operations and order (so the values
+    /// are bit-identical to the baseline build). Every row of a sample shares its windows'
+    /// x offsets, so `dx²` and `dx · axis` are computed once per window, not per row.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn rows_avx2(&self, s: &Sample, slab: &mut Slab, rows: &[(i32, i32)], cell: [i32; 3]) {
+        use std::arch::x86_64::*;
+        let grid = self.grid;
+        let [nx, ny, _] = grid.dims;
+        let p = s.p;
+        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let mut base = [0usize; MAX_WINDOWS];
+        let mut dx2 = [_mm256_setzero_ps(); MAX_WINDOWS];
+        let mut dxa = [_mm256_setzero_ps(); MAX_WINDOWS];
+        for w in 0..self.windows {
+            base[w] = self.window_base(cell[0], w);
+            let idx = _mm256_add_epi32(_mm256_set1_epi32(base[w] as i32), lane);
+            // `grid.coord`: min + i · res.
+            let gx = _mm256_add_ps(
+                _mm256_set1_ps(grid.min[0]),
+                _mm256_mul_ps(_mm256_cvtepi32_ps(idx), _mm256_set1_ps(grid.res)),
+            );
+            let dx = _mm256_sub_ps(_mm256_set1_ps(p[0]), gx);
+            dx2[w] = _mm256_mul_ps(dx, dx);
+            dxa[w] = _mm256_mul_ps(dx, _mm256_set1_ps(s.axis[0]));
+        }
+        let atom = _mm256_castsi256_ps(_mm256_set1_epi32(s.atom as i32));
+        let other = _mm256_castsi256_ps(_mm256_set1_epi32(s.other as i32));
+        let len = slab.data.len();
+        assert!(slab.ids.len() == len);
+        for &(dy, dz) in rows {
+            let (y, z) = (cell[1] + dy, cell[2] + dz);
+            if y < 0 || y >= ny as i32 {
+                continue;
+            }
+            let (y, z) = (y as usize, z as usize);
+            let ey = p[1] - grid.coord(1, y);
+            let ez = p[2] - grid.coord(2, z);
+            let dyz2 = _mm256_set1_ps(ey * ey + ez * ez);
+            let dyz_axis = _mm256_set1_ps(ey * s.axis[1] + ez * s.axis[2] + s.plane);
+            let row = ((z - slab.z0) * ny + y) * nx;
+            for w in 0..self.windows {
+                let at = row + base[w];
+                assert!(at + LANES <= len);
+                // SAFETY: at + 8 ≤ the slab's length (asserted), for both columns.
+                unsafe {
+                    let vp = slab.data.as_mut_ptr().add(at);
+                    let ip = slab.ids.as_mut_ptr().add(at).cast::<f32>();
+                    let d2 = _mm256_add_ps(dx2[w], dyz2);
+                    let cur = _mm256_loadu_ps(vp);
+                    let ids = _mm256_loadu_ps(ip);
+                    let take = _mm256_cmp_ps::<_CMP_LT_OQ>(d2, cur);
+                    let side = _mm256_add_ps(dxa[w], dyz_axis);
+                    let near = _mm256_blendv_ps(
+                        atom,
+                        other,
+                        _mm256_cmp_ps::<_CMP_LT_OQ>(side, _mm256_setzero_ps()),
+                    );
+                    let mut id = _mm256_blendv_ps(ids, near, take);
+                    // Opaque to LLVM, so that it keeps a whole store: it would turn the blend
+                    // of a loaded vector into a masked store (`vmaskmovps`), many times slower
+                    // on AMD cores.
+                    std::arch::asm!("/* {0} */", inout(ymm_reg) id, options(pure, nomem, nostack));
+                    _mm256_storeu_ps(vp, _mm256_min_ps(d2, cur));
+                    _mm256_storeu_ps(ip, id);
                 }
             }
         }
@@ -316,55 +396,4 @@ fn splat_point(
     };
     *v = if take { d2 } else { cur };
     *id = if take { near } else { *id };
-}
-
-/// [`splat_point`] on a window of eight points from `base` with AVX2: the same operations in the same order, so the values are bit-identical to
-/// the baseline build.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-unsafe fn splat_window_avx2(
-    grid: &Grid,
-    s: &Sample,
-    base: usize,
-    dyz2: f32,
-    dyz_axis: f32,
-    vals: &mut [f32; LANES],
-    who: &mut [u32; LANES],
-) {
-    use std::arch::x86_64::*;
-    let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    let idx = _mm256_add_epi32(_mm256_set1_epi32(base as i32), lane);
-    // `grid.coord`: min + i · res.
-    let gx = _mm256_add_ps(
-        _mm256_set1_ps(grid.min[0]),
-        _mm256_mul_ps(_mm256_cvtepi32_ps(idx), _mm256_set1_ps(grid.res)),
-    );
-    let dx = _mm256_sub_ps(_mm256_set1_ps(s.p[0]), gx);
-    let d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_set1_ps(dyz2));
-    // SAFETY: `vals` and `who` hold eight elements each.
-    let cur = unsafe { _mm256_loadu_ps(vals.as_ptr()) };
-    let ids = unsafe { _mm256_loadu_ps(who.as_ptr().cast()) };
-    let take = _mm256_cmp_ps::<_CMP_LT_OQ>(d2, cur);
-    // `min` gives the same value as the baseline's select (`d2 < cur ? d2 : cur`).
-    let v = _mm256_min_ps(d2, cur);
-    let side = _mm256_add_ps(
-        _mm256_mul_ps(dx, _mm256_set1_ps(s.axis[0])),
-        _mm256_set1_ps(dyz_axis),
-    );
-    let near = _mm256_blendv_ps(
-        _mm256_castsi256_ps(_mm256_set1_epi32(s.atom as i32)),
-        _mm256_castsi256_ps(_mm256_set1_epi32(s.other as i32)),
-        _mm256_cmp_ps::<_CMP_LT_OQ>(side, _mm256_setzero_ps()),
-    );
-    let mut id = _mm256_blendv_ps(ids, near, take);
-    // Opaque to LLVM, so that it keeps a whole store: it would turn the blend of a loaded
-    // vector into a masked store (`vmaskmovps`), many times slower on AMD cores.
-    // SAFETY: an empty template, the register in and out unchanged.
-    unsafe { std::arch::asm!("/* {0} */", inout(ymm_reg) id, options(pure, nomem, nostack)) };
-    // SAFETY: as above.
-    unsafe {
-        _mm256_storeu_ps(vals.as_mut_ptr(), v);
-        _mm256_storeu_ps(who.as_mut_ptr().cast(), id);
-    }
 }
