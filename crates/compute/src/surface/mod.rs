@@ -2,8 +2,8 @@
 //! distance fields, marching cubes and mesh post-processing.
 //!
 //! [`gaussian_surface`] follows Mol*'s Gaussian surface (same density, grid, padding and iso
-//! level) and [`ses_surface`] Mol*'s molecular surface (same field, grid and probe positions),
-//! both computed in parallel.
+//! level); [`ses_surface`] gives Mol*'s molecular surface (same grid, probe and iso level) from
+//! a field of its own, the distance to a sampled SAS (see [`ses`]); both run in parallel.
 
 pub mod density;
 pub mod marching_cubes;
