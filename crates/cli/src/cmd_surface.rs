@@ -95,7 +95,6 @@ pub fn run(args: SurfaceArgs) -> CmdResult {
                 params: MolecularSurfaceParams {
                     resolution,
                     probe_radius: args.probe,
-                    ..MolecularSurfaceParams::default()
                 },
                 theme: ColorTheme::Chain,
             },
