@@ -71,6 +71,27 @@ impl Rays {
         k
     }
 
+    /// Adds the unit ray `o + t d` for the direction `d` that `proto` was made for
+    /// (`RayBox::new(_, d)`): the same slot as [`Rays::push`], its reciprocal reused.
+    #[inline]
+    pub fn push_from(&mut self, proto: &RayBox, o: V3, d: V3, tmin: f32, tmax: f32) -> usize {
+        let k = self.len;
+        assert!(k < RAYS, "packet full");
+        self.rb[k] = proto.with_origin(o);
+        self.d[k] = d;
+        self.tmin[k] = tmin;
+        self.tmax[k] = tmax;
+        self.len += 1;
+        k
+    }
+
+    /// Empties the packet for reuse: cheaper than a new one (about 1 KiB), and the stale
+    /// slots are never read (every test is masked by the rays in use).
+    #[inline]
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
     /// Whether no more rays fit.
     pub fn is_full(&self) -> bool {
         self.len == RAYS

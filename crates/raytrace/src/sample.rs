@@ -40,6 +40,12 @@ impl LatticeSet {
 }
 
 impl Rng {
+    /// A placeholder for unused slots of fixed-size arrays (never drawn from in practice).
+    pub(crate) const IDLE: Rng = Rng {
+        state: 0,
+        stratum: (0, 0, (0.0, 0.0)),
+    };
+
     /// The generator of pixel `(x, y)`, sample `sample`, for `seed`: the same inputs give
     /// the same numbers on any thread and tiling.
     #[inline]

@@ -214,6 +214,19 @@ impl RayBox {
             near: [row(0, inv.x), row(1, inv.y), row(2, inv.z)],
         }
     }
+
+    /// The same direction from origin `o`: equal to `RayBox::new(o, d)` bit for bit, without
+    /// its three divisions (shadow rays of one light share `d`).
+    #[inline]
+    pub fn with_origin(&self, o: V3) -> RayBox {
+        let inv = self.inv;
+        RayBox {
+            o,
+            inv,
+            oi: v3(o.x * inv.x, o.y * inv.y, o.z * inv.z),
+            near: self.near,
+        }
+    }
 }
 
 /// One pending child on the traversal stack.

@@ -15,7 +15,8 @@ use crate::packet_hit::{Rays, RAYS};
 use crate::render::Tile;
 use crate::sample::{cosine_hemisphere, Rng};
 use crate::tracer::Hit;
-use crate::vec3::v3;
+use crate::vec3::{v3, V3};
+use crate::wide::RayBox;
 
 /// Side of the pixel blocks traced together at one sample per pixel.
 const BLOCK: u32 = 4;
@@ -103,17 +104,18 @@ impl<'a> Frame<'a> {
         // Jobs of several samples are one pixel's: its lattice shift is drawn once.
         let q0 = job[0];
         let shift = Rng::pixel_shift(self.opts.seed, q0.x, q0.y, pass);
-        let mut rngs: [Rng; RAYS] = std::array::from_fn(|j| {
-            let q = job[j.min(m - 1)];
+        // Plain loops writing in place: `array::from_fn` here compiled to one out-of-line
+        // closure call per slot, its result copied back through the stack (store-forwarding
+        // stalls), about a third of this function's time.
+        let mut rngs = [const { Rng::IDLE }; RAYS];
+        let mut bgs = [[0.0f32; 4]; RAYS];
+        for (j, q) in job.iter().enumerate() {
             let shift = if m > 1 && n == 1 {
                 Rng::pixel_shift(self.opts.seed, q.x, q.y, pass)
             } else {
                 shift
             };
-            Rng::in_pixel_with(self.opts.seed, q.x, q.y, pass, q.s, n, shift)
-        });
-        let mut bgs = [[0.0f32; 4]; RAYS];
-        for (j, q) in job.iter().enumerate() {
+            rngs[j] = Rng::in_pixel_with(self.opts.seed, q.x, q.y, pass, q.s, n, shift);
             let rng = &mut rngs[j];
             let (jx, jy) = if jitter {
                 (rng.uniform(), rng.uniform())
@@ -126,18 +128,23 @@ impl<'a> Frame<'a> {
         }
         let mut elem = [NO_ELEMENT; RAYS];
         s.intersect_rays(&mut rays, &mut elem);
-        let hits: [Option<Hit>; RAYS] = std::array::from_fn(|j| {
-            (j < m && elem[j] != NO_ELEMENT).then(|| {
-                let (o, d) = (rays.origin(j), rays.dir(j));
-                let lh = s.local_hit(&LocalRay { o, d }, rays.tmax[j], elem[j] as usize);
-                self.tracer
-                    .world_hit(o, d, (lh.t, lh.normal, lh.group, lh.element, 0))
-            })
-        });
-        let surfs: [Option<Surf>; RAYS] =
-            std::array::from_fn(|j| hits[j].as_ref().map(|h| self.surface_prep(h)));
-        let ao = self.batch_ao(&hits, &surfs, &mut rngs);
-        let vis = self.batch_shadows(s, &hits, &surfs);
+        let mut hits: [Option<Hit>; RAYS] = [None; RAYS];
+        let mut surfs: [Option<Surf>; RAYS] = [const { None }; RAYS];
+        for j in 0..m {
+            if elem[j] == NO_ELEMENT {
+                continue;
+            }
+            let (o, d) = (rays.origin(j), rays.dir(j));
+            let lh = s.local_hit(&LocalRay { o, d }, rays.tmax[j], elem[j] as usize);
+            let h = self
+                .tracer
+                .world_hit(o, d, (lh.t, lh.normal, lh.group, lh.element, 0));
+            surfs[j] = Some(self.surface_prep(&h));
+            hits[j] = Some(h);
+        }
+        // The camera packet is done with: its storage serves the AO and shadow packets.
+        let ao = self.batch_ao(&hits, &surfs, &mut rngs, &mut rays);
+        let vis = self.batch_shadows(s, &hits, &surfs, &mut rays);
         for (j, q) in job.iter().enumerate() {
             let c = match (&hits[j], &surfs[j]) {
                 (Some(h), Some(sf)) => {
@@ -166,6 +173,7 @@ impl<'a> Frame<'a> {
         hits: &[Option<Hit>; RAYS],
         surfs: &[Option<Surf>; RAYS],
         rngs: &mut [Rng; RAYS],
+        rays: &mut Rays,
     ) -> [f32; RAYS] {
         let mut ao = [1.0f32; RAYS];
         let ns = match self.opts.mode {
@@ -176,7 +184,7 @@ impl<'a> Frame<'a> {
             return ao;
         };
         let mut open = [0u32; RAYS];
-        let mut rays = Rays::default();
+        rays.clear();
         let mut owner = [0usize; RAYS];
         let mut near = [NO_ELEMENT; RAYS];
         let flush =
@@ -185,7 +193,7 @@ impl<'a> Frame<'a> {
                 for (k, &j) in owner.iter().enumerate().take(rays.len) {
                     open[j] += u32::from(blocked >> k & 1 == 0);
                 }
-                *rays = Rays::default();
+                rays.clear();
             };
         for j in 0..RAYS {
             let (
@@ -207,7 +215,7 @@ impl<'a> Frame<'a> {
             for k in 0..ns {
                 let (u1, u2) = set.point(k);
                 if rays.is_full() {
-                    flush(&mut rays, &owner, &near, &mut open);
+                    flush(rays, &owner, &near, &mut open);
                 }
                 owner[rays.len] = j;
                 near[rays.len] = h.element;
@@ -215,7 +223,7 @@ impl<'a> Frame<'a> {
             }
         }
         if rays.len > 0 {
-            flush(&mut rays, &owner, &near, &mut open);
+            flush(rays, &owner, &near, &mut open);
         }
         if ns < PACKET_MIN as u32 {
             for j in 0..RAYS {
@@ -233,15 +241,18 @@ impl<'a> Frame<'a> {
         s: &Spheres,
         hits: &[Option<Hit>; RAYS],
         surfs: &[Option<Surf>; RAYS],
+        rays: &mut Rays,
     ) -> [[f32; LIGHTS]; RAYS] {
         let mut vis = [[1.0f32; LIGHTS]; RAYS];
         if self.opts.shadows != Shadows::Hard {
             return vis;
         }
         for (i, &(l, _)) in self.lights.iter().enumerate().take(LIGHTS) {
-            let mut rays = Rays::default();
+            rays.clear();
             let mut owner = [0usize; RAYS];
             let mut near = [NO_ELEMENT; RAYS];
+            // One light's shadow rays share their direction: its reciprocal once.
+            let proto = RayBox::new(V3::default(), l);
             for j in 0..RAYS {
                 let (
                     Some(h),
@@ -258,12 +269,12 @@ impl<'a> Frame<'a> {
                 }
                 owner[rays.len] = j;
                 near[rays.len] = h.element;
-                rays.push(h.position + *n * self.eps, l, 0.0, f32::INFINITY);
+                rays.push_from(&proto, h.position + *n * self.eps, l, 0.0, f32::INFINITY);
             }
             if rays.len == 0 {
                 continue;
             }
-            let blocked = s.occluded_rays(&mut rays, &near);
+            let blocked = s.occluded_rays(rays, &near);
             for (k, &j) in owner.iter().enumerate().take(rays.len) {
                 if blocked >> k & 1 == 1 {
                     vis[j][i] = 0.0;
