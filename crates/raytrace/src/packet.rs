@@ -51,13 +51,47 @@ fn packet_ray(d: V3) -> PacketRay {
     }
 }
 
-/// One pending child: node or leaf, and the rays that hit its box.
+/// One pending child on a packet's traversal stack: node or leaf, the rays that hit its box,
+/// and the key that orders the visit (smallest first: a squared distance from a shared origin,
+/// or the nearest entry distance of the rays).
 #[derive(Clone, Copy)]
-struct Entry {
-    child: u32,
-    count: u32,
-    rays: u32,
-    d2: f32,
+pub(crate) struct Entry {
+    pub(crate) child: u32,
+    pub(crate) count: u32,
+    pub(crate) rays: u32,
+    pub(crate) key: f32,
+}
+
+/// Pushes the children of `node` that some ray hits (`kid[i]`: the rays hitting child `i`)
+/// onto `stack` above `sp`, ordered so the smallest `key` is on top.
+#[inline(always)]
+pub(crate) fn push_children(
+    stack: &mut [MaybeUninit<Entry>],
+    sp: &mut usize,
+    node: &WideNode,
+    kid: &[u32; WIDTH],
+    key: &[f32; WIDTH],
+) {
+    let base = *sp;
+    for i in 0..WIDTH {
+        if kid[i] == 0 {
+            continue;
+        }
+        let e = Entry {
+            child: node.child[i],
+            count: node.count[i],
+            rays: kid[i],
+            key: key[i],
+        };
+        let mut j = *sp;
+        // SAFETY: slots in base..sp were written in this loop.
+        while j > base && unsafe { stack[j - 1].assume_init() }.key < e.key {
+            stack[j] = stack[j - 1];
+            j -= 1;
+        }
+        stack[j] = MaybeUninit::new(e);
+        *sp += 1;
+    }
 }
 
 /// Origin-relative child boxes of a node (rows as in [`WideNode::b`]) and each child's
@@ -290,7 +324,7 @@ impl Spheres {
             child: 0,
             count: 0,
             rays: all & !blocked,
-            d2: 0.0,
+            key: 0.0,
         };
         let mut rel = [[0.0f32; WIDTH]; 6];
         let mut d2 = [0.0f32; WIDTH];
@@ -324,27 +358,7 @@ impl Spheres {
                     }
                     #[cfg(not(target_arch = "x86_64"))]
                     kids_scalar(&rel, &rays, live, tmax, &mut kid);
-                    // Push the hit children, farthest first, so the nearest is on top.
-                    let base = sp;
-                    for i in 0..WIDTH {
-                        if kid[i] == 0 {
-                            continue;
-                        }
-                        let e = Entry {
-                            child: node.child[i],
-                            count: node.count[i],
-                            rays: kid[i],
-                            d2: d2[i],
-                        };
-                        let mut j = sp;
-                        // SAFETY: slots in base..sp were written in this loop.
-                        while j > base && unsafe { stack[j - 1].assume_init() }.d2 < e.d2 {
-                            stack[j] = stack[j - 1];
-                            j -= 1;
-                        }
-                        stack[j] = MaybeUninit::new(e);
-                        sp += 1;
-                    }
+                    push_children(&mut stack, &mut sp, node, &kid, &d2);
                 }
             }
             if sp == 0 {

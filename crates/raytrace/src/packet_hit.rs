@@ -9,6 +9,7 @@
 //! single-ray traversal does.
 
 use crate::geom::{Spheres, NO_ELEMENT};
+use crate::packet::{push_children, Entry};
 use crate::simd::{self, avx2_dispatch};
 use crate::vec3::V3;
 use crate::wide::{RayBox, WideNode, WIDTH};
@@ -125,15 +126,6 @@ impl Rays {
         }
         out
     }
-}
-
-/// One pending child: node or leaf, the rays that hit its box, their nearest entry.
-#[derive(Clone, Copy)]
-struct Entry {
-    child: u32,
-    count: u32,
-    rays: u32,
-    t: f32,
 }
 
 /// For every live ray, the child boxes it crosses within its interval, gathered per child
@@ -262,12 +254,12 @@ impl Spheres {
             child: 0,
             count: 0,
             rays: start,
-            t: f32::NEG_INFINITY,
+            key: f32::NEG_INFINITY,
         };
         loop {
             let mut live = cur.rays & !done;
             if CLOSEST {
-                live = reaching::<AVX>(p, live, cur.t);
+                live = reaching::<AVX>(p, live, cur.key);
             }
             if live != 0 {
                 if cur.count > 0 {
@@ -288,27 +280,7 @@ impl Spheres {
                     }
                     #[cfg(not(target_arch = "x86_64"))]
                     kids_scalar(node, p, live, &mut kid, &mut tn);
-                    // Push the hit children, farthest first, so the nearest is on top.
-                    let base = sp;
-                    for i in 0..WIDTH {
-                        if kid[i] == 0 {
-                            continue;
-                        }
-                        let e = Entry {
-                            child: node.child[i],
-                            count: node.count[i],
-                            rays: kid[i],
-                            t: tn[i],
-                        };
-                        let mut j = sp;
-                        // SAFETY: slots in base..sp were written in this loop.
-                        while j > base && unsafe { stack[j - 1].assume_init() }.t < e.t {
-                            stack[j] = stack[j - 1];
-                            j -= 1;
-                        }
-                        stack[j] = MaybeUninit::new(e);
-                        sp += 1;
-                    }
+                    push_children(&mut stack, &mut sp, node, &kid, &tn);
                 }
             }
             if sp == 0 {
