@@ -196,21 +196,14 @@ impl<'a> Frame<'a> {
                 rays.clear();
             };
         for j in 0..RAYS {
-            let (
-                Some(h),
-                Some(Surf {
-                    lit: Some((_, n, _)),
-                    ..
-                }),
-            ) = (&hits[j], &surfs[j])
-            else {
+            let Some((h, n)) = lit_hit(&hits[j], &surfs[j]) else {
                 continue;
             };
             if ns >= PACKET_MIN as u32 {
-                ao[j] = self.ambient_occlusion(h, *n, &mut rngs[j]);
+                ao[j] = self.ambient_occlusion(h, n, &mut rngs[j]);
                 continue;
             }
-            let o = h.position + *n * self.eps;
+            let o = h.position + n * self.eps;
             let set = rngs[j].lattice_set(ns);
             for k in 0..ns {
                 let (u1, u2) = set.point(k);
@@ -219,7 +212,7 @@ impl<'a> Frame<'a> {
                 }
                 owner[rays.len] = j;
                 near[rays.len] = h.element;
-                rays.push(o, cosine_hemisphere(*n, u1, u2), 0.0, self.ao_distance);
+                rays.push(o, cosine_hemisphere(n, u1, u2), 0.0, self.ao_distance);
             }
         }
         if rays.len > 0 {
@@ -254,14 +247,7 @@ impl<'a> Frame<'a> {
             // One light's shadow rays share their direction: its reciprocal once.
             let proto = RayBox::new(V3::default(), l);
             for j in 0..RAYS {
-                let (
-                    Some(h),
-                    Some(Surf {
-                        lit: Some((_, n, _)),
-                        ..
-                    }),
-                ) = (&hits[j], &surfs[j])
-                else {
+                let Some((h, n)) = lit_hit(&hits[j], &surfs[j]) else {
                     continue;
                 };
                 if n.dot(l) <= 0.0 {
@@ -269,7 +255,7 @@ impl<'a> Frame<'a> {
                 }
                 owner[rays.len] = j;
                 near[rays.len] = h.element;
-                rays.push_from(&proto, h.position + *n * self.eps, l, 0.0, f32::INFINITY);
+                rays.push_from(&proto, h.position + n * self.eps, l, 0.0, f32::INFINITY);
             }
             if rays.len == 0 {
                 continue;
@@ -282,6 +268,21 @@ impl<'a> Frame<'a> {
             }
         }
         vis
+    }
+}
+
+/// A slot's hit and shading normal, when its surface is lit (the slots AO and shadow rays
+/// leave from).
+fn lit_hit<'a>(hit: &'a Option<Hit>, surf: &Option<Surf>) -> Option<(&'a Hit, V3)> {
+    match (hit, surf) {
+        (
+            Some(h),
+            Some(Surf {
+                lit: Some((_, n, _)),
+                ..
+            }),
+        ) => Some((h, *n)),
+        _ => None,
     }
 }
 
