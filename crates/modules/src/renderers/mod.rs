@@ -76,18 +76,16 @@ pub(crate) fn apply_instancing(
     first: usize,
 ) {
     let ops = inst.transforms();
+    let colors = (inst.color_by_operator || by_operator).then(|| copy_colors(first, ops.len()));
     for o in objects {
         let own = o.instance_transforms();
         o.instances = ops
             .iter()
             .flat_map(|m| own.iter().map(move |k| math::mul(m, k)))
             .collect();
-        // Labels keep their own colour: text in operator colours is hard to read. Objects
-        // already coloured per copy and group (`operator_colors_over`) keep theirs.
-        let text = matches!(o.primitive, ferromol_data::scene::Primitive::Text { .. });
+        // Objects already coloured per copy and group (`operator_colors_over`) keep theirs.
         let per_copy = matches!(o.style.color, ColorSource::PerInstanceGroup { .. });
-        if (inst.color_by_operator || by_operator) && !text && !per_copy {
-            let colors = &operator_colors(first + ops.len())[first..];
+        if let Some(colors) = colors.as_ref().filter(|_| !is_text(o) && !per_copy) {
             o.style.color = ColorSource::PerInstance(
                 colors
                     .iter()
@@ -96,6 +94,16 @@ pub(crate) fn apply_instancing(
             );
         }
     }
+}
+
+/// Labels keep their own colour: text in operator colours is hard to read.
+fn is_text(o: &RenderObject) -> bool {
+    matches!(o.primitive, ferromol_data::scene::Primitive::Text { .. })
+}
+
+/// The operator colours of the `ops` copies from the assembly's operator `first` on.
+fn copy_colors(first: usize, ops: usize) -> Vec<[f32; 4]> {
+    operator_colors(first + ops).split_off(first)
 }
 
 /// Colours `objects` (per-group colours, groups indexing `painted`) by operator for the `ops`
@@ -107,19 +115,18 @@ pub(crate) fn operator_colors_over(
     first: usize,
     painted: &[bool],
 ) {
-    let by_op = &operator_colors(first + ops)[first..];
+    let by_op = copy_colors(first, ops);
     for o in objects {
-        let text = matches!(o.primitive, ferromol_data::scene::Primitive::Text { .. });
         let ColorSource::PerGroup(table) = &o.style.color else {
             continue;
         };
         // With nothing of its own painted, per-instance colours say the same, smaller.
-        if text || !painted.iter().take(table.len()).any(|p| *p) {
+        if is_text(o) || !painted.iter().take(table.len()).any(|p| *p) {
             continue;
         }
         let own = o.instance_transforms().len();
         let mut colors = Vec::with_capacity(ops * own * table.len());
-        for c in by_op {
+        for c in &by_op {
             for _ in 0..own {
                 let copy = table.iter().enumerate();
                 colors.extend(copy.map(|(g, t)| {

@@ -143,20 +143,18 @@ impl<'a> Frame<'a> {
             hits[j] = Some(h);
         }
         // The camera packet is done with: its storage serves the AO and shadow packets.
-        let ao = self.batch_ao(&hits, &surfs, &mut rngs, &mut rays);
+        let ao = self.batch_ao(s, &hits, &surfs, &mut rngs, &mut rays);
         let vis = self.batch_shadows(s, &hits, &surfs, &mut rays);
         for (j, q) in job.iter().enumerate() {
+            // As `Frame::pixel` with one opaque layer (its `0 + x · 1` is `x`).
             let c = match (&hits[j], &surfs[j]) {
                 (Some(h), Some(sf)) => {
                     let (c, a) = self.surface_finish(h, sf, ao[j], |i, _| vis[j][i]);
-                    finish(v3(0.0, 0.0, 0.0) + c * 1.0, 0.0 + a * 1.0)
+                    finish(c, a)
                 }
                 _ => {
                     let bg = bgs[j];
-                    finish(
-                        v3(0.0, 0.0, 0.0) + v3(bg[0], bg[1], bg[2]) * 1.0,
-                        0.0 + bg[3] * 1.0,
-                    )
+                    finish(v3(bg[0], bg[1], bg[2]), bg[3])
                 }
             };
             let acc = &mut out[q.at];
@@ -170,6 +168,7 @@ impl<'a> Frame<'a> {
     /// single-ray path (shared-origin packets), smaller ones pooled into packets.
     fn batch_ao(
         &self,
+        s: &Spheres,
         hits: &[Option<Hit>; RAYS],
         surfs: &[Option<Surf>; RAYS],
         rngs: &mut [Rng; RAYS],
@@ -179,9 +178,6 @@ impl<'a> Frame<'a> {
         let ns = match self.opts.mode {
             Mode::AmbientOcclusion { samples, .. } => samples.max(1),
             _ => return ao,
-        };
-        let Some(s) = self.batch_spheres() else {
-            return ao;
         };
         let mut open = [0u32; RAYS];
         rays.clear();
