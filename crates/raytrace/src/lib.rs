@@ -29,6 +29,7 @@
 pub mod background;
 pub mod brdf;
 pub mod bvh;
+mod camera_batch;
 pub mod geom;
 pub mod simd;
 pub mod tracer;

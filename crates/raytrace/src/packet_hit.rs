@@ -72,6 +72,26 @@ impl Rays {
         k
     }
 
+    /// Adds the unit ray along `d` whose box-test data `rb` is already prepared (equal to
+    /// `RayBox::new(rb.o, d)`): the same slot as [`Rays::push`].
+    #[inline]
+    pub fn push_box(&mut self, rb: RayBox, d: V3, tmin: f32, tmax: f32) -> usize {
+        let k = self.len;
+        assert!(k < RAYS, "packet full");
+        self.rb[k] = rb;
+        self.d[k] = d;
+        self.tmin[k] = tmin;
+        self.tmax[k] = tmax;
+        self.len += 1;
+        k
+    }
+
+    /// Slot `k`'s box-test data and direction (for tests comparing packets).
+    #[cfg(test)]
+    pub(crate) fn slot(&self, k: usize) -> (RayBox, V3) {
+        (self.rb[k], self.d[k])
+    }
+
     /// Adds the unit ray `o + t d` for the direction `d` that `proto` was made for
     /// (`RayBox::new(_, d)`): the same slot as [`Rays::push`], its reciprocal reused.
     #[inline]

@@ -95,6 +95,11 @@ impl Frame<'_> {
     }
 }
 
+/// Pixels a band holds at most (16 MiB as RGBA8) unless one row of tiles is larger: a
+/// 1920 × 1080 image is one band, so no thread waits at a band's end for the others, while
+/// a 16k image still streams.
+const BAND_PIXELS: u64 = 4 << 20;
+
 /// Renders bands of rows in parallel tiles and hands each finished band (RGBA8 rows) to
 /// `sink` in order; only one band is held at a time, so any image size fits in memory.
 pub fn render_bands(
@@ -109,14 +114,24 @@ pub fn render_bands(
     let ts = opts.tile_size.max(1);
     let total = (width.div_ceil(ts) * height.div_ceil(ts)) as usize;
     let done = AtomicUsize::new(0);
+    let tile_rows = (BAND_PIXELS / (width as u64 * ts as u64).max(1)).max(1) as u32;
     let mut y = 0;
     while y < height {
-        let bh = ts.min(height - y);
-        let tiles = band_tiles(width, y, bh, ts);
-        let rendered: Vec<Vec<[f32; 4]>> = tiles
+        let bh = (ts * tile_rows).min(height - y);
+        let tiles: Vec<Tile> = (y..y + bh)
+            .step_by(ts as usize)
+            .flat_map(|ty| band_tiles(width, ty, ts.min(y + bh - ty), ts))
+            .collect();
+        // Each worker turns its tile into bytes, so the band is only copied together.
+        let rendered: Vec<Vec<u8>> = tiles
             .par_iter()
             .map(|&t| {
-                let px = frame.tile(t, 0);
+                let px: Vec<u8> = frame
+                    .tile(t, 0)
+                    .iter()
+                    .flatten()
+                    .map(|&v| to_u8(v))
+                    .collect();
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                 if let Some(p) = progress {
                     p(d, total);
@@ -125,15 +140,12 @@ pub fn render_bands(
             })
             .collect();
         let mut band = vec![0u8; width as usize * bh as usize * 4];
+        let row_bytes = width as usize * 4;
         for (t, px) in tiles.iter().zip(&rendered) {
-            for row in 0..t.h as usize {
-                for col in 0..t.w as usize {
-                    let c = px[row * t.w as usize + col];
-                    let o = (row * width as usize + t.x as usize + col) * 4;
-                    for k in 0..4 {
-                        band[o + k] = to_u8(c[k]);
-                    }
-                }
+            let w = t.w as usize * 4;
+            for (row, src) in px.chunks_exact(w).enumerate() {
+                let o = (t.y - y) as usize * row_bytes + row * row_bytes + t.x as usize * 4;
+                band[o..o + w].copy_from_slice(src);
             }
         }
         sink(y, &band)?;

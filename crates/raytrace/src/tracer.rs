@@ -133,7 +133,7 @@ pub struct CameraRays {
     /// World points on the near (`[0]`) and far (`[1]`) planes at NDC (0, 0), and their
     /// changes per unit NDC x and y: both planes map affinely from NDC, so a ray needs no
     /// matrix inverse per pixel.
-    planes: [[V3; 3]; 2],
+    pub(crate) planes: [[V3; 3]; 2],
 }
 
 impl CameraRays {

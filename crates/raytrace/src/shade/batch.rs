@@ -99,39 +99,40 @@ impl<'a> Frame<'a> {
     /// to its pixel in `out`.
     fn trace_job(&self, s: &Spheres, job: &[Sample], n: u32, pass: u32, out: &mut [[f32; 4]]) {
         let m = job.len();
-        let jitter = n > 1;
+        let seed = self.opts.seed;
         let mut rays = Rays::default();
-        // Jobs of several samples are one pixel's: its lattice shift is drawn once.
-        let q0 = job[0];
-        let shift = Rng::pixel_shift(self.opts.seed, q0.x, q0.y, pass);
         // Plain loops writing in place: `array::from_fn` here compiled to one out-of-line
         // closure call per slot, its result copied back through the stack (store-forwarding
         // stalls), about a third of this function's time.
         let mut rngs = [const { Rng::IDLE }; RAYS];
-        let mut bgs = [[0.0f32; 4]; RAYS];
-        for (j, q) in job.iter().enumerate() {
-            let shift = if m > 1 && n == 1 {
-                Rng::pixel_shift(self.opts.seed, q.x, q.y, pass)
-            } else {
-                shift
-            };
-            rngs[j] = Rng::in_pixel_with(self.opts.seed, q.x, q.y, pass, q.s, n, shift);
-            let rng = &mut rngs[j];
-            let (jx, jy) = if jitter {
-                (rng.uniform(), rng.uniform())
-            } else {
-                (0.5, 0.5)
-            };
-            let (o, d, far) = self.cam.ray(q.x as f32 + jx, q.y as f32 + jy);
-            bgs[j] = self.backdrop.at(q.x as f32 + jx, q.y as f32 + jy, d);
-            rays.push(o, d, 0.0, far);
+        let (mut fx, mut fy) = ([0.0f32; RAYS], [0.0f32; RAYS]);
+        if n > 1 {
+            // Jobs of several samples are one pixel's: its lattice shift is drawn once, and
+            // each sample's generator first draws its jitter.
+            let q0 = job[0];
+            let shift = Rng::pixel_shift(seed, q0.x, q0.y, pass);
+            for (j, q) in job.iter().enumerate() {
+                let rng = &mut rngs[j];
+                *rng = Rng::in_pixel_with(seed, q.x, q.y, pass, q.s, n, shift);
+                let (jx, jy) = (rng.uniform(), rng.uniform());
+                (fx[j], fy[j]) = (q.x as f32 + jx, q.y as f32 + jy);
+            }
+        } else {
+            // Pixel centres; the generators (only AO draws from them) wait for the hits.
+            for (j, q) in job.iter().enumerate() {
+                (fx[j], fy[j]) = (q.x as f32 + 0.5, q.y as f32 + 0.5);
+            }
         }
+        self.cam.push_rays(&fx[..m], &fy[..m], &mut rays);
         let mut elem = [NO_ELEMENT; RAYS];
         s.intersect_rays(&mut rays, &mut elem);
+        let ao_on = matches!(self.opts.mode, Mode::AmbientOcclusion { .. });
         let mut hits: [Option<Hit>; RAYS] = [None; RAYS];
         let mut surfs: [Option<Surf>; RAYS] = [const { None }; RAYS];
+        let mut bgs = [[0.0f32; 4]; RAYS];
         for j in 0..m {
             if elem[j] == NO_ELEMENT {
+                bgs[j] = self.backdrop.at(fx[j], fy[j], rays.dir(j));
                 continue;
             }
             let (o, d) = (rays.origin(j), rays.dir(j));
@@ -141,6 +142,11 @@ impl<'a> Frame<'a> {
                 .world_hit(o, d, (lh.t, lh.normal, lh.group, lh.element, 0));
             surfs[j] = Some(self.surface_prep(&h));
             hits[j] = Some(h);
+            if n == 1 && ao_on {
+                let q = job[j];
+                let shift = Rng::pixel_shift(seed, q.x, q.y, pass);
+                rngs[j] = Rng::in_pixel_with(seed, q.x, q.y, pass, q.s, n, shift);
+            }
         }
         // The camera packet is done with: its storage serves the AO and shadow packets.
         let ao = self.batch_ao(s, &hits, &surfs, &mut rngs, &mut rays);
