@@ -189,17 +189,6 @@ impl Tables {
         });
         Tables { start, values }
     }
-
-    /// Footprint `i`'s (`f`'s) factors along x, squared x offsets, factors along y and z.
-    #[inline(always)]
-    fn of(&self, i: usize, f: &Footprint) -> [&[f32]; 4] {
-        let t = &self.values[self.start[i]..self.start[i + 1]];
-        let (wx, wy) = (f.hi[0] - f.lo[0], f.hi[1] - f.lo[1]);
-        let (ex, t) = t.split_at(wx);
-        let (gx, t) = t.split_at(wx);
-        let (ey, ez) = t.split_at(wy);
-        [ex, gx, ey, ez]
-    }
 }
 
 /// Gaussian density of spheres `(positions[i], radii[i] + radius_offset)`, and per voxel the
@@ -284,90 +273,51 @@ fn density_within(
     let plane = nx * ny;
     let alpha = p.smoothness;
     let tables = Tables::new(&fp, positions, &rad, min, res, alpha);
-    // Zeroed by the allocator (fresh pages, touched first by the slab that owns them); the ids
-    // are written when their chunk of planes is finished.
+    let geo = PlaneGeo {
+        nx,
+        ny,
+        min,
+        res,
+        max_depth,
+    };
+    // Zeroed by the allocator (fresh pages, touched first by the slab that owns them). Each
+    // row is summed in one-row buffers that stay in L1 and then written once.
     let mut data = vec![0.0f32; plane * nz];
     let mut ids = vec![0u32; plane * nz];
     crate::pages::advise_huge(&data);
     crate::pages::advise_huge(&ids);
-    // A few slabs per thread for balance, but thick enough that atoms are not re-read often.
+    // A few slabs per thread for balance.
     let threads = rayon::current_num_threads().max(1);
-    let slab = nz.div_ceil(threads * 4).max(4).min(nz.max(1));
-    // Each slab runs in chunks of planes whose per-voxel maxima fit a small, reused buffer
-    // (about 256 KB) instead of a third grid.
-    let chunk = (65_536 / plane.max(1)).clamp(2, 16);
-    // Per thread, reused by its slabs: the largest single contribution per voxel of a chunk
-    // (to pick the dominant atom), reset per chunk, and its atom (meaningful where the
-    // contribution is > 0).
-    let scratch = || (vec![0.0f32; chunk * plane], vec![0u32; chunk * plane]);
-
+    let slab = nz.div_ceil(threads * 4).max(2).min(nz.max(1));
+    let scratch = || RowScratch {
+        active: Vec::new(),
+        sorted: Vec::new(),
+        counts: Vec::new(),
+        open: Vec::new(),
+        sum: vec![0.0; nx],
+        best: vec![0.0; nx],
+        who: vec![0; nx],
+    };
     let stats: Vec<(f32, f32, f64, f64)> = data
         .par_chunks_mut(slab * plane)
         .zip(ids.par_chunks_mut(slab * plane))
         .enumerate()
-        .map_init(scratch, |(best, who), (s, (dslab, islab))| {
-            crate::simd::dispatch(|| {
-                let z0 = s * slab;
-                let z1 = (z0 + slab).min(nz);
-                let mut stats = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
-                for c0 in (z0..z1).step_by(chunk) {
-                    let c1 = (c0 + chunk).min(z1);
-                    let best = &mut best[..(c1 - c0) * plane];
-                    let who = &mut who[..(c1 - c0) * plane];
-                    best.fill(0.0);
-                    let first = fp.partition_point(|f| f.lo[2] + max_depth <= c0);
-                    for (fi, f) in fp.iter().enumerate().skip(first) {
-                        if f.lo[2] >= c1 {
-                            break;
-                        }
-                        if f.hi[2] <= c0 {
-                            continue;
-                        }
-                        let a = f.atom as usize;
-                        let c = positions[a];
-                        let r = rad[a];
-                        let cut = 4.0 * r * r;
-                        let [fx, gx, fy, fz] = tables.of(fi, f);
-                        for z in f.lo[2].max(c0)..f.hi[2].min(c1) {
-                            let dz = min[2] + z as f32 * res - c[2];
-                            let dz2 = dz * dz;
-                            let ez = fz[z - f.lo[2]];
-                            for y in f.lo[1]..f.hi[1] {
-                                let dy = min[1] + y as f32 * res - c[1];
-                                let rest = cut - dz2 - dy * dy;
-                                if rest < 0.0 {
-                                    continue;
-                                }
-                                let (xb, xe) = (f.lo[0], f.hi[0]);
-                                let eyz = ez * fy[y - f.lo[1]];
-                                let dyz2 = dz2 + dy * dy;
-                                let row = (z - z0) * plane + y * nx;
-                                let brow = (z - c0) * plane + y * nx;
-                                let dr = &mut dslab[row + xb..row + xe];
-                                let br = &mut best[brow + xb..brow + xe];
-                                let ir = &mut who[brow + xb..brow + xe];
-                                add_row(dr, br, ir, fx, gx, dyz2, cut, eyz, f.atom);
-                            }
-                        }
-                    }
-                    let span = (c0 - z0) * plane..(c1 - z0) * plane;
-                    // A voxel got an id exactly when some contribution beat the initial 0. (Read
-                    // from `who`, not `islab`: a select of the stored value itself would compile
-                    // to a masked store, microcoded and slow on AMD cores.)
-                    let out = islab[span.clone()]
-                        .iter_mut()
-                        .zip(who.iter().zip(best.iter()));
-                    for (id, (&w, &b)) in out {
-                        *id = if b > 0.0 { w } else { NO_ATOM };
-                    }
-                    let (l, h, sm, sq) = slab_stats(&dslab[span]);
-                    stats = (stats.0.min(l), stats.1.max(h), stats.2 + sm, stats.3 + sq);
-                }
-                stats
-            })
+        .map_init(scratch, |sc, (s, (dslab, islab))| {
+            let mut stats = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
+            let planes = dslab.chunks_mut(plane).zip(islab.chunks_mut(plane));
+            for (dz, (dp, ip)) in planes.enumerate() {
+                let at = Inputs {
+                    fp: &fp,
+                    tables: &tables,
+                    positions,
+                    rad: &rad,
+                };
+                let (l, h, sm, sq) = sc.plane_dispatch(&geo, s * slab + dz, &at, dp, ip);
+                stats = (stats.0.min(l), stats.1.max(h), stats.2 + sm, stats.3 + sq);
+            }
+            stats
         })
         .collect();
-
     let n = (plane * nz) as f64;
     let (mut lo, mut hi, mut sum, mut sq) = (f32::INFINITY, f32::NEG_INFINITY, 0.0, 0.0);
     for (a, b, c, d) in stats {
@@ -391,6 +341,221 @@ fn density_within(
         },
     };
     (vol, ids)
+}
+
+/// Grid shape and footprint extents shared by every plane of one density.
+struct PlaneGeo {
+    nx: usize,
+    ny: usize,
+    min: [f32; 3],
+    res: f32,
+    /// Largest footprint depth (z), to find the atoms reaching a plane.
+    max_depth: usize,
+}
+
+/// One atom's share of a plane: its rows and what is constant along them.
+#[derive(Clone, Copy, Default)]
+struct Active {
+    /// Rows `y0..y1` (within the footprint), the index of row `y0`'s factor in
+    /// `Tables::values`, the footprint's first x index and row width.
+    y0: u32,
+    y1: u32,
+    fy: u32,
+    lo_x: u32,
+    w: u32,
+    /// Start of the footprint's factors in `Tables::values`.
+    t: u32,
+    atom: u32,
+    dz2: f32,
+    ez: f32,
+    cy: f32,
+    cut: f32,
+}
+
+/// A worker's reused buffers: the atoms of the current plane and one row's sums, largest
+/// single contributions and their atoms (the latter meaningful where the contribution is > 0).
+struct RowScratch {
+    /// The plane's atoms in footprint order, then sorted by first row; `counts` buckets them.
+    active: Vec<Active>,
+    sorted: Vec<Active>,
+    counts: Vec<u32>,
+    /// Atoms whose rows include the current one.
+    open: Vec<Active>,
+    sum: Vec<f32>,
+    best: Vec<f32>,
+    who: Vec<u32>,
+}
+
+/// The atoms as the planes read them.
+struct Inputs<'a> {
+    fp: &'a [Footprint],
+    tables: &'a Tables,
+    positions: &'a [[f32; 3]],
+    rad: &'a [f32],
+}
+
+impl RowScratch {
+    /// [`RowScratch::plane`] and the plane's statistics, compiled for AVX2 + FMA when the CPU
+    /// has them (a `target_feature` function, so that the whole plane loop inlines into it).
+    fn plane_dispatch(
+        &mut self,
+        g: &PlaneGeo,
+        z: usize,
+        at: &Inputs,
+        dp: &mut [f32],
+        ip: &mut [u32],
+    ) -> (f32, f32, f64, f64) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::wide_vectors() {
+            // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
+            return unsafe { self.plane_avx2(g, z, at, dp, ip) };
+        }
+        self.plane(g, z, at, dp, ip);
+        slab_stats(dp)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn plane_avx2(
+        &mut self,
+        g: &PlaneGeo,
+        z: usize,
+        at: &Inputs,
+        dp: &mut [f32],
+        ip: &mut [u32],
+    ) -> (f32, f32, f64, f64) {
+        self.plane(g, z, at, dp, ip);
+        slab_stats(dp)
+    }
+
+    /// Fills plane `z` (`dp`: its densities, zero on entry; `ip`: its ids) row by row: each
+    /// row's atoms add into the one-row buffers, which are then copied out and cleared.
+    #[inline(always)]
+    fn plane(&mut self, g: &PlaneGeo, z: usize, at: &Inputs, dp: &mut [f32], ip: &mut [u32]) {
+        let (fp, tables, positions, rad) = (at.fp, at.tables, at.positions, at.rad);
+        let (nx, ny, min, res) = (g.nx, g.ny, g.min, g.res);
+        let act = &mut self.active;
+        act.clear();
+        let counts = &mut self.counts;
+        counts.clear();
+        counts.resize(ny + 1, 0);
+        let first = fp.partition_point(|f| f.lo[2] + g.max_depth <= z);
+        for (fi, f) in fp.iter().enumerate().skip(first) {
+            if f.lo[2] > z {
+                break;
+            }
+            if f.hi[2] <= z {
+                continue;
+            }
+            let a = f.atom as usize;
+            let c = positions[a];
+            let r = rad[a];
+            let dz = min[2] + z as f32 * res - c[2];
+            let (dz2, cut) = (dz * dz, 4.0 * r * r);
+            if cut - dz2 < 0.0 {
+                continue;
+            }
+            // The rows of the sphere's chord in this plane, a row wider on each side against
+            // rounding (the exact test stays per row).
+            let h = (cut - dz2).sqrt();
+            let y0 = (floor((c[1] - h - min[1]) / res) - 1.0).max(0.0) as usize;
+            let y1 = (floor((c[1] + h - min[1]) / res) + 2.0).max(0.0) as usize;
+            let (y0, y1) = (y0.max(f.lo[1]), y1.min(f.hi[1]));
+            if y0 >= y1 {
+                continue;
+            }
+            let t = tables.start[fi];
+            let (wx, wy) = (f.hi[0] - f.lo[0], f.hi[1] - f.lo[1]);
+            counts[y0] += 1;
+            act.push(Active {
+                y0: y0 as u32,
+                y1: y1 as u32,
+                fy: (t + 2 * wx + y0 - f.lo[1]) as u32,
+                lo_x: f.lo[0] as u32,
+                w: wx as u32,
+                t: t as u32,
+                atom: f.atom,
+                dz2,
+                ez: tables.values[t + 2 * wx + wy + z - f.lo[2]],
+                cy: c[1],
+                cut,
+            });
+        }
+        // Bucketed by first row (a counting sort, keeping the footprint order within a row),
+        // so every voxel sums its atoms in a fixed order.
+        let mut at = 0;
+        for c in counts.iter_mut() {
+            let n = *c;
+            *c = at;
+            at += n;
+        }
+        let sorted = &mut self.sorted;
+        sorted.clear();
+        sorted.resize(act.len(), act.first().copied().unwrap_or_default());
+        for a in act.iter() {
+            let k = &mut counts[a.y0 as usize];
+            sorted[*k as usize] = *a;
+            *k += 1;
+        }
+        let (sum, best, who) = (
+            &mut self.sum[..nx],
+            &mut self.best[..nx],
+            &mut self.who[..nx],
+        );
+        let open = &mut self.open;
+        open.clear();
+        let v = &tables.values;
+        let mut next = 0;
+        for y in 0..ny {
+            while next < sorted.len() && sorted[next].y0 as usize == y {
+                open.push(sorted[next]);
+                next += 1;
+            }
+            let (drow, irow) = (&mut dp[y * nx..(y + 1) * nx], &mut ip[y * nx..(y + 1) * nx]);
+            if open.is_empty() {
+                irow.fill(NO_ATOM);
+                continue;
+            }
+            let (mut xa, mut xb) = (nx, 0);
+            let py = min[1] + y as f32 * res;
+            for a in open.iter() {
+                let dy = py - a.cy;
+                let rest = a.cut - a.dz2 - dy * dy;
+                if rest < 0.0 {
+                    continue;
+                }
+                let (t, w, x0) = (a.t as usize, a.w as usize, a.lo_x as usize);
+                let eyz = a.ez * v[a.fy as usize + y - a.y0 as usize];
+                let dyz2 = a.dz2 + dy * dy;
+                let (fx, gx) = (&v[t..t + w], &v[t + w..t + 2 * w]);
+                let (s, b, i) = (
+                    &mut sum[x0..x0 + w],
+                    &mut best[x0..x0 + w],
+                    &mut who[x0..x0 + w],
+                );
+                add_row(s, b, i, fx, gx, dyz2, a.cut, eyz, a.atom);
+                xa = xa.min(x0);
+                xb = xb.max(x0 + w);
+            }
+            open.retain(|a| a.y1 as usize > y + 1);
+            if xa >= xb {
+                irow.fill(NO_ATOM);
+                continue;
+            }
+            irow[..xa].fill(NO_ATOM);
+            irow[xb..].fill(NO_ATOM);
+            let out = drow[xa..xb].iter_mut().zip(irow[xa..xb].iter_mut());
+            let buf = sum[xa..xb].iter_mut().zip(best[xa..xb].iter_mut());
+            // Copied out and cleared in one pass. A voxel got an id exactly when some
+            // contribution beat the initial 0.
+            for (((d, id), (s, b)), &w) in out.zip(buf).zip(&who[xa..xb]) {
+                *d = *s;
+                *id = if *b > 0.0 { w } else { NO_ATOM };
+                *s = 0.0;
+                *b = 0.0;
+            }
+        }
+    }
 }
 
 /// Vector width the density rows are padded to (eight f32 lanes of AVX2).
@@ -536,8 +701,9 @@ fn slab_stats(v: &[f32]) -> (f32, f32, f64, f64) {
         let mut it = block.chunks_exact(8);
         for c in &mut it {
             for k in 0..8 {
-                l[k] = l[k].min(c[k]);
-                h[k] = h[k].max(c[k]);
+                // Comparisons rather than `f32::min`, whose NaN rule keeps it scalar.
+                l[k] = if c[k] < l[k] { c[k] } else { l[k] };
+                h[k] = if c[k] > h[k] { c[k] } else { h[k] };
                 s[k] += c[k];
                 q[k] += c[k] * c[k];
             }
