@@ -14,6 +14,7 @@
 
 use ferromol_data::{Structure, Volume, VolumeStats};
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 
 /// Parameters of the Gaussian density and surface (Mol*'s defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -280,10 +281,10 @@ fn density_within(
         res,
         max_depth,
     };
-    // Zeroed by the allocator (fresh pages, touched first by the slab that owns them). Each
-    // row is summed in one-row buffers that stay in L1 and then written once.
-    let mut data = vec![0.0f32; plane * nz];
-    let mut ids = vec![0u32; plane * nz];
+    // Not zeroed: each row is summed in one-row buffers that stay in L1 and then written once,
+    // in full (a zeroed allocation cost a 12 MB `memset` whenever the allocator reused memory).
+    let mut data: Vec<f32> = Vec::with_capacity(plane * nz);
+    let mut ids: Vec<u32> = Vec::with_capacity(plane * nz);
     crate::pages::advise_huge(&data);
     crate::pages::advise_huge(&ids);
     // A few slabs per thread for balance.
@@ -298,9 +299,9 @@ fn density_within(
         best: vec![0.0; nx],
         who: vec![0; nx],
     };
-    let stats: Vec<(f32, f32, f64, f64)> = data
+    let stats: Vec<(f32, f32, f64, f64)> = data.spare_capacity_mut()[..plane * nz]
         .par_chunks_mut(slab * plane)
-        .zip(ids.par_chunks_mut(slab * plane))
+        .zip(ids.spare_capacity_mut()[..plane * nz].par_chunks_mut(slab * plane))
         .enumerate()
         .map_init(scratch, |sc, (s, (dslab, islab))| {
             let mut stats = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
@@ -318,6 +319,12 @@ fn density_within(
             stats
         })
         .collect();
+    // SAFETY: every plane of both buffers was written in full (`RowScratch::plane` writes
+    // every voxel of its plane), and `plane * nz` is within their capacity.
+    unsafe {
+        data.set_len(plane * nz);
+        ids.set_len(plane * nz);
+    }
     let n = (plane * nz) as f64;
     let (mut lo, mut hi, mut sum, mut sq) = (f32::INFINITY, f32::NEG_INFINITY, 0.0, 0.0);
     for (a, b, c, d) in stats {
@@ -379,8 +386,8 @@ struct RowScratch {
     active: Vec<Active>,
     sorted: Vec<Active>,
     counts: Vec<u32>,
-    /// Atoms whose rows include the current one.
-    open: Vec<Active>,
+    /// Indices into `sorted` of the atoms whose rows include the current one.
+    open: Vec<u32>,
     sum: Vec<f32>,
     best: Vec<f32>,
     who: Vec<u32>,
@@ -402,16 +409,15 @@ impl RowScratch {
         g: &PlaneGeo,
         z: usize,
         at: &Inputs,
-        dp: &mut [f32],
-        ip: &mut [u32],
+        dp: &mut [MaybeUninit<f32>],
+        ip: &mut [MaybeUninit<u32>],
     ) -> (f32, f32, f64, f64) {
         #[cfg(target_arch = "x86_64")]
         if crate::simd::wide_vectors() {
             // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
             return unsafe { self.plane_avx2(g, z, at, dp, ip) };
         }
-        self.plane(g, z, at, dp, ip);
-        slab_stats(dp)
+        slab_stats(self.plane(g, z, at, dp, ip))
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -421,17 +427,24 @@ impl RowScratch {
         g: &PlaneGeo,
         z: usize,
         at: &Inputs,
-        dp: &mut [f32],
-        ip: &mut [u32],
+        dp: &mut [MaybeUninit<f32>],
+        ip: &mut [MaybeUninit<u32>],
     ) -> (f32, f32, f64, f64) {
-        self.plane(g, z, at, dp, ip);
-        slab_stats(dp)
+        slab_stats(self.plane(g, z, at, dp, ip))
     }
 
-    /// Fills plane `z` (`dp`: its densities, zero on entry; `ip`: its ids) row by row: each
+    /// Writes every voxel of plane `z` (`dp`: its densities, `ip`: its ids) and returns the
+    /// densities, row by row: each
     /// row's atoms add into the one-row buffers, which are then copied out and cleared.
     #[inline(always)]
-    fn plane(&mut self, g: &PlaneGeo, z: usize, at: &Inputs, dp: &mut [f32], ip: &mut [u32]) {
+    fn plane<'p>(
+        &mut self,
+        g: &PlaneGeo,
+        z: usize,
+        at: &Inputs,
+        dp: &'p mut [MaybeUninit<f32>],
+        ip: &mut [MaybeUninit<u32>],
+    ) -> &'p [f32] {
         let (fp, tables, positions, rad) = (at.fp, at.tables, at.positions, at.rad);
         let (nx, ny, min, res) = (g.nx, g.ny, g.min, g.res);
         let act = &mut self.active;
@@ -508,17 +521,13 @@ impl RowScratch {
         let mut next = 0;
         for y in 0..ny {
             while next < sorted.len() && sorted[next].y0 as usize == y {
-                open.push(sorted[next]);
+                open.push(next as u32);
                 next += 1;
             }
             let (drow, irow) = (&mut dp[y * nx..(y + 1) * nx], &mut ip[y * nx..(y + 1) * nx]);
-            if open.is_empty() {
-                irow.fill(NO_ATOM);
-                continue;
-            }
-            let (mut xa, mut xb) = (nx, 0);
             let py = min[1] + y as f32 * res;
-            for a in open.iter() {
+            for &k in open.iter() {
+                let a = &sorted[k as usize];
                 let dy = py - a.cy;
                 let rest = a.cut - a.dz2 - dy * dy;
                 if rest < 0.0 {
@@ -534,27 +543,22 @@ impl RowScratch {
                     &mut who[x0..x0 + w],
                 );
                 add_row(s, b, i, fx, gx, dyz2, a.cut, eyz, a.atom);
-                xa = xa.min(x0);
-                xb = xb.max(x0 + w);
             }
-            open.retain(|a| a.y1 as usize > y + 1);
-            if xa >= xb {
-                irow.fill(NO_ATOM);
-                continue;
-            }
-            irow[..xa].fill(NO_ATOM);
-            irow[xb..].fill(NO_ATOM);
-            let out = drow[xa..xb].iter_mut().zip(irow[xa..xb].iter_mut());
-            let buf = sum[xa..xb].iter_mut().zip(best[xa..xb].iter_mut());
-            // Copied out and cleared in one pass. A voxel got an id exactly when some
+            open.retain(|&k| sorted[k as usize].y1 as usize > y + 1);
+            // The whole row copied out and the buffers cleared in one pass (no `memset` calls:
+            // the buffers are 0 wherever no atom reached). A voxel got an id exactly when some
             // contribution beat the initial 0.
-            for (((d, id), (s, b)), &w) in out.zip(buf).zip(&who[xa..xb]) {
-                *d = *s;
-                *id = if *b > 0.0 { w } else { NO_ATOM };
+            let out = drow.iter_mut().zip(irow.iter_mut());
+            let buf = sum.iter_mut().zip(best.iter_mut());
+            for (((d, id), (s, b)), &w) in out.zip(buf).zip(who.iter()) {
+                d.write(*s);
+                id.write(if *b > 0.0 { w } else { NO_ATOM });
                 *s = 0.0;
                 *b = 0.0;
             }
         }
+        // SAFETY: the loop above wrote all `ny` rows of `nx` voxels, i.e. all of `dp`.
+        unsafe { std::slice::from_raw_parts(dp.as_ptr().cast::<f32>(), dp.len()) }
     }
 }
 
