@@ -14,6 +14,7 @@
 
 use ferromol_data::{Mesh, Volume};
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 
 use super::density::NO_ATOM;
 use super::mc_bits::{low_bits, window, RowBits, CHUNK};
@@ -22,10 +23,10 @@ use super::mc_tables::TABLES;
 /// One slab's share of the output: the slots of the vertices it owns in the final arrays,
 /// and its triangles (with final vertex indices).
 struct SlabOut<'a> {
-    positions: &'a mut [[f32; 3]],
-    normals: &'a mut [[f32; 3]],
+    positions: &'a mut [MaybeUninit<[f32; 3]>],
+    normals: &'a mut [MaybeUninit<[f32; 3]>],
     /// Empty without ids.
-    groups: &'a mut [u32],
+    groups: &'a mut [MaybeUninit<u32>],
     /// Slots filled so far.
     next: usize,
     /// Final index of the slab's first vertex.
@@ -102,8 +103,8 @@ impl Ctx<'_> {
         }
         let slot = out.next;
         out.next += 1;
-        out.positions[slot] = p;
-        out.normals[slot] = n;
+        out.positions[slot].write(p);
+        out.normals[slot].write(n);
         if let Some(ids) = self.ids {
             let ia = i + self.nx * (j + self.ny * k);
             let ib = b[0] + self.nx * (b[1] + self.ny * b[2]);
@@ -112,7 +113,7 @@ impl Ctx<'_> {
             } else {
                 (ids[ib], ids[ia])
             };
-            out.groups[slot] = if near == NO_ATOM { far } else { near };
+            out.groups[slot].write(if near == NO_ATOM { far } else { near });
         }
         out.base + slot as u32
     }
@@ -335,9 +336,10 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
         .collect();
     let nv: usize = owned.iter().sum();
     let groups = ids.is_some();
-    let mut positions = vec![[0.0f32; 3]; nv];
-    let mut normals = vec![[0.0f32; 3]; nv];
-    let mut group = vec![0u32; if groups { nv } else { 0 }];
+    // Not zeroed: every slot is written once by its slab (checked below before use).
+    let mut positions: Vec<[f32; 3]> = Vec::with_capacity(nv);
+    let mut normals: Vec<[f32; 3]> = Vec::with_capacity(nv);
+    let mut group: Vec<u32> = Vec::with_capacity(if groups { nv } else { 0 });
     for v in [&positions, &normals] {
         crate::pages::advise_huge(v);
     }
@@ -346,9 +348,9 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
     let mut outs = Vec::with_capacity(count);
     {
         let (mut p, mut n, mut g) = (
-            positions.as_mut_slice(),
-            normals.as_mut_slice(),
-            group.as_mut_slice(),
+            &mut positions.spare_capacity_mut()[..nv],
+            &mut normals.spare_capacity_mut()[..nv],
+            &mut group.spare_capacity_mut()[..if groups { nv } else { 0 }],
         );
         let mut base = 0;
         for &own in &owned {
@@ -371,7 +373,7 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
     // Vertex-index planes, reused by the slabs a thread runs: an entry is only read for a
     // crossing edge, which its slab has just written, so stale entries are harmless.
     let scratch = || vec![0u32; 5 * nx * ny];
-    let tris: Vec<Vec<[u32; 3]>> = outs
+    let done: Vec<(Vec<[u32; 3]>, bool)> = outs
         .into_par_iter()
         .enumerate()
         .map_init(scratch, |ev, (s, mut out)| {
@@ -381,9 +383,23 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
             out.triangles.reserve(2 * out.positions.len() + 64);
             let next = bases.get(s + 1).copied();
             ctx.slab_dispatch(k0, k1, next, &mut out, ev);
-            out.triangles
+            (out.triangles, out.next == out.positions.len())
         })
         .collect();
+    // Each slab made exactly the vertices counted for it, so all `nv` slots are written; a
+    // miscount would leave slots unwritten, which must never be exposed.
+    assert!(
+        done.iter().all(|d| d.1),
+        "marching cubes: vertex count mismatch"
+    );
+    // SAFETY: every slab filled all of its disjoint piece (asserted above), and the pieces
+    // cover `0..nv` of each buffer (of `group` only when it has ids).
+    unsafe {
+        positions.set_len(nv);
+        normals.set_len(nv);
+        group.set_len(if groups { nv } else { 0 });
+    }
+    let tris: Vec<Vec<[u32; 3]>> = done.into_iter().map(|d| d.0).collect();
     Mesh {
         positions,
         normals: Some(normals),
@@ -396,10 +412,10 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
 /// The slabs' triangles, in order, in one vector (copied in parallel).
 fn concat(parts: Vec<Vec<[u32; 3]>>) -> Vec<[u32; 3]> {
     let nt = parts.iter().map(Vec::len).sum();
-    let mut all = vec![[0u32; 3]; nt];
+    let mut all: Vec<[u32; 3]> = Vec::with_capacity(nt);
     crate::pages::advise_huge(&all);
     let mut pieces = Vec::with_capacity(parts.len());
-    let mut rest = all.as_mut_slice();
+    let mut rest = &mut all.spare_capacity_mut()[..nt];
     for p in &parts {
         let (a, r) = std::mem::take(&mut rest).split_at_mut(p.len());
         pieces.push(a);
@@ -408,6 +424,13 @@ fn concat(parts: Vec<Vec<[u32; 3]>>) -> Vec<[u32; 3]> {
     pieces
         .into_par_iter()
         .zip(parts.par_iter())
-        .for_each(|(a, p)| a.copy_from_slice(p));
+        .for_each(|(a, p)| {
+            for (a, t) in a.iter_mut().zip(p) {
+                a.write(*t);
+            }
+        });
+    // SAFETY: the pieces cover `0..nt` and each was written in full from its part (same
+    // length).
+    unsafe { all.set_len(nt) };
     all
 }
