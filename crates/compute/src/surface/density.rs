@@ -417,7 +417,7 @@ impl RowScratch {
             // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
             return unsafe { self.plane_avx2(g, z, at, dp, ip) };
         }
-        slab_stats(self.plane(g, z, at, dp, ip))
+        slab_stats(self.plane::<false>(g, z, at, dp, ip))
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -430,14 +430,16 @@ impl RowScratch {
         dp: &mut [MaybeUninit<f32>],
         ip: &mut [MaybeUninit<u32>],
     ) -> (f32, f32, f64, f64) {
-        slab_stats(self.plane(g, z, at, dp, ip))
+        slab_stats(self.plane::<true>(g, z, at, dp, ip))
     }
 
     /// Writes every voxel of plane `z` (`dp`: its densities, `ip`: its ids) and returns the
     /// densities, row by row: each
     /// row's atoms add into the one-row buffers, which are then copied out and cleared.
     #[inline(always)]
-    fn plane<'p>(
+    /// `WIDE`: called from the AVX2 build, so the rows use the AVX2 kernel without asking
+    /// per row.
+    fn plane<'p, const WIDE: bool>(
         &mut self,
         g: &PlaneGeo,
         z: usize,
@@ -542,7 +544,7 @@ impl RowScratch {
                     &mut best[x0..x0 + w],
                     &mut who[x0..x0 + w],
                 );
-                add_row(s, b, i, fx, gx, dyz2, a.cut, eyz, a.atom);
+                add_row::<WIDE>(s, b, i, fx, gx, dyz2, a.cut, eyz, a.atom);
             }
             open.retain(|&k| sorted[k as usize].y1 as usize > y + 1);
             // The whole row copied out and the buffers cleared in one pass (no `memset` calls:
@@ -569,7 +571,7 @@ const LANES: usize = 8;
 /// within the cutoff `cut`, keeping per voxel the largest contribution and its atom.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn add_row(
+fn add_row<const WIDE: bool>(
     d: &mut [f32],
     best: &mut [f32],
     ids: &mut [u32],
@@ -593,8 +595,9 @@ fn add_row(
         *id = if take { atom } else { *id };
     }
     #[cfg(target_arch = "x86_64")]
-    if crate::simd::wide_vectors() {
-        // SAFETY: AVX2 was detected; all slices are checked to hold `d.len()` values.
+    if WIDE {
+        // SAFETY: `WIDE` only from code run after AVX2 was detected; all slices are checked
+        // to hold `d.len()` values.
         unsafe { add_row_avx2(d, best, ids, ex, dx2, dyz2, cut, eyz, atom) };
         return;
     }
