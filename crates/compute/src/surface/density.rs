@@ -10,7 +10,9 @@
 //! The grid is filled in parallel z-slabs: each task owns a slab of planes and adds the atoms
 //! overlapping it, so no two tasks write the same voxel. The Gaussian is separable, so each
 //! atom's contribution is a product of three precomputed 1-D factors and the inner loop runs
-//! along x (the memory order) without evaluating `exp`.
+//! along x (the memory order) without evaluating `exp`. A plane is summed in per-thread plane
+//! buffers that stay in cache (sum, largest contribution, its atom) and written out once, so
+//! the grid is neither zeroed nor read back.
 
 use ferromol_data::{Structure, Volume, VolumeStats};
 use rayon::prelude::*;
@@ -281,8 +283,8 @@ fn density_within(
         res,
         max_depth,
     };
-    // Not zeroed: each row is summed in one-row buffers that stay in L1 and then written once,
-    // in full (a zeroed allocation cost a 12 MB `memset` whenever the allocator reused memory).
+    // Not zeroed: each plane is summed in the thread's plane buffers and then written once, in
+    // full (a zeroed allocation cost a 12 MB `memset` whenever the allocator reused memory).
     let mut data: Vec<f32> = Vec::with_capacity(plane * nz);
     let mut ids: Vec<u32> = Vec::with_capacity(plane * nz);
     crate::pages::advise_huge(&data);
@@ -290,36 +292,31 @@ fn density_within(
     // A few slabs per thread for balance.
     let threads = rayon::current_num_threads().max(1);
     let slab = nz.div_ceil(threads * 4).max(2).min(nz.max(1));
-    let scratch = || RowScratch {
-        active: Vec::new(),
-        sorted: Vec::new(),
-        counts: Vec::new(),
-        open: Vec::new(),
-        sum: vec![0.0; nx],
-        best: vec![0.0; nx],
-        who: vec![0; nx],
-    };
     let stats: Vec<(f32, f32, f64, f64)> = data.spare_capacity_mut()[..plane * nz]
         .par_chunks_mut(slab * plane)
         .zip(ids.spare_capacity_mut()[..plane * nz].par_chunks_mut(slab * plane))
         .enumerate()
-        .map_init(scratch, |sc, (s, (dslab, islab))| {
-            let mut stats = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
-            let planes = dslab.chunks_mut(plane).zip(islab.chunks_mut(plane));
-            for (dz, (dp, ip)) in planes.enumerate() {
-                let at = Inputs {
-                    fp: &fp,
-                    tables: &tables,
-                    positions,
-                    rad: &rad,
-                };
-                let (l, h, sm, sq) = sc.plane_dispatch(&geo, s * slab + dz, &at, dp, ip);
-                stats = (stats.0.min(l), stats.1.max(h), stats.2 + sm, stats.3 + sq);
-            }
-            stats
+        .map(|(s, (dslab, islab))| {
+            PLANE_SCRATCH.with(|sc| {
+                let mut sc = sc.borrow_mut();
+                sc.ready(plane);
+                let mut stats = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
+                let planes = dslab.chunks_mut(plane).zip(islab.chunks_mut(plane));
+                for (dz, (dp, ip)) in planes.enumerate() {
+                    let at = Inputs {
+                        fp: &fp,
+                        tables: &tables,
+                        positions,
+                        rad: &rad,
+                    };
+                    let (l, h, sm, sq) = sc.plane_dispatch(&geo, s * slab + dz, &at, dp, ip);
+                    stats = (stats.0.min(l), stats.1.max(h), stats.2 + sm, stats.3 + sq);
+                }
+                stats
+            })
         })
         .collect();
-    // SAFETY: every plane of both buffers was written in full (`RowScratch::plane` writes
+    // SAFETY: every plane of both buffers was written in full (`PlaneScratch::plane` writes
     // every voxel of its plane), and `plane * nz` is within their capacity.
     unsafe {
         data.set_len(plane * nz);
@@ -360,37 +357,23 @@ struct PlaneGeo {
     max_depth: usize,
 }
 
-/// One atom's share of a plane: its rows and what is constant along them.
-#[derive(Clone, Copy, Default)]
-struct Active {
-    /// Rows `y0..y1` (within the footprint), the index of row `y0`'s factor in
-    /// `Tables::values`, the footprint's first x index and row width.
-    y0: u32,
-    y1: u32,
-    fy: u32,
-    lo_x: u32,
-    w: u32,
-    /// Start of the footprint's factors in `Tables::values`.
-    t: u32,
-    atom: u32,
-    dz2: f32,
-    ez: f32,
-    cy: f32,
-    cut: f32,
-}
-
-/// A worker's reused buffers: the atoms of the current plane and one row's sums, largest
-/// single contributions and their atoms (the latter meaningful where the contribution is > 0).
-struct RowScratch {
-    /// The plane's atoms in footprint order, then sorted by first row; `counts` buckets them.
-    active: Vec<Active>,
-    sorted: Vec<Active>,
-    counts: Vec<u32>,
-    /// Indices into `sorted` of the atoms whose rows include the current one.
-    open: Vec<u32>,
+/// A worker's plane buffers, reused across calls: per voxel of the current plane the sum,
+/// the largest single contribution and its atom (meaningful where that contribution is > 0).
+/// `sum` and `best` are all 0 between planes.
+#[derive(Default)]
+struct PlaneScratch {
     sum: Vec<f32>,
     best: Vec<f32>,
     who: Vec<u32>,
+    /// Set while a plane is being filled: a panic there leaves the buffers to be re-zeroed.
+    dirty: bool,
+}
+
+thread_local! {
+    /// Per thread, so repeated surfaces neither allocate nor zero the plane buffers (fresh
+    /// buffers of this size per call also upset glibc's heap trimming, costing page faults
+    /// on the grids).
+    static PLANE_SCRATCH: std::cell::RefCell<PlaneScratch> = Default::default();
 }
 
 /// The atoms as the planes read them.
@@ -401,8 +384,22 @@ struct Inputs<'a> {
     rad: &'a [f32],
 }
 
-impl RowScratch {
-    /// [`RowScratch::plane`] and the plane's statistics, compiled for AVX2 + FMA when the CPU
+impl PlaneScratch {
+    /// Buffers of at least `plane` voxels, zero where the plane loop expects it.
+    fn ready(&mut self, plane: usize) {
+        if self.dirty {
+            self.sum.fill(0.0);
+            self.best.fill(0.0);
+            self.dirty = false;
+        }
+        if self.sum.len() < plane {
+            self.sum.resize(plane, 0.0);
+            self.best.resize(plane, 0.0);
+            self.who.resize(plane, 0);
+        }
+    }
+
+    /// [`PlaneScratch::plane`] and the plane's statistics, compiled for AVX2 + FMA when the CPU
     /// has them (a `target_feature` function, so that the whole plane loop inlines into it).
     fn plane_dispatch(
         &mut self,
@@ -434,11 +431,10 @@ impl RowScratch {
     }
 
     /// Writes every voxel of plane `z` (`dp`: its densities, `ip`: its ids) and returns the
-    /// densities, row by row: each
-    /// row's atoms add into the one-row buffers, which are then copied out and cleared.
+    /// densities: the plane's atoms add their rows into the plane buffers (a few hundred KB at
+    /// most, so they stay in L2), which are then copied out and cleared in one pass. `WIDE`:
+    /// called from the AVX2 build, so the rows use the AVX2 kernel without asking per row.
     #[inline(always)]
-    /// `WIDE`: called from the AVX2 build, so the rows use the AVX2 kernel without asking
-    /// per row.
     fn plane<'p, const WIDE: bool>(
         &mut self,
         g: &PlaneGeo,
@@ -449,11 +445,14 @@ impl RowScratch {
     ) -> &'p [f32] {
         let (fp, tables, positions, rad) = (at.fp, at.tables, at.positions, at.rad);
         let (nx, ny, min, res) = (g.nx, g.ny, g.min, g.res);
-        let act = &mut self.active;
-        act.clear();
-        let counts = &mut self.counts;
-        counts.clear();
-        counts.resize(ny + 1, 0);
+        let plane = nx * ny;
+        self.dirty = true;
+        let (sum, best, who) = (
+            &mut self.sum[..plane],
+            &mut self.best[..plane],
+            &mut self.who[..plane],
+        );
+        let v = &tables.values;
         let first = fp.partition_point(|f| f.lo[2] + g.max_depth <= z);
         for (fi, f) in fp.iter().enumerate().skip(first) {
             if f.lo[2] > z {
@@ -470,96 +469,41 @@ impl RowScratch {
             if cut - dz2 < 0.0 {
                 continue;
             }
-            // The rows of the sphere's chord in this plane, a row wider on each side against
-            // rounding (the exact test stays per row).
-            let h = (cut - dz2).sqrt();
-            let y0 = (floor((c[1] - h - min[1]) / res) - 1.0).max(0.0) as usize;
-            let y1 = (floor((c[1] + h - min[1]) / res) + 2.0).max(0.0) as usize;
-            let (y0, y1) = (y0.max(f.lo[1]), y1.min(f.hi[1]));
-            if y0 >= y1 {
-                continue;
-            }
             let t = tables.start[fi];
             let (wx, wy) = (f.hi[0] - f.lo[0], f.hi[1] - f.lo[1]);
-            counts[y0] += 1;
-            act.push(Active {
-                y0: y0 as u32,
-                y1: y1 as u32,
-                fy: (t + 2 * wx + y0 - f.lo[1]) as u32,
-                lo_x: f.lo[0] as u32,
-                w: wx as u32,
-                t: t as u32,
-                atom: f.atom,
-                dz2,
-                ez: tables.values[t + 2 * wx + wy + z - f.lo[2]],
-                cy: c[1],
-                cut,
-            });
-        }
-        // Bucketed by first row (a counting sort, keeping the footprint order within a row),
-        // so every voxel sums its atoms in a fixed order.
-        let mut at = 0;
-        for c in counts.iter_mut() {
-            let n = *c;
-            *c = at;
-            at += n;
-        }
-        let sorted = &mut self.sorted;
-        sorted.clear();
-        sorted.resize(act.len(), act.first().copied().unwrap_or_default());
-        for a in act.iter() {
-            let k = &mut counts[a.y0 as usize];
-            sorted[*k as usize] = *a;
-            *k += 1;
-        }
-        let (sum, best, who) = (
-            &mut self.sum[..nx],
-            &mut self.best[..nx],
-            &mut self.who[..nx],
-        );
-        let open = &mut self.open;
-        open.clear();
-        let v = &tables.values;
-        let mut next = 0;
-        for y in 0..ny {
-            while next < sorted.len() && sorted[next].y0 as usize == y {
-                open.push(next as u32);
-                next += 1;
-            }
-            let (drow, irow) = (&mut dp[y * nx..(y + 1) * nx], &mut ip[y * nx..(y + 1) * nx]);
-            let py = min[1] + y as f32 * res;
-            for &k in open.iter() {
-                let a = &sorted[k as usize];
-                let dy = py - a.cy;
-                let rest = a.cut - a.dz2 - dy * dy;
+            let ez = v[t + 2 * wx + wy + z - f.lo[2]];
+            let (fx, gx) = (&v[t..t + wx], &v[t + wx..t + 2 * wx]);
+            let fy = &v[t + 2 * wx..t + 2 * wx + wy];
+            let x0 = f.lo[0];
+            for (y, &ey) in (f.lo[1]..f.hi[1]).zip(fy) {
+                let dy = min[1] + y as f32 * res - c[1];
+                let rest = cut - dz2 - dy * dy;
                 if rest < 0.0 {
                     continue;
                 }
-                let (t, w, x0) = (a.t as usize, a.w as usize, a.lo_x as usize);
-                let eyz = a.ez * v[a.fy as usize + y - a.y0 as usize];
-                let dyz2 = a.dz2 + dy * dy;
-                let (fx, gx) = (&v[t..t + w], &v[t + w..t + 2 * w]);
+                let eyz = ez * ey;
+                let dyz2 = dz2 + dy * dy;
+                let o = y * nx + x0;
                 let (s, b, i) = (
-                    &mut sum[x0..x0 + w],
-                    &mut best[x0..x0 + w],
-                    &mut who[x0..x0 + w],
+                    &mut sum[o..o + wx],
+                    &mut best[o..o + wx],
+                    &mut who[o..o + wx],
                 );
-                add_row::<WIDE>(s, b, i, fx, gx, dyz2, a.cut, eyz, a.atom);
-            }
-            open.retain(|&k| sorted[k as usize].y1 as usize > y + 1);
-            // The whole row copied out and the buffers cleared in one pass (no `memset` calls:
-            // the buffers are 0 wherever no atom reached). A voxel got an id exactly when some
-            // contribution beat the initial 0.
-            let out = drow.iter_mut().zip(irow.iter_mut());
-            let buf = sum.iter_mut().zip(best.iter_mut());
-            for (((d, id), (s, b)), &w) in out.zip(buf).zip(who.iter()) {
-                d.write(*s);
-                id.write(if *b > 0.0 { w } else { NO_ATOM });
-                *s = 0.0;
-                *b = 0.0;
+                add_row::<WIDE>(s, b, i, fx, gx, dyz2, cut, eyz, f.atom);
             }
         }
-        // SAFETY: the loop above wrote all `ny` rows of `nx` voxels, i.e. all of `dp`.
+        // The whole plane copied out and the buffers cleared in one pass. A voxel got an id
+        // exactly when some contribution beat the initial 0.
+        let out = dp.iter_mut().zip(ip.iter_mut());
+        let buf = sum.iter_mut().zip(best.iter_mut());
+        for (((d, id), (s, b)), &w) in out.zip(buf).zip(who.iter()) {
+            d.write(*s);
+            id.write(if *b > 0.0 { w } else { NO_ATOM });
+            *s = 0.0;
+            *b = 0.0;
+        }
+        self.dirty = false;
+        // SAFETY: the copy-out loop wrote all `nx · ny` voxels, i.e. all of `dp`.
         unsafe { std::slice::from_raw_parts(dp.as_ptr().cast::<f32>(), dp.len()) }
     }
 }
