@@ -372,7 +372,7 @@ struct PlaneScratch {
 thread_local! {
     /// Per thread, so repeated surfaces neither allocate nor zero the plane buffers (fresh
     /// buffers of this size per call also upset glibc's heap trimming, costing page faults
-    /// on the grids).
+    /// on the grids). They keep the largest plane seen, 12 bytes per voxel.
     static PLANE_SCRATCH: std::cell::RefCell<PlaneScratch> = Default::default();
 }
 
@@ -431,8 +431,8 @@ impl PlaneScratch {
     }
 
     /// Writes every voxel of plane `z` (`dp`: its densities, `ip`: its ids) and returns the
-    /// densities: the plane's atoms add their rows into the plane buffers (a few hundred KB at
-    /// most, so they stay in L2), which are then copied out and cleared in one pass. `WIDE`:
+    /// densities: the plane's atoms add their rows into the plane buffers (141 KB for adk at
+    /// 0.5 Å, so they stay in L2), which are then copied out and cleared in one pass. `WIDE`:
     /// called from the AVX2 build, so the rows use the AVX2 kernel without asking per row.
     #[inline(always)]
     fn plane<'p, const WIDE: bool>(
