@@ -99,7 +99,9 @@ impl Ctx<'_> {
             std::array::from_fn(|r| -(m[r][0] * g[0] + m[r][1] * g[1] + m[r][2] * g[2]));
         let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
         if len > 0.0 {
-            n = n.map(|c| c / len);
+            // One division instead of three.
+            let inv = 1.0 / len;
+            n = n.map(|c| c * inv);
         }
         let slot = out.next;
         out.next += 1;
@@ -108,11 +110,9 @@ impl Ctx<'_> {
         if let Some(ids) = self.ids {
             let ia = i + self.nx * (j + self.ny * k);
             let ib = b[0] + self.nx * (b[1] + self.ny * b[2]);
-            let (near, far) = if t < 0.5 {
-                (ids[ia], ids[ib])
-            } else {
-                (ids[ib], ids[ia])
-            };
+            // Both loaded, then chosen: `t < 0.5` is a coin toss for a branch.
+            let (va, vb) = (ids[ia], ids[ib]);
+            let (near, far) = if t < 0.5 { (va, vb) } else { (vb, va) };
             out.groups[slot].write(if near == NO_ATOM { far } else { near });
         }
         out.base + slot as u32
