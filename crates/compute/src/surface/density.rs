@@ -10,10 +10,13 @@
 //! The grid is filled in parallel z-slabs: each task owns a slab of planes and adds the atoms
 //! overlapping it, so no two tasks write the same voxel. The Gaussian is separable, so each
 //! atom's contribution is a product of three precomputed 1-D factors and the inner loop runs
-//! along x (the memory order) without evaluating `exp`.
+//! along x (the memory order) without evaluating `exp`. A plane is summed in per-thread plane
+//! buffers that stay in cache (sum, largest contribution, its atom) and written out once, so
+//! the grid is neither zeroed nor read back.
 
 use ferromol_data::{Structure, Volume, VolumeStats};
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 
 /// Parameters of the Gaussian density and surface (Mol*'s defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -189,17 +192,6 @@ impl Tables {
         });
         Tables { start, values }
     }
-
-    /// Footprint `i`'s (`f`'s) factors along x, squared x offsets, factors along y and z.
-    #[inline(always)]
-    fn of(&self, i: usize, f: &Footprint) -> [&[f32]; 4] {
-        let t = &self.values[self.start[i]..self.start[i + 1]];
-        let (wx, wy) = (f.hi[0] - f.lo[0], f.hi[1] - f.lo[1]);
-        let (ex, t) = t.split_at(wx);
-        let (gx, t) = t.split_at(wx);
-        let (ey, ez) = t.split_at(wy);
-        [ex, gx, ey, ez]
-    }
 }
 
 /// Gaussian density of spheres `(positions[i], radii[i] + radius_offset)`, and per voxel the
@@ -284,90 +276,52 @@ fn density_within(
     let plane = nx * ny;
     let alpha = p.smoothness;
     let tables = Tables::new(&fp, positions, &rad, min, res, alpha);
-    // Zeroed by the allocator (fresh pages, touched first by the slab that owns them); the ids
-    // are written when their chunk of planes is finished.
-    let mut data = vec![0.0f32; plane * nz];
-    let mut ids = vec![0u32; plane * nz];
+    let geo = PlaneGeo {
+        nx,
+        ny,
+        min,
+        res,
+        max_depth,
+    };
+    // Not zeroed: each plane is summed in the thread's plane buffers and then written once, in
+    // full (a zeroed allocation cost a 12 MB `memset` whenever the allocator reused memory).
+    let mut data: Vec<f32> = Vec::with_capacity(plane * nz);
+    let mut ids: Vec<u32> = Vec::with_capacity(plane * nz);
     crate::pages::advise_huge(&data);
     crate::pages::advise_huge(&ids);
-    // A few slabs per thread for balance, but thick enough that atoms are not re-read often.
+    // A few slabs per thread for balance.
     let threads = rayon::current_num_threads().max(1);
-    let slab = nz.div_ceil(threads * 4).max(4).min(nz.max(1));
-    // Each slab runs in chunks of planes whose per-voxel maxima fit a small, reused buffer
-    // (about 256 KB) instead of a third grid.
-    let chunk = (65_536 / plane.max(1)).clamp(2, 16);
-    // Per thread, reused by its slabs: the largest single contribution per voxel of a chunk
-    // (to pick the dominant atom), reset per chunk, and its atom (meaningful where the
-    // contribution is > 0).
-    let scratch = || (vec![0.0f32; chunk * plane], vec![0u32; chunk * plane]);
-
-    let stats: Vec<(f32, f32, f64, f64)> = data
+    let slab = nz.div_ceil(threads * 4).max(2).min(nz.max(1));
+    let stats: Vec<(f32, f32, f64, f64)> = data.spare_capacity_mut()[..plane * nz]
         .par_chunks_mut(slab * plane)
-        .zip(ids.par_chunks_mut(slab * plane))
+        .zip(ids.spare_capacity_mut()[..plane * nz].par_chunks_mut(slab * plane))
         .enumerate()
-        .map_init(scratch, |(best, who), (s, (dslab, islab))| {
-            crate::simd::dispatch(|| {
-                let z0 = s * slab;
-                let z1 = (z0 + slab).min(nz);
+        .map(|(s, (dslab, islab))| {
+            PLANE_SCRATCH.with(|sc| {
+                let mut sc = sc.borrow_mut();
+                sc.ready(plane);
                 let mut stats = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
-                for c0 in (z0..z1).step_by(chunk) {
-                    let c1 = (c0 + chunk).min(z1);
-                    let best = &mut best[..(c1 - c0) * plane];
-                    let who = &mut who[..(c1 - c0) * plane];
-                    best.fill(0.0);
-                    let first = fp.partition_point(|f| f.lo[2] + max_depth <= c0);
-                    for (fi, f) in fp.iter().enumerate().skip(first) {
-                        if f.lo[2] >= c1 {
-                            break;
-                        }
-                        if f.hi[2] <= c0 {
-                            continue;
-                        }
-                        let a = f.atom as usize;
-                        let c = positions[a];
-                        let r = rad[a];
-                        let cut = 4.0 * r * r;
-                        let [fx, gx, fy, fz] = tables.of(fi, f);
-                        for z in f.lo[2].max(c0)..f.hi[2].min(c1) {
-                            let dz = min[2] + z as f32 * res - c[2];
-                            let dz2 = dz * dz;
-                            let ez = fz[z - f.lo[2]];
-                            for y in f.lo[1]..f.hi[1] {
-                                let dy = min[1] + y as f32 * res - c[1];
-                                let rest = cut - dz2 - dy * dy;
-                                if rest < 0.0 {
-                                    continue;
-                                }
-                                let (xb, xe) = (f.lo[0], f.hi[0]);
-                                let eyz = ez * fy[y - f.lo[1]];
-                                let dyz2 = dz2 + dy * dy;
-                                let row = (z - z0) * plane + y * nx;
-                                let brow = (z - c0) * plane + y * nx;
-                                let dr = &mut dslab[row + xb..row + xe];
-                                let br = &mut best[brow + xb..brow + xe];
-                                let ir = &mut who[brow + xb..brow + xe];
-                                add_row(dr, br, ir, fx, gx, dyz2, cut, eyz, f.atom);
-                            }
-                        }
-                    }
-                    let span = (c0 - z0) * plane..(c1 - z0) * plane;
-                    // A voxel got an id exactly when some contribution beat the initial 0. (Read
-                    // from `who`, not `islab`: a select of the stored value itself would compile
-                    // to a masked store, microcoded and slow on AMD cores.)
-                    let out = islab[span.clone()]
-                        .iter_mut()
-                        .zip(who.iter().zip(best.iter()));
-                    for (id, (&w, &b)) in out {
-                        *id = if b > 0.0 { w } else { NO_ATOM };
-                    }
-                    let (l, h, sm, sq) = slab_stats(&dslab[span]);
+                let planes = dslab.chunks_mut(plane).zip(islab.chunks_mut(plane));
+                for (dz, (dp, ip)) in planes.enumerate() {
+                    let at = Inputs {
+                        fp: &fp,
+                        tables: &tables,
+                        positions,
+                        rad: &rad,
+                    };
+                    let (l, h, sm, sq) = sc.plane_dispatch(&geo, s * slab + dz, &at, dp, ip);
                     stats = (stats.0.min(l), stats.1.max(h), stats.2 + sm, stats.3 + sq);
                 }
                 stats
             })
         })
         .collect();
-
+    // SAFETY: every plane of both buffers was written in full (`PlaneScratch::plane` writes
+    // every voxel of its plane), and `plane * nz` is within their capacity.
+    unsafe {
+        data.set_len(plane * nz);
+        ids.set_len(plane * nz);
+    }
     let n = (plane * nz) as f64;
     let (mut lo, mut hi, mut sum, mut sq) = (f32::INFINITY, f32::NEG_INFINITY, 0.0, 0.0);
     for (a, b, c, d) in stats {
@@ -393,6 +347,167 @@ fn density_within(
     (vol, ids)
 }
 
+/// Grid shape and footprint extents shared by every plane of one density.
+struct PlaneGeo {
+    nx: usize,
+    ny: usize,
+    min: [f32; 3],
+    res: f32,
+    /// Largest footprint depth (z), to find the atoms reaching a plane.
+    max_depth: usize,
+}
+
+/// A worker's plane buffers, reused across calls: per voxel of the current plane the sum,
+/// the largest single contribution and its atom (meaningful where that contribution is > 0).
+/// `sum` and `best` are all 0 between planes.
+#[derive(Default)]
+struct PlaneScratch {
+    sum: Vec<f32>,
+    best: Vec<f32>,
+    who: Vec<u32>,
+    /// Set while a plane is being filled: a panic there leaves the buffers to be re-zeroed.
+    dirty: bool,
+}
+
+thread_local! {
+    /// Per thread, so repeated surfaces neither allocate nor zero the plane buffers (fresh
+    /// buffers of this size per call also upset glibc's heap trimming, costing page faults
+    /// on the grids). They keep the largest plane seen, 12 bytes per voxel.
+    static PLANE_SCRATCH: std::cell::RefCell<PlaneScratch> = Default::default();
+}
+
+/// The atoms as the planes read them.
+struct Inputs<'a> {
+    fp: &'a [Footprint],
+    tables: &'a Tables,
+    positions: &'a [[f32; 3]],
+    rad: &'a [f32],
+}
+
+impl PlaneScratch {
+    /// Buffers of at least `plane` voxels, zero where the plane loop expects it.
+    fn ready(&mut self, plane: usize) {
+        if self.dirty {
+            self.sum.fill(0.0);
+            self.best.fill(0.0);
+            self.dirty = false;
+        }
+        if self.sum.len() < plane {
+            self.sum.resize(plane, 0.0);
+            self.best.resize(plane, 0.0);
+            self.who.resize(plane, 0);
+        }
+    }
+
+    /// [`PlaneScratch::plane`] and the plane's statistics, compiled for AVX2 + FMA when the CPU
+    /// has them (a `target_feature` function, so that the whole plane loop inlines into it).
+    fn plane_dispatch(
+        &mut self,
+        g: &PlaneGeo,
+        z: usize,
+        at: &Inputs,
+        dp: &mut [MaybeUninit<f32>],
+        ip: &mut [MaybeUninit<u32>],
+    ) -> (f32, f32, f64, f64) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::wide_vectors() {
+            // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
+            return unsafe { self.plane_avx2(g, z, at, dp, ip) };
+        }
+        slab_stats(self.plane::<false>(g, z, at, dp, ip))
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn plane_avx2(
+        &mut self,
+        g: &PlaneGeo,
+        z: usize,
+        at: &Inputs,
+        dp: &mut [MaybeUninit<f32>],
+        ip: &mut [MaybeUninit<u32>],
+    ) -> (f32, f32, f64, f64) {
+        slab_stats(self.plane::<true>(g, z, at, dp, ip))
+    }
+
+    /// Writes every voxel of plane `z` (`dp`: its densities, `ip`: its ids) and returns the
+    /// densities: the plane's atoms add their rows into the plane buffers (141 KB for adk at
+    /// 0.5 Å, so they stay in L2), which are then copied out and cleared in one pass. `WIDE`:
+    /// called from the AVX2 build, so the rows use the AVX2 kernel without asking per row.
+    #[inline(always)]
+    fn plane<'p, const WIDE: bool>(
+        &mut self,
+        g: &PlaneGeo,
+        z: usize,
+        at: &Inputs,
+        dp: &'p mut [MaybeUninit<f32>],
+        ip: &mut [MaybeUninit<u32>],
+    ) -> &'p [f32] {
+        let (fp, tables, positions, rad) = (at.fp, at.tables, at.positions, at.rad);
+        let (nx, ny, min, res) = (g.nx, g.ny, g.min, g.res);
+        let plane = nx * ny;
+        self.dirty = true;
+        let (sum, best, who) = (
+            &mut self.sum[..plane],
+            &mut self.best[..plane],
+            &mut self.who[..plane],
+        );
+        let v = &tables.values;
+        let first = fp.partition_point(|f| f.lo[2] + g.max_depth <= z);
+        for (fi, f) in fp.iter().enumerate().skip(first) {
+            if f.lo[2] > z {
+                break;
+            }
+            if f.hi[2] <= z {
+                continue;
+            }
+            let a = f.atom as usize;
+            let c = positions[a];
+            let r = rad[a];
+            let dz = min[2] + z as f32 * res - c[2];
+            let (dz2, cut) = (dz * dz, 4.0 * r * r);
+            if cut - dz2 < 0.0 {
+                continue;
+            }
+            let t = tables.start[fi];
+            let (wx, wy) = (f.hi[0] - f.lo[0], f.hi[1] - f.lo[1]);
+            let ez = v[t + 2 * wx + wy + z - f.lo[2]];
+            let (fx, gx) = (&v[t..t + wx], &v[t + wx..t + 2 * wx]);
+            let fy = &v[t + 2 * wx..t + 2 * wx + wy];
+            let x0 = f.lo[0];
+            for (y, &ey) in (f.lo[1]..f.hi[1]).zip(fy) {
+                let dy = min[1] + y as f32 * res - c[1];
+                let rest = cut - dz2 - dy * dy;
+                if rest < 0.0 {
+                    continue;
+                }
+                let eyz = ez * ey;
+                let dyz2 = dz2 + dy * dy;
+                let o = y * nx + x0;
+                let (s, b, i) = (
+                    &mut sum[o..o + wx],
+                    &mut best[o..o + wx],
+                    &mut who[o..o + wx],
+                );
+                add_row::<WIDE>(s, b, i, fx, gx, dyz2, cut, eyz, f.atom);
+            }
+        }
+        // The whole plane copied out and the buffers cleared in one pass. A voxel got an id
+        // exactly when some contribution beat the initial 0.
+        let out = dp.iter_mut().zip(ip.iter_mut());
+        let buf = sum.iter_mut().zip(best.iter_mut());
+        for (((d, id), (s, b)), &w) in out.zip(buf).zip(who.iter()) {
+            d.write(*s);
+            id.write(if *b > 0.0 { w } else { NO_ATOM });
+            *s = 0.0;
+            *b = 0.0;
+        }
+        self.dirty = false;
+        // SAFETY: the copy-out loop wrote all `nx · ny` voxels, i.e. all of `dp`.
+        unsafe { std::slice::from_raw_parts(dp.as_ptr().cast::<f32>(), dp.len()) }
+    }
+}
+
 /// Vector width the density rows are padded to (eight f32 lanes of AVX2).
 const LANES: usize = 8;
 
@@ -400,7 +515,7 @@ const LANES: usize = 8;
 /// within the cutoff `cut`, keeping per voxel the largest contribution and its atom.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn add_row(
+fn add_row<const WIDE: bool>(
     d: &mut [f32],
     best: &mut [f32],
     ids: &mut [u32],
@@ -424,8 +539,9 @@ fn add_row(
         *id = if take { atom } else { *id };
     }
     #[cfg(target_arch = "x86_64")]
-    if crate::simd::wide_vectors() {
-        // SAFETY: AVX2 was detected; all slices are checked to hold `d.len()` values.
+    if WIDE {
+        // SAFETY: `WIDE` only from code run after AVX2 was detected; all slices are checked
+        // to hold `d.len()` values.
         unsafe { add_row_avx2(d, best, ids, ex, dx2, dyz2, cut, eyz, atom) };
         return;
     }
@@ -536,8 +652,9 @@ fn slab_stats(v: &[f32]) -> (f32, f32, f64, f64) {
         let mut it = block.chunks_exact(8);
         for c in &mut it {
             for k in 0..8 {
-                l[k] = l[k].min(c[k]);
-                h[k] = h[k].max(c[k]);
+                // Comparisons rather than `f32::min`, whose NaN rule keeps it scalar.
+                l[k] = if c[k] < l[k] { c[k] } else { l[k] };
+                h[k] = if c[k] > h[k] { c[k] } else { h[k] };
                 s[k] += c[k];
                 q[k] += c[k] * c[k];
             }
