@@ -1,5 +1,6 @@
-//! A bounding volume hierarchy built with binned SAH (in parallel with rayon at the top
-//! levels) as compact 32-byte binary nodes, then collapsed into 8-wide nodes for traversal.
+//! A bounding volume hierarchy built as compact 32-byte binary nodes (Morton-code splits
+//! after one radix sort for the large upper ranges, binned SAH below them, in parallel with
+//! rayon at the top levels), then collapsed into 8-wide nodes for traversal.
 
 use crate::vec3::V3;
 pub use crate::wide::{collapse, Bvh, RayBox, WideNode};
@@ -16,6 +17,12 @@ const PAR_THRESHOLD: usize = 32 * 1024;
 const PAR_BIN_THRESHOLD: usize = 256 * 1024;
 /// Past this depth nodes split at the median, bounding the traversal stack.
 const MEDIAN_DEPTH: usize = 32;
+/// Ranges larger than this split at their Morton cell's midplane (after one radix sort of
+/// all centroids) instead of by binned SAH: on dense sets SAH picks nearly the same planes
+/// there, and the sort replaces a binning and a partition pass per level.
+const MORTON_ABOVE: usize = 256;
+/// Morton code bits per axis.
+const MORTON_BITS: u32 = 10;
 
 /// An axis-aligned box.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -99,175 +106,54 @@ pub trait Primitives: Sync {
     fn bounds(&self, i: usize) -> Bounds;
 }
 
-/// Four lanes (x, y, z, spare) kept 16-byte aligned so the box arithmetic of the hot build
-/// loops compiles to packed SSE instructions instead of per-component scalar code.
-#[repr(C, align(16))]
-#[derive(Clone, Copy)]
-struct F4([f32; 4]);
-
-#[cfg(target_arch = "x86_64")]
-use std::arch::x86_64::{
-    __m128, _mm_add_ps, _mm_cvttps_epi32, _mm_load_ps, _mm_max_ps, _mm_min_ps, _mm_mul_ps,
-    _mm_set1_ps, _mm_store_ps, _mm_storeu_si128, _mm_sub_ps,
-};
-
-impl F4 {
-    const INF: F4 = F4([f32::INFINITY; 4]);
-    const NEG_INF: F4 = F4([f32::NEG_INFINITY; 4]);
-    #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
-    fn m(self) -> __m128 {
-        // SAFETY: `F4` is 16-byte aligned and four f32 wide.
-        unsafe { _mm_load_ps(self.0.as_ptr()) }
-    }
-    #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
-    fn of(v: __m128) -> F4 {
-        let mut o = F4([0.0; 4]);
-        // SAFETY: as in `m`.
-        unsafe { _mm_store_ps(o.0.as_mut_ptr(), v) };
-        o
-    }
-    /// Lane-wise `a < b ? a : b` (the scalar fallback matches `minps`).
-    #[inline(always)]
-    fn min(self, o: F4) -> F4 {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: SSE2 is part of the x86_64 baseline.
-        return F4::of(unsafe { _mm_min_ps(self.m(), o.m()) });
-        #[cfg(not(target_arch = "x86_64"))]
-        F4(std::array::from_fn(|k| {
-            crate::vec3::fmin(self.0[k], o.0[k])
-        }))
-    }
-    /// Lane-wise `a > b ? a : b`.
-    #[inline(always)]
-    fn max(self, o: F4) -> F4 {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: as in `min`.
-        return F4::of(unsafe { _mm_max_ps(self.m(), o.m()) });
-        #[cfg(not(target_arch = "x86_64"))]
-        F4(std::array::from_fn(|k| {
-            crate::vec3::fmax(self.0[k], o.0[k])
-        }))
-    }
-    /// The midpoint of `self` and `o`, computed as `(a + b) * 0.5` like [`Bounds::center`].
-    #[inline(always)]
-    fn mid(self, o: F4) -> F4 {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: as in `min`.
-        return F4::of(unsafe { _mm_mul_ps(_mm_add_ps(self.m(), o.m()), _mm_set1_ps(0.5)) });
-        #[cfg(not(target_arch = "x86_64"))]
-        F4(std::array::from_fn(|k| (self.0[k] + o.0[k]) * 0.5))
-    }
-    fn from_v3(v: V3, w: f32) -> F4 {
-        F4([v.x, v.y, v.z, w])
-    }
-    fn v3(self) -> V3 {
-        V3::from([self.0[0], self.0[1], self.0[2]])
-    }
-}
-
-/// A box in [`F4`] lanes (the spare lane is ignored).
-#[derive(Clone, Copy)]
-struct Box4 {
-    lo: F4,
-    hi: F4,
-}
-
-impl Box4 {
-    const EMPTY: Box4 = Box4 {
-        lo: F4::INF,
-        hi: F4::NEG_INF,
-    };
-    #[inline(always)]
-    fn union(&mut self, lo: F4, hi: F4) {
-        self.lo = self.lo.min(lo);
-        self.hi = self.hi.max(hi);
-    }
-    #[inline(always)]
-    fn merge(&mut self, o: &Box4) {
-        self.union(o.lo, o.hi);
-    }
-    fn bounds(&self) -> Bounds {
-        Bounds {
-            min: self.lo.v3(),
-            max: self.hi.v3(),
-        }
-    }
-    fn from_bounds(b: &Bounds) -> Box4 {
-        Box4 {
-            lo: F4::from_v3(b.min, 0.0),
-            hi: F4::from_v3(b.max, 0.0),
-        }
-    }
-}
-
-/// A primitive's bounds with its index in the spare lane of `lo` (as bits), moved around
-/// while building: 32 aligned bytes, two packed loads per visit.
+/// A primitive's bounds and index, moved around while building.
 #[derive(Clone, Copy)]
 struct PrimRef {
-    lo: F4,
-    hi: F4,
+    min: [f32; 3],
+    index: u32,
+    max: [f32; 3],
 }
 
 impl PrimRef {
     #[inline(always)]
-    fn index(&self) -> u32 {
-        self.lo.0[3].to_bits()
+    fn bounds(&self) -> Bounds {
+        Bounds {
+            min: V3::from(self.min),
+            max: V3::from(self.max),
+        }
     }
-    /// The centroid, bit for bit [`Bounds::center`] of the primitive's box.
+    /// Twice the centroid along axis `k` (the halving cancels in comparisons).
     #[inline(always)]
-    fn center(&self) -> F4 {
-        self.lo.mid(self.hi)
+    fn center2(&self, k: usize) -> f32 {
+        self.min[k] + self.max[k]
     }
 }
 
-const _: () = assert!(std::mem::size_of::<PrimRef>() == 32);
-
-/// Primitive bounds (`b`) and centroid bounds (`c`) of a range.
 #[derive(Clone, Copy)]
-struct RangeBounds {
-    b: Box4,
-    c: Box4,
+struct Bin {
+    b: Bounds,
+    n: u32,
 }
 
-impl RangeBounds {
-    const EMPTY: RangeBounds = RangeBounds {
-        b: Box4::EMPTY,
-        c: Box4::EMPTY,
-    };
-    #[inline(always)]
-    fn grow(&mut self, p: &PrimRef) {
-        self.b.union(p.lo, p.hi);
-        let c = p.center();
-        self.c.union(c, c);
-    }
-    fn merge(mut self, o: &RangeBounds) -> RangeBounds {
-        self.b.merge(&o.b);
-        self.c.merge(&o.c);
-        self
-    }
-}
-
-/// Per-axis bins: boxes and counts.
 #[derive(Clone, Copy)]
 struct Binned {
-    b: [[Box4; BINS]; 3],
-    n: [[u32; BINS]; 3],
+    bins: [[Bin; BINS]; 3],
 }
 
 impl Binned {
     fn new() -> Binned {
         Binned {
-            b: [[Box4::EMPTY; BINS]; 3],
-            n: [[0; BINS]; 3],
+            bins: [[Bin {
+                b: Bounds::EMPTY,
+                n: 0,
+            }; BINS]; 3],
         }
     }
     fn merge(mut self, o: &Binned) -> Binned {
         for k in 0..3 {
             for i in 0..BINS {
-                self.b[k][i].merge(&o.b[k][i]);
-                self.n[k][i] += o.n[k][i];
+                self.bins[k][i].b.union(&o.bins[k][i].b);
+                self.bins[k][i].n += o.bins[k][i].n;
             }
         }
         self
@@ -280,71 +166,35 @@ struct Split {
     cost: f32,
 }
 
-/// The bin grid of a range: centroid minimum and bins per unit, per axis.
-#[derive(Clone, Copy)]
-struct Grid {
-    lo: F4,
-    scale: F4,
-    last: f32,
+#[inline(always)]
+fn bin_of(c: f32, lo: f32, scale: f32, nb: usize) -> usize {
+    // Clamping in float first (the same bin as clamping the truncated index; NaN goes to
+    // bin 0 like a saturating cast) leaves a plain truncation without the cast's fixups.
+    let t = crate::vec3::fmin(crate::vec3::fmax((c - lo) * scale, 0.0), (nb - 1) as f32);
+    // SAFETY: `t` is finite and within 0..nb.
+    unsafe { t.to_int_unchecked::<u32>() as usize }
 }
 
-impl Grid {
-    fn new(cb: &Box4, nb: usize) -> Grid {
-        let scale = F4(std::array::from_fn(|k| {
-            let ext = cb.hi.0[k] - cb.lo.0[k];
-            if k < 3 && ext > 0.0 {
-                nb as f32 / ext
-            } else {
-                0.0
-            }
-        }));
-        Grid {
-            lo: cb.lo,
-            scale,
-            last: (nb - 1) as f32,
-        }
-    }
-    /// Bin of centroid `c` along each axis: `((c - lo) * scale)` truncated, clamped to the
-    /// grid (clamping before truncating gives the same bin and keeps the lanes packed).
-    #[inline(always)]
-    fn bins(&self, c: F4) -> [u32; 4] {
-        #[cfg(target_arch = "x86_64")]
-        {
-            // SAFETY: SSE2 is part of the x86_64 baseline; `out` is 16 bytes (unaligned
-            // store).
-            unsafe {
-                let t = _mm_sub_ps(c.m(), self.lo.m());
-                let t = _mm_max_ps(_mm_mul_ps(t, self.scale.m()), _mm_set1_ps(0.0));
-                let t = _mm_min_ps(t, _mm_set1_ps(self.last));
-                let mut out = [0u32; 4];
-                _mm_storeu_si128(out.as_mut_ptr().cast(), _mm_cvttps_epi32(t));
-                out
-            }
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        std::array::from_fn(|k| self.bin(c.0[k], k) as u32)
-    }
-    /// [`Grid::bins`] along axis `k` only, with the same operations in the same order.
-    #[inline(always)]
-    fn bin(&self, c: f32, k: usize) -> usize {
-        let t = crate::vec3::fmax((c - self.lo.0[k]) * self.scale.0[k], 0.0);
-        crate::vec3::fmin(t, self.last) as i32 as usize
-    }
-}
-
-fn range_bounds(idx: &[PrimRef]) -> RangeBounds {
+fn range_bounds(idx: &[PrimRef]) -> (Bounds, Bounds) {
     let fold = |idx: &[PrimRef]| {
-        let mut rb = RangeBounds::EMPTY;
+        let (mut b, mut c) = (Bounds::EMPTY, Bounds::EMPTY);
         for r in idx {
-            rb.grow(r);
+            let pb = r.bounds();
+            b.union(&pb);
+            c.add(pb.center());
         }
-        rb
+        (b, c)
     };
     if idx.len() >= PAR_BIN_THRESHOLD {
         use rayon::prelude::*;
-        idx.par_chunks(64 * 1024)
-            .map(fold)
-            .reduce(|| RangeBounds::EMPTY, |a, b| a.merge(&b))
+        idx.par_chunks(64 * 1024).map(fold).reduce(
+            || (Bounds::EMPTY, Bounds::EMPTY),
+            |mut a, b| {
+                a.0.union(&b.0);
+                a.1.union(&b.1);
+                a
+            },
+        )
     } else {
         fold(idx)
     }
@@ -357,31 +207,37 @@ fn bin_axes(n: usize, cb: &Bounds) -> [bool; 3] {
     if n < WIDEST_AXIS_ONLY {
         return std::array::from_fn(|k| ext.at(k) > 0.0);
     }
-    let k = widest(cb);
-    std::array::from_fn(|i| i == k && ext.at(k) > 0.0)
-}
-
-fn widest(cb: &Bounds) -> usize {
-    let ext = cb.max - cb.min;
-    if ext.x >= ext.y && ext.x >= ext.z {
+    let k = if ext.x >= ext.y && ext.x >= ext.z {
         0
     } else if ext.y >= ext.z {
         1
     } else {
         2
-    }
+    };
+    std::array::from_fn(|i| i == k && ext.at(k) > 0.0)
 }
 
-fn bin_prims(idx: &[PrimRef], grid: &Grid, axes: [bool; 3]) -> Binned {
+fn bin_prims(idx: &[PrimRef], cb: &Bounds, axes: [bool; 3], nb: usize) -> Binned {
+    let ext = cb.max - cb.min;
+    let scale: [f32; 3] = std::array::from_fn(|k| {
+        if ext.at(k) > 0.0 {
+            nb as f32 / ext.at(k)
+        } else {
+            0.0
+        }
+    });
     let fold = |idx: &[PrimRef]| {
         let mut out = Binned::new();
-        // One loop per axis keeps the axis test out of the per-primitive work.
-        for k in (0..3).filter(|&k| axes[k]) {
-            let (bins, counts) = (&mut out.b[k], &mut out.n[k]);
-            for r in idx {
-                let i = grid.bins(r.center())[k] as usize;
-                bins[i].union(r.lo, r.hi);
-                counts[i] += 1;
+        for r in idx {
+            let pb = r.bounds();
+            let c = pb.center();
+            for (k, bins) in out.bins.iter_mut().enumerate() {
+                if !axes[k] {
+                    continue;
+                }
+                let bin = &mut bins[bin_of(c.at(k), cb.min.at(k), scale[k], nb)];
+                bin.b.union(&pb);
+                bin.n += 1;
             }
         }
         out
@@ -402,28 +258,27 @@ fn best_split(binned: &Binned, cb: &Bounds, axes: [bool; 3], nb: usize) -> Optio
         if !on || cb.max.at(k) <= cb.min.at(k) {
             continue;
         }
-        let (bins, counts) = (&binned.b[k], &binned.n[k]);
+        let bins = &binned.bins[k];
         // Right-to-left suffix areas and counts.
         let mut right_area = [0.0f32; BINS];
         let mut right_n = [0u32; BINS];
-        let mut acc = Box4::EMPTY;
+        let mut acc = Bounds::EMPTY;
         let mut n = 0;
         for i in (1..nb).rev() {
-            acc.merge(&bins[i]);
-            n += counts[i];
-            right_area[i] = acc.bounds().half_area();
+            acc.union(&bins[i].b);
+            n += bins[i].n;
+            right_area[i] = acc.half_area();
             right_n[i] = n;
         }
-        let mut acc = Box4::EMPTY;
+        let mut acc = Bounds::EMPTY;
         let mut n = 0;
         for i in 0..nb - 1 {
-            acc.merge(&bins[i]);
-            n += counts[i];
+            acc.union(&bins[i].b);
+            n += bins[i].n;
             if n == 0 || right_n[i + 1] == 0 {
                 continue;
             }
-            let cost =
-                acc.bounds().half_area() * n as f32 + right_area[i + 1] * right_n[i + 1] as f32;
+            let cost = acc.half_area() * n as f32 + right_area[i + 1] * right_n[i + 1] as f32;
             if best.as_ref().is_none_or(|b| cost < b.cost) {
                 best = Some(Split {
                     axis: k,
@@ -436,37 +291,42 @@ fn best_split(binned: &Binned, cb: &Bounds, axes: [bool; 3], nb: usize) -> Optio
     best
 }
 
-/// Partition by `pred` (true first) through the scratch range `tmp`, growing each side's
-/// bounds on the way so the children need no extra pass. Returns the left count and both
-/// sides' bounds. Branch-free: every element is written to both cursors and only the right
-/// one advances, so the unpredictable side test costs no mispredictions.
+/// Primitive bounds and centroid bounds of a range.
+type RangeBounds = (Bounds, Bounds);
+
+/// Partitions `src` into `dst` by `pred` (true first), growing each side's bounds on the way
+/// so the children need no extra pass. Returns the left count and both sides' bounds.
+/// Branch-free: every element is written at both cursors and only its side's cursor moves,
+/// so the unpredictable side test costs no mispredictions.
 #[inline(always)]
-fn partition(idx: &mut [PrimRef], tmp: &mut [PrimRef], pred: impl Fn(&PrimRef) -> bool) -> Cut {
-    let n = idx.len();
-    assert!(tmp.len() == n);
+fn partition(src: &[PrimRef], dst: &mut [PrimRef], pred: impl Fn(&PrimRef) -> bool) -> Cut {
+    let n = src.len();
+    assert!(dst.len() == n);
     let (mut l, mut r) = (0usize, n);
-    let mut sides = [RangeBounds::EMPTY; 2];
-    for x in idx.iter() {
+    let mut sides = [(Bounds::EMPTY, Bounds::EMPTY); 2];
+    for x in src {
         let p = pred(x);
         // SAFETY: after i elements l + (n - r) == i < n, so l < r <= n and both writes
-        // land in `tmp`; the one not kept is overwritten later or is the same element.
+        // land in `dst`; the one not kept is overwritten later or is the same element.
         unsafe {
-            *tmp.get_unchecked_mut(l) = *x;
-            *tmp.get_unchecked_mut(r - 1) = *x;
+            *dst.get_unchecked_mut(l) = *x;
+            *dst.get_unchecked_mut(r - 1) = *x;
         }
         l += p as usize;
         r -= !p as usize;
-        sides[!p as usize].grow(x);
+        let b = x.bounds();
+        let side = &mut sides[!p as usize];
+        side.0.union(&b);
+        side.1.add(b.center());
     }
-    idx.copy_from_slice(tmp);
     let [lb, rb] = sides;
     (l, lb, rb)
 }
 
-fn leaf(b: &Box4, start: usize, n: usize) -> BinNode {
+fn leaf(b: &Bounds, start: usize, n: usize) -> BinNode {
     BinNode {
-        min: [b.lo.0[0], b.lo.0[1], b.lo.0[2]],
-        max: [b.hi.0[0], b.hi.0[1], b.hi.0[2]],
+        min: b.min.arr(),
+        max: b.max.arr(),
         index: start as u32,
         count: n as u32,
     }
@@ -477,97 +337,292 @@ type Cut = (usize, RangeBounds, RangeBounds);
 
 /// Median along the widest centroid axis (deep nodes and degenerate bins).
 fn median(idx: &mut [PrimRef], cb: &Bounds) -> Cut {
-    let k = widest(cb);
+    let ext = cb.max - cb.min;
+    let k = if ext.x >= ext.y && ext.x >= ext.z {
+        0
+    } else if ext.y >= ext.z {
+        1
+    } else {
+        2
+    };
     let mid = idx.len() / 2;
-    idx.select_nth_unstable_by(mid, |a, c| {
-        (a.lo.0[k] + a.hi.0[k]).total_cmp(&(c.lo.0[k] + c.hi.0[k]))
-    });
+    idx.select_nth_unstable_by(mid, |a, c| a.center2(k).total_cmp(&c.center2(k)));
     let (l, r) = idx.split_at(mid);
     (mid, range_bounds(l), range_bounds(r))
 }
 
-/// Decides how to split `idx` with bounds `rb`: `None` makes a leaf.
-fn split_range(
-    idx: &mut [PrimRef],
-    tmp: &mut [PrimRef],
-    rb: &RangeBounds,
-    depth: usize,
-) -> Option<Cut> {
-    let n = idx.len();
-    let cb = rb.c.bounds();
+/// A range's primitives and its scratch range: partitions move the primitives between the
+/// two instead of copying back, and leaves copy theirs home (at most [`MAX_LEAF`]).
+struct Buf<'a> {
+    home: &'a mut [PrimRef],
+    other: &'a mut [PrimRef],
+    in_other: bool,
+}
+
+impl<'a> Buf<'a> {
+    fn len(&self) -> usize {
+        self.home.len()
+    }
+    /// Where the primitives are now, and the other range.
+    fn cur(&mut self) -> (&mut [PrimRef], &mut [PrimRef]) {
+        if self.in_other {
+            (&mut *self.other, &mut *self.home)
+        } else {
+            (&mut *self.home, &mut *self.other)
+        }
+    }
+    fn split_at(self, k: usize) -> (Buf<'a>, Buf<'a>) {
+        let (hl, hr) = self.home.split_at_mut(k);
+        let (ol, or) = self.other.split_at_mut(k);
+        let b = |home, other| Buf {
+            home,
+            other,
+            in_other: self.in_other,
+        };
+        (b(hl, ol), b(hr, or))
+    }
+    /// Moves the primitives home (leaves).
+    fn settle(&mut self) {
+        if self.in_other {
+            self.home.copy_from_slice(self.other);
+            self.in_other = false;
+        }
+    }
+}
+
+/// Decides how to split `buf` with bounds `rb`: `None` makes a leaf.
+fn split_range(buf: &mut Buf, rb: &RangeBounds, depth: usize) -> Option<Cut> {
+    let n = buf.len();
+    let (_, cb) = rb;
     // The 8-wide collapse turns every subtree of at most `MAX_LEAF` primitives into one
     // leaf anyway, so splitting such ranges only costs build passes.
     if n <= MAX_LEAF {
         return None;
     }
+    let (idx, spare) = buf.cur();
     if depth >= MEDIAN_DEPTH {
-        return Some(median(idx, &cb));
+        return Some(median(idx, cb));
     }
-    let axes = bin_axes(n, &cb);
+    let axes = bin_axes(n, cb);
     // Fewer bins than primitives buy nothing; small nodes are most nodes.
     let nb = n.clamp(4, BINS);
-    let grid = Grid::new(&rb.c, nb);
-    let binned = bin_prims(idx, &grid, axes);
-    let Some(s) = best_split(&binned, &cb, axes, nb) else {
-        return Some(median(idx, &cb));
+    let binned = bin_prims(idx, cb, axes, nb);
+    let Some(s) = best_split(&binned, cb, axes, nb) else {
+        return Some(median(idx, cb));
     };
-    let (k, bin) = (s.axis, s.bin);
-    let cut = partition(idx, tmp, |r| {
-        grid.bin((r.lo.0[k] + r.hi.0[k]) * 0.5, k) < bin
+    let ext = cb.max.at(s.axis) - cb.min.at(s.axis);
+    let scale = nb as f32 / ext;
+    let lo = cb.min.at(s.axis);
+    let cut = partition(idx, spare, |r| {
+        bin_of(r.center2(s.axis) * 0.5, lo, scale, nb) < s.bin
     });
+    // The primitives now live in the other range.
+    buf.in_other = !buf.in_other;
     if cut.0 == 0 || cut.0 == n {
-        return Some(median(idx, &cb));
+        return Some(median(buf.cur().0, cb));
     }
     Some(cut)
 }
 
-fn build_seq(
-    idx: &mut [PrimRef],
-    tmp: &mut [PrimRef],
-    rb: &RangeBounds,
-    start: usize,
-    depth: usize,
-    nodes: &mut Vec<BinNode>,
-) {
-    match split_range(idx, tmp, rb, depth) {
-        None => nodes.push(leaf(&rb.b, start, idx.len())),
+fn build_seq(mut buf: Buf, rb: &RangeBounds, start: usize, depth: usize, nodes: &mut Vec<BinNode>) {
+    match split_range(&mut buf, rb, depth) {
+        None => {
+            buf.settle();
+            nodes.push(leaf(&rb.0, start, buf.len()));
+        }
         Some((k, lb, rbb)) => {
             let me = nodes.len();
-            nodes.push(leaf(&rb.b, 0, 0));
-            let (l, r) = idx.split_at_mut(k);
-            let (lt, rt) = tmp.split_at_mut(k);
-            build_seq(l, lt, &lb, start, depth + 1, nodes);
+            nodes.push(leaf(&rb.0, 0, 0));
+            let (l, r) = buf.split_at(k);
+            build_seq(l, &lb, start, depth + 1, nodes);
             nodes[me].index = nodes.len() as u32;
             nodes[me].count = 0;
-            build_seq(r, rt, &rbb, start + k, depth + 1, nodes);
+            build_seq(r, &rbb, start + k, depth + 1, nodes);
         }
     }
 }
 
-fn build_par(
-    idx: &mut [PrimRef],
-    tmp: &mut [PrimRef],
-    rb: &RangeBounds,
-    start: usize,
-    depth: usize,
-) -> Vec<BinNode> {
-    if idx.len() < PAR_THRESHOLD {
-        let mut nodes = Vec::with_capacity(idx.len() / 2 + 1);
-        build_seq(idx, tmp, rb, start, depth, &mut nodes);
+fn build_par(mut buf: Buf, rb: &RangeBounds, start: usize, depth: usize) -> Vec<BinNode> {
+    if buf.len() < PAR_THRESHOLD {
+        let mut nodes = Vec::with_capacity(buf.len() / 2 + 1);
+        build_seq(buf, rb, start, depth, &mut nodes);
         return nodes;
     }
-    let b = rb.b;
-    let Some((k, lb, rbb)) = split_range(idx, tmp, rb, depth) else {
-        return vec![leaf(&b, start, idx.len())];
+    let b = rb.0;
+    let Some((k, lb, rbb)) = split_range(&mut buf, rb, depth) else {
+        buf.settle();
+        return vec![leaf(&b, start, buf.len())];
     };
-    let (l, r) = idx.split_at_mut(k);
-    let (lt, rt) = tmp.split_at_mut(k);
+    let (l, r) = buf.split_at(k);
     let (ln, rn) = rayon::join(
-        || build_par(l, lt, &lb, start, depth + 1),
-        || build_par(r, rt, &rbb, start + k, depth + 1),
+        || build_par(l, &lb, start, depth + 1),
+        || build_par(r, &rbb, start + k, depth + 1),
     );
+    join_nodes(&b, ln, rn)
+}
+
+/// Spreads the low [`MORTON_BITS`] bits of `x` to every third bit.
+fn spread(x: u32) -> u32 {
+    let x = (x | (x << 16)) & 0x0300_00ff;
+    let x = (x | (x << 8)) & 0x0300_f00f;
+    let x = (x | (x << 4)) & 0x030c_30c3;
+    (x | (x << 2)) & 0x0924_9249
+}
+
+/// Sorts `refs` by the Morton code of their centroids within centroid bounds `cb`
+/// (LSD radix sort, stable); returns the sorted codes.
+fn morton_sort(refs: &mut Vec<PrimRef>, cb: &Bounds) -> Vec<u32> {
+    use rayon::prelude::*;
+    let cells = (1u32 << MORTON_BITS) as f32;
+    // Cubic cells (one scale for all axes), so flat sets split across their wide axes
+    // first as SAH would.
+    let ext = cb.max - cb.min;
+    let edge = ext.x.max(ext.y).max(ext.z);
+    let scale = if edge > 0.0 { cells / edge } else { 0.0 };
+    let q = |c: f32, k: usize| (((c - cb.min.at(k)) * scale) as u32).min((1 << MORTON_BITS) - 1);
+    // Code in the high half, position in the low half: sorting moves both.
+    let mut keys: Vec<u64> = refs
+        .par_iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let c = r.bounds().center();
+            let code = spread(q(c.x, 0)) << 2 | spread(q(c.y, 1)) << 1 | spread(q(c.z, 2));
+            (code as u64) << 32 | i as u64
+        })
+        .collect();
+    let mut tmp = vec![0u64; keys.len()];
+    const DIGIT: u32 = 10;
+    for pass in 0..(3 * MORTON_BITS).div_ceil(DIGIT) {
+        let shift = 32 + pass * DIGIT;
+        let digit = |k: u64| ((k >> shift) & ((1 << DIGIT) - 1)) as usize;
+        let mut at = [0usize; 1 << DIGIT];
+        for &k in &keys {
+            at[digit(k)] += 1;
+        }
+        let mut sum = 0;
+        for a in at.iter_mut() {
+            (*a, sum) = (sum, sum + *a);
+        }
+        for &k in &keys {
+            let d = digit(k);
+            tmp[at[d]] = k;
+            at[d] += 1;
+        }
+        std::mem::swap(&mut keys, &mut tmp);
+    }
+    drop(tmp);
+    *refs = keys.par_iter().map(|&k| refs[k as u32 as usize]).collect();
+    keys.par_iter().map(|&k| (k >> 32) as u32).collect()
+}
+
+/// Builds the levels above [`MORTON_ABOVE`] primitives by splitting each range of the
+/// Morton-sorted `buf` (codes `codes`) where its highest differing code bit flips, then
+/// hands smaller ranges to the SAH builder. Returns the nodes and the range's bounds.
+fn build_morton(
+    refs: &mut [PrimRef],
+    codes: &[u32],
+    start: usize,
+    depth: usize,
+    above: usize,
+) -> (Vec<Vec<BinNode>>, RangeBounds) {
+    let n = refs.len();
+    if n < PAR_THRESHOLD || codes[0] == codes[n - 1] {
+        let mut nodes = Vec::with_capacity(n / 2 + 1);
+        let mut scratch = Vec::new();
+        let rb = morton_seq(refs, codes, start, depth, above, &mut scratch, &mut nodes);
+        return (vec![nodes], rb);
+    }
+    let k = morton_split(codes);
+    let (l, r) = refs.split_at_mut(k);
+    let (cl, cr) = codes.split_at(k);
+    let ((lp, lb), (rp, rb)) = rayon::join(
+        || build_morton(l, cl, start, depth + 1, above),
+        || build_morton(r, cr, start + k, depth + 1, above),
+    );
+    let both = union_rb(&lb, &rb);
+    // The pieces are concatenated once at the end: joining node arrays level by level
+    // would copy every node once per parallel level.
+    let left_len: usize = lp.iter().map(Vec::len).sum();
+    let mut pieces = Vec::with_capacity(1 + lp.len() + rp.len());
+    pieces.push(vec![leaf(&both.0, 1 + left_len, 0)]);
+    pieces.extend(lp);
+    pieces.extend(rp);
+    (pieces, both)
+}
+
+/// Concatenates subtree pieces (each indexed from its own start, in tree order).
+fn concat_pieces(pieces: Vec<Vec<BinNode>>) -> Vec<BinNode> {
+    let mut nodes = Vec::with_capacity(pieces.iter().map(Vec::len).sum());
+    for p in pieces {
+        let off = nodes.len() as u32;
+        nodes.extend(p.iter().map(|&n| {
+            let mut n = n;
+            if n.count == 0 {
+                n.index += off;
+            }
+            n
+        }));
+    }
+    nodes
+}
+
+/// Where sorted `codes` (not all equal) flip their highest differing bit.
+fn morton_split(codes: &[u32]) -> usize {
+    let bit = 1u32 << (31 - (codes[0] ^ codes[codes.len() - 1]).leading_zeros());
+    // The range shares every code bit above `bit`, so the sort put its 0s first.
+    codes.partition_point(|c| c & bit == 0)
+}
+
+fn union_rb(a: &RangeBounds, b: &RangeBounds) -> RangeBounds {
+    let mut u = *a;
+    u.0.union(&b.0);
+    u.1.union(&b.1);
+    u
+}
+
+/// [`build_morton`] below the parallel levels, appending to `nodes`; returns the bounds.
+/// SAH ranges partition through `scratch` (grown on demand, so the Morton levels need no
+/// scratch copy of everything).
+fn morton_seq(
+    refs: &mut [PrimRef],
+    codes: &[u32],
+    start: usize,
+    depth: usize,
+    above: usize,
+    scratch: &mut Vec<PrimRef>,
+    nodes: &mut Vec<BinNode>,
+) -> RangeBounds {
+    let n = refs.len();
+    if n <= above || codes[0] == codes[n - 1] {
+        let rb = range_bounds(refs);
+        if scratch.len() < n {
+            scratch.resize(n, refs[0]);
+        }
+        let buf = Buf {
+            home: refs,
+            other: &mut scratch[..n],
+            in_other: false,
+        };
+        build_seq(buf, &rb, start, depth, nodes);
+        return rb;
+    }
+    let k = morton_split(codes);
+    let me = nodes.len();
+    nodes.push(BinNode::default());
+    let (l, r) = refs.split_at_mut(k);
+    let (cl, cr) = codes.split_at(k);
+    let lb = morton_seq(l, cl, start, depth + 1, above, scratch, nodes);
+    let right = nodes.len();
+    let rb = morton_seq(r, cr, start + k, depth + 1, above, scratch, nodes);
+    let both = union_rb(&lb, &rb);
+    nodes[me] = leaf(&both.0, right, 0);
+    both
+}
+
+/// A parent over subtrees `ln` and `rn` (each root first), laid out parent, left, right.
+fn join_nodes(b: &Bounds, ln: Vec<BinNode>, rn: Vec<BinNode>) -> Vec<BinNode> {
     let mut nodes = Vec::with_capacity(1 + ln.len() + rn.len());
-    let mut root = leaf(&b, 0, 0);
+    let mut root = leaf(b, 0, 0);
     root.index = (1 + ln.len()) as u32;
     nodes.push(root);
     let shift = |mut n: BinNode, off: u32| {
@@ -586,6 +641,12 @@ fn build_par(
 /// Builds a BVH over `p` (binary SAH, then collapsed 8-wide); returns it with the primitive
 /// order (leaf ranges index into it).
 pub fn build<P: Primitives>(p: &P) -> (Bvh, Vec<u32>) {
+    build_with(p, MORTON_ABOVE)
+}
+
+/// [`build`] with the Morton levels above `morton_above` primitives (`usize::MAX`: SAH all
+/// the way, which the tests compare against).
+fn build_with<P: Primitives>(p: &P, morton_above: usize) -> (Bvh, Vec<u32>) {
     use rayon::prelude::*;
     let n = p.count();
     if n == 0 {
@@ -596,18 +657,35 @@ pub fn build<P: Primitives>(p: &P) -> (Bvh, Vec<u32>) {
     let mut refs: Vec<PrimRef> = (0..n as u32)
         .into_par_iter()
         .map(|i| {
-            let b = Box4::from_bounds(&p.bounds(i as usize));
-            let mut lo = b.lo;
-            lo.0[3] = f32::from_bits(i);
-            PrimRef { lo, hi: b.hi }
+            let b = p.bounds(i as usize);
+            PrimRef {
+                min: b.min.arr(),
+                index: i,
+                max: b.max.arr(),
+            }
         })
         .collect();
     let rb = range_bounds(&refs);
-    // Scratch for the partitions, split alongside `refs`.
-    let mut tmp = refs.clone();
-    let nodes = build_par(&mut refs, &mut tmp, &rb, 0, 0);
-    drop(tmp);
-    let order = refs.par_iter().map(|r| r.index()).collect();
+    let codes = if n > morton_above {
+        morton_sort(&mut refs, &rb.1)
+    } else {
+        Vec::new()
+    };
+    let nodes = if codes.is_empty() {
+        // Scratch for the partitions, split alongside `refs`.
+        let mut tmp = refs.clone();
+        let buf = Buf {
+            home: &mut refs,
+            other: &mut tmp,
+            in_other: false,
+        };
+        build_par(buf, &rb, 0, 0)
+    } else {
+        let nodes = concat_pieces(build_morton(&mut refs, &codes, 0, 0, morton_above).0);
+        drop(codes);
+        nodes
+    };
+    let order = refs.par_iter().map(|r| r.index).collect();
     (collapse(&nodes), order)
 }
 
@@ -662,6 +740,28 @@ mod tests {
         }
     }
 
+    fn random_points(n: usize, flat: f32) -> Pts {
+        let mut s = 7u32;
+        let mut rnd = || {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            (s as f32 / u32::MAX as f32) * 100.0
+        };
+        Pts((0..n).map(|_| v3(rnd(), rnd(), rnd() * flat)).collect())
+    }
+
+    #[test]
+    fn morton_top_levels_keep_the_sah_cost() {
+        for flat in [1.0, 0.05] {
+            let p = random_points(300_000, flat);
+            let sah = build_with(&p, usize::MAX).0.sah_cost();
+            let morton = build_with(&p, MORTON_ABOVE).0.sah_cost();
+            eprintln!("flat {flat}: SAH cost {sah:.1}, with Morton top levels {morton:.1}");
+            assert!(morton < sah * 1.03, "{morton} vs {sah}");
+        }
+    }
+
     #[test]
     fn every_primitive_in_exactly_one_enclosing_leaf() {
         let mut s = 1u32;
@@ -677,10 +777,13 @@ mod tests {
         // Duplicates exercise the degenerate-centroid fallback.
         pts.extend(std::iter::repeat_n(v3(5.0, 5.0, 5.0), 50));
         let p = Pts(pts);
-        let (bvh, order) = build(&p);
-        let mut seen = vec![false; p.0.len()];
-        check(&bvh.nodes, 0, bvh.bounds, &order, &p, &mut seen);
-        assert!(seen.iter().all(|&s| s));
-        assert!(bvh.nodes.len() * 2 < p.0.len());
+        // With Morton top levels (the default) and binned SAH throughout.
+        for above in [MORTON_ABOVE, usize::MAX] {
+            let (bvh, order) = build_with(&p, above);
+            let mut seen = vec![false; p.0.len()];
+            check(&bvh.nodes, 0, bvh.bounds, &order, &p, &mut seen);
+            assert!(seen.iter().all(|&s| s));
+            assert!(bvh.nodes.len() * 2 < p.0.len());
+        }
     }
 }

@@ -320,6 +320,30 @@ impl Bvh {
         }
     }
 
+    /// Expected cost of a random ray through the tree by the surface area heuristic: per
+    /// node opened its area, per primitive tested its leaf's area, relative to the root box
+    /// (comparing trees over the same primitives).
+    pub fn sah_cost(&self) -> f64 {
+        let area = |b: &Bounds| b.half_area() as f64;
+        let root = area(&self.bounds).max(f64::MIN_POSITIVE);
+        let mut cost = 1.0;
+        for n in &self.nodes {
+            for s in 0..WIDTH {
+                let b = n.child_bounds(s);
+                if b.min.x > b.max.x {
+                    continue;
+                }
+                let w = if n.count[s] > 0 {
+                    n.count[s] as f64
+                } else {
+                    1.0
+                };
+                cost += w * area(&b) / root;
+            }
+        }
+        cost
+    }
+
     /// Bytes held by the nodes.
     pub fn bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<WideNode>()
