@@ -526,7 +526,18 @@ fn build_morton(
     above: usize,
 ) -> (Vec<Vec<BinNode>>, RangeBounds) {
     let n = refs.len();
-    if n < PAR_THRESHOLD || codes[0] == codes[n - 1] {
+    if codes[0] == codes[n - 1] && n >= PAR_THRESHOLD {
+        // One crowded cell (or all centroids equal): parallel SAH over it.
+        let rb = range_bounds(refs);
+        let mut tmp = refs.to_vec();
+        let buf = Buf {
+            home: refs,
+            other: &mut tmp,
+            in_other: false,
+        };
+        return (vec![build_par(buf, &rb, start, depth)], rb);
+    }
+    if n < PAR_THRESHOLD {
         let mut nodes = Vec::with_capacity(n / 2 + 1);
         let mut scratch = Vec::new();
         let rb = morton_seq(refs, codes, start, depth, above, &mut scratch, &mut nodes);
@@ -555,13 +566,7 @@ fn concat_pieces(pieces: Vec<Vec<BinNode>>) -> Vec<BinNode> {
     let mut nodes = Vec::with_capacity(pieces.iter().map(Vec::len).sum());
     for p in pieces {
         let off = nodes.len() as u32;
-        nodes.extend(p.iter().map(|&n| {
-            let mut n = n;
-            if n.count == 0 {
-                n.index += off;
-            }
-            n
-        }));
+        nodes.extend(p.iter().map(|&n| shifted(n, off)));
     }
     nodes
 }
@@ -625,17 +630,19 @@ fn join_nodes(b: &Bounds, ln: Vec<BinNode>, rn: Vec<BinNode>) -> Vec<BinNode> {
     let mut root = leaf(b, 0, 0);
     root.index = (1 + ln.len()) as u32;
     nodes.push(root);
-    let shift = |mut n: BinNode, off: u32| {
-        if n.count == 0 {
-            n.index += off;
-        }
-        n
-    };
-    nodes.extend(ln.iter().map(|&n| shift(n, 1)));
+    nodes.extend(ln.iter().map(|&n| shifted(n, 1)));
     drop(ln);
     let off = nodes.len() as u32;
-    nodes.extend(rn.iter().map(|&n| shift(n, off)));
+    nodes.extend(rn.iter().map(|&n| shifted(n, off)));
     nodes
+}
+
+/// Node `n` of a subtree moved `off` places on (inner nodes' child index follows).
+fn shifted(mut n: BinNode, off: u32) -> BinNode {
+    if n.count == 0 {
+        n.index += off;
+    }
+    n
 }
 
 /// Builds a BVH over `p` (binary SAH, then collapsed 8-wide); returns it with the primitive
@@ -774,8 +781,9 @@ mod tests {
         let mut pts: Vec<V3> = (0..100_000)
             .map(|_| v3(rnd(), rnd(), rnd() * 0.01))
             .collect();
-        // Duplicates exercise the degenerate-centroid fallback.
-        pts.extend(std::iter::repeat_n(v3(5.0, 5.0, 5.0), 50));
+        // Duplicates exercise the degenerate-centroid fallback, and this many a Morton
+        // cell too crowded to split by codes.
+        pts.extend(std::iter::repeat_n(v3(5.0, 5.0, 5.0), 40_000));
         let p = Pts(pts);
         // With Morton top levels (the default) and binned SAH throughout.
         for above in [MORTON_ABOVE, usize::MAX] {
