@@ -1,5 +1,6 @@
-//! A bounding volume hierarchy built with binned SAH (in parallel with rayon at the top
-//! levels) as compact 32-byte binary nodes, then collapsed into 8-wide nodes for traversal.
+//! A bounding volume hierarchy built as compact 32-byte binary nodes (Morton-code splits
+//! after one radix sort for the large upper ranges, binned SAH below them, in parallel with
+//! rayon at the top levels), then collapsed into 8-wide nodes for traversal.
 
 use crate::vec3::V3;
 pub use crate::wide::{collapse, Bvh, RayBox, WideNode};
@@ -16,6 +17,12 @@ const PAR_THRESHOLD: usize = 32 * 1024;
 const PAR_BIN_THRESHOLD: usize = 256 * 1024;
 /// Past this depth nodes split at the median, bounding the traversal stack.
 const MEDIAN_DEPTH: usize = 32;
+/// Ranges larger than this split at their Morton cell's midplane (after one radix sort of
+/// all centroids) instead of by binned SAH: on dense sets SAH picks nearly the same planes
+/// there, and the sort replaces a binning and a partition pass per level.
+const MORTON_ABOVE: usize = 256;
+/// Morton code bits per axis.
+const MORTON_BITS: u32 = 10;
 
 /// An axis-aligned box.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -161,7 +168,11 @@ struct Split {
 
 #[inline(always)]
 fn bin_of(c: f32, lo: f32, scale: f32, nb: usize) -> usize {
-    (((c - lo) * scale) as usize).min(nb - 1)
+    // Clamping in float first (the same bin as clamping the truncated index; NaN goes to
+    // bin 0 like a saturating cast) leaves a plain truncation without the cast's fixups.
+    let t = crate::vec3::fmin(crate::vec3::fmax((c - lo) * scale, 0.0), (nb - 1) as f32);
+    // SAFETY: `t` is finite and within 0..nb.
+    unsafe { t.to_int_unchecked::<u32>() as usize }
 }
 
 fn range_bounds(idx: &[PrimRef]) -> (Bounds, Bounds) {
@@ -280,44 +291,36 @@ fn best_split(binned: &Binned, cb: &Bounds, axes: [bool; 3], nb: usize) -> Optio
     best
 }
 
-/// In-place partition: elements with `pred` true first; returns their count.
 /// Primitive bounds and centroid bounds of a range.
 type RangeBounds = (Bounds, Bounds);
 
-/// In-place partition by `pred` (true first), growing each side's bounds on the way so the
-/// children need no extra pass. Returns the left count and both sides' bounds.
-fn partition(
-    idx: &mut [PrimRef],
-    pred: impl Fn(&PrimRef) -> bool,
-) -> (usize, RangeBounds, RangeBounds) {
-    let (mut i, mut j) = (0usize, idx.len());
-    let mut l = (Bounds::EMPTY, Bounds::EMPTY);
-    let mut r = (Bounds::EMPTY, Bounds::EMPTY);
-    let grow = |side: &mut RangeBounds, p: &PrimRef| {
-        let b = p.bounds();
+/// Partitions `src` into `dst` by `pred` (true first), growing each side's bounds on the way
+/// so the children need no extra pass. Returns the left count and both sides' bounds.
+/// Branch-free: every element is written at both cursors and only its side's cursor moves,
+/// so the unpredictable side test costs no mispredictions.
+#[inline(always)]
+fn partition(src: &[PrimRef], dst: &mut [PrimRef], pred: impl Fn(&PrimRef) -> bool) -> Cut {
+    let n = src.len();
+    assert!(dst.len() == n);
+    let (mut l, mut r) = (0usize, n);
+    let mut sides = [(Bounds::EMPTY, Bounds::EMPTY); 2];
+    for x in src {
+        let p = pred(x);
+        // SAFETY: after i elements l + (n - r) == i < n, so l < r <= n and both writes
+        // land in `dst`; the one not kept is overwritten later or is the same element.
+        unsafe {
+            *dst.get_unchecked_mut(l) = *x;
+            *dst.get_unchecked_mut(r - 1) = *x;
+        }
+        l += p as usize;
+        r -= !p as usize;
+        let b = x.bounds();
+        let side = &mut sides[!p as usize];
         side.0.union(&b);
         side.1.add(b.center());
-    };
-    // Hoare-style: only misplaced pairs move, each element is classified once.
-    loop {
-        while i < j && pred(&idx[i]) {
-            grow(&mut l, &idx[i]);
-            i += 1;
-        }
-        while i < j && !pred(&idx[j - 1]) {
-            grow(&mut r, &idx[j - 1]);
-            j -= 1;
-        }
-        if i >= j {
-            break;
-        }
-        idx.swap(i, j - 1);
-        grow(&mut l, &idx[i]);
-        grow(&mut r, &idx[j - 1]);
-        i += 1;
-        j -= 1;
     }
-    (i, l, r)
+    let [lb, rb] = sides;
+    (l, lb, rb)
 }
 
 fn leaf(b: &Bounds, start: usize, n: usize) -> BinNode {
@@ -348,50 +351,89 @@ fn median(idx: &mut [PrimRef], cb: &Bounds) -> Cut {
     (mid, range_bounds(l), range_bounds(r))
 }
 
-/// Decides how to split `idx` with bounds `rb`: `None` makes a leaf.
-fn split_range(idx: &mut [PrimRef], rb: &RangeBounds, depth: usize) -> Option<Cut> {
-    let n = idx.len();
+/// A range's primitives and its scratch range: partitions move the primitives between the
+/// two instead of copying back, and leaves copy theirs home (at most [`MAX_LEAF`]).
+struct Buf<'a> {
+    home: &'a mut [PrimRef],
+    other: &'a mut [PrimRef],
+    in_other: bool,
+}
+
+impl<'a> Buf<'a> {
+    fn len(&self) -> usize {
+        self.home.len()
+    }
+    /// Where the primitives are now, and the other range.
+    fn cur(&mut self) -> (&mut [PrimRef], &mut [PrimRef]) {
+        if self.in_other {
+            (&mut *self.other, &mut *self.home)
+        } else {
+            (&mut *self.home, &mut *self.other)
+        }
+    }
+    fn split_at(self, k: usize) -> (Buf<'a>, Buf<'a>) {
+        let (hl, hr) = self.home.split_at_mut(k);
+        let (ol, or) = self.other.split_at_mut(k);
+        let b = |home, other| Buf {
+            home,
+            other,
+            in_other: self.in_other,
+        };
+        (b(hl, ol), b(hr, or))
+    }
+    /// Moves the primitives home (leaves).
+    fn settle(&mut self) {
+        if self.in_other {
+            self.home.copy_from_slice(self.other);
+            self.in_other = false;
+        }
+    }
+}
+
+/// Decides how to split `buf` with bounds `rb`: `None` makes a leaf.
+fn split_range(buf: &mut Buf, rb: &RangeBounds, depth: usize) -> Option<Cut> {
+    let n = buf.len();
     let (_, cb) = rb;
     // The 8-wide collapse turns every subtree of at most `MAX_LEAF` primitives into one
     // leaf anyway, so splitting such ranges only costs build passes.
     if n <= MAX_LEAF {
         return None;
     }
+    let (idx, spare) = buf.cur();
     if depth >= MEDIAN_DEPTH {
-        return (n > MAX_LEAF).then(|| median(idx, cb));
+        return Some(median(idx, cb));
     }
     let axes = bin_axes(n, cb);
     // Fewer bins than primitives buy nothing; small nodes are most nodes.
     let nb = n.clamp(4, BINS);
     let binned = bin_prims(idx, cb, axes, nb);
     let Some(s) = best_split(&binned, cb, axes, nb) else {
-        return (n > MAX_LEAF).then(|| median(idx, cb));
+        return Some(median(idx, cb));
     };
     let ext = cb.max.at(s.axis) - cb.min.at(s.axis);
     let scale = nb as f32 / ext;
     let lo = cb.min.at(s.axis);
-    let cut = partition(idx, |r| {
+    let cut = partition(idx, spare, |r| {
         bin_of(r.center2(s.axis) * 0.5, lo, scale, nb) < s.bin
     });
+    // The primitives now live in the other range.
+    buf.in_other = !buf.in_other;
     if cut.0 == 0 || cut.0 == n {
-        return Some(median(idx, cb));
+        return Some(median(buf.cur().0, cb));
     }
     Some(cut)
 }
 
-fn build_seq(
-    idx: &mut [PrimRef],
-    rb: &RangeBounds,
-    start: usize,
-    depth: usize,
-    nodes: &mut Vec<BinNode>,
-) {
-    match split_range(idx, rb, depth) {
-        None => nodes.push(leaf(&rb.0, start, idx.len())),
+fn build_seq(mut buf: Buf, rb: &RangeBounds, start: usize, depth: usize, nodes: &mut Vec<BinNode>) {
+    match split_range(&mut buf, rb, depth) {
+        None => {
+            buf.settle();
+            nodes.push(leaf(&rb.0, start, buf.len()));
+        }
         Some((k, lb, rbb)) => {
             let me = nodes.len();
             nodes.push(leaf(&rb.0, 0, 0));
-            let (l, r) = idx.split_at_mut(k);
+            let (l, r) = buf.split_at(k);
             build_seq(l, &lb, start, depth + 1, nodes);
             nodes[me].index = nodes.len() as u32;
             nodes[me].count = 0;
@@ -400,41 +442,218 @@ fn build_seq(
     }
 }
 
-fn build_par(idx: &mut [PrimRef], rb: &RangeBounds, start: usize, depth: usize) -> Vec<BinNode> {
-    if idx.len() < PAR_THRESHOLD {
-        let mut nodes = Vec::with_capacity(idx.len() / 2 + 1);
-        build_seq(idx, rb, start, depth, &mut nodes);
+fn build_par(mut buf: Buf, rb: &RangeBounds, start: usize, depth: usize) -> Vec<BinNode> {
+    if buf.len() < PAR_THRESHOLD {
+        let mut nodes = Vec::with_capacity(buf.len() / 2 + 1);
+        build_seq(buf, rb, start, depth, &mut nodes);
         return nodes;
     }
     let b = rb.0;
-    let Some((k, lb, rbb)) = split_range(idx, rb, depth) else {
-        return vec![leaf(&b, start, idx.len())];
+    let Some((k, lb, rbb)) = split_range(&mut buf, rb, depth) else {
+        buf.settle();
+        return vec![leaf(&b, start, buf.len())];
     };
-    let (l, r) = idx.split_at_mut(k);
+    let (l, r) = buf.split_at(k);
     let (ln, rn) = rayon::join(
         || build_par(l, &lb, start, depth + 1),
         || build_par(r, &rbb, start + k, depth + 1),
     );
+    join_nodes(&b, ln, rn)
+}
+
+/// Spreads the low [`MORTON_BITS`] bits of `x` to every third bit.
+fn spread(x: u32) -> u32 {
+    let x = (x | (x << 16)) & 0x0300_00ff;
+    let x = (x | (x << 8)) & 0x0300_f00f;
+    let x = (x | (x << 4)) & 0x030c_30c3;
+    (x | (x << 2)) & 0x0924_9249
+}
+
+/// Sorts `refs` by the Morton code of their centroids within centroid bounds `cb`
+/// (LSD radix sort, stable); returns the sorted codes.
+fn morton_sort(refs: &mut Vec<PrimRef>, cb: &Bounds) -> Vec<u32> {
+    use rayon::prelude::*;
+    let cells = (1u32 << MORTON_BITS) as f32;
+    // Cubic cells (one scale for all axes), so flat sets split across their wide axes
+    // first as SAH would.
+    let ext = cb.max - cb.min;
+    let edge = ext.x.max(ext.y).max(ext.z);
+    let scale = if edge > 0.0 { cells / edge } else { 0.0 };
+    let q = |c: f32, k: usize| (((c - cb.min.at(k)) * scale) as u32).min((1 << MORTON_BITS) - 1);
+    // Code in the high half, position in the low half: sorting moves both.
+    let mut keys: Vec<u64> = refs
+        .par_iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let c = r.bounds().center();
+            let code = spread(q(c.x, 0)) << 2 | spread(q(c.y, 1)) << 1 | spread(q(c.z, 2));
+            (code as u64) << 32 | i as u64
+        })
+        .collect();
+    let mut tmp = vec![0u64; keys.len()];
+    const DIGIT: u32 = 10;
+    for pass in 0..(3 * MORTON_BITS).div_ceil(DIGIT) {
+        let shift = 32 + pass * DIGIT;
+        let digit = |k: u64| ((k >> shift) & ((1 << DIGIT) - 1)) as usize;
+        let mut at = [0usize; 1 << DIGIT];
+        for &k in &keys {
+            at[digit(k)] += 1;
+        }
+        let mut sum = 0;
+        for a in at.iter_mut() {
+            (*a, sum) = (sum, sum + *a);
+        }
+        for &k in &keys {
+            let d = digit(k);
+            tmp[at[d]] = k;
+            at[d] += 1;
+        }
+        std::mem::swap(&mut keys, &mut tmp);
+    }
+    drop(tmp);
+    *refs = keys.par_iter().map(|&k| refs[k as u32 as usize]).collect();
+    keys.par_iter().map(|&k| (k >> 32) as u32).collect()
+}
+
+/// Builds the levels above [`MORTON_ABOVE`] primitives by splitting each range of the
+/// Morton-sorted `buf` (codes `codes`) where its highest differing code bit flips, then
+/// hands smaller ranges to the SAH builder. Returns the nodes and the range's bounds.
+fn build_morton(
+    refs: &mut [PrimRef],
+    codes: &[u32],
+    start: usize,
+    depth: usize,
+    above: usize,
+) -> (Vec<Vec<BinNode>>, RangeBounds) {
+    let n = refs.len();
+    if codes[0] == codes[n - 1] && n >= PAR_THRESHOLD {
+        // One crowded cell (or all centroids equal): parallel SAH over it.
+        let rb = range_bounds(refs);
+        let mut tmp = refs.to_vec();
+        let buf = Buf {
+            home: refs,
+            other: &mut tmp,
+            in_other: false,
+        };
+        return (vec![build_par(buf, &rb, start, depth)], rb);
+    }
+    if n < PAR_THRESHOLD {
+        let mut nodes = Vec::with_capacity(n / 2 + 1);
+        let mut scratch = Vec::new();
+        let rb = morton_seq(refs, codes, start, depth, above, &mut scratch, &mut nodes);
+        return (vec![nodes], rb);
+    }
+    let k = morton_split(codes);
+    let (l, r) = refs.split_at_mut(k);
+    let (cl, cr) = codes.split_at(k);
+    let ((lp, lb), (rp, rb)) = rayon::join(
+        || build_morton(l, cl, start, depth + 1, above),
+        || build_morton(r, cr, start + k, depth + 1, above),
+    );
+    let both = union_rb(&lb, &rb);
+    // The pieces are concatenated once at the end: joining node arrays level by level
+    // would copy every node once per parallel level.
+    let left_len: usize = lp.iter().map(Vec::len).sum();
+    let mut pieces = Vec::with_capacity(1 + lp.len() + rp.len());
+    pieces.push(vec![leaf(&both.0, 1 + left_len, 0)]);
+    pieces.extend(lp);
+    pieces.extend(rp);
+    (pieces, both)
+}
+
+/// Concatenates subtree pieces (each indexed from its own start, in tree order).
+fn concat_pieces(pieces: Vec<Vec<BinNode>>) -> Vec<BinNode> {
+    let mut nodes = Vec::with_capacity(pieces.iter().map(Vec::len).sum());
+    for p in pieces {
+        let off = nodes.len() as u32;
+        nodes.extend(p.iter().map(|&n| shifted(n, off)));
+    }
+    nodes
+}
+
+/// Where sorted `codes` (not all equal) flip their highest differing bit.
+fn morton_split(codes: &[u32]) -> usize {
+    let bit = 1u32 << (31 - (codes[0] ^ codes[codes.len() - 1]).leading_zeros());
+    // The range shares every code bit above `bit`, so the sort put its 0s first.
+    codes.partition_point(|c| c & bit == 0)
+}
+
+fn union_rb(a: &RangeBounds, b: &RangeBounds) -> RangeBounds {
+    let mut u = *a;
+    u.0.union(&b.0);
+    u.1.union(&b.1);
+    u
+}
+
+/// [`build_morton`] below the parallel levels, appending to `nodes`; returns the bounds.
+/// SAH ranges partition through `scratch` (grown on demand, so the Morton levels need no
+/// scratch copy of everything).
+fn morton_seq(
+    refs: &mut [PrimRef],
+    codes: &[u32],
+    start: usize,
+    depth: usize,
+    above: usize,
+    scratch: &mut Vec<PrimRef>,
+    nodes: &mut Vec<BinNode>,
+) -> RangeBounds {
+    let n = refs.len();
+    if n <= above || codes[0] == codes[n - 1] {
+        let rb = range_bounds(refs);
+        if scratch.len() < n {
+            scratch.resize(n, refs[0]);
+        }
+        let buf = Buf {
+            home: refs,
+            other: &mut scratch[..n],
+            in_other: false,
+        };
+        build_seq(buf, &rb, start, depth, nodes);
+        return rb;
+    }
+    let k = morton_split(codes);
+    let me = nodes.len();
+    nodes.push(BinNode::default());
+    let (l, r) = refs.split_at_mut(k);
+    let (cl, cr) = codes.split_at(k);
+    let lb = morton_seq(l, cl, start, depth + 1, above, scratch, nodes);
+    let right = nodes.len();
+    let rb = morton_seq(r, cr, start + k, depth + 1, above, scratch, nodes);
+    let both = union_rb(&lb, &rb);
+    nodes[me] = leaf(&both.0, right, 0);
+    both
+}
+
+/// A parent over subtrees `ln` and `rn` (each root first), laid out parent, left, right.
+fn join_nodes(b: &Bounds, ln: Vec<BinNode>, rn: Vec<BinNode>) -> Vec<BinNode> {
     let mut nodes = Vec::with_capacity(1 + ln.len() + rn.len());
-    let mut root = leaf(&b, 0, 0);
+    let mut root = leaf(b, 0, 0);
     root.index = (1 + ln.len()) as u32;
     nodes.push(root);
-    let shift = |mut n: BinNode, off: u32| {
-        if n.count == 0 {
-            n.index += off;
-        }
-        n
-    };
-    nodes.extend(ln.iter().map(|&n| shift(n, 1)));
+    nodes.extend(ln.iter().map(|&n| shifted(n, 1)));
     drop(ln);
     let off = nodes.len() as u32;
-    nodes.extend(rn.iter().map(|&n| shift(n, off)));
+    nodes.extend(rn.iter().map(|&n| shifted(n, off)));
     nodes
+}
+
+/// Node `n` of a subtree moved `off` places on (inner nodes' child index follows).
+fn shifted(mut n: BinNode, off: u32) -> BinNode {
+    if n.count == 0 {
+        n.index += off;
+    }
+    n
 }
 
 /// Builds a BVH over `p` (binary SAH, then collapsed 8-wide); returns it with the primitive
 /// order (leaf ranges index into it).
 pub fn build<P: Primitives>(p: &P) -> (Bvh, Vec<u32>) {
+    build_with(p, MORTON_ABOVE)
+}
+
+/// [`build`] with the Morton levels above `morton_above` primitives (`usize::MAX`: SAH all
+/// the way, which the tests compare against).
+fn build_with<P: Primitives>(p: &P, morton_above: usize) -> (Bvh, Vec<u32>) {
     use rayon::prelude::*;
     let n = p.count();
     if n == 0 {
@@ -454,7 +673,25 @@ pub fn build<P: Primitives>(p: &P) -> (Bvh, Vec<u32>) {
         })
         .collect();
     let rb = range_bounds(&refs);
-    let nodes = build_par(&mut refs, &rb, 0, 0);
+    let codes = if n > morton_above {
+        morton_sort(&mut refs, &rb.1)
+    } else {
+        Vec::new()
+    };
+    let nodes = if codes.is_empty() {
+        // Scratch for the partitions, split alongside `refs`.
+        let mut tmp = refs.clone();
+        let buf = Buf {
+            home: &mut refs,
+            other: &mut tmp,
+            in_other: false,
+        };
+        build_par(buf, &rb, 0, 0)
+    } else {
+        let nodes = concat_pieces(build_morton(&mut refs, &codes, 0, 0, morton_above).0);
+        drop(codes);
+        nodes
+    };
     let order = refs.par_iter().map(|r| r.index).collect();
     (collapse(&nodes), order)
 }
@@ -510,6 +747,28 @@ mod tests {
         }
     }
 
+    fn random_points(n: usize, flat: f32) -> Pts {
+        let mut s = 7u32;
+        let mut rnd = || {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            (s as f32 / u32::MAX as f32) * 100.0
+        };
+        Pts((0..n).map(|_| v3(rnd(), rnd(), rnd() * flat)).collect())
+    }
+
+    #[test]
+    fn morton_top_levels_keep_the_sah_cost() {
+        for flat in [1.0, 0.05] {
+            let p = random_points(300_000, flat);
+            let sah = build_with(&p, usize::MAX).0.sah_cost();
+            let morton = build_with(&p, MORTON_ABOVE).0.sah_cost();
+            eprintln!("flat {flat}: SAH cost {sah:.1}, with Morton top levels {morton:.1}");
+            assert!(morton < sah * 1.03, "{morton} vs {sah}");
+        }
+    }
+
     #[test]
     fn every_primitive_in_exactly_one_enclosing_leaf() {
         let mut s = 1u32;
@@ -522,13 +781,17 @@ mod tests {
         let mut pts: Vec<V3> = (0..100_000)
             .map(|_| v3(rnd(), rnd(), rnd() * 0.01))
             .collect();
-        // Duplicates exercise the degenerate-centroid fallback.
-        pts.extend(std::iter::repeat_n(v3(5.0, 5.0, 5.0), 50));
+        // Duplicates exercise the degenerate-centroid fallback, and this many a Morton
+        // cell too crowded to split by codes.
+        pts.extend(std::iter::repeat_n(v3(5.0, 5.0, 5.0), 40_000));
         let p = Pts(pts);
-        let (bvh, order) = build(&p);
-        let mut seen = vec![false; p.0.len()];
-        check(&bvh.nodes, 0, bvh.bounds, &order, &p, &mut seen);
-        assert!(seen.iter().all(|&s| s));
-        assert!(bvh.nodes.len() * 2 < p.0.len());
+        // With Morton top levels (the default) and binned SAH throughout.
+        for above in [MORTON_ABOVE, usize::MAX] {
+            let (bvh, order) = build_with(&p, above);
+            let mut seen = vec![false; p.0.len()];
+            check(&bvh.nodes, 0, bvh.bounds, &order, &p, &mut seen);
+            assert!(seen.iter().all(|&s| s));
+            assert!(bvh.nodes.len() * 2 < p.0.len());
+        }
     }
 }
