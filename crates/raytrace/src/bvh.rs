@@ -747,15 +747,20 @@ mod tests {
         }
     }
 
-    fn random_points(n: usize, flat: f32) -> Pts {
-        let mut s = 7u32;
+    /// `n` points uniform in 100 × 100 × `100 · flat` (xorshift from `seed`).
+    fn random_centres(n: usize, flat: f32, seed: u32) -> Vec<V3> {
+        let mut s = seed;
         let mut rnd = || {
             s ^= s << 13;
             s ^= s >> 17;
             s ^= s << 5;
             (s as f32 / u32::MAX as f32) * 100.0
         };
-        Pts((0..n).map(|_| v3(rnd(), rnd(), rnd() * flat)).collect())
+        (0..n).map(|_| v3(rnd(), rnd(), rnd() * flat)).collect()
+    }
+
+    fn random_points(n: usize, flat: f32) -> Pts {
+        Pts(random_centres(n, flat, 7))
     }
 
     #[test]
@@ -771,16 +776,7 @@ mod tests {
 
     #[test]
     fn every_primitive_in_exactly_one_enclosing_leaf() {
-        let mut s = 1u32;
-        let mut rnd = || {
-            s ^= s << 13;
-            s ^= s >> 17;
-            s ^= s << 5;
-            (s as f32 / u32::MAX as f32) * 100.0
-        };
-        let mut pts: Vec<V3> = (0..100_000)
-            .map(|_| v3(rnd(), rnd(), rnd() * 0.01))
-            .collect();
+        let mut pts = random_centres(100_000, 0.01, 1);
         // Duplicates exercise the degenerate-centroid fallback, and this many a Morton
         // cell too crowded to split by codes.
         pts.extend(std::iter::repeat_n(v3(5.0, 5.0, 5.0), 40_000));
