@@ -1,6 +1,7 @@
 //! ferromol's CPU ray tracer (the OSPRay role): the same [`Scene`] as the raster engine,
-//! traced through a two-level BVH (binned SAH per object, collapsed into 8-wide nodes
-//! tested with AVX2 where the CPU has it, instances above) with exact
+//! traced through a two-level BVH (per object: Morton-code splits for ranges above 256
+//! primitives, binned SAH below, collapsed into 8-wide nodes tested with AVX2 where the CPU
+//! has it; instances above) with exact
 //! sphere, capped-cylinder and triangle intersections; physically based shading matching the
 //! raster engine, ambient occlusion, hard and soft shadows and a progressive path tracer;
 //! tiled, parallel (rayon), deterministic for a seed, and streaming to PNG at any size.
