@@ -62,14 +62,7 @@ impl Rays {
     /// Adds the unit ray `o + t d`, `t` in `(tmin, tmax)`; returns its slot.
     #[inline]
     pub fn push(&mut self, o: V3, d: V3, tmin: f32, tmax: f32) -> usize {
-        let k = self.len;
-        assert!(k < RAYS, "packet full");
-        self.rb[k] = RayBox::new(o, d);
-        self.d[k] = d;
-        self.tmin[k] = tmin;
-        self.tmax[k] = tmax;
-        self.len += 1;
-        k
+        self.push_box(RayBox::new(o, d), d, tmin, tmax)
     }
 
     /// Adds the unit ray along `d` whose box-test data `rb` is already prepared (equal to
@@ -96,14 +89,7 @@ impl Rays {
     /// (`RayBox::new(_, d)`): the same slot as [`Rays::push`], its reciprocal reused.
     #[inline]
     pub fn push_from(&mut self, proto: &RayBox, o: V3, d: V3, tmin: f32, tmax: f32) -> usize {
-        let k = self.len;
-        assert!(k < RAYS, "packet full");
-        self.rb[k] = proto.with_origin(o);
-        self.d[k] = d;
-        self.tmin[k] = tmin;
-        self.tmax[k] = tmax;
-        self.len += 1;
-        k
+        self.push_box(proto.with_origin(o), d, tmin, tmax)
     }
 
     /// Empties the packet for reuse: cheaper than a new one (about 1 KiB), and the stale
