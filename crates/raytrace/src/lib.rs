@@ -40,6 +40,7 @@ pub mod wide;
 pub use tracer::{Hit, Tracer};
 pub mod options;
 pub mod packet;
+mod packet_fat;
 pub mod packet_hit;
 pub mod pixel;
 pub mod png_out;

@@ -224,8 +224,8 @@ mod avx {
     }
 
     /// Rays (bits of `live`) blocked by a sphere among `first..first + count` (at most
-    /// eight) within `(0, tmax)`: the centre offsets are formed once for the packet, then
-    /// each ray runs the single-ray kernel's arithmetic. Only for code compiled with AVX2 + FMA.
+    /// eight) within `(0, tmax)`: the spheres are loaded once for the packet, then each ray
+    /// runs the single-ray any-hit kernel ([`crate::simd::any_lanes_avx2`]). Only for code compiled with AVX2 + FMA.
     #[inline(always)]
     pub unsafe fn leaf(
         s: &crate::simd::SphereLanes,
@@ -241,40 +241,14 @@ mod avx {
         unsafe fn ld(v: &[f32], first: usize) -> __m256 {
             _mm256_loadu_ps(v.as_ptr().add(first))
         }
-        let ocx = _mm256_sub_ps(_mm256_set1_ps(o.x), ld(&s.x, first));
-        let ocy = _mm256_sub_ps(_mm256_set1_ps(o.y), ld(&s.y, first));
-        let ocz = _mm256_sub_ps(_mm256_set1_ps(o.z), ld(&s.z, first));
+        let (cx, cy, cz) = (ld(&s.x, first), ld(&s.y, first), ld(&s.z, first));
         let rad = ld(&s.r, first);
-        let zero = _mm256_setzero_ps();
-        let tm = _mm256_set1_ps(tmax);
         let lanes = (1u32 << count) - 1;
         let mut blocked = 0;
         while live != 0 {
             let k = live.trailing_zeros() as usize;
             live &= live - 1;
-            let d = dirs[k];
-            let (dx, dy, dz) = (
-                _mm256_set1_ps(d.x),
-                _mm256_set1_ps(d.y),
-                _mm256_set1_ps(d.z),
-            );
-            let b = _mm256_fmadd_ps(ocz, dz, _mm256_fmadd_ps(ocy, dy, _mm256_mul_ps(ocx, dx)));
-            let qx = _mm256_fnmadd_ps(dx, b, ocx);
-            let qy = _mm256_fnmadd_ps(dy, b, ocy);
-            let qz = _mm256_fnmadd_ps(dz, b, ocz);
-            let q2 = _mm256_fmadd_ps(qz, qz, _mm256_fmadd_ps(qy, qy, _mm256_mul_ps(qx, qx)));
-            let h = _mm256_fmsub_ps(rad, rad, q2);
-            let t = _mm256_sub_ps(
-                _mm256_sub_ps(zero, b),
-                _mm256_sqrt_ps(_mm256_max_ps(h, zero)),
-            );
-            let ok = _mm256_and_ps(
-                _mm256_cmp_ps::<_CMP_GE_OQ>(h, zero),
-                _mm256_and_ps(
-                    _mm256_cmp_ps::<_CMP_GT_OQ>(t, zero),
-                    _mm256_cmp_ps::<_CMP_LT_OQ>(t, tm),
-                ),
-            );
+            let ok = crate::simd::any_lanes_avx2([cx, cy, cz, rad], o, dirs[k], 0.0, tmax);
             if _mm256_movemask_ps(ok) as u32 & lanes != 0 {
                 blocked |= 1 << k;
             }

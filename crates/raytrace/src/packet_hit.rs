@@ -10,6 +10,7 @@
 
 use crate::geom::{Spheres, NO_ELEMENT};
 use crate::packet::{push_children, Entry};
+use crate::packet_fat::{self, Fat};
 use crate::simd::{self, avx2_dispatch};
 use crate::vec3::V3;
 use crate::wide::{RayBox, WideNode, WIDTH};
@@ -102,6 +103,12 @@ impl Rays {
     /// Whether no more rays fit.
     pub fn is_full(&self) -> bool {
         self.len == RAYS
+    }
+
+    /// Box-test data of ray `k`.
+    #[inline(always)]
+    pub(crate) fn ray_box(&self, k: usize) -> &RayBox {
+        &self.rb[k]
     }
 
     /// Origin of ray `k`.
@@ -229,6 +236,36 @@ mod avx {
     }
 }
 
+/// [`kids_scalar`], with AVX2 when `AVX` (only from code compiled with AVX2 + FMA).
+#[inline(always)]
+fn ray_kids<const AVX: bool>(
+    n: &WideNode,
+    p: &Rays,
+    live: u32,
+    kid: &mut [u32; WIDTH],
+    tn: &mut [f32; WIDTH],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: `AVX` is only set from code compiled with AVX2 + FMA.
+        unsafe { avx::kids(n, p, live, kid, tn) };
+        return;
+    }
+    kids_scalar(n, p, live, kid, tn);
+}
+
+/// Whether coherent packets share one box test per node ([`crate::packet_fat`]); off with
+/// `FERROMOL_RT_NO_FAT` (for A/B timing).
+fn fat_mode() -> u32 {
+    static ON: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
+    *ON.get_or_init(|| {
+        std::env::var("FERROMOL_RT_FAT")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(3)
+    })
+}
+
 /// [`Rays::reaching`] with AVX2 when `AVX` (only from code compiled with AVX2 + FMA).
 #[inline(always)]
 fn reaching<const AVX: bool>(p: &Rays, rays: u32, t: f32) -> u32 {
@@ -254,6 +291,12 @@ impl Spheres {
         if self.bvh.nodes.is_empty() || start == 0 {
             return done;
         }
+        let fm = fat_mode();
+        let fat = if fm & (if CLOSEST { 2 } else { 1 }) != 0 {
+            Fat::of(p, start)
+        } else {
+            None
+        };
         let mut stack = [const { MaybeUninit::<Entry>::uninit() }; STACK];
         let mut sp = 0usize;
         let mut cur = Entry {
@@ -277,15 +320,17 @@ impl Spheres {
                     let node = &self.bvh.nodes[cur.child as usize];
                     let mut kid = [0u32; WIDTH];
                     let mut tn = [f32::INFINITY; WIDTH];
-                    #[cfg(target_arch = "x86_64")]
-                    if AVX {
-                        // SAFETY: `AVX` is only set from code compiled with AVX2 + FMA.
-                        unsafe { avx::kids(node, p, live, &mut kid, &mut tn) };
+                    if let Some(f) = &fat {
+                        // Closest hit: the bound reaches as far as its farthest live ray.
+                        let tmax = if CLOSEST {
+                            packet_fat::max_tmax(p, live)
+                        } else {
+                            f.tmax
+                        };
+                        packet_fat::kids::<AVX>(node, f, tmax, live, &mut kid, &mut tn);
                     } else {
-                        kids_scalar(node, p, live, &mut kid, &mut tn);
+                        ray_kids::<AVX>(node, p, live, &mut kid, &mut tn);
                     }
-                    #[cfg(not(target_arch = "x86_64"))]
-                    kids_scalar(node, p, live, &mut kid, &mut tn);
                     push_children(&mut stack, &mut sp, node, &kid, &tn);
                 }
             }

@@ -260,11 +260,26 @@ impl<'a> Frame<'a> {
     /// What lighting a hit needs: its colour and, unless unlit, material, normal (facing
     /// the viewer) and view direction.
     fn surface_prep(&self, h: &Hit) -> Surf {
+        let (rgba, b) = self.surface_material(h);
+        self.surface_prep_with(h, rgba, b)
+    }
+
+    /// The parts of [`Frame::surface_prep`] that depend only on what was hit, not where:
+    /// the colour and, unless unlit, the material.
+    fn surface_material(&self, h: &Hit) -> ([f32; 4], Option<Brdf>) {
         let style = &self.tracer.styles[h.object as usize];
         let rgba = self.base_color(h);
         let base = v3(rgba[0], rgba[1], rgba[2]);
-        let lit = (!style.unlit).then(|| {
-            let b = Brdf::new(base, &style.material);
+        (
+            rgba,
+            (!style.unlit).then(|| Brdf::new(base, &style.material)),
+        )
+    }
+
+    /// [`Frame::surface_prep`] given [`Frame::surface_material`]'s answer for `h`.
+    fn surface_prep_with(&self, h: &Hit, rgba: [f32; 4], b: Option<Brdf>) -> Surf {
+        let base = v3(rgba[0], rgba[1], rgba[2]);
+        let lit = b.map(|b| {
             let v = self.view_dir(h.position);
             let n = if h.normal.dot(v) < 0.0 {
                 -h.normal

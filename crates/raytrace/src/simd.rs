@@ -282,9 +282,72 @@ pub fn spheres_any<const AVX: bool>(
 ) -> bool {
     #[cfg(target_arch = "x86_64")]
     if AVX {
-        return sphere_lanes_avx2(s, o, d, first, count, tmin, tmax).0 != 0;
+        // SAFETY: the caller runs with AVX2 + FMA; the arrays are padded by eight entries
+        // past the last sphere, so the unaligned loads stay in bounds for any `first < len`.
+        unsafe {
+            use std::arch::x86_64::*;
+            debug_assert!(first + WIDTH <= s.x.len());
+            let p = |v: &[f32]| v.as_ptr().add(first);
+            let (cx, cy, cz, r) = (
+                _mm256_loadu_ps(p(&s.x)),
+                _mm256_loadu_ps(p(&s.y)),
+                _mm256_loadu_ps(p(&s.z)),
+                _mm256_loadu_ps(p(&s.r)),
+            );
+            let ok = any_lanes_avx2([cx, cy, cz, r], o, d, tmin, tmax);
+            return _mm256_movemask_ps(ok) as u32 & ((1u32 << count) - 1) != 0;
+        }
     }
     spheres_nearest_scalar(s, o, d, first, count, tmin, tmax).is_some()
+}
+
+/// Lanes of the spheres (centre x, y, z and radius rows) whose nearest root along the unit
+/// ray `o + t d` lies in `(tmin, tmax)`, without the square root: `−b − √h > tmin` is
+/// `u = −b − tmin > 0 ∧ u² > h`, and `−b − √h < tmax` is `w = −b − tmax < 0 ∨ w² < h`
+/// (any-hit tests only need the sign, and the square root is the kernel's slowest step).
+/// Only for code compiled with AVX2 + FMA.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) unsafe fn any_lanes_avx2(
+    sph: [std::arch::x86_64::__m256; 4],
+    o: V3,
+    d: V3,
+    tmin: f32,
+    tmax: f32,
+) -> std::arch::x86_64::__m256 {
+    use std::arch::x86_64::*;
+    let [cx, cy, cz, rad] = sph;
+    let ocx = _mm256_sub_ps(_mm256_set1_ps(o.x), cx);
+    let ocy = _mm256_sub_ps(_mm256_set1_ps(o.y), cy);
+    let ocz = _mm256_sub_ps(_mm256_set1_ps(o.z), cz);
+    let (dx, dy, dz) = (
+        _mm256_set1_ps(d.x),
+        _mm256_set1_ps(d.y),
+        _mm256_set1_ps(d.z),
+    );
+    let b = _mm256_fmadd_ps(ocz, dz, _mm256_fmadd_ps(ocy, dy, _mm256_mul_ps(ocx, dx)));
+    // |oc − b d|²: the centre's squared distance from the line, accurate far away.
+    let qx = _mm256_fnmadd_ps(dx, b, ocx);
+    let qy = _mm256_fnmadd_ps(dy, b, ocy);
+    let qz = _mm256_fnmadd_ps(dz, b, ocz);
+    let q2 = _mm256_fmadd_ps(qz, qz, _mm256_fmadd_ps(qy, qy, _mm256_mul_ps(qx, qx)));
+    let h = _mm256_fmsub_ps(rad, rad, q2);
+    let zero = _mm256_setzero_ps();
+    let nb = _mm256_sub_ps(zero, b);
+    let u = _mm256_sub_ps(nb, _mm256_set1_ps(tmin));
+    let w = _mm256_sub_ps(nb, _mm256_set1_ps(tmax));
+    let above = _mm256_and_ps(
+        _mm256_cmp_ps::<_CMP_GT_OQ>(u, zero),
+        _mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_mul_ps(u, u), h),
+    );
+    let below = _mm256_or_ps(
+        _mm256_cmp_ps::<_CMP_LT_OQ>(w, zero),
+        _mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_mul_ps(w, w), h),
+    );
+    _mm256_and_ps(
+        _mm256_cmp_ps::<_CMP_GE_OQ>(h, zero),
+        _mm256_and_ps(above, below),
+    )
 }
 
 /// Defines `fn $name(&self, args) -> ret` that runs `self.$imp::<true>(args)` compiled with

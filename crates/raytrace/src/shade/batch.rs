@@ -8,6 +8,7 @@
 //! image equals the ray-by-ray one.
 
 use super::{finish, Frame, Surf};
+use crate::brdf::Brdf;
 use crate::geom::{Geometry, LocalRay, Spheres, NO_ELEMENT};
 use crate::options::{Mode, Shadows};
 use crate::packet::PACKET_MIN;
@@ -57,6 +58,7 @@ impl<'a> Frame<'a> {
         let n = self.opts.samples_per_pixel.max(1);
         let mut out = vec![[0.0f32; 4]; (t.w * t.h) as usize];
         let mut job = Vec::with_capacity(RAYS);
+        let mut scratch = Scratch::new();
         if n == 1 {
             for by in (0..t.h).step_by(BLOCK as usize) {
                 for bx in (0..t.w).step_by(BLOCK as usize) {
@@ -68,7 +70,7 @@ impl<'a> Frame<'a> {
                             job.push(Sample { at, x, y, s: 0 });
                         }
                     }
-                    self.trace_job(s, &job, n, pass, &mut out);
+                    self.trace_job(s, &job, n, pass, &mut out, &mut scratch);
                 }
             }
         } else {
@@ -83,7 +85,7 @@ impl<'a> Frame<'a> {
                             y: t.y + y,
                             s,
                         }));
-                        self.trace_job(s, &job, n, pass, &mut out);
+                        self.trace_job(s, &job, n, pass, &mut out, &mut scratch);
                     }
                 }
             }
@@ -97,10 +99,19 @@ impl<'a> Frame<'a> {
 
     /// Traces and shades the camera rays of `job` (at most [`RAYS`]), adding each colour
     /// to its pixel in `out`.
-    fn trace_job(&self, s: &Spheres, job: &[Sample], n: u32, pass: u32, out: &mut [[f32; 4]]) {
+    fn trace_job(
+        &self,
+        s: &Spheres,
+        job: &[Sample],
+        n: u32,
+        pass: u32,
+        out: &mut [[f32; 4]],
+        scratch: &mut Scratch,
+    ) {
         let m = job.len();
         let seed = self.opts.seed;
-        let mut rays = Rays::default();
+        let Scratch { rays, hits, surfs } = scratch;
+        rays.clear();
         // Plain loops writing in place: `array::from_fn` here compiled to one out-of-line
         // closure call per slot, its result copied back through the stack (store-forwarding
         // stalls), about a third of this function's time.
@@ -123,16 +134,19 @@ impl<'a> Frame<'a> {
                 (fx[j], fy[j]) = (q.x as f32 + 0.5, q.y as f32 + 0.5);
             }
         }
-        self.cam.push_rays(&fx[..m], &fy[..m], &mut rays);
+        self.cam.push_rays(&fx[..m], &fy[..m], rays);
         let mut elem = [NO_ELEMENT; RAYS];
-        s.intersect_rays(&mut rays, &mut elem);
+        s.intersect_rays(rays, &mut elem);
         let ao_on = matches!(self.opts.mode, Mode::AmbientOcclusion { .. });
-        let mut hits: [Option<Hit>; RAYS] = [None; RAYS];
-        let mut surfs: [Option<Surf>; RAYS] = [const { None }; RAYS];
         let mut bgs = [[0.0f32; 4]; RAYS];
+        // The colour and material of the last group hit: one pixel's samples mostly hit
+        // one sphere, so `surface_prep`'s lookups and `Brdf::new` run once for them.
+        let mut last: Option<(u32, [f32; 4], Option<Brdf>)> = None;
         for j in 0..m {
             if elem[j] == NO_ELEMENT {
                 bgs[j] = self.backdrop.at(fx[j], fy[j], rays.dir(j));
+                hits[j] = None;
+                surfs[j] = None;
                 continue;
             }
             let (o, d) = (rays.origin(j), rays.dir(j));
@@ -140,7 +154,15 @@ impl<'a> Frame<'a> {
             let h = self
                 .tracer
                 .world_hit(o, d, (lh.t, lh.normal, lh.group, lh.element, 0));
-            surfs[j] = Some(self.surface_prep(&h));
+            let (rgba, brdf) = match last {
+                Some((g, rgba, b)) if g == h.group => (rgba, b),
+                _ => {
+                    let (rgba, b) = self.surface_material(&h);
+                    last = Some((h.group, rgba, b));
+                    (rgba, b)
+                }
+            };
+            surfs[j] = Some(self.surface_prep_with(&h, rgba, brdf));
             hits[j] = Some(h);
             if n == 1 && ao_on {
                 let q = job[j];
@@ -149,8 +171,9 @@ impl<'a> Frame<'a> {
             }
         }
         // The camera packet is done with: its storage serves the AO and shadow packets.
-        let ao = self.batch_ao(s, &hits, &surfs, &mut rngs, &mut rays);
-        let vis = self.batch_shadows(s, &hits, &surfs, &mut rays);
+        let (hits, surfs) = (&hits[..m], &surfs[..m]);
+        let ao = self.batch_ao(s, hits, surfs, &mut rngs, rays);
+        let vis = self.batch_shadows(s, hits, surfs, rays);
         for (j, q) in job.iter().enumerate() {
             // As `Frame::pixel` with one opaque layer (its `0 + x · 1` is `x`).
             let c = match (&hits[j], &surfs[j]) {
@@ -175,8 +198,8 @@ impl<'a> Frame<'a> {
     fn batch_ao(
         &self,
         s: &Spheres,
-        hits: &[Option<Hit>; RAYS],
-        surfs: &[Option<Surf>; RAYS],
+        hits: &[Option<Hit>],
+        surfs: &[Option<Surf>],
         rngs: &mut [Rng; RAYS],
         rays: &mut Rays,
     ) -> [f32; RAYS] {
@@ -197,7 +220,7 @@ impl<'a> Frame<'a> {
                 }
                 rays.clear();
             };
-        for j in 0..RAYS {
+        for j in 0..hits.len() {
             let Some((h, n)) = lit_hit(&hits[j], &surfs[j]) else {
                 continue;
             };
@@ -221,7 +244,7 @@ impl<'a> Frame<'a> {
             flush(rays, &owner, &near, &mut open);
         }
         if ns < PACKET_MIN as u32 {
-            for j in 0..RAYS {
+            for j in 0..surfs.len() {
                 if matches!(&surfs[j], Some(Surf { lit: Some(_), .. })) {
                     ao[j] = open[j] as f32 / ns as f32;
                 }
@@ -234,8 +257,8 @@ impl<'a> Frame<'a> {
     fn batch_shadows(
         &self,
         s: &Spheres,
-        hits: &[Option<Hit>; RAYS],
-        surfs: &[Option<Surf>; RAYS],
+        hits: &[Option<Hit>],
+        surfs: &[Option<Surf>],
         rays: &mut Rays,
     ) -> [[f32; LIGHTS]; RAYS] {
         let mut vis = [[1.0f32; LIGHTS]; RAYS];
@@ -248,7 +271,7 @@ impl<'a> Frame<'a> {
             let mut near = [NO_ELEMENT; RAYS];
             // One light's shadow rays share their direction: its reciprocal once.
             let proto = RayBox::new(V3::default(), l);
-            for j in 0..RAYS {
+            for j in 0..hits.len() {
                 let Some((h, n)) = lit_hit(&hits[j], &surfs[j]) else {
                     continue;
                 };
@@ -270,6 +293,24 @@ impl<'a> Frame<'a> {
             }
         }
         vis
+    }
+}
+
+/// Per-tile storage the jobs reuse (a fresh packet and hit arrays per job cost about 3 KiB
+/// of stores each).
+pub(crate) struct Scratch {
+    rays: Rays,
+    hits: [Option<Hit>; RAYS],
+    surfs: [Option<Surf>; RAYS],
+}
+
+impl Scratch {
+    fn new() -> Scratch {
+        Scratch {
+            rays: Rays::default(),
+            hits: [None; RAYS],
+            surfs: [const { None }; RAYS],
+        }
     }
 }
 
