@@ -183,3 +183,81 @@ pub(crate) fn kids<const AVX: bool>(
 }
 
 const _: () = assert!(RAYS <= 32, "ray masks are u32");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vec3::v3;
+
+    /// The shared test passes every child that some ray of the packet passes alone (scalar
+    /// and AVX2 alike), and mixed octants fall back to the per-ray tests.
+    #[test]
+    fn shared_box_test_is_conservative() {
+        let mut s = 17u64;
+        let mut rnd = || {
+            s = crate::sample::mix64(s.wrapping_add(0x9e37_79b9_7f4a_7c15));
+            (s >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let (mut passed, mut tried) = (0, 0);
+        for round in 0..400 {
+            let mut node = WideNode {
+                b: [[0.0; WIDTH]; 6],
+                child: [0; WIDTH],
+                count: [0; WIDTH],
+            };
+            for i in 0..WIDTH {
+                for a in 0..3 {
+                    let (c, h) = (rnd() * 20.0, 0.2 + rnd() * 3.0);
+                    node.b[2 * a][i] = c - h;
+                    node.b[2 * a + 1][i] = c + h;
+                }
+            }
+            let mut p = Rays::default();
+            let eye = v3(rnd(), rnd(), rnd()) * 20.0 - v3(0.0, 0.0, 30.0);
+            let aim = (v3(10.0, 10.0, 10.0) - eye).normalize();
+            let spread = if round % 2 == 0 { 0.05 } else { 0.5 };
+            for _ in 0..3 + round % 13 {
+                let jit = v3(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * spread;
+                let o = eye + v3(rnd(), rnd(), rnd()) * spread;
+                p.push(o, (aim + jit).normalize(), rnd(), 30.0 + rnd() * 30.0);
+            }
+            let all = ((1u64 << p.len) - 1) as u32;
+            let Some(f) = Fat::of(&p, all) else {
+                continue;
+            };
+            let (mut kid, mut tn) = ([0u32; WIDTH], [f32::INFINITY; WIDTH]);
+            kids_scalar(&node, &f, f.tmax, all, &mut kid, &mut tn);
+            if crate::simd::has_avx2() {
+                let (mut k2, mut t2) = ([0u32; WIDTH], [f32::INFINITY; WIDTH]);
+                // SAFETY: the CPU has AVX2.
+                unsafe { kids_avx2(&node, &f, f.tmax, all, &mut k2, &mut t2) };
+                assert_eq!(kid, k2);
+                assert_eq!(tn.map(f32::to_bits), t2.map(f32::to_bits));
+            }
+            let mut dist = [0.0f32; WIDTH];
+            for k in 0..p.len {
+                let alone = crate::simd::node_hits_scalar(
+                    &node,
+                    p.ray_box(k),
+                    p.tmin[k],
+                    p.tmax[k],
+                    &mut dist,
+                );
+                for i in 0..WIDTH {
+                    if alone >> i & 1 == 1 {
+                        assert_eq!(kid[i], all, "round {round} ray {k} child {i}");
+                        assert!(tn[i] <= dist[i] + 1e-4 * dist[i].abs().max(1.0));
+                        passed += 1;
+                    }
+                }
+                tried += 1;
+            }
+        }
+        assert!(passed > 300 && tried > 1000, "{passed} {tried}");
+        let mut mixed = Rays::default();
+        for d in [v3(1.0, 0.0, 0.0), v3(-1.0, 0.2, 0.0), v3(0.5, 0.5, 0.7)] {
+            mixed.push(v3(0.0, 0.0, 0.0), d.normalize(), 0.0, 10.0);
+        }
+        assert!(Fat::of(&mixed, 0b111).is_none());
+    }
+}
