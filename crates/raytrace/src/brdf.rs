@@ -48,6 +48,7 @@ impl Brdf {
 
     /// Light reflected towards `v` from a unit light of direction `l` (towards the light),
     /// `n · l` included; zero below the horizon. `n` and `v` are unit, on the same side.
+    #[inline(always)]
     pub fn direct(&self, n: V3, v: V3, l: V3) -> V3 {
         let ndl = n.dot(l);
         if ndl <= 0.0 {
@@ -65,6 +66,7 @@ impl Brdf {
     }
 
     /// Light reflected towards `v` from uniform ambient light of unit intensity.
+    #[inline(always)]
     pub fn ambient(&self, n: V3, v: V3) -> V3 {
         let env = self.env(n, v);
         (self.diffuse_color.hadamard(v3(1.0, 1.0, 1.0) - env) + env * self.specular_k)

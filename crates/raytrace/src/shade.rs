@@ -277,6 +277,7 @@ impl<'a> Frame<'a> {
     }
 
     /// [`Frame::surface_prep`] given [`Frame::surface_material`]'s answer for `h`.
+    #[inline(always)]
     fn surface_prep_with(&self, h: &Hit, rgba: [f32; 4], b: Option<Brdf>) -> Surf {
         let base = v3(rgba[0], rgba[1], rgba[2]);
         let lit = b.map(|b| {
@@ -293,6 +294,7 @@ impl<'a> Frame<'a> {
 
     /// The lit colour and alpha of a prepared hit, given its ambient occlusion and
     /// `vis(light index, direction)`, asked only for lights above the horizon.
+    #[inline(always)]
     fn surface_finish(
         &self,
         h: &Hit,

@@ -55,6 +55,25 @@ impl<'a> Frame<'a> {
     /// [`Frame::tile`] traced in packets (see the module notes); `s` from
     /// [`Frame::batch_spheres`].
     pub(crate) fn tile_batched(&self, s: &Spheres, t: Tile, pass: u32) -> Vec<[f32; 4]> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::has_avx2() {
+            // SAFETY: the CPU has AVX2 and FMA.
+            return unsafe { self.tile_batched_avx2(s, t, pass) };
+        }
+        self.tile_batched_impl(s, t, pass)
+    }
+
+    /// [`Frame::tile_batched`] with the shading compiled for AVX2 + FMA: the same operations
+    /// (Rust never fuses a multiply and an add by itself, so the colours are bit for bit the
+    /// same), with three-operand encodings and `roundss` instead of libm's `truncf`.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn tile_batched_avx2(&self, s: &Spheres, t: Tile, pass: u32) -> Vec<[f32; 4]> {
+        self.tile_batched_impl(s, t, pass)
+    }
+
+    #[inline(always)]
+    fn tile_batched_impl(&self, s: &Spheres, t: Tile, pass: u32) -> Vec<[f32; 4]> {
         let n = self.opts.samples_per_pixel.max(1);
         let mut out = vec![[0.0f32; 4]; (t.w * t.h) as usize];
         let mut job = Vec::with_capacity(RAYS);
@@ -99,6 +118,7 @@ impl<'a> Frame<'a> {
 
     /// Traces and shades the camera rays of `job` (at most [`RAYS`]), adding each colour
     /// to its pixel in `out`.
+    #[inline(always)]
     fn trace_job(
         &self,
         s: &Spheres,
@@ -195,6 +215,7 @@ impl<'a> Frame<'a> {
 
     /// Ambient occlusion of each lit hit: sets of at least [`PACKET_MIN`] rays as in the
     /// single-ray path (shared-origin packets), smaller ones pooled into packets.
+    #[inline(always)]
     fn batch_ao(
         &self,
         s: &Spheres,
@@ -254,6 +275,7 @@ impl<'a> Frame<'a> {
     }
 
     /// Light visibility (1 or 0) per hit and light, one packet of shadow rays per light.
+    #[inline(always)]
     fn batch_shadows(
         &self,
         s: &Spheres,
