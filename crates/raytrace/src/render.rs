@@ -79,6 +79,32 @@ pub fn to_u8(v: f32) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
+/// [`to_u8`] of every channel, in order.
+fn tile_bytes(px: &[[f32; 4]]) -> Vec<u8> {
+    #[inline(always)]
+    fn bytes(px: &[[f32; 4]]) -> Vec<u8> {
+        // Plain indexed loops (an iterator chain here stayed an out-of-line fold).
+        let mut out = vec![0u8; px.len() * 4];
+        for (o, p) in out.chunks_exact_mut(4).zip(px) {
+            for k in 0..4 {
+                o[k] = to_u8(p[k]);
+            }
+        }
+        out
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn bytes_avx2(px: &[[f32; 4]]) -> Vec<u8> {
+        bytes(px)
+    }
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::has_avx2() {
+        // SAFETY: the CPU has AVX2. The same conversion, eight lanes at a time.
+        return unsafe { bytes_avx2(px) };
+    }
+    bytes(px)
+}
+
 impl Frame<'_> {
     /// Linear RGBA of every pixel of `t` for pass `pass`, row-major.
     pub fn tile(&self, t: Tile, pass: u32) -> Vec<[f32; 4]> {
@@ -126,12 +152,7 @@ pub fn render_bands(
         let rendered: Vec<Vec<u8>> = tiles
             .par_iter()
             .map(|&t| {
-                let px: Vec<u8> = frame
-                    .tile(t, 0)
-                    .iter()
-                    .flatten()
-                    .map(|&v| to_u8(v))
-                    .collect();
+                let px = tile_bytes(&frame.tile(t, 0));
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                 if let Some(p) = progress {
                     p(d, total);
