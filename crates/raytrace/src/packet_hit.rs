@@ -20,8 +20,6 @@ use std::mem::MaybeUninit;
 pub const RAYS: usize = 16;
 /// Traversal stack entries (as for single rays: at most 7 pushes per level).
 const STACK: usize = 512;
-/// Spheres each side of a ray's start sphere tested before the traversal (any hit).
-const NEAR_WINDOW: usize = 8;
 
 /// Up to [`RAYS`] unit rays with their intervals `(tmin, tmax)`; closest-hit tracing
 /// shrinks `tmax` to the hit distance.
@@ -370,33 +368,13 @@ impl Spheres {
     }
 
     #[inline(always)]
-    fn occluded_rays_impl<const AVX: bool>(&self, p: &mut Rays, near: &[u32; RAYS]) -> u32 {
+    fn occluded_rays_impl<const AVX: bool>(&self, p: &mut Rays) -> u32 {
+        // No test of the start sphere's leaf-order neighbours first (the single rays'
+        // shortcut): in the benchmark scenes it blocked only 10 % of the shadow and AO rays
+        // and cost as many sphere tests as all the leaves; the nearest-first traversal
+        // finds those blockers soon anyway (measured 4–6 % faster without it).
         let all = p.all();
-        let n = self.data.len();
-        // Rays leaving a sphere are mostly blocked by its neighbours in leaf order (as for
-        // single rays): those are tested first, ray by ray.
-        let mut blocked = 0u32;
-        for (k, &e) in near.iter().enumerate().take(p.len) {
-            if e == NO_ELEMENT {
-                continue;
-            }
-            let lo = (e as usize).saturating_sub(NEAR_WINDOW);
-            for start in [lo, lo + WIDTH] {
-                let count = WIDTH.min(n.saturating_sub(start));
-                if count > 0
-                    && simd::spheres_any::<AVX>(
-                        &self.data, p.rb[k].o, p.d[k], start, count, p.tmin[k], p.tmax[k],
-                    )
-                {
-                    blocked |= 1 << k;
-                    break;
-                }
-            }
-        }
-        if blocked == all {
-            return all;
-        }
-        let more = self.traverse_packet::<AVX, false>(p, all & !blocked, |f, c, mut live, p| {
+        let more = self.traverse_packet::<AVX, false>(p, all, |f, c, mut live, p| {
             let mut out = 0;
             while live != 0 {
                 let k = live.trailing_zeros() as usize;
@@ -408,7 +386,7 @@ impl Spheres {
             }
             out
         });
-        blocked | more
+        more
     }
 
     avx2_dispatch!(
@@ -418,10 +396,9 @@ impl Spheres {
         (&self, p: &mut Rays, hit: &mut [u32; RAYS]) -> ());
 
     avx2_dispatch!(
-        /// The rays of `p` (bits) that a sphere blocks within their intervals; `near[k]`
-        /// is the sphere ray `k` leaves (or [`NO_ELEMENT`]).
+        /// The rays of `p` (bits) that a sphere blocks within their intervals.
         pub fn occluded_rays / occluded_rays_avx2 / occluded_rays_impl
-        (&self, p: &mut Rays, near: &[u32; RAYS]) -> u32);
+        (&self, p: &mut Rays) -> u32);
 }
 
 #[cfg(test)]
@@ -463,7 +440,6 @@ mod tests {
             sph.intersect_rays_impl::<false>(&mut p, &mut h1);
             sph.intersect_rays(&mut q, &mut h2);
             let mut shadow = Rays::default();
-            let mut near = [NO_ELEMENT; RAYS];
             let l = v3(0.3, 0.8, -0.5).normalize();
             for k in 0..m {
                 let ray = LocalRay {
@@ -485,14 +461,13 @@ mod tests {
                     hits += 1;
                     let pos = ray.o + ray.d * h.t;
                     if h.normal.dot(l) > 0.0 {
-                        near[shadow.len] = h.element;
                         shadow.push(pos + h.normal * 1e-3, l, 0.0, f32::INFINITY);
                     }
                 }
             }
             let mut s2 = shadow.clone();
-            let b1 = sph.occluded_rays_impl::<false>(&mut shadow, &near);
-            let b2 = sph.occluded_rays(&mut s2, &near);
+            let b1 = sph.occluded_rays_impl::<false>(&mut shadow);
+            let b2 = sph.occluded_rays(&mut s2);
             for k in 0..shadow.len {
                 let ray = LocalRay {
                     o: shadow.origin(k),

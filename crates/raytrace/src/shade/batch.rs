@@ -232,15 +232,13 @@ impl<'a> Frame<'a> {
         let mut open = [0u32; RAYS];
         rays.clear();
         let mut owner = [0usize; RAYS];
-        let mut near = [NO_ELEMENT; RAYS];
-        let flush =
-            |rays: &mut Rays, owner: &[usize; RAYS], near: &[u32; RAYS], open: &mut [u32; RAYS]| {
-                let blocked = s.occluded_rays(rays, near);
-                for (k, &j) in owner.iter().enumerate().take(rays.len) {
-                    open[j] += u32::from(blocked >> k & 1 == 0);
-                }
-                rays.clear();
-            };
+        let flush = |rays: &mut Rays, owner: &[usize; RAYS], open: &mut [u32; RAYS]| {
+            let blocked = s.occluded_rays(rays);
+            for (k, &j) in owner.iter().enumerate().take(rays.len) {
+                open[j] += u32::from(blocked >> k & 1 == 0);
+            }
+            rays.clear();
+        };
         for j in 0..hits.len() {
             let Some((h, n)) = lit_hit(&hits[j], &surfs[j]) else {
                 continue;
@@ -254,15 +252,14 @@ impl<'a> Frame<'a> {
             for k in 0..ns {
                 let (u1, u2) = set.point(k);
                 if rays.is_full() {
-                    flush(rays, &owner, &near, &mut open);
+                    flush(rays, &owner, &mut open);
                 }
                 owner[rays.len] = j;
-                near[rays.len] = h.element;
                 rays.push(o, cosine_hemisphere(n, u1, u2), 0.0, self.ao_distance);
             }
         }
         if rays.len > 0 {
-            flush(rays, &owner, &near, &mut open);
+            flush(rays, &owner, &mut open);
         }
         if ns < PACKET_MIN as u32 {
             for j in 0..surfs.len() {
@@ -290,7 +287,6 @@ impl<'a> Frame<'a> {
         for (i, &(l, _)) in self.lights.iter().enumerate().take(LIGHTS) {
             rays.clear();
             let mut owner = [0usize; RAYS];
-            let mut near = [NO_ELEMENT; RAYS];
             // One light's shadow rays share their direction: its reciprocal once.
             let proto = RayBox::new(V3::default(), l);
             for j in 0..hits.len() {
@@ -301,13 +297,12 @@ impl<'a> Frame<'a> {
                     continue;
                 }
                 owner[rays.len] = j;
-                near[rays.len] = h.element;
                 rays.push_from(&proto, h.position + n * self.eps, l, 0.0, f32::INFINITY);
             }
             if rays.len == 0 {
                 continue;
             }
-            let blocked = s.occluded_rays(rays, &near);
+            let blocked = s.occluded_rays(rays);
             for (k, &j) in owner.iter().enumerate().take(rays.len) {
                 if blocked >> k & 1 == 1 {
                     vis[j][i] = 0.0;
