@@ -374,7 +374,7 @@ impl Spheres {
         // and cost as many sphere tests as all the leaves; the nearest-first traversal
         // finds those blockers soon anyway (measured 4–6 % faster without it).
         let all = p.all();
-        let more = self.traverse_packet::<AVX, false>(p, all, |f, c, mut live, p| {
+        self.traverse_packet::<AVX, false>(p, all, |f, c, mut live, p| {
             let mut out = 0;
             while live != 0 {
                 let k = live.trailing_zeros() as usize;
@@ -385,8 +385,7 @@ impl Spheres {
                 }
             }
             out
-        });
-        more
+        })
     }
 
     avx2_dispatch!(
