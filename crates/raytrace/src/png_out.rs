@@ -43,7 +43,7 @@ pub fn render_to_png(
     {
         let mut stream = writer.stream_writer().map_err(io_err)?;
         render_bands(tracer, width, height, opts, progress, |_, band| {
-            std::io::Write::write_all(&mut stream, band)
+            std::io::Write::write_all(&mut stream, &band)
         })?;
         stream.finish().map_err(io_err)?;
     }

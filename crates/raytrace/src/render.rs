@@ -127,14 +127,15 @@ impl Frame<'_> {
 const BAND_PIXELS: u64 = 4 << 20;
 
 /// Renders bands of rows in parallel tiles and hands each finished band (RGBA8 rows) to
-/// `sink` in order; only one band is held at a time, so any image size fits in memory.
+/// `sink` in order; only one band is held at a time, so any image size fits in memory. The
+/// band is handed over, so an in-memory sink keeps a one-band image without a copy.
 pub fn render_bands(
     tracer: &Tracer,
     width: u32,
     height: u32,
     opts: &RenderOptions,
     progress: Progress,
-    mut sink: impl FnMut(u32, &[u8]) -> std::io::Result<()>,
+    mut sink: impl FnMut(u32, Vec<u8>) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
     let frame = Frame::new(tracer, width, height, opts);
     let ts = opts.tile_size.max(1);
@@ -169,7 +170,7 @@ pub fn render_bands(
                 band[o..o + w].copy_from_slice(src);
             }
         }
-        sink(y, &band)?;
+        sink(y, band)?;
         y += bh;
     }
     Ok(())
@@ -184,9 +185,15 @@ impl Tracer {
         opts: &RenderOptions,
         progress: Progress,
     ) -> Image {
-        let mut pixels = Vec::with_capacity(width as usize * height as usize * 4);
+        let mut pixels = Vec::new();
         render_bands(self, width, height, opts, progress, |_, band| {
-            pixels.extend_from_slice(band);
+            if pixels.is_empty() {
+                // The first (at 1920 × 1080 the only) band becomes the image: no 8 MiB copy.
+                pixels = band;
+                pixels.reserve_exact(width as usize * height as usize * 4 - pixels.len());
+            } else {
+                pixels.extend_from_slice(&band);
+            }
             Ok(())
         })
         .expect("an in-memory sink cannot fail");
