@@ -81,9 +81,7 @@ pub fn to_u8(v: f32) -> u8 {
 
 /// [`to_u8`] of every channel, in order.
 fn tile_bytes(px: &[[f32; 4]]) -> Vec<u8> {
-    #[inline(always)]
     fn bytes(px: &[[f32; 4]]) -> Vec<u8> {
-        // Plain indexed loops (an iterator chain here stayed an out-of-line fold).
         let mut out = vec![0u8; px.len() * 4];
         for (o, p) in out.chunks_exact_mut(4).zip(px) {
             for k in 0..4 {
@@ -92,14 +90,30 @@ fn tile_bytes(px: &[[f32; 4]]) -> Vec<u8> {
         }
         out
     }
+    /// [`to_u8`] of one pixel at a time in SSE: `maxps(v, 0)` then `minps(·, 1)` is `clamp`
+    /// (a NaN becomes 0 where `clamp` keeps it, and both give byte 0), then the same
+    /// multiply and add (not fused), truncation and saturating packs.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     unsafe fn bytes_avx2(px: &[[f32; 4]]) -> Vec<u8> {
-        bytes(px)
+        use std::arch::x86_64::*;
+        let mut out = vec![0u8; px.len() * 4];
+        let (zero, one) = (_mm_setzero_ps(), _mm_set1_ps(1.0));
+        let (k255, half) = (_mm_set1_ps(255.0), _mm_set1_ps(0.5));
+        for (o, p) in out.chunks_exact_mut(4).zip(px) {
+            // SAFETY: a four-float load from one pixel, a four-byte store into its bytes.
+            unsafe {
+                let v = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(p.as_ptr()), zero), one);
+                let i = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, k255), half));
+                let b = _mm_packus_epi16(_mm_packus_epi32(i, i), _mm_setzero_si128());
+                (o.as_mut_ptr() as *mut i32).write_unaligned(_mm_cvtsi128_si32(b));
+            }
+        }
+        out
     }
     #[cfg(target_arch = "x86_64")]
     if crate::simd::has_avx2() {
-        // SAFETY: the CPU has AVX2. The same conversion, eight lanes at a time.
+        // SAFETY: the CPU has AVX2.
         return unsafe { bytes_avx2(px) };
     }
     bytes(px)
@@ -295,5 +309,38 @@ impl Accumulator {
                 .flat_map(|s| s.map(|v| to_u8(v * inv)))
                 .collect(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The dispatched tile conversion equals [`to_u8`] channel by channel, out-of-range
+    /// values, signed zeros, infinities and NaN included.
+    #[test]
+    fn tile_bytes_equal_to_u8() {
+        let mut vals = vec![
+            f32::NAN,
+            -f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -0.0,
+            0.0,
+            1.0,
+            -1e-9,
+            1.0 + 1e-7,
+        ];
+        vals.extend((0..=4000).map(|i| i as f32 / 3000.0 - 0.1));
+        vals.extend((0..=255).map(|i| (i as f32 + 0.5) / 255.0));
+        while vals.len() % 4 != 0 {
+            vals.push(0.5);
+        }
+        let px: Vec<[f32; 4]> = vals
+            .chunks_exact(4)
+            .map(|c| [c[0], c[1], c[2], c[3]])
+            .collect();
+        let want: Vec<u8> = vals.iter().map(|&v| to_u8(v)).collect();
+        assert_eq!(tile_bytes(&px), want);
     }
 }
