@@ -20,7 +20,8 @@ use std::time::Instant;
 
 use ferromol_compute::sasa::sasa;
 use ferromol_compute::surface::{
-    marching_cubes, ses_field, structure_density, GaussianParams, MolecularSurfaceParams,
+    gaussian_surface, marching_cubes, ses_field, structure_density, GaussianParams,
+    MolecularSurfaceParams,
 };
 use ferromol_data::{Structure, Volume};
 
@@ -157,7 +158,8 @@ impl Peers {
 }
 
 /// Whether case group `name` runs: `SURFACE_CASES` is a comma list of `gaussian`, `ses`, `mc`,
-/// `sasa`, `big` (all when unset), for profiling one kernel.
+/// `sasa`, `big` (all when unset), for profiling one kernel; `fused` (only when named) times
+/// the fused Gaussian surface alone.
 fn wanted(name: &str) -> bool {
     std::env::var("SURFACE_CASES").map_or(true, |v| v.split(',').any(|c| c == name))
 }
@@ -204,6 +206,15 @@ fn main() {
     if wanted("gaussian") {
         gaussian_rows(&peers, &adk, &g05, runs);
     }
+    if std::env::var("SURFACE_CASES").is_ok_and(|v| v.split(',').any(|c| c == "fused")) {
+        // Only the fused Gaussian surface, for profiling it alone.
+        let fused = both(runs, || gaussian_surface(&adk, &g05));
+        peers.row(
+            "gaussian adk 0.5 all",
+            "surface (fused density + MC)",
+            fused,
+        );
+    }
     if wanted("ses") {
         ses_rows(&peers, &adk, runs);
     }
@@ -242,11 +253,18 @@ fn gaussian_rows(peers: &Peers, adk: &Structure, g05: &GaussianParams, runs: usi
     let [nx, ny, nz] = v.dims;
     peers.row("gaussian adk 0.5", &format!("density {nx}x{ny}x{nz}"), dens);
     peers.row("gaussian adk 0.5 mc", "marching cubes", mc);
-    let total = both(runs, || {
+    // The surface as callers get it: density planes fed to marching cubes as they are made.
+    let fused = both(runs, || gaussian_surface(adk, g05));
+    peers.row(
+        "gaussian adk 0.5 all",
+        "surface (fused density + MC)",
+        fused,
+    );
+    let grid = both(runs, || {
         let (v, ids) = structure_density(adk, g05);
         marching_cubes(&v, g05.iso_level(), Some(&ids))
     });
-    peers.row("gaussian adk 0.5 all", "density + marching cubes", total);
+    peers.row("gaussian adk 0.5 all", "density grid, then MC", grid);
     peers.row("mc adk density", "MC only (vs scikit-image)", mc);
 }
 
@@ -281,4 +299,6 @@ fn big_rows(peers: &Peers, big: &Structure, few: usize) {
         "density + MC (sum)",
         (bd.0 + bm.0, bd.1 + bm.1),
     );
+    let fused = both(few, || gaussian_surface(big, &g1));
+    peers.row("gaussian 6zu5 1 all", "surface (fused density + MC)", fused);
 }

@@ -8,7 +8,8 @@ mod pdbmini;
 use ferromol_compute::sasa::sasa;
 use ferromol_compute::simd;
 use ferromol_compute::surface::{
-    marching_cubes, ses_field, structure_density, GaussianParams, MolecularSurfaceParams,
+    gaussian_surface, marching_cubes, ses_field, structure_density, GaussianParams,
+    MolecularSurfaceParams,
 };
 use ferromol_data::{Mesh, Structure};
 
@@ -44,6 +45,7 @@ fn outputs(s: &Structure) -> Vec<Vec<u32>> {
     ];
     out.extend(mesh(&gm));
     out.extend(mesh(&sm));
+    out.extend(mesh(&gaussian_surface(s, &g)));
     out
 }
 
@@ -71,6 +73,10 @@ fn wide_and_baseline_kernels_agree_bit_for_bit() {
         "SES normals",
         "SES triangles",
         "SES groups",
+        "fused Gaussian positions",
+        "fused Gaussian normals",
+        "fused Gaussian triangles",
+        "fused Gaussian groups",
     ];
     for ((w, b), name) in wide.iter().zip(&base).zip(names) {
         assert!(!b.is_empty(), "{name} is empty");

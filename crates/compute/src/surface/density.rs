@@ -18,6 +18,8 @@ use ferromol_data::{Structure, Volume, VolumeStats};
 use rayon::prelude::*;
 use std::mem::MaybeUninit;
 
+use super::density_rows::{add_row, slab_stats, LANES};
+
 /// Parameters of the Gaussian density and surface (Mol*'s defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GaussianParams {
@@ -161,7 +163,11 @@ impl Tables {
             let w = |k: usize| f.hi[k] - f.lo[k];
             start.push(start[start.len() - 1] + 2 * w(0) + w(1) + w(2));
         }
-        let mut values = vec![0.0f32; start[fp.len()]];
+        // The previous call's buffer, if any: every value is overwritten below, and a fresh
+        // buffer of this size (~800 KB for adk at 0.5 Å) cost a page fault per 4 KiB.
+        let mut values = TABLE_VALUES.take();
+        values.truncate(start[fp.len()]);
+        values.resize(start[fp.len()], 0.0);
         // Disjoint pieces of a few hundred footprints, filled in parallel.
         const PIECE: usize = 256;
         let mut pieces = Vec::with_capacity(fp.len().div_ceil(PIECE));
@@ -194,6 +200,20 @@ impl Tables {
     }
 }
 
+thread_local! {
+    /// The last [`Tables`] buffer dropped on this thread, for the next one.
+    static TABLE_VALUES: std::cell::Cell<Vec<f32>> = const { std::cell::Cell::new(Vec::new()) };
+}
+
+impl Drop for Tables {
+    fn drop(&mut self) {
+        // Kept up to 16 MB; larger grids are rare and their faults a smaller share.
+        if self.values.capacity() <= 4 << 20 {
+            TABLE_VALUES.set(std::mem::take(&mut self.values));
+        }
+    }
+}
+
 /// Gaussian density of spheres `(positions[i], radii[i] + radius_offset)`, and per voxel the
 /// index of the atom contributing most (or [`NO_ATOM`]). The grid spacing is the requested
 /// resolution unless the grid would exceed [`MAX_VOXELS`] (see `Volume::axes` for the one used).
@@ -207,6 +227,165 @@ pub fn gaussian_density(
     density_within(positions, radii, p, MAX_VOXELS)
 }
 
+/// What every plane of one density reads: the grid, the atoms' footprints sorted by first
+/// plane and their 1-D factors. Built once; [`DensityPlan::plane`] then makes any plane alone,
+/// so a caller may keep the whole grid ([`gaussian_density`]) or only a few planes at a time
+/// (the fused surface, `super::fused`).
+pub(super) struct DensityPlan<'a> {
+    positions: &'a [[f32; 3]],
+    rad: Vec<f32>,
+    fp: Vec<Footprint>,
+    tables: Tables,
+    geo: PlaneGeo,
+    /// Grid points per axis.
+    pub dims: [usize; 3],
+}
+
+impl<'a> DensityPlan<'a> {
+    /// The plan of [`gaussian_density`] with the grid limited to `max_voxels`; `None` without
+    /// atoms. Panics when `positions` and `radii` differ in length.
+    pub fn new(
+        positions: &'a [[f32; 3]],
+        radii: &[f32],
+        p: &GaussianParams,
+        max_voxels: usize,
+    ) -> Option<DensityPlan<'a>> {
+        assert_eq!(positions.len(), radii.len(), "one radius per position");
+        let (lo, hi) = ferromol_data::structure::bounds_of(positions)?;
+        let rad: Vec<f32> = radii
+            .iter()
+            .map(|r| (r + p.radius_offset).clamp(1e-3, 1e3))
+            .collect();
+        let rmax = rad.iter().copied().fold(0.0f32, f32::max);
+        let extent = |res: f32| std::array::from_fn(|k| hi[k] - lo[k] + 2.0 * (2.0 * rmax + res));
+        // Like Mol*'s `ensureReasonableResolution`: coarsen the grid rather than fail to
+        // allocate it when the atoms are spread far apart.
+        let mut res = p.resolution.max(1e-3);
+        let cells = |e: [f32; 3], res: f32| {
+            e.iter()
+                .map(|v| (*v as f64 / res as f64).ceil().max(1.0))
+                .product::<f64>()
+        };
+        while cells(extent(res), res) > max_voxels as f64 {
+            res *= 1.25;
+        }
+        let pad = 2.0 * rmax + res;
+        let min = lo.map(|v| v - pad);
+        let ext: [f32; 3] = extent(res);
+        let dims: [usize; 3] = std::array::from_fn(|k| (ceil(ext[k] / res) as usize).max(1));
+        let inv = 1.0 / res;
+
+        // Footprints, sorted by first z plane so each plane finds its atoms by binary search.
+        let mut fp: Vec<Footprint> = positions
+            .iter()
+            .zip(&rad)
+            .enumerate()
+            .map(|(a, (x, &r))| {
+                let reach = 2.0 * r;
+                let lo = std::array::from_fn(|k| {
+                    (ceil((x[k] - reach - min[k]) * inv).max(0.0) as usize).min(dims[k])
+                });
+                let mut hi: [usize; 3] = std::array::from_fn(|k| {
+                    ((floor((x[k] + reach - min[k]) * inv) + 1.0).max(0.0) as usize).min(dims[k])
+                });
+                let mut lo: [usize; 3] = lo;
+                // Rows widened to whole vectors of LANES points (within the grid): the cutoff
+                // mask gives the extra points nothing, and the row loop then has no scalar
+                // remainder.
+                if hi[0] > lo[0] && dims[0] >= LANES {
+                    let w = ((hi[0] - lo[0]).div_ceil(LANES) * LANES).min(dims[0]);
+                    hi[0] = (lo[0] + w).min(dims[0]);
+                    lo[0] = hi[0] - w;
+                }
+                Footprint {
+                    atom: a as u32,
+                    lo,
+                    hi,
+                }
+            })
+            .collect();
+        fp.sort_unstable_by_key(|f| (f.lo[2], f.lo[1]));
+        let max_depth = fp.iter().map(|f| f.hi[2] - f.lo[2]).max().unwrap_or(0);
+        let tables = Tables::new(&fp, positions, &rad, min, res, p.smoothness);
+        let geo = PlaneGeo {
+            nx: dims[0],
+            ny: dims[1],
+            min,
+            res,
+            max_depth,
+        };
+        Some(DensityPlan {
+            positions,
+            rad,
+            fp,
+            tables,
+            geo,
+            dims,
+        })
+    }
+
+    /// Position of grid point (0, 0, 0).
+    pub fn origin(&self) -> [f32; 3] {
+        self.geo.min
+    }
+
+    /// The grid spacing used (coarser than asked when the grid had to fit).
+    pub fn resolution(&self) -> f32 {
+        self.geo.res
+    }
+
+    /// A rough upper estimate of the surface's vertex count, for reserving the mesh: about
+    /// 1.5 per grid cell of surface, the area taken as the atoms' sphere areas without their
+    /// overlap (several times too high for a protein), and at most 3 per voxel.
+    pub fn vertex_estimate(&self) -> usize {
+        let area: f64 = self
+            .rad
+            .iter()
+            .map(|&r| 4.0 * std::f64::consts::PI * (r * r) as f64)
+            .sum();
+        let res = self.geo.res as f64;
+        let voxels: usize = self.dims.iter().product();
+        ((1.5 * area / (res * res)) as usize).clamp(1024, 3 * voxels)
+    }
+
+    /// Estimated work of each z plane, for splitting planes evenly between threads: the
+    /// vectors of atom rows added into it plus one pass over the plane.
+    pub fn plane_costs(&self) -> Vec<u64> {
+        let [nx, ny, nz] = self.dims;
+        // Row work added where a footprint starts and removed past its end, then summed.
+        let mut step = vec![0i64; nz + 1];
+        for f in &self.fp {
+            let w = ((f.hi[0] - f.lo[0]).div_ceil(LANES) * (f.hi[1] - f.lo[1])) as i64;
+            step[f.lo[2]] += w;
+            step[f.hi[2]] -= w;
+        }
+        let mut run = 0i64;
+        let pass = (nx * ny).div_ceil(LANES) as i64;
+        step[..nz]
+            .iter()
+            .map(|s| {
+                run += s;
+                (run + pass) as u64
+            })
+            .collect()
+    }
+
+    /// Writes every voxel of plane `z` into `dp` (densities) and `ip` (ids), both `nx · ny`
+    /// long, with the scratch buffers `sc`; returns the plane's (min, max, sum, sum of
+    /// squares) when `STATS`, zeros otherwise.
+    #[inline]
+    pub fn plane<const STATS: bool>(
+        &self,
+        sc: &mut PlaneScratch,
+        z: usize,
+        dp: &mut [MaybeUninit<f32>],
+        ip: &mut [MaybeUninit<u32>],
+    ) -> (f32, f32, f64, f64) {
+        sc.ready(self.geo.nx * self.geo.ny);
+        sc.plane_dispatch::<STATS>(self, z, dp, ip)
+    }
+}
+
 /// [`gaussian_density`] with the grid limited to `max_voxels`.
 fn density_within(
     positions: &[[f32; 3]],
@@ -214,75 +393,13 @@ fn density_within(
     p: &GaussianParams,
     max_voxels: usize,
 ) -> (Volume, Vec<u32>) {
-    assert_eq!(positions.len(), radii.len(), "one radius per position");
-    let Some((lo, hi)) = ferromol_data::structure::bounds_of(positions) else {
+    let Some(plan) = DensityPlan::new(positions, radii, p, max_voxels) else {
         return (Volume::default(), Vec::new());
     };
-    let rad: Vec<f32> = radii
-        .iter()
-        .map(|r| (r + p.radius_offset).clamp(1e-3, 1e3))
-        .collect();
-    let rmax = rad.iter().copied().fold(0.0f32, f32::max);
-    let extent = |res: f32| std::array::from_fn(|k| hi[k] - lo[k] + 2.0 * (2.0 * rmax + res));
-    // Like Mol*'s `ensureReasonableResolution`: coarsen the grid rather than fail to
-    // allocate it when the atoms are spread far apart.
-    let mut res = p.resolution.max(1e-3);
-    let cells = |e: [f32; 3], res: f32| {
-        e.iter()
-            .map(|v| (*v as f64 / res as f64).ceil().max(1.0))
-            .product::<f64>()
-    };
-    while cells(extent(res), res) > max_voxels as f64 {
-        res *= 1.25;
-    }
-    let pad = 2.0 * rmax + res;
-    let min = lo.map(|v| v - pad);
-    let ext: [f32; 3] = extent(res);
-    let dims: [usize; 3] = std::array::from_fn(|k| (ceil(ext[k] / res) as usize).max(1));
+    let dims = plan.dims;
     let [nx, ny, nz] = dims;
-    let inv = 1.0 / res;
-
-    // Footprints, sorted by first z plane so each slab finds its atoms by binary search.
-    let mut fp: Vec<Footprint> = positions
-        .iter()
-        .zip(&rad)
-        .enumerate()
-        .map(|(a, (x, &r))| {
-            let reach = 2.0 * r;
-            let lo = std::array::from_fn(|k| {
-                (ceil((x[k] - reach - min[k]) * inv).max(0.0) as usize).min(dims[k])
-            });
-            let mut hi: [usize; 3] = std::array::from_fn(|k| {
-                ((floor((x[k] + reach - min[k]) * inv) + 1.0).max(0.0) as usize).min(dims[k])
-            });
-            let mut lo: [usize; 3] = lo;
-            // Rows widened to whole vectors of LANES points (within the grid): the cutoff mask
-            // gives the extra points nothing, and the row loop then has no scalar remainder.
-            if hi[0] > lo[0] && dims[0] >= LANES {
-                let w = ((hi[0] - lo[0]).div_ceil(LANES) * LANES).min(dims[0]);
-                hi[0] = (lo[0] + w).min(dims[0]);
-                lo[0] = hi[0] - w;
-            }
-            Footprint {
-                atom: a as u32,
-                lo,
-                hi,
-            }
-        })
-        .collect();
-    fp.sort_unstable_by_key(|f| (f.lo[2], f.lo[1]));
-    let max_depth = fp.iter().map(|f| f.hi[2] - f.lo[2]).max().unwrap_or(0);
-
+    let (min, res) = (plan.origin(), plan.resolution());
     let plane = nx * ny;
-    let alpha = p.smoothness;
-    let tables = Tables::new(&fp, positions, &rad, min, res, alpha);
-    let geo = PlaneGeo {
-        nx,
-        ny,
-        min,
-        res,
-        max_depth,
-    };
     // Not zeroed: each plane is summed in the thread's plane buffers and then written once, in
     // full (a zeroed allocation cost a 12 MB `memset` whenever the allocator reused memory).
     let mut data: Vec<f32> = Vec::with_capacity(plane * nz);
@@ -299,17 +416,10 @@ fn density_within(
         .map(|(s, (dslab, islab))| {
             PLANE_SCRATCH.with(|sc| {
                 let mut sc = sc.borrow_mut();
-                sc.ready(plane);
                 let mut stats = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
                 let planes = dslab.chunks_mut(plane).zip(islab.chunks_mut(plane));
                 for (dz, (dp, ip)) in planes.enumerate() {
-                    let at = Inputs {
-                        fp: &fp,
-                        tables: &tables,
-                        positions,
-                        rad: &rad,
-                    };
-                    let (l, h, sm, sq) = sc.plane_dispatch(&geo, s * slab + dz, &at, dp, ip);
+                    let (l, h, sm, sq) = plan.plane::<true>(&mut sc, s * slab + dz, dp, ip);
                     stats = (stats.0.min(l), stats.1.max(h), stats.2 + sm, stats.3 + sq);
                 }
                 stats
@@ -361,7 +471,7 @@ struct PlaneGeo {
 /// the largest single contribution and its atom (meaningful where that contribution is > 0).
 /// `sum` and `best` are all 0 between planes.
 #[derive(Default)]
-struct PlaneScratch {
+pub(super) struct PlaneScratch {
     sum: Vec<f32>,
     best: Vec<f32>,
     who: Vec<u32>,
@@ -374,14 +484,6 @@ thread_local! {
     /// buffers of this size per call also upset glibc's heap trimming, costing page faults
     /// on the grids). They keep the largest plane seen, 12 bytes per voxel.
     static PLANE_SCRATCH: std::cell::RefCell<PlaneScratch> = Default::default();
-}
-
-/// The atoms as the planes read them.
-struct Inputs<'a> {
-    fp: &'a [Footprint],
-    tables: &'a Tables,
-    positions: &'a [[f32; 3]],
-    rad: &'a [f32],
 }
 
 impl PlaneScratch {
@@ -399,35 +501,44 @@ impl PlaneScratch {
         }
     }
 
-    /// [`PlaneScratch::plane`] and the plane's statistics, compiled for AVX2 + FMA when the CPU
-    /// has them (a `target_feature` function, so that the whole plane loop inlines into it).
-    fn plane_dispatch(
+    /// [`PlaneScratch::plane`] and, with `STATS`, the plane's statistics, compiled for AVX2 +
+    /// FMA when the CPU has them (a `target_feature` function, so that the whole plane loop
+    /// inlines into it).
+    fn plane_dispatch<const STATS: bool>(
         &mut self,
-        g: &PlaneGeo,
+        d: &DensityPlan,
         z: usize,
-        at: &Inputs,
         dp: &mut [MaybeUninit<f32>],
         ip: &mut [MaybeUninit<u32>],
     ) -> (f32, f32, f64, f64) {
         #[cfg(target_arch = "x86_64")]
         if crate::simd::wide_vectors() {
             // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
-            return unsafe { self.plane_avx2(g, z, at, dp, ip) };
+            return unsafe { self.plane_avx2::<STATS>(d, z, dp, ip) };
         }
-        slab_stats(self.plane::<false>(g, z, at, dp, ip))
+        let v = self.plane::<false>(d, z, dp, ip);
+        if STATS {
+            slab_stats(v)
+        } else {
+            (0.0, 0.0, 0.0, 0.0)
+        }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn plane_avx2(
+    unsafe fn plane_avx2<const STATS: bool>(
         &mut self,
-        g: &PlaneGeo,
+        d: &DensityPlan,
         z: usize,
-        at: &Inputs,
         dp: &mut [MaybeUninit<f32>],
         ip: &mut [MaybeUninit<u32>],
     ) -> (f32, f32, f64, f64) {
-        slab_stats(self.plane::<true>(g, z, at, dp, ip))
+        let v = self.plane::<true>(d, z, dp, ip);
+        if STATS {
+            slab_stats(v)
+        } else {
+            (0.0, 0.0, 0.0, 0.0)
+        }
     }
 
     /// Writes every voxel of plane `z` (`dp`: its densities, `ip`: its ids) and returns the
@@ -437,15 +548,16 @@ impl PlaneScratch {
     #[inline(always)]
     fn plane<'p, const WIDE: bool>(
         &mut self,
-        g: &PlaneGeo,
+        plan: &DensityPlan,
         z: usize,
-        at: &Inputs,
         dp: &'p mut [MaybeUninit<f32>],
         ip: &mut [MaybeUninit<u32>],
     ) -> &'p [f32] {
-        let (fp, tables, positions, rad) = (at.fp, at.tables, at.positions, at.rad);
+        let (fp, tables, positions, rad, g) =
+            (&plan.fp, &plan.tables, plan.positions, &plan.rad, &plan.geo);
         let (nx, ny, min, res) = (g.nx, g.ny, g.min, g.res);
         let plane = nx * ny;
+        assert!(dp.len() == plane && ip.len() == plane, "one plane");
         self.dirty = true;
         let (sum, best, who) = (
             &mut self.sum[..plane],
@@ -506,173 +618,6 @@ impl PlaneScratch {
         // SAFETY: the copy-out loop wrote all `nx · ny` voxels, i.e. all of `dp`.
         unsafe { std::slice::from_raw_parts(dp.as_ptr().cast::<f32>(), dp.len()) }
     }
-}
-
-/// Vector width the density rows are padded to (eight f32 lanes of AVX2).
-const LANES: usize = 8;
-
-/// Adds one atom's contribution to a row of voxels: `eyz · ex[i]` where `dyz2 + dx2[i]` is
-/// within the cutoff `cut`, keeping per voxel the largest contribution and its atom.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn add_row<const WIDE: bool>(
-    d: &mut [f32],
-    best: &mut [f32],
-    ids: &mut [u32],
-    ex: &[f32],
-    dx2: &[f32],
-    dyz2: f32,
-    cut: f32,
-    eyz: f32,
-    atom: u32,
-) {
-    // Branch-free and in fixed-width chunks so the row vectorises; overlapping atoms make
-    // the comparisons unpredictable for a branch.
-    #[inline(always)]
-    fn lane(d: &mut f32, b: &mut f32, id: &mut u32, e: f32, q: f32, k: (f32, f32, f32, u32)) {
-        let (dyz2, cut, eyz, atom) = k;
-        // Mol*'s spherical cutoff d ≤ 2r, as a mask.
-        let v = if dyz2 + q <= cut { eyz * e } else { 0.0 };
-        *d += v;
-        let take = v > *b;
-        *b = if take { v } else { *b };
-        *id = if take { atom } else { *id };
-    }
-    #[cfg(target_arch = "x86_64")]
-    if WIDE {
-        // SAFETY: `WIDE` only from code run after AVX2 was detected; all slices are checked
-        // to hold `d.len()` values.
-        unsafe { add_row_avx2(d, best, ids, ex, dx2, dyz2, cut, eyz, atom) };
-        return;
-    }
-    let k = (dyz2, cut, eyz, atom);
-    let n = d.len();
-    let (best, ids, ex, dx2) = (&mut best[..n], &mut ids[..n], &ex[..n], &dx2[..n]);
-    let mut dc = d.chunks_exact_mut(LANES);
-    let mut bc = best.chunks_exact_mut(LANES);
-    let mut ic = ids.chunks_exact_mut(LANES);
-    let mut ec = ex.chunks_exact(LANES);
-    let mut qc = dx2.chunks_exact(LANES);
-    for ((((d, b), id), e), q) in (&mut dc)
-        .zip(&mut bc)
-        .zip(&mut ic)
-        .zip(&mut ec)
-        .zip(&mut qc)
-    {
-        for t in 0..LANES {
-            lane(&mut d[t], &mut b[t], &mut id[t], e[t], q[t], k);
-        }
-    }
-    let rest = dc
-        .into_remainder()
-        .iter_mut()
-        .zip(bc.into_remainder())
-        .zip(ic.into_remainder());
-    for (((d, b), id), (&e, &q)) in rest.zip(ec.remainder().iter().zip(qc.remainder())) {
-        lane(d, b, id, e, q, k);
-    }
-}
-
-/// [`add_row`] with AVX2 intrinsics, eight voxels at a time (the same operations and
-/// comparisons, so bit-identical results); the tail of a row shorter than eight goes scalar.
-#[cfg(target_arch = "x86_64")]
-#[allow(clippy::too_many_arguments)]
-#[target_feature(enable = "avx2")]
-unsafe fn add_row_avx2(
-    d: &mut [f32],
-    best: &mut [f32],
-    ids: &mut [u32],
-    ex: &[f32],
-    dx2: &[f32],
-    dyz2: f32,
-    cut: f32,
-    eyz: f32,
-    atom: u32,
-) {
-    use std::arch::x86_64::*;
-    let n = d.len();
-    assert!(best.len() >= n && ids.len() >= n && ex.len() >= n && dx2.len() >= n);
-    let (vdyz2, vcut, veyz) = (
-        _mm256_set1_ps(dyz2),
-        _mm256_set1_ps(cut),
-        _mm256_set1_ps(eyz),
-    );
-    let vatom = _mm256_set1_epi32(atom as i32);
-    let mut i = 0;
-    while i + LANES <= n {
-        // SAFETY: i + 8 ≤ n ≤ every slice's length (asserted above).
-        unsafe {
-            let q = _mm256_loadu_ps(dx2.as_ptr().add(i));
-            let e = _mm256_loadu_ps(ex.as_ptr().add(i));
-            let inside = _mm256_cmp_ps::<_CMP_LE_OQ>(_mm256_add_ps(vdyz2, q), vcut);
-            let v = _mm256_and_ps(inside, _mm256_mul_ps(veyz, e));
-            let pd = d.as_mut_ptr().add(i);
-            _mm256_storeu_ps(pd, _mm256_add_ps(_mm256_loadu_ps(pd), v));
-            let pb = best.as_mut_ptr().add(i);
-            let b = _mm256_loadu_ps(pb);
-            let take = _mm256_cmp_ps::<_CMP_GT_OQ>(v, b);
-            // Written without a blend of the loaded value: LLVM turns "store(blend(load p))"
-            // into a masked store, which is microcoded and slow on AMD cores. `max` is the
-            // same choice (`v > b ? v : b`, neither is NaN), and the id moves by
-            // `(atom - id) & take`.
-            _mm256_storeu_ps(pb, _mm256_max_ps(v, b));
-            let pi = ids.as_mut_ptr().add(i) as *mut __m256i;
-            let id = _mm256_loadu_si256(pi);
-            let step = _mm256_and_si256(_mm256_sub_epi32(vatom, id), _mm256_castps_si256(take));
-            _mm256_storeu_si256(pi, _mm256_add_epi32(id, step));
-        }
-        i += LANES;
-    }
-    for t in i..n {
-        let v = if dyz2 + dx2[t] <= cut {
-            eyz * ex[t]
-        } else {
-            0.0
-        };
-        d[t] += v;
-        if v > best[t] {
-            best[t] = v;
-            ids[t] = atom;
-        }
-    }
-}
-
-/// (min, max, sum, sum of squares) of a slab, in eight lanes so it vectorises; partial sums
-/// are flushed to f64 every few thousand values to keep f32 rounding small.
-#[inline(always)]
-fn slab_stats(v: &[f32]) -> (f32, f32, f64, f64) {
-    let (mut lo, mut hi, mut sum, mut sq) = (f32::INFINITY, f32::NEG_INFINITY, 0.0f64, 0.0f64);
-    for block in v.chunks(4096) {
-        let (mut l, mut h, mut s, mut q) = (
-            [f32::INFINITY; 8],
-            [f32::NEG_INFINITY; 8],
-            [0.0f32; 8],
-            [0.0f32; 8],
-        );
-        let mut it = block.chunks_exact(8);
-        for c in &mut it {
-            for k in 0..8 {
-                // Comparisons rather than `f32::min`, whose NaN rule keeps it scalar.
-                l[k] = if c[k] < l[k] { c[k] } else { l[k] };
-                h[k] = if c[k] > h[k] { c[k] } else { h[k] };
-                s[k] += c[k];
-                q[k] += c[k] * c[k];
-            }
-        }
-        for &x in it.remainder() {
-            l[0] = l[0].min(x);
-            h[0] = h[0].max(x);
-            s[0] += x;
-            q[0] += x * x;
-        }
-        for k in 0..8 {
-            lo = lo.min(l[k]);
-            hi = hi.max(h[k]);
-            sum += s[k] as f64;
-            sq += q[k] as f64;
-        }
-    }
-    (lo, hi, sum, sq)
 }
 
 #[cfg(test)]

@@ -17,8 +17,18 @@ use rayon::prelude::*;
 use std::mem::MaybeUninit;
 
 use super::density::NO_ATOM;
-use super::mc_bits::{low_bits, window, RowBits, CHUNK};
+use super::mc_bits::{low_bits, window, Bits, RowBits, CHUNK};
 use super::mc_tables::TABLES;
+
+/// Where a slab's vertices and triangles go.
+pub(super) trait Sink {
+    /// Stores a vertex (with its group when the field has ids) and returns its final index.
+    fn vertex(&mut self, p: [f32; 3], n: [f32; 3], group: Option<u32>) -> u32;
+    /// Final index of the next vertex stored.
+    fn next_index(&self) -> u32;
+    /// Stores a triangle (final vertex indices).
+    fn triangle(&mut self, t: [u32; 3]);
+}
 
 /// One slab's share of the output: the slots of the vertices it owns in the final arrays,
 /// and its triangles (with final vertex indices).
@@ -34,67 +44,139 @@ struct SlabOut<'a> {
     triangles: Vec<[u32; 3]>,
 }
 
-/// Shared, read-only context of one extraction.
-struct Ctx<'a> {
-    v: &'a Volume,
-    ids: Option<&'a [u32]>,
+impl Sink for SlabOut<'_> {
+    #[inline(always)]
+    fn vertex(&mut self, p: [f32; 3], n: [f32; 3], group: Option<u32>) -> u32 {
+        let slot = self.next;
+        self.next += 1;
+        self.positions[slot].write(p);
+        self.normals[slot].write(n);
+        if let Some(g) = group {
+            self.groups[slot].write(g);
+        }
+        self.base + slot as u32
+    }
+
+    #[inline(always)]
+    fn next_index(&self) -> u32 {
+        self.base + self.next as u32
+    }
+
+    #[inline(always)]
+    fn triangle(&mut self, t: [u32; 3]) {
+        self.triangles.push(t);
+    }
+}
+
+/// Grid shape and iso level of one extraction.
+#[derive(Clone, Copy)]
+pub(super) struct Shape {
     iso: f32,
     nx: usize,
     ny: usize,
     nz: usize,
-    bits: RowBits,
+    origin: [f32; 3],
+    axes: [[f32; 3]; 3],
     /// Inverse transpose of the grid axes: maps an index-space gradient to Cartesian.
     grad_map: [[f32; 3]; 3],
 }
 
+impl Shape {
+    /// The isosurface at `iso` of a grid of `dims` points, point (i, j, k) at
+    /// `origin + i · axes[0] + j · axes[1] + k · axes[2]`.
+    pub fn new(iso: f32, dims: [usize; 3], origin: [f32; 3], axes: [[f32; 3]; 3]) -> Shape {
+        let [nx, ny, nz] = dims;
+        Shape {
+            iso,
+            nx,
+            ny,
+            nz,
+            origin,
+            axes,
+            grad_map: inverse_transpose(&axes),
+        }
+    }
+
+    /// The iso level.
+    pub fn iso(&self) -> f32 {
+        self.iso
+    }
+}
+
+/// The field as marching cubes reads it: plane `k` of the values (and ids) starts at
+/// `(k & mask) · nx · ny`, and of the bits at slot `k & mask` too, so one code serves a whole
+/// volume (`mask` all ones) and a ring of the last few planes (`mask` = ring size − 1).
+#[derive(Clone, Copy)]
+pub(super) struct Field<'a> {
+    pub data: &'a [f32],
+    pub ids: Option<&'a [u32]>,
+    pub bits: Bits<'a>,
+    pub mask: usize,
+}
+
+/// Shared, read-only context of one extraction step.
+pub(super) struct Ctx<'a> {
+    pub s: Shape,
+    pub f: Field<'a>,
+}
+
 impl Ctx<'_> {
-    #[inline]
+    /// Index of voxel (i, j, k) in the field's buffers.
+    #[inline(always)]
+    fn index(&self, i: usize, j: usize, k: usize) -> usize {
+        i + self.s.nx * j + self.s.nx * self.s.ny * (k & self.f.mask)
+    }
+
+    #[inline(always)]
     fn at(&self, i: usize, j: usize, k: usize) -> f32 {
-        self.v.data[i + self.nx * (j + self.ny * k)]
+        self.f.data[self.index(i, j, k)]
     }
 
     /// Index-space gradient by central differences (one-sided on the grid border).
     #[inline(always)]
     fn gradient(&self, i: usize, j: usize, k: usize) -> [f32; 3] {
-        let (sx, sy, sz) = (1, self.nx, self.nx * self.ny);
-        let at = i + self.nx * (j + self.ny * k);
-        let d = &self.v.data;
+        let (nx, ny, nz) = (self.s.nx, self.s.ny, self.s.nz);
+        let at = self.index(i, j, k);
+        let d = &self.f.data;
+        // Dividing by the span (2 inside, 1 on the border) is exactly multiplying by its
+        // power-of-two reciprocal, without a division's latency.
+        let scale = |c: usize, n: usize| if c > 0 && c + 1 < n { 0.5 } else { 1.0 };
         let diff = |c: usize, n: usize, step: usize| -> f32 {
             let lo = if c > 0 { at - step } else { at };
             let hi = if c + 1 < n { at + step } else { at };
-            // Dividing by the span (2 inside, 1 on the border) is exactly multiplying by its
-            // power-of-two reciprocal, without a division's latency.
-            let half = c > 0 && c + 1 < n;
-            (d[hi] - d[lo]) * if half { 0.5 } else { 1.0 }
+            (d[hi] - d[lo]) * scale(c, n)
         };
+        // Along z the neighbouring planes need not be adjacent in memory (a ring).
+        let zl = self.index(i, j, if k > 0 { k - 1 } else { k });
+        let zh = self.index(i, j, if k + 1 < nz { k + 1 } else { k });
         [
-            diff(i, self.nx, sx),
-            diff(j, self.ny, sy),
-            diff(k, self.nz, sz),
+            diff(i, nx, 1),
+            diff(j, ny, nx),
+            (d[zh] - d[zl]) * scale(k, nz),
         ]
     }
 
     /// Makes the vertex on the edge from voxel (i, j, k) one step along `axis`.
     #[inline(always)]
-    fn vertex(&self, out: &mut SlabOut, i: usize, j: usize, k: usize, axis: usize) -> u32 {
+    fn vertex(&self, out: &mut impl Sink, i: usize, j: usize, k: usize, axis: usize) -> u32 {
         let mut b = [i, j, k];
         b[axis] += 1;
         let va = self.at(i, j, k);
         let vb = self.at(b[0], b[1], b[2]);
-        let mut t = (self.iso - va) / (vb - va);
+        let mut t = (self.s.iso - va) / (vb - va);
         if !t.is_finite() {
             t = 0.5;
         }
         let mut q = [i as f32, j as f32, k as f32];
         q[axis] += t;
         // `Volume::voxel_to_cartesian`, inlined (same arithmetic).
-        let (o, ax) = (&self.v.origin, &self.v.axes);
+        let (o, ax) = (&self.s.origin, &self.s.axes);
         let p: [f32; 3] =
             std::array::from_fn(|c| o[c] + (q[0] * ax[0][c] + q[1] * ax[1][c] + q[2] * ax[2][c]));
         let ga = self.gradient(i, j, k);
         let gb = self.gradient(b[0], b[1], b[2]);
         let g: [f32; 3] = std::array::from_fn(|c| ga[c] + t * (gb[c] - ga[c]));
-        let m = &self.grad_map;
+        let m = &self.s.grad_map;
         let mut n: [f32; 3] =
             std::array::from_fn(|r| -(m[r][0] * g[0] + m[r][1] * g[1] + m[r][2] * g[2]));
         let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
@@ -103,40 +185,40 @@ impl Ctx<'_> {
             let inv = 1.0 / len;
             n = n.map(|c| c * inv);
         }
-        let slot = out.next;
-        out.next += 1;
-        out.positions[slot].write(p);
-        out.normals[slot].write(n);
-        if let Some(ids) = self.ids {
-            let ia = i + self.nx * (j + self.ny * k);
-            let ib = b[0] + self.nx * (b[1] + self.ny * b[2]);
+        let group = self.f.ids.map(|ids| {
             // Both loaded, then chosen: `t < 0.5` is a coin toss for a branch.
-            let (va, vb) = (ids[ia], ids[ib]);
+            let (va, vb) = (ids[self.index(i, j, k)], ids[self.index(b[0], b[1], b[2])]);
             let (near, far) = if t < 0.5 { (va, vb) } else { (vb, va) };
-            out.groups[slot].write(if near == NO_ATOM { far } else { near });
-        }
-        out.base + slot as u32
+            if near == NO_ATOM {
+                far
+            } else {
+                near
+            }
+        });
+        out.vertex(p, n, group)
     }
 
     /// Vertices on the x and y edges of plane `k`. With `borrowed`, the plane belongs to the
-    /// next slab, whose first vertices (from final index `borrowed`) it holds in the same
-    /// order: only their indices are recorded.
+    /// next slab, whose first vertices (from final index `out.next_index()`, as all of this
+    /// slab's own vertices are made by then) it holds in the same order: only their indices
+    /// are recorded.
     #[inline(always)]
-    fn plane(&self, out: &mut SlabOut, k: usize, ev: &mut [u32], borrowed: Option<u32>) {
-        let mut borrowed = borrowed;
-        let mut make = |out: &mut SlabOut, i: usize, j: usize, axis: usize| match &mut borrowed {
-            Some(next) => {
-                *next += 1;
-                *next - 1
+    pub fn plane(&self, out: &mut impl Sink, k: usize, ev: &mut [u32], borrowed: bool) {
+        let mut next = out.next_index();
+        let mut make = |out: &mut _, i: usize, j: usize, axis: usize| {
+            if borrowed {
+                next += 1;
+                next - 1
+            } else {
+                self.vertex(out, i, j, k, axis)
             }
-            None => self.vertex(out, i, j, k, axis),
         };
-        let (nx, ny) = (self.nx, self.ny);
+        let (nx, ny) = (self.s.nx, self.s.ny);
         let plane = nx * ny;
         let (xe, rest) = ev[ev_slot(0, k) * plane..].split_at_mut(plane);
         let ye = &mut rest[(ev_slot(1, k) - ev_slot(0, k) - 1) * plane..][..plane];
         for j in 0..ny {
-            let row = self.bits.row(j, k);
+            let row = self.f.bits.row(j, k);
             for q in (0..nx - 1).step_by(CHUNK) {
                 let w = window(row, q);
                 let mut e = (w ^ (w >> 1)) & low_bits((nx - 1 - q).min(CHUNK));
@@ -148,7 +230,7 @@ impl Ctx<'_> {
             }
             if j + 1 < ny {
                 // Bits past the row's end are 0 in both rows, so they never cross.
-                let up = self.bits.row(j + 1, k);
+                let up = self.f.bits.row(j + 1, k);
                 for (q, (&a, &b)) in row.iter().zip(up).enumerate() {
                     let mut e = a ^ b;
                     while e != 0 {
@@ -161,12 +243,13 @@ impl Ctx<'_> {
         }
     }
 
-    /// Vertices on the z edges between planes `k` and `k + 1`.
+    /// Vertices on the z edges between planes `k` and `k + 1`, into their plane of `ev`.
     #[inline(always)]
-    fn z_edges(&self, out: &mut SlabOut, k: usize, ze: &mut [u32]) {
-        let (nx, ny) = (self.nx, self.ny);
+    pub fn z_edges(&self, out: &mut impl Sink, k: usize, ev: &mut [u32]) {
+        let (nx, ny) = (self.s.nx, self.s.ny);
+        let ze = &mut ev[ev_slot(2, k) * nx * ny..][..nx * ny];
         for j in 0..ny {
-            let (lo, hi) = (self.bits.row(j, k), self.bits.row(j, k + 1));
+            let (lo, hi) = (self.f.bits.row(j, k), self.f.bits.row(j, k + 1));
             for (q, (&a, &b)) in lo.iter().zip(hi).enumerate() {
                 let mut e = a ^ b;
                 while e != 0 {
@@ -179,10 +262,9 @@ impl Ctx<'_> {
     }
 
     /// Triangles of cell layer `k`, from the edge vertex indices around it.
-    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn cells(&self, out: &mut SlabOut, k: usize, ev: &[u32]) {
-        let (nx, ny) = (self.nx, self.ny);
+    pub fn cells(&self, out: &mut impl Sink, k: usize, ev: &[u32]) {
+        let (nx, ny) = (self.s.nx, self.s.ny);
         let t = &*TABLES;
         let plane = nx * ny;
         // Where each of the 12 cube edges keeps its vertex index in `ev`, relative to the
@@ -195,9 +277,10 @@ impl Ctx<'_> {
                 _ => ev_slot(2, k) * plane + b * nx + a,
             }
         });
+        let bits = &self.f.bits;
         for j in 0..ny - 1 {
-            let (ra, rb) = (self.bits.row(j, k), self.bits.row(j + 1, k));
-            let (rc, rd) = (self.bits.row(j, k + 1), self.bits.row(j + 1, k + 1));
+            let (ra, rb) = (bits.row(j, k), bits.row(j + 1, k));
+            let (rc, rd) = (bits.row(j, k + 1), bits.row(j + 1, k + 1));
             for q in (0..nx - 1).step_by(CHUNK) {
                 // Bit t of each window: the corner at x = q + t of the cell's four rows.
                 let (a, b, c, d) = (window(ra, q), window(rb, q), window(rc, q), window(rd, q));
@@ -215,22 +298,21 @@ impl Ctx<'_> {
                     let cell = &ev[j * nx + q + s as usize..];
                     let edge = |e: u8| -> u32 { cell[off[e as usize]] };
                     for tri in &t.tris[t.offsets[case] as usize..t.offsets[case + 1] as usize] {
-                        out.triangles.push(tri.map(edge));
+                        out.triangle(tri.map(edge));
                     }
                 }
             }
         }
     }
 
-    /// Runs cell layers `k0..k1` into `out`; `next` is the final index of the next slab's
-    /// first vertex (the first on plane `k1`), `None` for the last slab, which owns plane `k1`.
+    /// Runs cell layers `k0..k1` into `out`; with `top_borrowed` plane `k1`'s vertices are the
+    /// next slab's (its first ones), otherwise (the last slab) this slab's.
     #[inline(always)]
-    fn slab(&self, k0: usize, k1: usize, next: Option<u32>, out: &mut SlabOut, ev: &mut [u32]) {
-        let plane = self.nx * self.ny;
-        self.plane(out, k0, ev, None);
+    fn slab(&self, k0: usize, k1: usize, top_borrowed: bool, out: &mut SlabOut, ev: &mut [u32]) {
+        self.plane(out, k0, ev, false);
         for k in k0..k1 {
-            self.z_edges(out, k, &mut ev[ev_slot(2, k) * plane..][..plane]);
-            self.plane(out, k + 1, ev, if k + 1 == k1 { next } else { None });
+            self.z_edges(out, k, ev);
+            self.plane(out, k + 1, ev, top_borrowed && k + 1 == k1);
             self.cells(out, k, ev);
         }
         debug_assert_eq!(out.next, out.positions.len());
@@ -241,33 +323,19 @@ impl Ctx<'_> {
     /// [`Ctx::slab`], compiled for AVX2 + FMA when the CPU has them. (Through
     /// `simd::dispatch` the closure was too large for LLVM to inline into the wider function,
     /// so it ran as baseline code; a `target_feature` function inlines `slab` itself.)
-    fn slab_dispatch(
-        &self,
-        k0: usize,
-        k1: usize,
-        next: Option<u32>,
-        out: &mut SlabOut,
-        ev: &mut [u32],
-    ) {
+    fn slab_dispatch(&self, k0: usize, k1: usize, top: bool, out: &mut SlabOut, ev: &mut [u32]) {
         #[cfg(target_arch = "x86_64")]
         if crate::simd::wide_vectors() {
             // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
-            return unsafe { self.slab_avx2(k0, k1, next, out, ev) };
+            return unsafe { self.slab_avx2(k0, k1, top, out, ev) };
         }
-        self.slab(k0, k1, next, out, ev)
+        self.slab(k0, k1, top, out, ev)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn slab_avx2(
-        &self,
-        k0: usize,
-        k1: usize,
-        next: Option<u32>,
-        out: &mut SlabOut,
-        ev: &mut [u32],
-    ) {
-        self.slab(k0, k1, next, out, ev)
+    unsafe fn slab_avx2(&self, k0: usize, k1: usize, top: bool, out: &mut SlabOut, ev: &mut [u32]) {
+        self.slab(k0, k1, top, out, ev)
     }
 }
 
@@ -275,7 +343,7 @@ impl Ctx<'_> {
 /// starting in plane `k`; 2: z, between planes `k` and `k + 1`): x and y edges alternate
 /// between two planes by parity, so a cell layer sees its bottom and top planes at once.
 #[inline(always)]
-fn ev_slot(axis: usize, k: usize) -> usize {
+pub(super) fn ev_slot(axis: usize, k: usize) -> usize {
     match axis {
         0 => k & 1,
         1 => 2 + (k & 1),
@@ -284,7 +352,7 @@ fn ev_slot(axis: usize, k: usize) -> usize {
 }
 
 /// Inverse transpose of the matrix whose columns are the grid axes (identity if singular).
-fn inverse_transpose(axes: &[[f32; 3]; 3]) -> [[f32; 3]; 3] {
+pub(super) fn inverse_transpose(axes: &[[f32; 3]; 3]) -> [[f32; 3]; 3] {
     // m[r][c] = axes[c][r]: columns are the axis vectors.
     let m: [[f64; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|c| axes[c][r] as f64));
     let cof = |r: usize, c: usize| {
@@ -309,15 +377,15 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
         return Mesh::default();
     }
     let ids = ids.filter(|ids| ids.len() == v.len());
+    let rows = RowBits::new(v, iso);
     let ctx = Ctx {
-        v,
-        ids,
-        iso,
-        nx,
-        ny,
-        nz,
-        bits: RowBits::new(v, iso),
-        grad_map: inverse_transpose(&v.axes),
+        s: Shape::new(iso, v.dims, v.origin, v.axes),
+        f: Field {
+            data: &v.data,
+            ids,
+            bits: rows.view(),
+            mask: usize::MAX,
+        },
     };
     let layers = nz - 1;
     let threads = rayon::current_num_threads().max(1);
@@ -326,7 +394,7 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
     let count = layers.div_ceil(slab);
     // Vertices each slab owns, counted from the inside bits: its planes' x and y edges (the
     // top plane's only in the last slab) and its layers' z edges.
-    let bits = &ctx.bits;
+    let bits = &rows;
     let owned: Vec<usize> = (0..count)
         .map(|s| {
             let (k0, k1) = (s * slab, ((s + 1) * slab).min(layers));
@@ -369,7 +437,6 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
             base += own;
         }
     }
-    let bases: Vec<u32> = outs.iter().map(|o| o.base).collect();
     // Vertex-index planes, reused by the slabs a thread runs: an entry is only read for a
     // crossing edge, which its slab has just written, so stale entries are harmless.
     let scratch = || vec![0u32; 5 * nx * ny];
@@ -381,8 +448,7 @@ pub fn marching_cubes(v: &Volume, iso: f32, ids: Option<&[u32]>) -> Mesh {
             let k1 = (k0 + slab).min(layers);
             // About two triangles per vertex on a closed surface.
             out.triangles.reserve(2 * out.positions.len() + 64);
-            let next = bases.get(s + 1).copied();
-            ctx.slab_dispatch(k0, k1, next, &mut out, ev);
+            ctx.slab_dispatch(k0, k1, s + 1 < count, &mut out, ev);
             (out.triangles, out.next == out.positions.len())
         })
         .collect();

@@ -28,7 +28,7 @@ impl RowBits {
     /// The bits of `v` (dims ≥ 2 on each axis) at `iso`: `value > iso` (false for NaN).
     pub fn new(v: &Volume, iso: f32) -> RowBits {
         let [nx, ny, nz] = v.dims;
-        let words = nx.div_ceil(64) + 1;
+        let words = words_per_row(nx);
         let mut bits = vec![0u64; words * ny * nz];
         let xy: Vec<usize> = bits
             .par_chunks_mut(words * ny)
@@ -73,10 +73,48 @@ impl RowBits {
         }
     }
 
+    /// The bits as marching cubes reads them.
+    pub fn view(&self) -> Bits<'_> {
+        Bits {
+            words: self.words,
+            ny: self.ny,
+            mask: usize::MAX,
+            bits: &self.bits,
+        }
+    }
+}
+
+/// Words per row of bits for rows of `nx` samples: one more than the samples need, so
+/// 64-bit windows never run out.
+pub(super) fn words_per_row(nx: usize) -> usize {
+    nx.div_ceil(64) + 1
+}
+
+/// Rows of inside bits, plane `k` at slot `k & mask` (all of a volume's planes, or a ring of
+/// the last few).
+#[derive(Clone, Copy)]
+pub(super) struct Bits<'a> {
+    words: usize,
+    ny: usize,
+    mask: usize,
+    bits: &'a [u64],
+}
+
+impl<'a> Bits<'a> {
+    /// `bits` holding planes of `ny` rows of [`words_per_row`] words each.
+    pub fn new(bits: &'a [u64], nx: usize, ny: usize, mask: usize) -> Bits<'a> {
+        Bits {
+            words: words_per_row(nx),
+            ny,
+            mask,
+            bits,
+        }
+    }
+
     /// Bits of row `j` of plane `k`.
     #[inline(always)]
-    pub fn row(&self, j: usize, k: usize) -> &[u64] {
-        &self.bits[(k * self.ny + j) * self.words..][..self.words]
+    pub fn row(&self, j: usize, k: usize) -> &'a [u64] {
+        &self.bits[((k & self.mask) * self.ny + j) * self.words..][..self.words]
     }
 }
 
@@ -108,7 +146,7 @@ pub(super) fn window(row: &[u64], i: usize) -> u64 {
 
 /// Sets the inside bits of one row of samples.
 #[inline(always)]
-fn fill_row(w: &mut [u64], row: &[f32], iso: f32) {
+pub(super) fn fill_row(w: &mut [u64], row: &[f32], iso: f32) {
     #[cfg(target_arch = "x86_64")]
     if crate::simd::wide_vectors() {
         // SAFETY: AVX2 was detected.

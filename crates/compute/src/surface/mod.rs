@@ -6,6 +6,8 @@
 //! a field of its own, the distance to a sampled SAS (see [`ses`]); both run in parallel.
 
 pub mod density;
+mod density_rows;
+mod fused;
 pub mod marching_cubes;
 mod mc_bits;
 pub mod mc_tables;
@@ -18,6 +20,7 @@ pub mod smooth;
 pub use density::{
     first_model_atoms, gaussian_density, structure_density, GaussianParams, NO_ATOM,
 };
+pub use fused::gaussian_mesh;
 pub use marching_cubes::marching_cubes;
 pub use sas::sas_field;
 pub use ses::{ses_field, MolecularSurfaceParams};
@@ -26,9 +29,19 @@ pub use smooth::{laplacian_smooth, recompute_normals, smooth_colors, Adjacency};
 use ferromol_data::{Mesh, Structure};
 
 /// Mol*'s Gaussian surface of a structure's first model; vertex groups are atom indices.
+/// The same mesh as [`marching_cubes`] of [`structure_density`] at `p.iso_level()`, made
+/// without the grid ([`gaussian_mesh`]).
 pub fn gaussian_surface(s: &Structure, p: &GaussianParams) -> Mesh {
-    let (v, ids) = structure_density(s, p);
-    marching_cubes(&v, p.iso_level(), Some(&ids))
+    let (pos, radii, first) = first_model_spheres(s);
+    let mut m = gaussian_mesh(pos, &radii, p);
+    if first > 0 {
+        if let Some(g) = &mut m.groups {
+            g.iter_mut()
+                .filter(|g| **g != NO_ATOM)
+                .for_each(|g| *g += first);
+        }
+    }
+    m
 }
 
 /// Which distance-field surface to build.
