@@ -25,7 +25,7 @@ echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')"
 echo "node $(node --version), molstar $(cd bench/surfaces/molstar && node -p "require('molstar/package.json').version"), $("$venv/bin/python" --version)"
 
 cargo build --release -p ferromol-compute --bench surface --quiet
-bin=$(ls -t target/release/deps/surface-* | grep -v '\.d$' | head -1)
+bin=$(ls -t "${CARGO_TARGET_DIR:-target}"/release/deps/surface-* | grep -v '\.d$' | head -1)
 SURFACE_EXPORT="$out" "$bin" > /dev/null
 
 peers="$out/peers.tsv"

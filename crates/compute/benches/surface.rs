@@ -51,7 +51,8 @@ fn cpu_ns() -> u64 {
     0
 }
 
-/// Median (wall ms, CPU ms) of `runs` calls.
+/// Median (wall ms, CPU ms) of `runs` calls; the minimum with `SURFACE_STAT=min`, which other
+/// work on a shared machine disturbs less (for before/after comparisons while it is busy).
 fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, f64) {
     let (mut wall, mut cpu) = (Vec::new(), Vec::new());
     for _ in 0..runs {
@@ -62,7 +63,12 @@ fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, f64) {
     }
     wall.sort_by(f64::total_cmp);
     cpu.sort_by(f64::total_cmp);
-    (wall[runs / 2], cpu[runs / 2])
+    let at = if std::env::var("SURFACE_STAT").is_ok_and(|v| v == "min") {
+        0
+    } else {
+        runs / 2
+    };
+    (wall[at], cpu[at])
 }
 
 /// (all-thread wall ms, one-thread CPU ms) of `f`.

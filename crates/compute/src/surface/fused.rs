@@ -1,7 +1,8 @@
 //! The Gaussian surface in one pass: each z plane of the density (and of its dominant-atom
 //! ids) is made just before marching cubes needs it, into a ring of the last four planes,
-//! so the whole grid (12 bytes per voxel, ~18 MB with MC's inside bits for adk at 0.5 Å) is
-//! never written to fresh memory and read back; the ring (~400 KB) stays in the core's cache.
+//! so the whole grid (8 bytes per voxel, 12 MB for adk at 0.5 Å) and MC's inside bits for it
+//! are never written to fresh memory and read back; the ring, its bits and MC's edge indices
+//! (~0.6 MB for adk) stay in the core's caches.
 //!
 //! The mesh is the one [`super::marching_cubes`] makes from [`super::gaussian_density`]'s
 //! grid, bit for bit: the planes hold the same values, and marching cubes runs the same
@@ -80,9 +81,8 @@ impl Part {
 /// doubling and a page fault per 4 KiB touched, more than copying the parts out once.
 static PARTS: Mutex<Vec<Part>> = Mutex::new(Vec::new());
 
-/// Largest part kept in [`PARTS`] (bytes), and how many are kept.
-const PART_KEPT: usize = 32 << 20;
-const POOL_KEPT: usize = 16;
+/// Bytes of parts kept in [`PARTS`] between calls.
+const POOL_BYTES: usize = 64 << 20;
 
 impl Sink for Part {
     #[inline(always)]
@@ -156,7 +156,9 @@ pub fn gaussian_mesh(positions: &[[f32; 3]], radii: &[f32], p: &GaussianParams) 
     let ranges = split(&costs, nz - 1, wanted);
     if ranges.len() == 1 {
         // Written straight into the mesh's vectors, reserved beyond the estimate: pages never
-        // touched cost nothing, and shrinking in place (glibc) returns the rest.
+        // touched cost nothing, and shrinking in place (glibc) returns the rest. (The mesh's
+        // own fresh pages, ~1000 for adk, still cost ~2 ms here unless the allocator reuses
+        // freed memory; populating them in batches or asking for 2 MiB pages did not help.)
         let mut part = Part::with_capacity(plan.vertex_estimate());
         SCRATCH.with(|sc| {
             let r = (0, nz - 1, false);
@@ -181,8 +183,13 @@ pub fn gaussian_mesh(positions: &[[f32; 3]], radii: &[f32], p: &GaussianParams) 
     });
     let mesh = gather(&parts);
     let mut pool = PARTS.lock().unwrap_or_else(|e| e.into_inner());
-    pool.extend(parts.into_iter().filter(|p| p.bytes() <= PART_KEPT));
-    pool.truncate(POOL_KEPT);
+    pool.extend(parts);
+    // Kept up to POOL_BYTES in all, so a huge surface does not pin its size in memory.
+    let mut total = 0;
+    pool.retain(|p| {
+        total += p.bytes();
+        total <= POOL_BYTES
+    });
     mesh
 }
 
