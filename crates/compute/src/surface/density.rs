@@ -334,9 +334,10 @@ impl<'a> DensityPlan<'a> {
         self.geo.res
     }
 
-    /// A rough upper estimate of the surface's vertex count, for reserving the mesh: about
-    /// 1.5 per grid cell of surface, the area taken as the atoms' sphere areas without their
-    /// overlap (several times too high for a protein), and at most 3 per voxel.
+    /// A rough estimate of the surface's vertex count, for reserving the mesh: 0.3 per grid
+    /// cell of the atoms' summed sphere areas (1.5 vertices per cell of surface, a protein's
+    /// surface being ~1/9 of those areas: ~1.7× adk's count; small molecules may exceed it
+    /// and grow), at most 3 per voxel.
     pub fn vertex_estimate(&self) -> usize {
         let area: f64 = self
             .rad
@@ -345,7 +346,7 @@ impl<'a> DensityPlan<'a> {
             .sum();
         let res = self.geo.res as f64;
         let voxels: usize = self.dims.iter().product();
-        ((1.5 * area / (res * res)) as usize).clamp(1024, 3 * voxels)
+        ((0.3 * area / (res * res)) as usize).clamp(1024, 3 * voxels)
     }
 
     /// Estimated work of each z plane, for splitting planes evenly between threads: the

@@ -49,12 +49,11 @@ impl Part {
         }
     }
 
-    /// The part as a mesh, without its spare capacity.
-    fn into_mesh(mut self) -> Mesh {
-        self.positions.shrink_to_fit();
-        self.normals.shrink_to_fit();
-        self.groups.shrink_to_fit();
-        self.triangles.shrink_to_fit();
+    /// The part as a mesh. Its spare capacity (under 2× for a protein, see
+    /// `DensityPlan::vertex_estimate`) is not returned: shrinking moved each vector into a
+    /// small chunk, after which glibc handed the next call fresh pages every time (~1000 for
+    /// adk, ~3 ms here); unshrunk, a freed mesh's memory serves the next one.
+    fn into_mesh(self) -> Mesh {
         Mesh {
             positions: self.positions,
             normals: Some(self.normals),
@@ -155,10 +154,9 @@ pub fn gaussian_mesh(positions: &[[f32; 3]], radii: &[f32], p: &GaussianParams) 
     };
     let ranges = split(&costs, nz - 1, wanted);
     if ranges.len() == 1 {
-        // Written straight into the mesh's vectors, reserved beyond the estimate: pages never
-        // touched cost nothing, and shrinking in place (glibc) returns the rest. (The mesh's
-        // own fresh pages, ~1000 for adk, still cost ~2 ms here unless the allocator reuses
-        // freed memory; populating them in batches or asking for 2 MiB pages did not help.)
+        // Written straight into the mesh's vectors, reserved to the estimate (pages never
+        // touched cost nothing). Fresh pages cost ~3 µs each here; populating them in batches
+        // or asking for 2 MiB pages did not help, reusing freed memory does.
         let mut part = Part::with_capacity(plan.vertex_estimate());
         SCRATCH.with(|sc| {
             let r = (0, nz - 1, false);
@@ -181,7 +179,7 @@ pub fn gaussian_mesh(positions: &[[f32; 3]], radii: &[f32], p: &GaussianParams) 
             range_dispatch(&plan, &shape, r, &mut sc.borrow_mut(), part);
         });
     });
-    let mesh = gather(&parts);
+    let mesh = gather(&parts, plan.vertex_estimate());
     let mut pool = PARTS.lock().unwrap_or_else(|e| e.into_inner());
     pool.extend(parts);
     // Kept up to POOL_BYTES in all, so a huge surface does not pin its size in memory.
@@ -325,13 +323,15 @@ fn ring<'a>(data: &'a [f32], ids: &'a [u32], bits: &'a [u64], nx: usize, ny: usi
 
 /// The ranges' parts as one mesh, copied in parallel; a part's indices move by the vertices
 /// of the parts before it.
-fn gather(parts: &[Part]) -> Mesh {
+fn gather(parts: &[Part], estimate: usize) -> Mesh {
     let nv: usize = parts.iter().map(|p| p.positions.len()).sum();
     let nt: usize = parts.iter().map(|p| p.triangles.len()).sum();
-    let mut positions: Vec<[f32; 3]> = Vec::with_capacity(nv);
-    let mut normals: Vec<[f32; 3]> = Vec::with_capacity(nv);
-    let mut groups: Vec<u32> = Vec::with_capacity(nv);
-    let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(nt);
+    // The capacity of a single range's mesh (see `Part::into_mesh`).
+    let (cv, ct) = (nv.max(estimate), nt.max(2 * estimate));
+    let mut positions: Vec<[f32; 3]> = Vec::with_capacity(cv);
+    let mut normals: Vec<[f32; 3]> = Vec::with_capacity(cv);
+    let mut groups: Vec<u32> = Vec::with_capacity(cv);
+    let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(ct);
     crate::pages::advise_huge(&positions);
     crate::pages::advise_huge(&normals);
     crate::pages::advise_huge(&groups);
