@@ -108,15 +108,21 @@ impl Shape {
 /// volume (`mask` all ones) and a ring of the last few planes (`mask` = ring size − 1).
 #[derive(Clone, Copy)]
 pub(super) struct Field<'a> {
+    /// Values, `nx · ny` per plane slot.
     pub data: &'a [f32],
+    /// Dominant atom per voxel, laid out like `data` (vertex groups), if any.
     pub ids: Option<&'a [u32]>,
+    /// Inside bits of the same planes.
     pub bits: Bits<'a>,
+    /// Plane `k` is in slot `k & mask`.
     pub mask: usize,
 }
 
 /// Shared, read-only context of one extraction step.
 pub(super) struct Ctx<'a> {
+    /// Grid and iso level.
     pub s: Shape,
+    /// Where the planes are read.
     pub f: Field<'a>,
 }
 
