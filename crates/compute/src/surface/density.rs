@@ -179,25 +179,77 @@ impl Tables {
             rest = tail;
         }
         pieces.into_par_iter().for_each(|(p0, p1, piece)| {
-            let mut out = piece.iter_mut();
+            let mut rest = piece;
             for f in &fp[p0..p1] {
                 let c = positions[f.atom as usize];
                 let r = rad[f.atom as usize];
                 let k = -alpha / (r * r);
                 let d = |ax: usize, i: usize| min[ax] + i as f32 * res - c[ax];
-                let x = f.lo[0]..f.hi[0];
-                let vals = x.clone().map(|i| (k * d(0, i) * d(0, i)).exp());
-                let vals = vals.chain(x.map(|i| d(0, i) * d(0, i)));
-                let vals = vals.chain((f.lo[1]..f.hi[1]).map(|i| (k * d(1, i) * d(1, i)).exp()));
-                let vals = vals.chain((f.lo[2]..f.hi[2]).map(|i| (k * d(2, i) * d(2, i)).exp()));
-                // `vals` first: zip stops at its end without taking a slot from `out`.
-                for (v, o) in vals.zip(&mut out) {
-                    *o = v;
+                let w = |ax: usize| f.hi[ax] - f.lo[ax];
+                let (seg, tail) = std::mem::take(&mut rest).split_at_mut(2 * w(0) + w(1) + w(2));
+                rest = tail;
+                let (ex, seg) = seg.split_at_mut(w(0));
+                let (dx2, eyz) = seg.split_at_mut(w(0));
+                for ((e, q), i) in ex.iter_mut().zip(dx2.iter_mut()).zip(f.lo[0]..f.hi[0]) {
+                    (*e, *q) = (k * d(0, i) * d(0, i), d(0, i) * d(0, i));
                 }
+                let (ey, ez) = eyz.split_at_mut(w(1));
+                for (e, i) in ey.iter_mut().zip(f.lo[1]..f.hi[1]) {
+                    *e = k * d(1, i) * d(1, i);
+                }
+                for (e, i) in ez.iter_mut().zip(f.lo[2]..f.hi[2]) {
+                    *e = k * d(2, i) * d(2, i);
+                }
+                // The exponents in place, in loops that vectorise (libm's `expf` per value
+                // was 4 % of the whole surface).
+                exp_all(ex);
+                exp_all(eyz);
             }
         });
         Tables { start, values }
     }
+}
+
+/// [`exp_neg`] of every value, compiled for AVX2 + FMA when the CPU has them.
+fn exp_all(v: &mut [f32]) {
+    #[inline(always)]
+    fn all(v: &mut [f32]) {
+        for e in v {
+            *e = exp_neg(*e);
+        }
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn all_avx2(v: &mut [f32]) {
+        all(v)
+    }
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::wide_vectors() {
+        // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
+        return unsafe { all_avx2(v) };
+    }
+    all(v)
+}
+
+/// `e^x`, within 2 ulp of the exact value for `-87 ≤ x ≤ 0` (the table arguments `-α d² / r²`),
+/// a tiny positive value below, and branch-free so that loops over it vectorise: `x = n ln 2 + f`
+/// with `|f| ≤ ln 2 / 2` (ln 2 in two parts, so `n ln 2` is exact), then Cephes' minimax
+/// polynomial for `e^f` and `2^n` from the exponent bits.
+#[inline(always)]
+fn exp_neg(x: f32) -> f32 {
+    let x = x.max(-87.0);
+    // Round to nearest by the 1.5 · 2^23 trick (|x log2 e| < 2^22), no libm `round`.
+    const MAGIC: f32 = 12_582_912.0;
+    let n = (x * std::f32::consts::LOG2_E + MAGIC) - MAGIC;
+    let f = (x - n * 0.693_359_4) + n * 2.121_944_4e-4;
+    let p = 1.987_569_1e-4;
+    let p = p * f + 1.398_199_9e-3;
+    let p = p * f + 8.333_452e-3;
+    let p = p * f + 4.166_579_6e-2;
+    let p = p * f + 0.166_666_65;
+    let p = p * f + 0.5;
+    let e = p * (f * f) + f + 1.0;
+    e * f32::from_bits(((n as i32 + 127) as u32) << 23)
 }
 
 thread_local! {
@@ -624,6 +676,18 @@ impl PlaneScratch {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exp_neg_is_within_two_ulp() {
+        let mut x = 0.0f32;
+        while x > -87.0 {
+            let (got, want) = (exp_neg(x), (x as f64).exp());
+            let ulp = (want as f32).to_bits().abs_diff(got.to_bits());
+            assert!(ulp <= 2, "exp({x}) = {got}, want {want}");
+            x -= 0.000_37;
+        }
+        assert!(exp_neg(-1e9) >= 0.0 && exp_neg(-1e9) < 1e-37);
+    }
 
     #[test]
     fn far_apart_atoms_coarsen_the_grid() {
