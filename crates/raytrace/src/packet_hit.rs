@@ -182,6 +182,29 @@ mod avx {
         rays & (keep_lo | keep_hi << 8)
     }
 
+    /// [`packet_fat::max_tmax`] with AVX2: the sixteen `tmax`, those of rays outside `live`
+    /// (and NaNs, which `f32::max` skips) replaced by `-inf`, reduced with `maxps`. The
+    /// values left are ordered, so their maximum is the scalar loop's (the serial chain of
+    /// NaN-aware `max`es was an eighth of the closest-hit packets' time).
+    #[inline(always)]
+    pub unsafe fn max_tmax(p: &Rays, live: u32) -> f32 {
+        let bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+        let lane = |v: __m256, bits: u32| {
+            let on = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+                _mm256_and_si256(_mm256_set1_epi32(bits as i32), bit),
+                bit,
+            ));
+            let keep = _mm256_and_ps(on, _mm256_cmp_ps::<_CMP_ORD_Q>(v, v));
+            _mm256_blendv_ps(_mm256_set1_ps(f32::NEG_INFINITY), v, keep)
+        };
+        let lo = lane(_mm256_load_ps(p.tmax.as_ptr()), live);
+        let hi = lane(_mm256_load_ps(p.tmax.as_ptr().add(8)), live >> 8);
+        let m8 = _mm256_max_ps(lo, hi);
+        let m4 = _mm_max_ps(_mm256_castps256_ps128(m8), _mm256_extractf128_ps::<1>(m8));
+        let m2 = _mm_max_ps(m4, _mm_movehl_ps(m4, m4));
+        _mm_cvtss_f32(_mm_max_ss(m2, _mm_shuffle_ps::<1>(m2, m2)))
+    }
+
     /// [`kids_scalar`] with AVX2 (the arithmetic of [`simd::node_hits_avx2`] per ray, the
     /// node's rows loaded once); only for code compiled with AVX2 + FMA.
     #[inline(always)]
@@ -252,11 +275,15 @@ fn ray_kids<const AVX: bool>(
     kids_scalar(n, p, live, kid, tn);
 }
 
-/// Whether coherent packets share one box test per node ([`crate::packet_fat`]); off with
-/// `FERROMOL_RT_NO_FAT` (for A/B timing).
+/// Which packets share one box test per node ([`crate::packet_fat`]): bit 0 any-hit,
+/// bit 1 closest-hit. `FERROMOL_RT_NO_FAT` turns both off (as its documentation always
+/// said; it used to be ignored), `FERROMOL_RT_FAT=N` picks the bits (for A/B timing).
 fn fat_mode() -> u32 {
     static ON: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
     *ON.get_or_init(|| {
+        if std::env::var_os("FERROMOL_RT_NO_FAT").is_some() {
+            return 0;
+        }
         std::env::var("FERROMOL_RT_FAT")
             .ok()
             .and_then(|v| v.parse().ok())
@@ -273,6 +300,17 @@ fn reaching<const AVX: bool>(p: &Rays, rays: u32, t: f32) -> u32 {
         return unsafe { avx::reaching(p, rays, t) };
     }
     p.reaching(rays, t)
+}
+
+/// [`packet_fat::max_tmax`] with AVX2 when `AVX` (only from code compiled with AVX2 + FMA).
+#[inline(always)]
+fn max_tmax<const AVX: bool>(p: &Rays, live: u32) -> f32 {
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: `AVX` is only set from code compiled with AVX2 + FMA.
+        return unsafe { avx::max_tmax(p, live) };
+    }
+    packet_fat::max_tmax(p, live)
 }
 
 impl Spheres {
@@ -321,7 +359,7 @@ impl Spheres {
                     if let Some(f) = &fat {
                         // Closest hit: the bound reaches as far as its farthest live ray.
                         let tmax = if CLOSEST {
-                            packet_fat::max_tmax(p, live)
+                            max_tmax::<AVX>(p, live)
                         } else {
                             f.tmax
                         };
@@ -487,5 +525,36 @@ mod tests {
             hits > 2000 && blocked > 300 && open > 300,
             "{hits} {blocked} {open}"
         );
+    }
+
+    /// The AVX2 `max_tmax` equals the scalar loop for every live set, with infinite,
+    /// NaN and equal `tmax` among the rays.
+    #[test]
+    fn max_tmax_avx2_equals_scalar() {
+        if !simd::has_avx2() {
+            return;
+        }
+        let mut s = 11u64;
+        let mut p = Rays::default();
+        for round in 0..2000u32 {
+            for k in 0..RAYS {
+                s = crate::sample::mix64(s.wrapping_add(0x9e37_79b9_7f4a_7c15));
+                p.tmax[k] = match s % 9 {
+                    0 => f32::INFINITY,
+                    1 => f32::NAN,
+                    2 => 7.5,
+                    _ => (s >> 40) as f32 / 1e4,
+                };
+            }
+            let live = if round == 0 {
+                0
+            } else {
+                (s >> 7) as u32 & 0xffff
+            };
+            let want = packet_fat::max_tmax(&p, live);
+            // SAFETY: the CPU has AVX2.
+            let got = unsafe { avx::max_tmax(&p, live) };
+            assert_eq!(got.to_bits(), want.to_bits(), "{live:#x} {:?}", p.tmax);
+        }
     }
 }
