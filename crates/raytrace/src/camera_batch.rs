@@ -1,5 +1,5 @@
 //! Primary rays of a packet, eight at a time: the per-ray set-up ([`CameraRays::ray`] and
-//! [`RayBox::new`], a square root and four divisions each) was a latency chain that cost as
+//! [`crate::wide::RayBox::new`], a square root and four divisions each) was a latency chain that cost as
 //! much as tracing the ray through the BVH. The AVX2 path runs the scalar formulas' exact
 //! operations in their order on eight lanes (IEEE division and square root round the same
 //! in both), so every ray is bit for bit the one [`CameraRays::ray`] makes.
@@ -7,7 +7,6 @@
 use crate::packet_hit::Rays;
 use crate::tracer::CameraRays;
 use crate::vec3::V3;
-use crate::wide::RayBox;
 
 /// Lanes of one AVX2 batch.
 const LANES: usize = 8;
@@ -76,39 +75,68 @@ impl CameraRays {
         let far = _mm256_sqrt_ps(dot);
         let inv_far = _mm256_div_ps(one, far);
         let sign = set(-0.0);
-        let mut lanes = [[0.0f32; LANES]; 13];
+        let (mut inv, mut oi, mut dir) = ([one; 3], [one; 3], [one; 3]);
         for c in 0..3 {
-            let dir = _mm256_mul_ps(d[c], inv_far);
+            dir[c] = _mm256_mul_ps(d[c], inv_far);
             // `RayBox::new`: `1 / d`, or ±1e30 (the sign of `d`) for |d| < 1e-30.
-            let tiny = _mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_andnot_ps(sign, dir), set(1e-30));
-            let big = _mm256_or_ps(set(1e30), _mm256_and_ps(sign, dir));
-            let inv = _mm256_blendv_ps(_mm256_div_ps(one, dir), big, tiny);
-            let oi = _mm256_mul_ps(a[c], inv);
-            unsafe {
-                _mm256_storeu_ps(lanes[c].as_mut_ptr(), a[c]);
-                _mm256_storeu_ps(lanes[3 + c].as_mut_ptr(), dir);
-                _mm256_storeu_ps(lanes[6 + c].as_mut_ptr(), inv);
-                _mm256_storeu_ps(lanes[9 + c].as_mut_ptr(), oi);
+            let tiny = _mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_andnot_ps(sign, dir[c]), set(1e-30));
+            let big = _mm256_or_ps(set(1e30), _mm256_and_ps(sign, dir[c]));
+            inv[c] = _mm256_blendv_ps(_mm256_div_ps(one, dir[c]), big, tiny);
+            oi[c] = _mm256_mul_ps(a[c], inv[c]);
+        }
+        // Each ray's first eight box floats (`o`, `inv`, `oi.x`, `oi.y`) as one row: an 8 × 8
+        // transposition in registers instead of 64 single-float moves through memory.
+        let head = transpose8([a[0], a[1], a[2], inv[0], inv[1], inv[2], oi[0], oi[1]]);
+        let mut rows = [[0.0f32; LANES]; LANES];
+        let mut tail = [[0.0f32; LANES]; 5];
+        unsafe {
+            for (row, v) in rows.iter_mut().zip(head) {
+                _mm256_storeu_ps(row.as_mut_ptr(), v);
+            }
+            for (row, v) in tail.iter_mut().zip([oi[2], dir[0], dir[1], dir[2], far]) {
+                _mm256_storeu_ps(row.as_mut_ptr(), v);
             }
         }
-        unsafe { _mm256_storeu_ps(lanes[12].as_mut_ptr(), far) };
-        let v = |k: usize, j: usize| V3 {
-            x: lanes[k][j],
-            y: lanes[k + 1][j],
-            z: lanes[k + 2][j],
-        };
-        for (j, &far) in lanes[12][..m].iter().enumerate() {
-            let inv = v(6, j);
-            let row = |k: usize, i: f32| if i >= 0.0 { 2 * k } else { 2 * k + 1 };
-            let rb = RayBox {
-                o: v(0, j),
-                inv,
-                oi: v(9, j),
-                near: [row(0, inv.x), row(1, inv.y), row(2, inv.z)],
-            };
-            rays.push_box(rb, v(3, j), 0.0, far);
-        }
+        rays.push_lanes(&rows[..m], &tail, 0.0);
     }
+}
+
+/// The 8 × 8 transposition of `r` (row `j` of the result: lane `j` of every input).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn transpose8(r: [std::arch::x86_64::__m256; 8]) -> [std::arch::x86_64::__m256; 8] {
+    use std::arch::x86_64::*;
+    let lo = |a, b| _mm256_unpacklo_ps(a, b);
+    let hi = |a, b| _mm256_unpackhi_ps(a, b);
+    let t = [
+        lo(r[0], r[1]),
+        hi(r[0], r[1]),
+        lo(r[2], r[3]),
+        hi(r[2], r[3]),
+        lo(r[4], r[5]),
+        hi(r[4], r[5]),
+        lo(r[6], r[7]),
+        hi(r[6], r[7]),
+    ];
+    // Per 128-bit half: columns 0/4, 1/5, 2/6, 3/7 of rows 0–3 (`s[0..4]`) and 4–7.
+    let s = [
+        _mm256_shuffle_ps::<0x44>(t[0], t[2]),
+        _mm256_shuffle_ps::<0xEE>(t[0], t[2]),
+        _mm256_shuffle_ps::<0x44>(t[1], t[3]),
+        _mm256_shuffle_ps::<0xEE>(t[1], t[3]),
+        _mm256_shuffle_ps::<0x44>(t[4], t[6]),
+        _mm256_shuffle_ps::<0xEE>(t[4], t[6]),
+        _mm256_shuffle_ps::<0x44>(t[5], t[7]),
+        _mm256_shuffle_ps::<0xEE>(t[5], t[7]),
+    ];
+    std::array::from_fn(|j| {
+        let (k, upper) = (j % 4, j >= 4);
+        if upper {
+            _mm256_permute2f128_ps::<0x31>(s[k], s[k + 4])
+        } else {
+            _mm256_permute2f128_ps::<0x20>(s[k], s[k + 4])
+        }
+    })
 }
 
 #[cfg(test)]

@@ -78,6 +78,32 @@ impl Rays {
         k
     }
 
+    /// Adds one ray per row of `head` (its `o`, `inv`, `oi.x`, `oi.y`; lane `j` of `tail`
+    /// holds ray `j`'s `oi.z`, `d.x`, `d.y`, `d.z`, `tmax`), all from `tmin`: the slots
+    /// [`Rays::push_box`] makes of the same values, the box floats copied as one block.
+    #[inline]
+    pub(crate) fn push_lanes(&mut self, head: &[[f32; 8]], tail: &[[f32; 8]; 5], tmin: f32) {
+        for (j, h) in head.iter().enumerate() {
+            let k = self.len + j;
+            assert!(k < RAYS, "packet full");
+            let row = |a: usize, i: f32| if i >= 0.0 { 2 * a } else { 2 * a + 1 };
+            let rb = &mut self.rb[k];
+            // SAFETY: `RayBox` and `V3` are `repr(C)`: `o`, `inv`, `oi` are nine adjacent
+            // `f32`s at its start, of which `h` fills the first eight.
+            unsafe { std::ptr::copy_nonoverlapping(h.as_ptr(), (rb as *mut RayBox).cast(), 8) };
+            rb.oi.z = tail[0][j];
+            rb.near = [row(0, h[3]), row(1, h[4]), row(2, h[5])];
+            self.d[k] = V3 {
+                x: tail[1][j],
+                y: tail[2][j],
+                z: tail[3][j],
+            };
+            self.tmin[k] = tmin;
+            self.tmax[k] = tail[4][j];
+        }
+        self.len += head.len();
+    }
+
     /// Slot `k`'s box-test data and direction (for tests comparing packets).
     #[cfg(test)]
     pub(crate) fn slot(&self, k: usize) -> (RayBox, V3) {

@@ -2,8 +2,9 @@
 
 use std::ops::{Add, Mul, Neg, Sub};
 
-/// A 3-component `f32` vector.
+/// A 3-component `f32` vector (`repr(C)`: `x`, `y`, `z` adjacent, see `RayBox`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct V3 {
     /// x.
     pub x: f32,

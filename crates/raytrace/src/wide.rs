@@ -176,8 +176,10 @@ fn fill(bin: &[BinNode], bi: usize, wi: usize, nodes: &mut Vec<WideNode>) {
     }
 }
 
-/// A ray prepared for box tests.
+/// A ray prepared for box tests (`repr(C)`: `Rays::push_lanes` writes `o`, `inv`, `oi` as
+/// one block).
 #[derive(Clone, Copy, Debug)]
+#[repr(C)]
 pub struct RayBox {
     /// Origin.
     pub o: V3,
