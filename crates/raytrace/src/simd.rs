@@ -202,22 +202,13 @@ fn sphere_lanes_avx2(
         unsafe fn ld(v: &[f32], first: usize) -> __m256 {
             _mm256_loadu_ps(v.as_ptr().add(first))
         }
-        let ocx = _mm256_sub_ps(_mm256_set1_ps(o.x), ld(&s.x, first));
-        let ocy = _mm256_sub_ps(_mm256_set1_ps(o.y), ld(&s.y, first));
-        let ocz = _mm256_sub_ps(_mm256_set1_ps(o.z), ld(&s.z, first));
-        let (dx, dy, dz) = (
-            _mm256_set1_ps(d.x),
-            _mm256_set1_ps(d.y),
-            _mm256_set1_ps(d.z),
-        );
-        let b = _mm256_fmadd_ps(ocz, dz, _mm256_fmadd_ps(ocy, dy, _mm256_mul_ps(ocx, dx)));
-        // |oc − b d|²: the centre's squared distance from the line, accurate far away.
-        let qx = _mm256_fnmadd_ps(dx, b, ocx);
-        let qy = _mm256_fnmadd_ps(dy, b, ocy);
-        let qz = _mm256_fnmadd_ps(dz, b, ocz);
-        let q2 = _mm256_fmadd_ps(qz, qz, _mm256_fmadd_ps(qy, qy, _mm256_mul_ps(qx, qx)));
-        let rad = ld(&s.r, first);
-        let h = _mm256_fmsub_ps(rad, rad, q2);
+        let sph = [
+            ld(&s.x, first),
+            ld(&s.y, first),
+            ld(&s.z, first),
+            ld(&s.r, first),
+        ];
+        let (b, h) = sphere_b_h(sph, o, d);
         let t = _mm256_sub_ps(
             _mm256_sub_ps(_mm256_setzero_ps(), b),
             _mm256_sqrt_ps(_mm256_max_ps(h, _mm256_setzero_ps())),
@@ -301,20 +292,16 @@ pub fn spheres_any<const AVX: bool>(
     spheres_nearest_scalar(s, o, d, first, count, tmin, tmax).is_some()
 }
 
-/// Lanes of the spheres (centre x, y, z and radius rows) whose nearest root along the unit
-/// ray `o + t d` lies in `(tmin, tmax)`, without the square root: `−b − √h > tmin` is
-/// `u = −b − tmin > 0 ∧ u² > h`, and `−b − √h < tmax` is `w = −b − tmax < 0 ∨ w² < h`
-/// (any-hit tests only need the sign, and the square root is the kernel's slowest step).
+/// `b = (o − c) · d` and `h = r² − |(o − c) − b d|²` of the unit ray `o + t d` against eight
+/// spheres (centre x, y, z and radius rows): a sphere is met where `h ≥ 0`, at `t = −b ± √h`.
 /// Only for code compiled with AVX2 + FMA.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-pub(crate) unsafe fn any_lanes_avx2(
+unsafe fn sphere_b_h(
     sph: [std::arch::x86_64::__m256; 4],
     o: V3,
     d: V3,
-    tmin: f32,
-    tmax: f32,
-) -> std::arch::x86_64::__m256 {
+) -> (std::arch::x86_64::__m256, std::arch::x86_64::__m256) {
     use std::arch::x86_64::*;
     let [cx, cy, cz, rad] = sph;
     let ocx = _mm256_sub_ps(_mm256_set1_ps(o.x), cx);
@@ -331,7 +318,25 @@ pub(crate) unsafe fn any_lanes_avx2(
     let qy = _mm256_fnmadd_ps(dy, b, ocy);
     let qz = _mm256_fnmadd_ps(dz, b, ocz);
     let q2 = _mm256_fmadd_ps(qz, qz, _mm256_fmadd_ps(qy, qy, _mm256_mul_ps(qx, qx)));
-    let h = _mm256_fmsub_ps(rad, rad, q2);
+    (b, _mm256_fmsub_ps(rad, rad, q2))
+}
+
+/// Lanes of the spheres (centre x, y, z and radius rows) whose nearest root along the unit
+/// ray `o + t d` lies in `(tmin, tmax)`, without the square root: `−b − √h > tmin` is
+/// `u = −b − tmin > 0 ∧ u² > h`, and `−b − √h < tmax` is `w = −b − tmax < 0 ∨ w² < h`
+/// (any-hit tests only need the sign, and the square root is the kernel's slowest step).
+/// Only for code compiled with AVX2 + FMA.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) unsafe fn any_lanes_avx2(
+    sph: [std::arch::x86_64::__m256; 4],
+    o: V3,
+    d: V3,
+    tmin: f32,
+    tmax: f32,
+) -> std::arch::x86_64::__m256 {
+    use std::arch::x86_64::*;
+    let (b, h) = sphere_b_h(sph, o, d);
     let zero = _mm256_setzero_ps();
     let nb = _mm256_sub_ps(zero, b);
     let u = _mm256_sub_ps(nb, _mm256_set1_ps(tmin));
