@@ -104,6 +104,11 @@ impl Sink for Part {
     fn triangle(&mut self, t: [u32; 3]) {
         self.triangles.push(t);
     }
+
+    #[inline(always)]
+    fn normals_from(&mut self, first: u32) -> &mut [[f32; 3]] {
+        &mut self.normals[first as usize..]
+    }
 }
 
 /// A thread's buffers, kept across calls: the density's plane buffers, the ring of the last

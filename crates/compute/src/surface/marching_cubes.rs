@@ -28,6 +28,8 @@ pub(super) trait Sink {
     fn next_index(&self) -> u32;
     /// Stores a triangle (final vertex indices).
     fn triangle(&mut self, t: [u32; 3]);
+    /// Normals of the vertices stored with final index `first` or later.
+    fn normals_from(&mut self, first: u32) -> &mut [[f32; 3]];
 }
 
 /// One slab's share of the output: the slots of the vertices it owns in the final arrays,
@@ -65,6 +67,45 @@ impl Sink for SlabOut<'_> {
     #[inline(always)]
     fn triangle(&mut self, t: [u32; 3]) {
         self.triangles.push(t);
+    }
+
+    #[inline(always)]
+    fn normals_from(&mut self, first: u32) -> &mut [[f32; 3]] {
+        let made = &mut self.normals[(first - self.base) as usize..self.next];
+        // SAFETY: slots below `next` have been written (`vertex`), and `MaybeUninit<T>` has
+        // the layout of `T`.
+        unsafe { &mut *(made as *mut [MaybeUninit<[f32; 3]>] as *mut [[f32; 3]]) }
+    }
+}
+
+/// Scales each normal to unit length (zero ones stay zero). A separate pass over a plane's
+/// new vertices rather than per vertex, so that the square roots and divisions run eight
+/// to an AVX2 instruction; each lane does the scalar operations, so the bits are the same.
+#[inline(always)]
+fn normalise(ns: &mut [[f32; 3]]) {
+    const LANES: usize = 8;
+    let mut chunks = ns.chunks_exact_mut(LANES);
+    for c in &mut chunks {
+        // Lengths first, into a contiguous array, so the root and division vectorise.
+        let mut inv = [0f32; LANES];
+        for (l, n) in inv.iter_mut().zip(c.iter()) {
+            *l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        }
+        // Multiplying by 1 leaves a zero (or NaN) normal as it was, like skipping it.
+        for l in &mut inv {
+            *l = if *l > 0.0 { 1.0 / *l } else { 1.0 };
+        }
+        for (n, &l) in c.iter_mut().zip(&inv) {
+            *n = n.map(|x| x * l);
+        }
+    }
+    for n in chunks.into_remainder() {
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        if len > 0.0 {
+            // One division instead of three.
+            let inv = 1.0 / len;
+            *n = n.map(|c| c * inv);
+        }
     }
 }
 
@@ -133,24 +174,37 @@ impl Ctx<'_> {
         i + self.s.nx * j + self.s.nx * self.s.ny * (k & self.f.mask)
     }
 
+    /// Whether every voxel of the grid indexes into the field's values (and ids): the
+    /// condition of the unchecked loads in [`Ctx::vertex`], tested once per plane.
+    #[inline(always)]
+    fn fits(&self) -> bool {
+        let need = (self.f.mask.min(self.s.nz - 1) + 1) * self.s.nx * self.s.ny;
+        self.f.data.len() >= need && self.f.ids.is_none_or(|ids| ids.len() >= need)
+    }
+
     #[inline(always)]
     fn at(&self, i: usize, j: usize, k: usize) -> f32 {
         self.f.data[self.index(i, j, k)]
     }
 
     /// Index-space gradient by central differences (one-sided on the grid border).
+    ///
+    /// # Safety
+    /// (i, j, k) lies in the grid and [`Ctx::fits`] holds.
     #[inline(always)]
-    fn gradient(&self, i: usize, j: usize, k: usize) -> [f32; 3] {
+    unsafe fn gradient(&self, i: usize, j: usize, k: usize) -> [f32; 3] {
         let (nx, ny, nz) = (self.s.nx, self.s.ny, self.s.nz);
         let at = self.index(i, j, k);
-        let d = &self.f.data;
+        // SAFETY (every use): the neighbours are clamped to the grid, whose voxels all
+        // index into the buffers (`fits`).
+        let d = |x: usize| unsafe { *self.f.data.get_unchecked(x) };
         // Dividing by the span (2 inside, 1 on the border) is exactly multiplying by its
         // power-of-two reciprocal, without a division's latency.
         let scale = |c: usize, n: usize| if c > 0 && c + 1 < n { 0.5 } else { 1.0 };
         let diff = |c: usize, n: usize, step: usize| -> f32 {
             let lo = if c > 0 { at - step } else { at };
             let hi = if c + 1 < n { at + step } else { at };
-            (d[hi] - d[lo]) * scale(c, n)
+            (d(hi) - d(lo)) * scale(c, n)
         };
         // Along z the neighbouring planes need not be adjacent in memory (a ring).
         let zl = self.index(i, j, if k > 0 { k - 1 } else { k });
@@ -158,15 +212,21 @@ impl Ctx<'_> {
         [
             diff(i, nx, 1),
             diff(j, ny, nx),
-            (d[zh] - d[zl]) * scale(k, nz),
+            (d(zh) - d(zl)) * scale(k, nz),
         ]
     }
 
     /// Makes the vertex on the edge from voxel (i, j, k) one step along `axis`.
+    ///
+    /// # Safety
+    /// [`Ctx::fits`] holds.
     #[inline(always)]
-    fn vertex(&self, out: &mut impl Sink, i: usize, j: usize, k: usize, axis: usize) -> u32 {
+    unsafe fn vertex(&self, out: &mut impl Sink, i: usize, j: usize, k: usize, axis: usize) -> u32 {
         let mut b = [i, j, k];
         b[axis] += 1;
+        // One test for all the loads below: with both ends in the grid, every voxel they
+        // read indexes into the buffers (`fits`).
+        assert!(b[0] < self.s.nx && b[1] < self.s.ny && b[2] < self.s.nz);
         let va = self.at(i, j, k);
         let vb = self.at(b[0], b[1], b[2]);
         let mut t = (self.s.iso - va) / (vb - va);
@@ -179,21 +239,22 @@ impl Ctx<'_> {
         let (o, ax) = (&self.s.origin, &self.s.axes);
         let p: [f32; 3] =
             std::array::from_fn(|c| o[c] + (q[0] * ax[0][c] + q[1] * ax[1][c] + q[2] * ax[2][c]));
-        let ga = self.gradient(i, j, k);
-        let gb = self.gradient(b[0], b[1], b[2]);
+        // SAFETY: both ends are in the grid (asserted) and the caller checked `fits`.
+        let (ga, gb) = unsafe { (self.gradient(i, j, k), self.gradient(b[0], b[1], b[2])) };
         let g: [f32; 3] = std::array::from_fn(|c| ga[c] + t * (gb[c] - ga[c]));
         let m = &self.s.grad_map;
-        let mut n: [f32; 3] =
+        // Unnormalised: the plane's pass (`normalise`) scales it.
+        let n: [f32; 3] =
             std::array::from_fn(|r| -(m[r][0] * g[0] + m[r][1] * g[1] + m[r][2] * g[2]));
-        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-        if len > 0.0 {
-            // One division instead of three.
-            let inv = 1.0 / len;
-            n = n.map(|c| c * inv);
-        }
         let group = self.f.ids.map(|ids| {
             // Both loaded, then chosen: `t < 0.5` is a coin toss for a branch.
-            let (va, vb) = (ids[self.index(i, j, k)], ids[self.index(b[0], b[1], b[2])]);
+            // SAFETY: both ends are in the grid and `ids` is as long as `data` (`fits`).
+            let (va, vb) = unsafe {
+                (
+                    *ids.get_unchecked(self.index(i, j, k)),
+                    *ids.get_unchecked(self.index(b[0], b[1], b[2])),
+                )
+            };
             let (near, far) = if t < 0.5 { (va, vb) } else { (vb, va) };
             if near == NO_ATOM {
                 far
@@ -210,13 +271,16 @@ impl Ctx<'_> {
     /// are recorded.
     #[inline(always)]
     pub fn plane(&self, out: &mut impl Sink, k: usize, ev: &mut [u32], borrowed: bool) {
-        let mut next = out.next_index();
+        assert!(self.fits(), "marching cubes: field shorter than its grid");
+        let first = out.next_index();
+        let mut next = first;
         let mut make = |out: &mut _, i: usize, j: usize, axis: usize| {
             if borrowed {
                 next += 1;
                 next - 1
             } else {
-                self.vertex(out, i, j, k, axis)
+                // SAFETY: `fits` was asserted above.
+                unsafe { self.vertex(out, i, j, k, axis) }
             }
         };
         let (nx, ny) = (self.s.nx, self.s.ny);
@@ -247,11 +311,16 @@ impl Ctx<'_> {
                 }
             }
         }
+        if !borrowed {
+            normalise(out.normals_from(first));
+        }
     }
 
     /// Vertices on the z edges between planes `k` and `k + 1`, into their plane of `ev`.
     #[inline(always)]
     pub fn z_edges(&self, out: &mut impl Sink, k: usize, ev: &mut [u32]) {
+        assert!(self.fits(), "marching cubes: field shorter than its grid");
+        let first = out.next_index();
         let (nx, ny) = (self.s.nx, self.s.ny);
         let ze = &mut ev[ev_slot(2, k) * nx * ny..][..nx * ny];
         for j in 0..ny {
@@ -260,11 +329,13 @@ impl Ctx<'_> {
                 let mut e = a ^ b;
                 while e != 0 {
                     let i = 64 * q + e.trailing_zeros() as usize;
-                    ze[j * nx + i] = self.vertex(out, i, j, k, 2);
+                    // SAFETY: `fits` was asserted above.
+                    ze[j * nx + i] = unsafe { self.vertex(out, i, j, k, 2) };
                     e &= e - 1;
                 }
             }
         }
+        normalise(out.normals_from(first));
     }
 
     /// Triangles of cell layer `k`, from the edge vertex indices around it.
@@ -275,14 +346,23 @@ impl Ctx<'_> {
         let plane = nx * ny;
         // Where each of the 12 cube edges keeps its vertex index in `ev`, relative to the
         // cell's (i, j): one load per edge instead of a branch on the edge's axis.
-        let off: [usize; 12] = std::array::from_fn(|e| {
+        // Padded to 16 so that `e & 15` needs no bounds check.
+        let off: [usize; 16] = std::array::from_fn(|e| {
             let (a, b) = (e & 1, (e >> 1) & 1);
             match e >> 2 {
                 0 => ev_slot(0, k + b) * plane + a * nx,
                 1 => ev_slot(1, k + b) * plane + a,
-                _ => ev_slot(2, k) * plane + b * nx + a,
+                2 => ev_slot(2, k) * plane + b * nx + a,
+                _ => 0,
             }
         });
+        // The last cell's farthest edge entry is in `ev`, so the unchecked loads below (cell
+        // (i, j) at `j · nx + i`, i ≤ nx − 2, j ≤ ny − 2) are in bounds.
+        let reach = (ny - 2) * nx + (nx - 2) + off.iter().max().unwrap_or(&0);
+        assert!(
+            reach < ev.len(),
+            "marching cubes: edge-index buffer too short"
+        );
         let bits = &self.f.bits;
         for j in 0..ny - 1 {
             let (ra, rb) = (bits.row(j, k), bits.row(j + 1, k));
@@ -301,8 +381,12 @@ impl Ctx<'_> {
                         | ((b >> s) & 3) << 2
                         | ((c >> s) & 3) << 4
                         | ((d >> s) & 3) << 6) as usize;
-                    let cell = &ev[j * nx + q + s as usize..];
-                    let edge = |e: u8| -> u32 { cell[off[e as usize]] };
+                    let cell = j * nx + q + s as usize;
+                    // SAFETY: `cell` is a cell of the layer (`live` is masked to the row's
+                    // cells), so `cell + off[..]` ≤ `reach` < `ev.len()` (asserted above).
+                    let edge = |e: u8| -> u32 {
+                        unsafe { *ev.get_unchecked(cell + off[e as usize & 15]) }
+                    };
                     for tri in &t.tris[t.offsets[case] as usize..t.offsets[case + 1] as usize] {
                         out.triangle(tri.map(edge));
                     }
