@@ -111,7 +111,15 @@ pub fn env_brdf(f0: V3, roughness: f32, ndv: f32) -> V3 {
     let c0 = [-1.0, -0.0275, -0.572, 0.022];
     let c1 = [1.0, 0.0425, 1.04, -0.04];
     let r: [f32; 4] = std::array::from_fn(|i| roughness * c0[i] + c1[i]);
-    let a004 = (r[0] * r[0]).min((-9.28 * ndv).exp2()) * r[0] + r[1];
+    // At roughness 1 (Mol*'s default) `r[0]²` is 0 and the minimum with the positive
+    // `exp2` is that 0: the libm call (and the spills around it) only when it can matter.
+    let r2 = r[0] * r[0];
+    let m = if r2 == 0.0 {
+        r2
+    } else {
+        r2.min((-9.28 * ndv).exp2())
+    };
+    let a004 = m * r[0] + r[1];
     let (a, b) = (-1.04 * a004 + r[2], 1.04 * a004 + r[3]);
     f0 * a + v3(b, b, b)
 }
@@ -130,6 +138,21 @@ mod tests {
         let n = v3(0.0, 0.0, 1.0);
         let c = b.direct(n, n, n);
         assert!((lum(c) - 0.5).abs() < 0.05, "{c:?}");
+    }
+
+    /// The skipped `exp2` at roughness 1 changes no bit: the unguarded minimum gives the same.
+    #[test]
+    fn env_brdf_at_roughness_one_equals_the_full_minimum() {
+        let f0 = v3(0.04, 0.3, 0.9);
+        for i in 0..=1000 {
+            let ndv = (i as f32 / 1000.0).clamp(1e-4, 1.0);
+            let r = [0.0f32, -0.0275 + 0.0425, -0.572 + 1.04, 0.022 - 0.04];
+            let a004 = (r[0] * r[0]).min((-9.28 * ndv).exp2()) * r[0] + r[1];
+            let (a, b) = (-1.04 * a004 + r[2], 1.04 * a004 + r[3]);
+            let want = f0 * a + v3(b, b, b);
+            let got = env_brdf(f0, 1.0, ndv);
+            assert_eq!(got.arr().map(f32::to_bits), want.arr().map(f32::to_bits));
+        }
     }
 
     #[test]
