@@ -202,6 +202,9 @@ struct Splat<'a> {
     rows: Vec<(i32, i32)>,
     /// `plane[dz + m]..plane[dz + m + 1]`: the rows of plane offset `dz` (`m = -x_lo`).
     plane: Vec<usize>,
+    /// `spans[dz + m]`: the row offsets `dy_lo..dy_hi` of plane offset `dz` (the stencil's
+    /// rows of a plane are contiguous).
+    spans: Vec<(i32, i32)>,
     /// Offset from the sample's cell of the first point of a row that can be within `reach`.
     x_lo: i32,
     /// Windows per row.
@@ -217,12 +220,19 @@ impl<'a> Splat<'a> {
         let near = |j: i32| (if j >= 1 { j - 1 } else { -j }) as f32 * grid.res;
         let mut rows = Vec::new();
         let mut plane = vec![0];
+        let mut spans = Vec::new();
         for dz in -m..=m + 1 {
             for dy in -m..=m + 1 {
                 if near(dy).powi(2) + near(dz).powi(2) < reach * reach {
                     rows.push((dy, dz));
                 }
             }
+            let of_plane = &rows[*plane.last().unwrap_or(&0)..];
+            spans.push(match (of_plane.first(), of_plane.last()) {
+                (Some(a), Some(b)) => (a.0, b.0 + 1),
+                _ => (0, 0),
+            });
+            debug_assert_eq!(of_plane.len() as i32, spans.last().map_or(0, |s| s.1 - s.0));
             plane.push(rows.len());
         }
         let width = (2 * m + 2) as usize;
@@ -230,6 +240,7 @@ impl<'a> Splat<'a> {
             grid,
             rows,
             plane,
+            spans,
             x_lo: -m,
             windows: width.div_ceil(LANES),
         }
@@ -255,8 +266,22 @@ impl SlabOp<Sample> for Splat<'_> {
         let rows = &self.rows[self.plane[(lo + m) as usize]..self.plane[(hi + m) as usize]];
         #[cfg(target_arch = "x86_64")]
         if nx >= LANES && self.windows <= MAX_WINDOWS && crate::simd::wide_vectors() {
+            let cell = [ix, iy, iz];
+            if iy >= m && iy + m + 1 < ny as i32 {
+                // Every row of the stencil is inside the grid (most samples).
+                // SAFETY: AVX2 was detected (`wide_vectors`).
+                unsafe {
+                    match self.windows {
+                        1 => self.inner_avx2::<1>(s, slab, cell, lo, hi),
+                        2 => self.inner_avx2::<2>(s, slab, cell, lo, hi),
+                        3 => self.inner_avx2::<3>(s, slab, cell, lo, hi),
+                        _ => self.inner_avx2::<4>(s, slab, cell, lo, hi),
+                    }
+                }
+                return;
+            }
             // SAFETY: AVX2 was detected (`wide_vectors`).
-            return unsafe { self.rows_avx2(s, slab, rows, [ix, iy, iz]) };
+            return unsafe { self.rows_avx2(s, slab, rows, cell) };
         }
         for &(dy, dz) in rows {
             let (y, z) = (iy + dy, iz + dz);
@@ -267,7 +292,7 @@ impl SlabOp<Sample> for Splat<'_> {
             let ey = p[1] - grid.coord(1, y);
             let ez = p[2] - grid.coord(2, z);
             let dyz2 = ey * ey + ez * ez;
-            let dyz_axis = ey * s.axis[1] + ez * s.axis[2] + s.plane;
+            let dyz_axis = (ey * s.axis[1] + ez * s.axis[2]) + s.plane;
             let row = ((z - slab.z0) * ny + y) * nx;
             if nx < LANES {
                 for x in 0..nx {
@@ -297,6 +322,125 @@ impl Splat<'_> {
     fn window_base(&self, ix: i32, w: usize) -> usize {
         let first = ix + self.x_lo + (w * LANES) as i32;
         (first.max(0) as usize).min(self.grid.dims[0] - LANES)
+    }
+
+    /// `dx²` and `dx · axis` of window `w`'s eight points for a sample at `p` (as
+    /// [`splat_point`] computes them).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn window_terms(
+        &self,
+        p: [f32; 3],
+        axis: f32,
+        base: usize,
+    ) -> (std::arch::x86_64::__m256, std::arch::x86_64::__m256) {
+        use std::arch::x86_64::*;
+        let grid = self.grid;
+        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let idx = _mm256_add_epi32(_mm256_set1_epi32(base as i32), lane);
+        // `grid.coord`: min + i · res.
+        let gx = _mm256_add_ps(
+            _mm256_set1_ps(grid.min[0]),
+            _mm256_mul_ps(_mm256_cvtepi32_ps(idx), _mm256_set1_ps(grid.res)),
+        );
+        let dx = _mm256_sub_ps(_mm256_set1_ps(p[0]), gx);
+        (
+            _mm256_mul_ps(dx, dx),
+            _mm256_mul_ps(dx, _mm256_set1_ps(axis)),
+        )
+    }
+
+    /// The splat of a sample whose whole stencil lies inside the grid's rows, planes `lo..hi`
+    /// (offsets from its cell) of the slab, `W` windows per row: the rows' terms
+    /// (`ey²`, `ey · axis_y` per row offset, `ez²`, `ez · axis_z` per plane offset) are
+    /// computed once per sample, and each plane's rows are consecutive, so a row costs two
+    /// additions and its windows. Same values as [`splat_point`]: `d² = dx² + (ey² + ez²)`,
+    /// side `dx · ax + ((ey · ay + ez · az) + plane)`.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn inner_avx2<const W: usize>(
+        &self,
+        s: &Sample,
+        slab: &mut Slab,
+        cell: [i32; 3],
+        lo: i32,
+        hi: i32,
+    ) {
+        use std::arch::x86_64::*;
+        const SPAN: usize = LANES * MAX_WINDOWS;
+        let grid = self.grid;
+        let [nx, ny, _] = grid.dims;
+        let p = s.p;
+        let m = -self.x_lo;
+        let span = (2 * m + 2) as usize;
+        assert!(W * LANES >= span && span <= SPAN && cell[1] >= m);
+        assert!(cell[1] + m + 1 < ny as i32 && self.spans.len() == span);
+        let coord = |k: usize, i: i32| grid.min[k] + i as f32 * grid.res;
+        let (mut ey2, mut eya) = ([0.0f32; SPAN], [0.0f32; SPAN]);
+        let (mut ez2, mut eza) = ([0.0f32; SPAN], [0.0f32; SPAN]);
+        for j in 0..span {
+            let ey = p[1] - coord(1, cell[1] - m + j as i32);
+            let ez = p[2] - coord(2, cell[2] - m + j as i32);
+            (ey2[j], eya[j]) = (ey * ey, ey * s.axis[1]);
+            (ez2[j], eza[j]) = (ez * ez, ez * s.axis[2]);
+        }
+        let mut base = [0usize; W];
+        let mut dx2 = [_mm256_setzero_ps(); W];
+        let mut dxa = [_mm256_setzero_ps(); W];
+        for w in 0..W {
+            base[w] = self.window_base(cell[0], w);
+            (dx2[w], dxa[w]) = self.window_terms(p, s.axis[0], base[w]);
+        }
+        let atom = _mm256_castsi256_ps(_mm256_set1_epi32(s.atom as i32));
+        let other = _mm256_castsi256_ps(_mm256_set1_epi32(s.other as i32));
+        let len = slab.data.len();
+        assert!(slab.ids.len() == len);
+        let (vp0, ip0) = (slab.data.as_mut_ptr(), slab.ids.as_mut_ptr().cast::<f32>());
+        for dz in lo..hi {
+            let k = (dz + m) as usize;
+            let (ylo, yhi) = self.spans[k];
+            if ylo >= yhi {
+                continue;
+            }
+            // Planes lo..hi lie in the slab (`apply` clipped them), rows ylo..yhi in the grid.
+            let z = (cell[2] + dz) as usize - slab.z0;
+            let first = (z * ny + (cell[1] + ylo) as usize) * nx;
+            let last = (z * ny + (cell[1] + yhi - 1) as usize) * nx;
+            assert!(last + base[W - 1] + LANES <= len);
+            let (ez2, eza) = (ez2[k], eza[k]);
+            let j = (ylo + m) as usize..(yhi + m) as usize;
+            let mut row = first;
+            for (&y2, &ya) in ey2[j.clone()].iter().zip(&eya[j]) {
+                let dyz2 = _mm256_set1_ps(y2 + ez2);
+                let dyz_axis = _mm256_set1_ps((ya + eza) + s.plane);
+                for w in 0..W {
+                    // SAFETY: row + base[w] + 8 ≤ last + base[W - 1] + 8 ≤ the slab's length
+                    // (asserted; windows' bases grow with w), for both columns.
+                    unsafe {
+                        let at = row + base[w];
+                        let vp = vp0.add(at);
+                        let ip = ip0.add(at);
+                        let d2 = _mm256_add_ps(dx2[w], dyz2);
+                        let cur = _mm256_loadu_ps(vp);
+                        let ids = _mm256_loadu_ps(ip);
+                        let take = _mm256_cmp_ps::<_CMP_LT_OQ>(d2, cur);
+                        let side = _mm256_add_ps(dxa[w], dyz_axis);
+                        let near = _mm256_blendv_ps(
+                            atom,
+                            other,
+                            _mm256_cmp_ps::<_CMP_LT_OQ>(side, _mm256_setzero_ps()),
+                        );
+                        let mut id = _mm256_blendv_ps(ids, near, take);
+                        // See `rows_avx2`: keeps a whole store, not a masked one.
+                        std::arch::asm!("/* {0} */", inout(ymm_reg) id, options(pure, nomem, nostack));
+                        _mm256_storeu_ps(vp, _mm256_min_ps(d2, cur));
+                        _mm256_storeu_ps(ip, id);
+                    }
+                }
+                row += nx;
+            }
+        }
     }
 
     /// The splat's `rows` with AVX2, in [`splat_point`]'s operations and order (so the values
@@ -338,7 +482,7 @@ impl Splat<'_> {
             let ey = p[1] - grid.coord(1, y);
             let ez = p[2] - grid.coord(2, z);
             let dyz2 = _mm256_set1_ps(ey * ey + ez * ez);
-            let dyz_axis = _mm256_set1_ps(ey * s.axis[1] + ez * s.axis[2] + s.plane);
+            let dyz_axis = _mm256_set1_ps((ey * s.axis[1] + ez * s.axis[2]) + s.plane);
             let row = ((z - slab.z0) * ny + y) * nx;
             for w in 0..self.windows {
                 let at = row + base[w];
