@@ -39,7 +39,7 @@ pub fn sas_field(
         radii: &radii,
         margin,
     };
-    fill(
+    let stats = fill(
         &grid,
         &atoms,
         |&a| grid.span(2, positions[a as usize][2], radii[a as usize] + margin),
@@ -47,7 +47,7 @@ pub fn sas_field(
         &mut ids,
         &op,
     );
-    (grid.into_volume(data), ids)
+    (grid.into_volume(data, stats), ids)
 }
 
 /// One atom's `R - d` written where it is the largest so far.

@@ -29,6 +29,8 @@
 //! over z-slabs in parallel (see `slabs`), and each voxel sees its updates in the same order on
 //! any number of threads, so the field does not depend on the thread count.
 
+use std::mem::MaybeUninit;
+
 use rayon::prelude::*;
 
 use super::density::NO_ATOM;
@@ -92,12 +94,30 @@ pub fn ses_field(
     let vdw_max = radii.iter().copied().fold(0.0f32, f32::max) - probe;
     let grid = Grid::around(lo, hi, p.resolution, |res| vdw_max + res).with_top_layer();
     let reach = probe + REACH_CELLS * grid.res;
-    let mut data = vec![OUTSIDE; grid.len()];
-    let mut ids = vec![NO_ATOM; grid.len()];
-    mark_inside(&grid, positions, &radii, probe, reach * reach, &mut data);
+    let n = grid.len();
+    // Not zeroed: `mark_inside` writes every voxel of both (in parallel, where a zeroed or
+    // filled allocation would be one serial `memset` whenever the allocator reuses memory).
+    let mut data: Vec<f32> = Vec::with_capacity(n);
+    let mut ids: Vec<u32> = Vec::with_capacity(n);
+    crate::pages::advise_huge(&data);
+    crate::pages::advise_huge(&ids);
+    mark_inside(
+        &grid,
+        positions,
+        &radii,
+        probe,
+        reach * reach,
+        &mut data.spare_capacity_mut()[..n],
+        &mut ids.spare_capacity_mut()[..n],
+    );
+    // SAFETY: `mark_inside` wrote all `n` voxels of both, within their capacity.
+    unsafe {
+        data.set_len(n);
+        ids.set_len(n);
+    }
     let samples = sampling::surface_points(positions, &radii, sample_spacing(grid.res));
     let splat = Splat::new(&grid, reach);
-    fill(
+    let stats = fill(
         &grid,
         &samples,
         |s| grid.span(2, s.p[2], reach),
@@ -105,13 +125,11 @@ pub fn ses_field(
         &mut ids,
         &splat,
     );
-    // Squared distances to distances; every value is finite and non-negative.
-    data.iter_mut().for_each(|v| *v = v.sqrt());
-    (grid.into_volume(data), ids)
+    (grid.into_volume(data, stats), ids)
 }
 
-/// Marks the grid points inside the union of the enlarged spheres `(centres[i], radii[i])`
-/// with `value` (the others keep [`OUTSIDE`]).
+/// Writes every grid point: `value` inside the union of the enlarged spheres
+/// `(centres[i], radii[i])`, [`OUTSIDE`] elsewhere; and [`NO_ATOM`] to every id.
 ///
 /// Membership is decided on a grid `f` times coarser (`f` odd, its points on every `f`-th
 /// point of `grid`), each point of `grid` taking that of the nearest coarse point, at most
@@ -126,7 +144,8 @@ fn mark_inside(
     radii: &[f32],
     probe: f32,
     value: f32,
-    data: &mut [f32],
+    data: &mut [MaybeUninit<f32>],
+    ids: &mut [MaybeUninit<u32>],
 ) {
     let f = [7usize, 5, 3, 1]
         .into_iter()
@@ -167,9 +186,11 @@ fn mark_inside(
     }
     let near = |i: usize| (i + half) / f;
     data.par_chunks_mut(nx * ny)
+        .zip(ids.par_chunks_mut(nx * ny))
         .enumerate()
-        .for_each(|(z, plane)| {
+        .for_each(|(z, (plane, id_plane))| {
             debug_assert!(z < nz);
+            id_plane.fill(MaybeUninit::new(NO_ATOM));
             for y in 0..ny {
                 if y > 0 && near(y) == near(y - 1) {
                     // The same coarse row as the row before: copy it.
@@ -178,7 +199,7 @@ fn mark_inside(
                 }
                 let src = &inside[(near(z) * cy + near(y)) * cx..][..cx];
                 for (x, v) in plane[y * nx..(y + 1) * nx].iter_mut().enumerate() {
-                    *v = if src[near(x)] { value } else { OUTSIDE };
+                    v.write(if src[near(x)] { value } else { OUTSIDE });
                 }
             }
         });
@@ -309,6 +330,13 @@ impl SlabOp<Sample> for Splat<'_> {
                 }
             }
         }
+    }
+
+    /// Squared distances to distances, while the slab is in cache (every value is finite and
+    /// non-negative; `sqrt` is exactly rounded, so both builds give the same bits).
+    #[inline(always)]
+    fn finish(&self, slab: &mut Slab) {
+        slab.data.iter_mut().for_each(|v| *v = v.sqrt());
     }
 }
 

@@ -11,6 +11,7 @@ use ferromol_data::{Volume, VolumeStats};
 use rayon::prelude::*;
 
 use super::density::{ceil, floor, MAX_VOXELS};
+use super::density_rows::slab_stats;
 
 /// A regular grid: point `i` along axis `k` lies at `min[k] + i · res`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,9 +79,20 @@ impl Grid {
         )
     }
 
-    /// The filled grid as a volume (with its statistics).
-    pub fn into_volume(self, data: Vec<f32>) -> Volume {
-        let stats = VolumeStats::of(&data);
+    /// The filled grid as a volume with the statistics [`fill`] gathered.
+    pub fn into_volume(self, data: Vec<f32>, stats: SlabStats) -> Volume {
+        let n = data.len() as f64;
+        let mean = if n > 0.0 { stats.2 / n } else { 0.0 };
+        let stats = if data.is_empty() {
+            VolumeStats::default()
+        } else {
+            VolumeStats {
+                min: stats.0,
+                max: stats.1,
+                mean: mean as f32,
+                rms: (stats.3 / n - mean * mean).max(0.0).sqrt() as f32,
+            }
+        };
         Volume {
             dims: self.dims,
             data,
@@ -105,6 +117,9 @@ pub(crate) struct Slab<'a> {
     pub ids: &'a mut [u32],
 }
 
+/// (min, max, sum, sum of squares) of a field's values.
+pub(crate) type SlabStats = (f32, f32, f64, f64);
+
 /// The work one item does on one slab. A trait with an `#[inline(always)]` method instead of
 /// a closure: a closure's body, called from both the baseline and the AVX2 copy of the slab
 /// loop, was too large for LLVM to inline into the `target_feature` function, so it ran as
@@ -112,10 +127,17 @@ pub(crate) struct Slab<'a> {
 pub(crate) trait SlabOp<T>: Sync {
     /// Applies `item` to the planes of `slab`.
     fn apply(&self, item: &T, slab: &mut Slab);
+
+    /// Last pass over the slab's values once every item was applied (while they are still in
+    /// cache), before their statistics are taken.
+    #[inline(always)]
+    fn finish(&self, _slab: &mut Slab) {}
 }
 
 /// Applies `op` for every item whose z range `z_range(item)` (half-open) overlaps the slab,
-/// slabs in parallel; items are visited in the order given.
+/// slabs in parallel, then `op.finish`; items are visited in the order given. Returns the
+/// statistics of the finished values (gathered per slab of fixed thickness and combined in
+/// order, so they too do not depend on the thread count).
 pub(crate) fn fill<T: Sync>(
     grid: &Grid,
     items: &[T],
@@ -123,28 +145,43 @@ pub(crate) fn fill<T: Sync>(
     data: &mut [f32],
     ids: &mut [u32],
     op: &impl SlabOp<T>,
-) {
+) -> SlabStats {
     let [nx, ny, nz] = grid.dims;
     let plane = nx * ny;
-    // Sorted by first plane so that a slab finds its items by binary search; ties keep the
-    // given order (a stable sort), which fixes each voxel's update order.
-    let mut order: Vec<(u32, u32, u32)> = items
+    // Bucketed by first plane (a counting sort: stable, so ties keep the given order, which
+    // fixes each voxel's update order) so that a slab finds its items by binary search.
+    let mut count = vec![0u32; nz + 1];
+    let ranges: Vec<(u32, u32)> = items
         .iter()
-        .enumerate()
-        .map(|(i, t)| {
+        .map(|t| {
             let (a, b) = z_range(t);
-            (a as u32, b as u32, i as u32)
+            let (a, b) = (a.min(nz), b.min(nz));
+            if a < b {
+                count[a] += 1;
+            }
+            (a as u32, b as u32)
         })
-        .filter(|(a, b, _)| a < b)
         .collect();
-    order.sort_by_key(|o| o.0);
+    let mut at = 0u32;
+    for c in count.iter_mut() {
+        (*c, at) = (at, at + *c);
+    }
+    let mut order = vec![(0u32, 0u32, 0u32); at as usize];
+    for (i, &(a, b)) in ranges.iter().enumerate() {
+        if a < b {
+            let slot = &mut count[a as usize];
+            order[*slot as usize] = (a, b, i as u32);
+            *slot += 1;
+        }
+    }
     let depth = order.iter().map(|o| o.1 - o.0).max().unwrap_or(0) as usize;
     // Fixed thickness (not per thread count) keeps results independent of the pool size.
     let slab = 4usize.max(nz.div_ceil(64)).min(nz.max(1));
-    data.par_chunks_mut(slab * plane)
+    let stats: Vec<SlabStats> = data
+        .par_chunks_mut(slab * plane)
         .zip(ids.par_chunks_mut(slab * plane))
         .enumerate()
-        .for_each(|(s, (d, i))| {
+        .map(|(s, (d, i))| {
             let z0 = s * slab;
             let z1 = (z0 + slab).min(nz);
             let first = order.partition_point(|o| o.0 as usize + depth <= z0);
@@ -161,12 +198,24 @@ pub(crate) fn fill<T: Sync>(
                 return unsafe { run_avx2(items, order, &mut view, op) };
             }
             run(items, order, &mut view, op)
-        });
+        })
+        .collect();
+    stats
+        .into_iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY, 0.0, 0.0), |s, t| {
+            (s.0.min(t.0), s.1.max(t.1), s.2 + t.2, s.3 + t.3)
+        })
 }
 
-/// One slab's items in order (`order`: first plane, end plane, item index).
+/// One slab's items in order (`order`: first plane, end plane, item index), its finishing
+/// pass and its statistics.
 #[inline(always)]
-fn run<T>(items: &[T], order: &[(u32, u32, u32)], view: &mut Slab, op: &impl SlabOp<T>) {
+fn run<T>(
+    items: &[T],
+    order: &[(u32, u32, u32)],
+    view: &mut Slab,
+    op: &impl SlabOp<T>,
+) -> SlabStats {
     for &(a, b, idx) in order {
         if a as usize >= view.z1 {
             break;
@@ -176,6 +225,8 @@ fn run<T>(items: &[T], order: &[(u32, u32, u32)], view: &mut Slab, op: &impl Sla
         }
         op.apply(&items[idx as usize], view);
     }
+    op.finish(view);
+    slab_stats(view.data)
 }
 
 /// [`run`] compiled for AVX2 + FMA.
@@ -186,6 +237,6 @@ unsafe fn run_avx2<T>(
     order: &[(u32, u32, u32)],
     view: &mut Slab,
     op: &impl SlabOp<T>,
-) {
+) -> SlabStats {
     run(items, order, view, op)
 }
