@@ -16,6 +16,7 @@ use rayon::prelude::*;
 use super::density::floor;
 use crate::sasa::golden_spiral;
 use crate::sasa::occlusion::{Cells, Occluders, Points};
+use crate::simd::BLOCK;
 
 /// A point of `∂F` and the atoms whose grid points it gives an id: `atom`, or `other` for the
 /// grid points past the plane where `atom`'s and `other`'s spheres meet (normal to `axis`;
@@ -138,6 +139,7 @@ fn crease_points(
     // `t - u·w` is `(|p - c_o|² - R_o²) / 2r`: below `bound_o = near (2 R_o + near) / 2r`
     // exactly when sphere o's surface lies within `near` of the point.
     if scratch.circles.is_empty() {
+        scratch.bounds.clear();
         scratch.circles.extend((0..occ.len()).map(|o| {
             let (w, t, _) = occ.get(o);
             let d2 = dot(w, w);
@@ -151,20 +153,30 @@ fn crease_points(
                 rho: (r * r - h * h).max(0.0).sqrt(),
             }
         }));
+        // A circle of radius 0 (spheres that only touch, or nest) has no crease points.
+        let bounds = scratch.circles.iter().map(|c| {
+            if c.rho > 0.0 {
+                c.bound
+            } else {
+                f32::NEG_INFINITY
+            }
+        });
+        scratch.bounds.extend(bounds);
+        scratch.bounds.resize(occ.len() + BLOCK, f32::NEG_INFINITY);
     }
     let mut nearest = None;
     let mut best = f32::INFINITY;
-    for j in 0..occ.len() {
-        let (w, t, _) = occ.get(j);
-        let c = &scratch.circles[j];
-        let m = t - dot(u, w);
-        if m < c.bound && c.rho > 0.0 {
-            crease_with(occ, c, r, u, j, near, &mut scratch.seen, &mut out);
-            if m < best {
-                (best, nearest) = (m, Some(j));
-            }
+    let CreaseScratch {
+        circles,
+        bounds,
+        seen,
+    } = scratch;
+    occ.each_below(u, bounds, |j, m| {
+        crease_with(occ, &circles[j], r, u, j, near, seen, &mut out);
+        if m < best {
+            (best, nearest) = (m, Some(j));
         }
-    }
+    });
     nearest
 }
 
@@ -183,6 +195,8 @@ struct Circle {
 #[derive(Default)]
 struct CreaseScratch {
     circles: Vec<Circle>,
+    /// Each circle's `bound`, or -∞ for a circle of radius 0, padded by a block of -∞.
+    bounds: Vec<f32>,
     seen: KeySet,
 }
 
