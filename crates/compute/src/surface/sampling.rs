@@ -169,14 +169,33 @@ fn crease_points(
     let CreaseScratch {
         circles,
         bounds,
+        found,
         seen,
     } = scratch;
+    // First every nearby circle's projection and key (independent of one another, so their
+    // square roots and divisions overlap), then the look-ups, whose outcome no branch
+    // predictor can guess, in the same order.
+    found.clear();
     occ.each_below(u, bounds, |j, m| {
-        crease_with(occ, &circles[j], r, u, j, near, seen, &mut out);
+        if let Some((q, key)) = project(&circles[j], r, u, j, near) {
+            found.push((q, key, j as u32));
+        }
         if m < best {
             (best, nearest) = (m, Some(j));
         }
     });
+    for &(q, key, j) in found.iter() {
+        crease_with(
+            occ,
+            &circles[j as usize],
+            r,
+            q,
+            key,
+            j as usize,
+            seen,
+            &mut out,
+        );
+    }
     nearest
 }
 
@@ -197,6 +216,8 @@ struct CreaseScratch {
     circles: Vec<Circle>,
     /// Each circle's `bound`, or -∞ for a circle of radius 0, padded by a block of -∞.
     bounds: Vec<f32>,
+    /// The current test point's projections: point, key, occluder slot.
+    found: Vec<([f32; 3], u64, u32)>,
     seen: KeySet,
 }
 
@@ -253,20 +274,10 @@ impl KeySet {
     }
 }
 
-/// [`crease_points`] for the sphere of occluder slot `j`.
-#[allow(clippy::too_many_arguments)]
-fn crease_with(
-    occ: &Occluders,
-    c: &Circle,
-    r: f32,
-    u: [f32; 3],
-    j: usize,
-    near: f32,
-    seen: &mut KeySet,
-    out: &mut impl FnMut([f32; 3], usize, [f32; 3]),
-) {
-    let (w, t, _) = occ.get(j);
-    let d2 = dot(w, w);
+/// The point of circle `c` (the sphere's with occluder slot `j`) nearest to `r · u`, and its
+/// key: the pair and cell of `1.5 · near` it falls in (none when `r · u` lies on the axis).
+#[inline(always)]
+fn project(c: &Circle, r: f32, u: [f32; 3], j: usize, near: f32) -> Option<([f32; 3], u64)> {
     let (axis, h) = (c.axis, c.h);
     let p = u.map(|v| v * r);
     let along = dot(p, axis);
@@ -277,7 +288,7 @@ fn crease_with(
     ];
     let l = dot(perp, perp).sqrt();
     if l <= 0.0 {
-        return;
+        return None;
     }
     let k = c.rho / l;
     let q: [f32; 3] = std::array::from_fn(|i| h * axis[i] + k * perp[i]);
@@ -286,10 +297,32 @@ fn crease_with(
     // probe radius of it, so a sparser crease sampling than the spheres' costs little).
     let inv = 1.0 / (1.5 * near);
     let cell = q.map(|v| (floor(v * inv) as i64 + 2048).clamp(0, 4095) as u64);
-    let key = (j as u64) << 36 | cell[0] << 24 | cell[1] << 12 | cell[2];
+    Some((
+        q,
+        (j as u64) << 36 | cell[0] << 24 | cell[1] << 12 | cell[2],
+    ))
+}
+
+/// [`crease_points`] for the sphere of occluder slot `j`, from the projection `q` of the test
+/// point onto its circle `c` and the projection's `key` ([`project`]).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn crease_with(
+    occ: &Occluders,
+    c: &Circle,
+    r: f32,
+    q: [f32; 3],
+    key: u64,
+    j: usize,
+    seen: &mut KeySet,
+    out: &mut impl FnMut([f32; 3], usize, [f32; 3]),
+) {
     if !seen.insert(key) {
         return;
     }
+    let (w, t, _) = occ.get(j);
+    let d2 = dot(w, w);
+    let axis = c.axis;
     let covering = |q: [f32; 3], skip: [usize; 2]| occ.first_cover(q.map(|v| v / r), skip);
     let Some(o) = covering(q, [j, j]) else {
         return out(q, j, axis);
