@@ -21,6 +21,7 @@ use crate::simd::BLOCK;
 /// A point of `∂F` and the atoms whose grid points it gives an id: `atom`, or `other` for the
 /// grid points past the plane where `atom`'s and `other`'s spheres meet (normal to `axis`;
 /// `axis` is zero and `other == atom` for a test point far from every other sphere).
+#[derive(Clone, Copy)]
 pub(super) struct Sample {
     pub p: [f32; 3],
     pub atom: u32,

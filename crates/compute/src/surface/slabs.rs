@@ -8,6 +8,8 @@
 //! the field is identical on any number of threads.
 
 use ferromol_data::{Volume, VolumeStats};
+use std::mem::MaybeUninit;
+
 use rayon::prelude::*;
 
 use super::density::{ceil, floor, MAX_VOXELS};
@@ -138,7 +140,7 @@ pub(crate) trait SlabOp<T>: Sync {
 /// slabs in parallel, then `op.finish`; items are visited in the order given. Returns the
 /// statistics of the finished values (gathered per slab of fixed thickness and combined in
 /// order, so they too do not depend on the thread count).
-pub(crate) fn fill<T: Sync>(
+pub(crate) fn fill<T: Sync + Send + Copy>(
     grid: &Grid,
     items: &[T],
     z_range: impl Fn(&T) -> (usize, usize) + Sync,
@@ -149,7 +151,9 @@ pub(crate) fn fill<T: Sync>(
     let [nx, ny, nz] = grid.dims;
     let plane = nx * ny;
     // Bucketed by first plane (a counting sort: stable, so ties keep the given order, which
-    // fixes each voxel's update order) so that a slab finds its items by binary search.
+    // fixes each voxel's update order) so that a slab finds its items by binary search; the
+    // items are copied in that order, so that a slab reads them in sequence (visited in the
+    // order of the caller's slice, the SES's 31 k samples missed L2 on every visit).
     let mut count = vec![0u32; nz + 1];
     let ranges: Vec<(u32, u32)> = items
         .iter()
@@ -166,14 +170,21 @@ pub(crate) fn fill<T: Sync>(
     for c in count.iter_mut() {
         (*c, at) = (at, at + *c);
     }
-    let mut order = vec![(0u32, 0u32, 0u32); at as usize];
-    for (i, &(a, b)) in ranges.iter().enumerate() {
+    let mut order: Vec<MaybeUninit<(u32, u32, T)>> = Vec::with_capacity(at as usize);
+    order.resize_with(at as usize, MaybeUninit::uninit);
+    for (item, &(a, b)) in items.iter().zip(&ranges) {
         if a < b {
             let slot = &mut count[a as usize];
-            order[*slot as usize] = (a, b, i as u32);
+            order[*slot as usize].write((a, b, *item));
             *slot += 1;
         }
     }
+    // SAFETY: the buckets' slots `0..at` are each written once above (bucket `a` starts at
+    // the count of the items before it and takes its own items' count).
+    let order: Vec<(u32, u32, T)> = order
+        .into_iter()
+        .map(|o| unsafe { o.assume_init() })
+        .collect();
     let depth = order.iter().map(|o| o.1 - o.0).max().unwrap_or(0) as usize;
     // Fixed thickness (not per thread count) keeps results independent of the pool size.
     let slab = 4usize.max(nz.div_ceil(64)).min(nz.max(1));
@@ -195,9 +206,9 @@ pub(crate) fn fill<T: Sync>(
             #[cfg(target_arch = "x86_64")]
             if crate::simd::wide_vectors() {
                 // SAFETY: AVX2 and FMA were detected (`wide_vectors`).
-                return unsafe { run_avx2(items, order, &mut view, op) };
+                return unsafe { run_avx2(order, &mut view, op) };
             }
-            run(items, order, &mut view, op)
+            run(order, &mut view, op)
         })
         .collect();
     stats
@@ -207,23 +218,19 @@ pub(crate) fn fill<T: Sync>(
         })
 }
 
-/// One slab's items in order (`order`: first plane, end plane, item index), its finishing
-/// pass and its statistics.
+/// One slab's items in order (`order`: first plane, end plane, item), its finishing pass and
+/// its statistics.
 #[inline(always)]
-fn run<T>(
-    items: &[T],
-    order: &[(u32, u32, u32)],
-    view: &mut Slab,
-    op: &impl SlabOp<T>,
-) -> SlabStats {
-    for &(a, b, idx) in order {
+fn run<T>(order: &[(u32, u32, T)], view: &mut Slab, op: &impl SlabOp<T>) -> SlabStats {
+    for (a, b, item) in order {
+        let (a, b) = (*a, *b);
         if a as usize >= view.z1 {
             break;
         }
         if (b as usize) <= view.z0 {
             continue;
         }
-        op.apply(&items[idx as usize], view);
+        op.apply(item, view);
     }
     op.finish(view);
     slab_stats(view.data)
@@ -232,11 +239,6 @@ fn run<T>(
 /// [`run`] compiled for AVX2 + FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn run_avx2<T>(
-    items: &[T],
-    order: &[(u32, u32, u32)],
-    view: &mut Slab,
-    op: &impl SlabOp<T>,
-) -> SlabStats {
-    run(items, order, view, op)
+unsafe fn run_avx2<T>(order: &[(u32, u32, T)], view: &mut Slab, op: &impl SlabOp<T>) -> SlabStats {
+    run(order, view, op)
 }
