@@ -30,6 +30,7 @@
 //! any number of threads, so the field does not depend on the thread count.
 
 use std::mem::MaybeUninit;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
@@ -159,31 +160,38 @@ fn mark_inside(
         dims: grid.dims.map(|n| (n - 1 + half) / f + 1),
     };
     let [cx, cy, _] = coarse.dims;
-    let mut inside = vec![false; coarse.len()];
-    for (c, &r) in centres.iter().zip(radii) {
-        let r2 = r * r;
-        let (zb, ze) = coarse.span(2, c[2], r);
-        for z in zb..ze {
-            let dz = coarse.coord(2, z) - c[2];
-            let rz2 = r2 - dz * dz;
-            if rz2 <= 0.0 {
-                continue;
-            }
-            let (yb, ye) = coarse.span(1, c[1], rz2.sqrt());
-            for y in yb..ye {
-                let dy = coarse.coord(1, y) - c[1];
-                let rest = rz2 - dy * dy;
-                if rest <= 0.0 {
-                    continue;
+    // Atoms in parallel: every write stores `true`, so the marks are the same union whatever
+    // the order (relaxed atomic stores, plain byte stores on x86).
+    let inside: Vec<AtomicBool> = (0..coarse.len()).map(|_| AtomicBool::new(false)).collect();
+    centres
+        .par_chunks(256)
+        .zip(radii.par_chunks(256))
+        .for_each(|(cs, rs)| {
+            for (c, &r) in cs.iter().zip(rs) {
+                let r2 = r * r;
+                let (zb, ze) = coarse.span(2, c[2], r);
+                for z in zb..ze {
+                    let dz = coarse.coord(2, z) - c[2];
+                    let rz2 = r2 - dz * dz;
+                    if rz2 <= 0.0 {
+                        continue;
+                    }
+                    let (yb, ye) = coarse.span(1, c[1], rz2.sqrt());
+                    for y in yb..ye {
+                        let dy = coarse.coord(1, y) - c[1];
+                        let rest = rz2 - dy * dy;
+                        if rest <= 0.0 {
+                            continue;
+                        }
+                        let (xb, xe) = coarse.span(0, c[0], rest.sqrt());
+                        let row = (z * cy + y) * cx;
+                        for v in &inside[row + xb.min(xe)..row + xe] {
+                            v.store(true, Ordering::Relaxed);
+                        }
+                    }
                 }
-                let (xb, xe) = coarse.span(0, c[0], rest.sqrt());
-                let row = (z * cy + y) * cx;
-                if xb < xe {
-                    inside[row + xb..row + xe].fill(true);
-                }
             }
-        }
-    }
+        });
     let near = |i: usize| (i + half) / f;
     data.par_chunks_mut(nx * ny)
         .zip(ids.par_chunks_mut(nx * ny))
@@ -199,7 +207,8 @@ fn mark_inside(
                 }
                 let src = &inside[(near(z) * cy + near(y)) * cx..][..cx];
                 for (x, v) in plane[y * nx..(y + 1) * nx].iter_mut().enumerate() {
-                    v.write(if src[near(x)] { value } else { OUTSIDE });
+                    let on = src[near(x)].load(Ordering::Relaxed);
+                    v.write(if on { value } else { OUTSIDE });
                 }
             }
         });
