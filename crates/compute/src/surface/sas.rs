@@ -42,7 +42,10 @@ pub fn sas_field(
     let stats = fill(
         &grid,
         &atoms,
-        |&a| grid.span(2, positions[a as usize][2], radii[a as usize] + margin),
+        |&a| {
+            let (z0, z1) = grid.span(2, positions[a as usize][2], radii[a as usize] + margin);
+            (z0, z1, 0)
+        },
         &mut data,
         &mut ids,
         &op,

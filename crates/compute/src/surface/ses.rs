@@ -121,7 +121,10 @@ pub fn ses_field(
     let stats = fill(
         &grid,
         &samples,
-        |s| grid.span(2, s.p[2], reach),
+        |s| {
+            let (z0, z1) = grid.span(2, s.p[2], reach);
+            (z0, z1, grid.span(1, s.p[1], 0.0).0)
+        },
         &mut data,
         &mut ids,
         &splat,

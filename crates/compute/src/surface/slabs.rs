@@ -136,34 +136,38 @@ pub(crate) trait SlabOp<T>: Sync {
     fn finish(&self, _slab: &mut Slab) {}
 }
 
-/// Applies `op` for every item whose z range `z_range(item)` (half-open) overlaps the slab,
-/// slabs in parallel, then `op.finish`; items are visited in the order given. Returns the
+/// Applies `op` for every item whose z range (half-open) overlaps the slab, slabs in
+/// parallel, then `op.finish`. `z_range(item)` gives the range and a grid row `y` (`< ny`):
+/// items are visited by first plane, then row, then in the order given (an order that does
+/// not depend on the thread count; by row so that consecutive items of a slab touch
+/// neighbouring rows, which stay in L1). Returns the
 /// statistics of the finished values (gathered per slab of fixed thickness and combined in
 /// order, so they too do not depend on the thread count).
 pub(crate) fn fill<T: Sync + Send + Copy>(
     grid: &Grid,
     items: &[T],
-    z_range: impl Fn(&T) -> (usize, usize) + Sync,
+    z_range: impl Fn(&T) -> (usize, usize, usize) + Sync,
     data: &mut [f32],
     ids: &mut [u32],
     op: &impl SlabOp<T>,
 ) -> SlabStats {
     let [nx, ny, nz] = grid.dims;
     let plane = nx * ny;
-    // Bucketed by first plane (a counting sort: stable, so ties keep the given order, which
-    // fixes each voxel's update order) so that a slab finds its items by binary search; the
+    // Bucketed by first plane and row (a counting sort: stable, so ties keep the given order,
+    // which fixes each voxel's update order) so that a slab finds its items by binary search; the
     // items are copied in that order, so that a slab reads them in sequence (visited in the
     // order of the caller's slice, the SES's 31 k samples missed L2 on every visit).
-    let mut count = vec![0u32; nz + 1];
-    let ranges: Vec<(u32, u32)> = items
+    let mut count = vec![0u32; nz * ny + 1];
+    let ranges: Vec<(u32, u32, usize)> = items
         .iter()
         .map(|t| {
-            let (a, b) = z_range(t);
+            let (a, b, y) = z_range(t);
             let (a, b) = (a.min(nz), b.min(nz));
+            let bucket = a * ny + y.min(ny - 1);
             if a < b {
-                count[a] += 1;
+                count[bucket] += 1;
             }
-            (a as u32, b as u32)
+            (a as u32, b as u32, bucket)
         })
         .collect();
     let mut at = 0u32;
@@ -172,9 +176,9 @@ pub(crate) fn fill<T: Sync + Send + Copy>(
     }
     let mut order: Vec<MaybeUninit<(u32, u32, T)>> = Vec::with_capacity(at as usize);
     order.resize_with(at as usize, MaybeUninit::uninit);
-    for (item, &(a, b)) in items.iter().zip(&ranges) {
+    for (item, &(a, b, bucket)) in items.iter().zip(&ranges) {
         if a < b {
-            let slot = &mut count[a as usize];
+            let slot = &mut count[bucket];
             order[*slot as usize].write((a, b, *item));
             *slot += 1;
         }
