@@ -118,9 +118,9 @@ impl Occluders {
             // SAFETY: AVX2 was detected.
             return unsafe { self.each_below_avx2(u, bound, f) };
         }
-        for o in 0..self.n {
+        for (o, &below) in bound[..self.n].iter().enumerate() {
             let m = self.t[o] - (u[0] * self.x[o] + u[1] * self.y[o] + u[2] * self.z[o]);
-            if m < bound[o] {
+            if m < below {
                 f(o, m);
             }
         }
