@@ -16,8 +16,8 @@
 //!    edge of marching cubes touches them).
 //!
 //! Each sampled point lowers the squared values of the grid points within `reach` of it (a
-//! fixed stencil of grid rows, eight points at a time, [`Splat`]); a final pass takes the
-//! square roots. Sampling only overestimates the distance: by `a² / 2d` for a grid point `d`
+//! fixed stencil of grid rows, eight points at a time, [`Splat`]); a last pass over each slab,
+//! while it is in cache, takes the square roots. Sampling only overestimates the distance: by `a² / 2d` for a grid point `d`
 //! from `∂F` whose nearest point of it lies `a` from the nearest sample, about 0.01 Å at the
 //! default 1 Å spacing on convex caps; the crease and corner points keep the re-entrant parts
 //! (Mol*'s tori, which it samples with 30 probe positions per circle) to the same order.

@@ -2,7 +2,7 @@
 //! fills it.
 //!
 //! Work items (atoms, probe positions) each touch a box of grid points. Items are sorted by
-//! their first z plane; the grid is cut into z-slabs of fixed thickness and each slab, on its
+//! their first z plane (then by a caller's key within the plane); the grid is cut into z-slabs of fixed thickness and each slab, on its
 //! own thread, applies the items overlapping it in that sorted order. No two threads write the
 //! same voxel and every voxel sees its items in the same order whatever the thread count, so
 //! the field is identical on any number of threads.
