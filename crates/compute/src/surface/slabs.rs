@@ -2,8 +2,9 @@
 //! fills it.
 //!
 //! Work items (atoms, probe positions) each touch a box of grid points. Items are sorted by
-//! their first z plane (then by a caller's key within the plane); the grid is cut into z-slabs of fixed thickness and each slab, on its
-//! own thread, applies the items overlapping it in that sorted order. No two threads write the
+//! their first z plane (then by a caller's key within the plane); the grid is cut into
+//! z-slabs of fixed thickness and each slab, on its own thread, applies the items overlapping
+//! it in that sorted order. No two threads write the
 //! same voxel and every voxel sees its items in the same order whatever the thread count, so
 //! the field is identical on any number of threads.
 
@@ -154,9 +155,9 @@ pub(crate) fn fill<T: Sync + Send + Copy>(
     let [nx, ny, nz] = grid.dims;
     let plane = nx * ny;
     // Bucketed by first plane and row (a counting sort: stable, so ties keep the given order,
-    // which fixes each voxel's update order) so that a slab finds its items by binary search; the
-    // items are copied in that order, so that a slab reads them in sequence (visited in the
-    // order of the caller's slice, the SES's 31 k samples missed L2 on every visit).
+    // which fixes each voxel's update order) so that a slab finds its items by binary
+    // search; the items are copied in that order, so that a slab reads them in sequence (in
+    // the caller's order, the SES's 1.2 MB of samples were read at random on every visit).
     let mut count = vec![0u32; nz * ny + 1];
     let ranges: Vec<(u32, u32, usize)> = items
         .iter()
@@ -183,8 +184,9 @@ pub(crate) fn fill<T: Sync + Send + Copy>(
             *slot += 1;
         }
     }
-    // SAFETY: the buckets' slots `0..at` are each written once above (bucket `a` starts at
-    // the count of the items before it and takes its own items' count).
+    // SAFETY: every slot of `0..at` was written exactly once above: bucket `k`'s slots start
+    // at the number of counted items in buckets below `k`, and each counted item takes the
+    // next slot of its own bucket, `at` items in all.
     let order: Vec<(u32, u32, T)> = order
         .into_iter()
         .map(|o| unsafe { o.assume_init() })
