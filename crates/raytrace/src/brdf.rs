@@ -68,7 +68,12 @@ impl Brdf {
     /// Light reflected towards `v` from uniform ambient light of unit intensity.
     #[inline(always)]
     pub fn ambient(&self, n: V3, v: V3) -> V3 {
-        let env = self.env(n, v);
+        self.ambient_from(self.env(n, v))
+    }
+
+    /// The ambient term given the environment BRDF `env`.
+    #[inline(always)]
+    fn ambient_from(&self, env: V3) -> V3 {
         (self.diffuse_color.hadamard(v3(1.0, 1.0, 1.0) - env) + env * self.specular_k)
             * self.ambient_k
     }
@@ -86,12 +91,14 @@ impl Brdf {
 }
 
 /// Schlick's Fresnel at cosine `c` between the half vector and the view.
+#[inline(always)]
 pub fn fresnel_schlick(f0: V3, c: f32) -> V3 {
     let k = (1.0 - c.clamp(0.0, 1.0)).powi(5);
     f0 + (v3(1.0, 1.0, 1.0) - f0) * k
 }
 
 /// GGX (Trowbridge–Reitz) normal distribution for `a` = roughness squared.
+#[inline(always)]
 pub fn ggx_distribution(a: f32, ndh: f32) -> f32 {
     let a2 = a * a;
     let d = ndh * ndh * (a2 - 1.0) + 1.0;
@@ -99,6 +106,7 @@ pub fn ggx_distribution(a: f32, ndh: f32) -> f32 {
 }
 
 /// Smith height-correlated visibility, `G / (4 n·l n·v)`.
+#[inline(always)]
 pub fn smith_visibility(a: f32, ndl: f32, ndv: f32) -> f32 {
     let a2 = a * a;
     let gv = ndl * (ndv * ndv * (1.0 - a2) + a2).sqrt();
@@ -108,9 +116,7 @@ pub fn smith_visibility(a: f32, ndl: f32, ndv: f32) -> f32 {
 
 /// Karis' analytic fit of the split-sum environment BRDF.
 pub fn env_brdf(f0: V3, roughness: f32, ndv: f32) -> V3 {
-    let c0 = [-1.0, -0.0275, -0.572, 0.022];
-    let c1 = [1.0, 0.0425, 1.04, -0.04];
-    let r: [f32; 4] = std::array::from_fn(|i| roughness * c0[i] + c1[i]);
+    let r = env_rows(roughness);
     // At roughness 1 (Mol*'s default) `r[0]²` is 0 and the minimum with the positive
     // `exp2` is that 0: the libm call (and the spills around it) only when it can matter.
     let r2 = r[0] * r[0];
@@ -119,9 +125,50 @@ pub fn env_brdf(f0: V3, roughness: f32, ndv: f32) -> V3 {
     } else {
         r2.min((-9.28 * ndv).exp2())
     };
-    let a004 = m * r[0] + r[1];
-    let (a, b) = (-1.04 * a004 + r[2], 1.04 * a004 + r[3]);
+    env_from(f0, r, m)
+}
+
+/// [`env_brdf`] where [`exp_free`] holds for `roughness`: no libm call; the same bits.
+#[inline(always)]
+pub fn env_brdf_exp_free(f0: V3, roughness: f32) -> V3 {
+    let (a, b) = env_scale_bias_exp_free(roughness);
     f0 * a + v3(b, b, b)
+}
+
+/// `(a, b)` with [`env_brdf_exp_free`]`(f0, roughness) = f0 · a + b`: independent of the
+/// view where [`exp_free`] holds, so code shading many hits computes them once.
+#[inline(always)]
+pub fn env_scale_bias_exp_free(roughness: f32) -> (f32, f32) {
+    let r = env_rows(roughness);
+    env_scale_bias(r, r[0] * r[0])
+}
+
+/// Whether [`env_brdf`] at `roughness` never calls `exp2` (its `r[0]²` is 0: roughness 1).
+pub fn exp_free(roughness: f32) -> bool {
+    let r = env_rows(roughness);
+    r[0] * r[0] == 0.0
+}
+
+/// The fit's roughness-dependent coefficients.
+#[inline(always)]
+fn env_rows(roughness: f32) -> [f32; 4] {
+    let c0 = [-1.0, -0.0275, -0.572, 0.022];
+    let c1 = [1.0, 0.0425, 1.04, -0.04];
+    std::array::from_fn(|i| roughness * c0[i] + c1[i])
+}
+
+/// The fit from its coefficients `r` and `m = min(r[0]², 2^(−9.28 n·v))`.
+#[inline(always)]
+fn env_from(f0: V3, r: [f32; 4], m: f32) -> V3 {
+    let (a, b) = env_scale_bias(r, m);
+    f0 * a + v3(b, b, b)
+}
+
+/// The fit's scale on `f0` and its bias, from `r` and `m` as for [`env_from`].
+#[inline(always)]
+fn env_scale_bias(r: [f32; 4], m: f32) -> (f32, f32) {
+    let a004 = m * r[0] + r[1];
+    (-1.04 * a004 + r[2], 1.04 * a004 + r[3])
 }
 
 #[cfg(test)]

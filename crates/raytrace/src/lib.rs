@@ -32,6 +32,8 @@ pub mod brdf;
 pub mod bvh;
 mod camera_batch;
 pub mod geom;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod lane8;
 pub mod simd;
 pub mod tracer;
 pub mod vec3;

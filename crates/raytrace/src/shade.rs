@@ -172,6 +172,7 @@ impl<'a> Frame<'a> {
         1.0
     }
 
+    #[inline(always)]
     fn view_dir(&self, p: V3) -> V3 {
         if self.cam.ortho {
             -self.cam.forward
@@ -180,6 +181,7 @@ impl<'a> Frame<'a> {
         }
     }
 
+    #[inline(always)]
     fn fog(&self, c: V3, p: V3) -> V3 {
         match self.fog {
             Some((start, end, color)) => {

@@ -19,6 +19,16 @@ use crate::tracer::Hit;
 use crate::vec3::{v3, V3};
 use crate::wide::RayBox;
 
+#[cfg(target_arch = "x86_64")]
+mod lanes;
+
+/// Proof of AVX2 for the eight-lane shading ([`lanes`]); never made off x86-64.
+#[cfg(target_arch = "x86_64")]
+use crate::lane8::Avx2;
+#[cfg(not(target_arch = "x86_64"))]
+#[derive(Clone, Copy)]
+enum Avx2 {}
+
 /// Side of the pixel blocks traced together at one sample per pixel.
 const BLOCK: u32 = 4;
 /// Lights the shading uses (the raster engine's first four).
@@ -78,6 +88,10 @@ impl<'a> Frame<'a> {
         let mut out = vec![[0.0f32; 4]; (t.w * t.h) as usize];
         let mut job = Vec::with_capacity(RAYS);
         let mut scratch = Scratch::new();
+        #[cfg(target_arch = "x86_64")]
+        let lanes = self.lanes_ok();
+        #[cfg(not(target_arch = "x86_64"))]
+        let lanes = None;
         if n == 1 {
             for by in (0..t.h).step_by(BLOCK as usize) {
                 for bx in (0..t.w).step_by(BLOCK as usize) {
@@ -89,7 +103,7 @@ impl<'a> Frame<'a> {
                             job.push(Sample { at, x, y, s: 0 });
                         }
                     }
-                    self.trace_job(s, &job, n, pass, &mut out, &mut scratch);
+                    self.trace_job(s, &job, (n, pass, lanes), &mut out, &mut scratch);
                 }
             }
         } else {
@@ -104,7 +118,7 @@ impl<'a> Frame<'a> {
                             y: t.y + y,
                             s,
                         }));
-                        self.trace_job(s, &job, n, pass, &mut out, &mut scratch);
+                        self.trace_job(s, &job, (n, pass, lanes), &mut out, &mut scratch);
                     }
                 }
             }
@@ -116,15 +130,15 @@ impl<'a> Frame<'a> {
         out
     }
 
-    /// Traces and shades the camera rays of `job` (at most [`RAYS`]), adding each colour
-    /// to its pixel in `out`.
+    /// Traces and shades the camera rays of `job` (at most [`RAYS`]; `n` samples per
+    /// pixel, pass `pass`), adding each colour to its pixel in `out`; `lanes` from
+    /// [`Frame::lanes_ok`] shades eight hits at a time.
     #[inline(always)]
     fn trace_job(
         &self,
         s: &Spheres,
         job: &[Sample],
-        n: u32,
-        pass: u32,
+        (n, pass, lanes): (u32, u32, Option<Avx2>),
         out: &mut [[f32; 4]],
         scratch: &mut Scratch,
     ) {
@@ -157,6 +171,15 @@ impl<'a> Frame<'a> {
         self.cam.push_rays(&fx[..m], &fy[..m], rays);
         let mut elem = [NO_ELEMENT; RAYS];
         s.intersect_rays(rays, &mut elem);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(t) = lanes {
+            let at = (&fx, &fy);
+            // SAFETY: the token proves the CPU has AVX2 and FMA.
+            unsafe {
+                self.shade_job_lanes(t, s, job, (n, pass), &elem, at, &mut rngs, rays, hits, out)
+            };
+            return;
+        }
         let ao_on = matches!(self.opts.mode, Mode::AmbientOcclusion { .. });
         let mut bgs = [[0.0f32; 4]; RAYS];
         // The colour and material of the last group hit: one pixel's samples mostly hit
@@ -192,8 +215,12 @@ impl<'a> Frame<'a> {
         }
         // The camera packet is done with: its storage serves the AO and shadow packets.
         let (hits, surfs) = (&hits[..m], &surfs[..m]);
-        let ao = self.batch_ao(s, hits, surfs, &mut rngs, rays);
-        let vis = self.batch_shadows(s, hits, surfs, rays);
+        let mut lit = [None; RAYS];
+        for (j, l) in lit.iter_mut().enumerate().take(m) {
+            *l = lit_hit(&hits[j], &surfs[j]);
+        }
+        let ao = self.batch_ao(s, &lit[..m], &mut rngs, rays);
+        let vis = self.batch_shadows(s, &lit[..m], rays);
         for (j, q) in job.iter().enumerate() {
             // As `Frame::pixel` with one opaque layer (its `0 + x · 1` is `x`).
             let c = match (&hits[j], &surfs[j]) {
@@ -213,14 +240,14 @@ impl<'a> Frame<'a> {
         }
     }
 
-    /// Ambient occlusion of each lit hit: sets of at least [`PACKET_MIN`] rays as in the
-    /// single-ray path (shared-origin packets), smaller ones pooled into packets.
+    /// Ambient occlusion of each lit hit (`lit`: the hit and its normal facing the viewer):
+    /// sets of at least [`PACKET_MIN`] rays as in the single-ray path (shared-origin
+    /// packets), smaller ones pooled into packets.
     #[inline(always)]
     fn batch_ao(
         &self,
         s: &Spheres,
-        hits: &[Option<Hit>],
-        surfs: &[Option<Surf>],
+        lit: &[Option<(&Hit, V3)>],
         rngs: &mut [Rng; RAYS],
         rays: &mut Rays,
     ) -> [f32; RAYS] {
@@ -239,8 +266,8 @@ impl<'a> Frame<'a> {
             }
             rays.clear();
         };
-        for j in 0..hits.len() {
-            let Some((h, n)) = lit_hit(&hits[j], &surfs[j]) else {
+        for (j, &l) in lit.iter().enumerate() {
+            let Some((h, n)) = l else {
                 continue;
             };
             if ns >= PACKET_MIN as u32 {
@@ -262,8 +289,8 @@ impl<'a> Frame<'a> {
             flush(rays, &owner, &mut open);
         }
         if ns < PACKET_MIN as u32 {
-            for j in 0..surfs.len() {
-                if matches!(&surfs[j], Some(Surf { lit: Some(_), .. })) {
+            for (j, l) in lit.iter().enumerate() {
+                if l.is_some() {
                     ao[j] = open[j] as f32 / ns as f32;
                 }
             }
@@ -271,13 +298,13 @@ impl<'a> Frame<'a> {
         ao
     }
 
-    /// Light visibility (1 or 0) per hit and light, one packet of shadow rays per light.
+    /// Light visibility (1 or 0) per lit hit (as for [`Frame::batch_ao`]) and light, one
+    /// packet of shadow rays per light.
     #[inline(always)]
     fn batch_shadows(
         &self,
         s: &Spheres,
-        hits: &[Option<Hit>],
-        surfs: &[Option<Surf>],
+        lit: &[Option<(&Hit, V3)>],
         rays: &mut Rays,
     ) -> [[f32; LIGHTS]; RAYS] {
         let mut vis = [[1.0f32; LIGHTS]; RAYS];
@@ -289,8 +316,8 @@ impl<'a> Frame<'a> {
             let mut owner = [0usize; RAYS];
             // One light's shadow rays share their direction: its reciprocal once.
             let proto = RayBox::new(V3::default(), l);
-            for j in 0..hits.len() {
-                let Some((h, n)) = lit_hit(&hits[j], &surfs[j]) else {
+            for (j, &lh) in lit.iter().enumerate() {
+                let Some((h, n)) = lh else {
                     continue;
                 };
                 if n.dot(l) <= 0.0 {

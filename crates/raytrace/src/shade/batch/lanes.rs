@@ -1,0 +1,332 @@
+//! A packet job's hits shaded eight at a time in AVX2 ([`crate::lane8`]): the hit geometry
+//! (position, sphere normal, view direction, the normal facing the viewer) and the lighting
+//! (material, split-sum ambient term, up to four lights' GGX / Smith / Schlick terms,
+//! emissive mix, fog), one register per quantity. Each lane does the scalar code's IEEE
+//! operations in the same order (`V3`, `Brdf::new`, `Brdf::direct`, `Frame::surface_finish`;
+//! branches become selects of values computed anyway), so every colour is bit for bit the
+//! one-hit-at-a-time colour. Only for lit styles whose ambient term needs no `exp2`
+//! ([`crate::brdf::exp_free`]: roughness 1, Mol*'s default) on CPUs with AVX2; other
+//! frames shade one hit at a time.
+
+use super::{Sample, LIGHTS};
+use crate::brdf::{env_scale_bias_exp_free, exp_free, MIN_ROUGHNESS};
+use crate::geom::{Spheres, NO_ELEMENT};
+use crate::lane8::{Avx2, F8, V8};
+use crate::options::{Mode, Shadows};
+use crate::packet_hit::{Rays, RAYS};
+use crate::sample::Rng;
+use crate::shade::{finish, Frame};
+use crate::tracer::Hit;
+use crate::vec3::{v3, V3};
+use ferromol_data::scene::Material;
+use std::f32::consts::PI;
+
+/// Hits shaded together (one AVX2 register of `f32`).
+pub(super) const LANES: usize = 8;
+
+/// Lane groups per packet job.
+const GROUPS: usize = RAYS / LANES;
+const _: () = assert!(GROUPS * LANES == RAYS, "a job is whole lane groups");
+
+/// Eight 3-vectors in memory, component-wise (what [`V8`] loads and stores).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct A3 {
+    x: [f32; LANES],
+    y: [f32; LANES],
+    z: [f32; LANES],
+}
+
+impl A3 {
+    /// Lane `k`.
+    #[inline(always)]
+    pub(super) fn get(&self, k: usize) -> V3 {
+        v3(self.x[k], self.y[k], self.z[k])
+    }
+
+    /// Sets lane `k`.
+    #[inline(always)]
+    pub(super) fn set(&mut self, k: usize, v: V3) {
+        (self.x[k], self.y[k], self.z[k]) = (v.x, v.y, v.z);
+    }
+
+    #[inline(always)]
+    fn load(&self, t: Avx2) -> V8 {
+        V8 {
+            x: F8::load(t, &self.x),
+            y: F8::load(t, &self.y),
+            z: F8::load(t, &self.z),
+        }
+    }
+
+    #[inline(always)]
+    fn store(v: V8) -> A3 {
+        A3 {
+            x: v.x.arr(),
+            y: v.y.arr(),
+            z: v.z.arr(),
+        }
+    }
+}
+
+/// Eight camera rays (origin, unit direction, hit distance) and the spheres they hit
+/// (centre, radius).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Rays8 {
+    pub(super) o: A3,
+    pub(super) d: A3,
+    pub(super) t: [f32; LANES],
+    pub(super) c: A3,
+    pub(super) r: [f32; LANES],
+}
+
+/// Where eight rays hit, as [`Frame::lane_geometry`] leaves it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Geo8 {
+    /// World positions.
+    pub(super) p: A3,
+    /// Unit outward sphere normals.
+    pub(super) normal: A3,
+    /// The normals facing the viewer.
+    pub(super) n: A3,
+    /// Unit directions towards the viewer.
+    pub(super) v: A3,
+}
+
+/// What lights eight hits beyond their geometry: base colours, ambient occlusion and the
+/// visibility of each light (lane-wise).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Light8 {
+    pub(super) base: A3,
+    pub(super) ao: [f32; LANES],
+    pub(super) vis: [[f32; LANES]; LIGHTS],
+}
+
+impl<'a> Frame<'a> {
+    /// The AVX2 token when this frame's batched jobs shade eight hits at a time (see the
+    /// module notes).
+    pub(super) fn lanes_ok(&self) -> Option<Avx2> {
+        let tr = self.tracer;
+        let [inst] = tr.instances.as_slice() else {
+            return None;
+        };
+        let style = &tr.styles[inst.object as usize];
+        let ok = !style.unlit && exp_free(style.material.roughness.clamp(MIN_ROUGHNESS, 1.0));
+        ok.then(Avx2::get).flatten()
+    }
+
+    /// The hit geometry of eight rays on their spheres, as `Spheres::local_hit`, then
+    /// `Tracer::world_hit` for an identity instance and `Frame::surface_prep_with` give it
+    /// (lanes without a hit compute values nobody reads).
+    #[inline(always)]
+    pub(super) fn lane_geometry(&self, t: Avx2, r: &Rays8) -> Geo8 {
+        let sp = |x| F8::splat(t, x);
+        let (o, d, tt) = (r.o.load(t), r.d.load(t), F8::load(t, &r.t));
+        // `o + d t` is both the local hit point and the world position.
+        let p = o + d * tt;
+        let normal = ((p - r.c.load(t)) * (sp(1.0) / F8::load(t, &r.r))).normalize(t);
+        let v = if self.cam.ortho {
+            V8::splat(t, -self.cam.forward)
+        } else {
+            (V8::splat(t, self.cam.eye) - p).normalize(t)
+        };
+        let n = V8::select(normal.dot(v).lt(sp(0.0)), -normal, normal);
+        Geo8 {
+            p: A3::store(p),
+            normal: A3::store(normal),
+            n: A3::store(n),
+            v: A3::store(v),
+        }
+    }
+
+    /// The colours (before alpha) of eight lit hits of material `m`, as `Brdf::new` and
+    /// `Frame::surface_finish` give them: the lights' terms added in the same order and only
+    /// where the scalar code adds them (above the horizon and visible).
+    #[inline(always)]
+    pub(super) fn lane_colors(
+        &self,
+        t: Avx2,
+        m: &Material,
+        emissive: f32,
+        g: &Geo8,
+        l8: &Light8,
+    ) -> A3 {
+        let sp = |x| F8::splat(t, x);
+        let (zero, one) = (sp(0.0), sp(1.0));
+        let ones = V8::splat(t, v3(1.0, 1.0, 1.0));
+        // `Brdf::new`: its scalar terms, then the per-colour ones.
+        let metal = m.metalness.clamp(0.0, 1.0);
+        let rough = m.roughness.clamp(MIN_ROUGHNESS, 1.0);
+        let alpha = rough * rough;
+        let base = l8.base.load(t);
+        let diffuse_color = base * sp(1.0 - metal);
+        let f0 = V8::splat(t, v3(0.04, 0.04, 0.04)).lerp(base, sp(metal));
+        let (dk, sk) = (sp(m.diffuse), sp(m.specular));
+        let (n, v) = (g.n.load(t), g.v.load(t));
+        // `Brdf::ambient`: the environment term is `f0 · a + b` for this roughness.
+        let (ea, eb) = env_scale_bias_exp_free(rough);
+        let env = f0 * sp(ea) + V8::splat(t, v3(eb, eb, eb));
+        let amb = (diffuse_color.hadamard(ones - env) + env * sk) * sp(m.ambient);
+        let mut c = amb * (sp(self.ambient) * F8::load(t, &l8.ao));
+        // `Brdf::direct`'s view-only terms, and the GGX / Smith constants.
+        let ndv = n.dot(v).clamp(sp(1e-4), one);
+        let a2 = alpha * alpha;
+        let (ggx_k, smith_k) = (sp(a2 - 1.0), sp(1.0 - a2));
+        let a2 = sp(a2);
+        for (i, &(l, lc)) in self.lights.iter().enumerate().take(LIGHTS) {
+            let vis = F8::load(t, &l8.vis[i]);
+            let l = V8::splat(t, l);
+            let ndl = n.dot(l);
+            let h = (l + v).normalize(t);
+            // `fresnel_schlick`: `powi(5)` is `x · (x²)²`.
+            let x = one - v.dot(h).clamp(zero, one);
+            let x2 = x * x;
+            let k = x * (x2 * x2);
+            let f = f0 + (ones - f0) * k;
+            // `ggx_distribution`, `smith_visibility`.
+            let ndh = n.dot(h).max_num(zero);
+            let dd = ndh * ndh * ggx_k + one;
+            let ggx = a2 / (sp(PI) * dd * dd);
+            let gv = ndl * (ndv * ndv * smith_k + a2).sqrt();
+            let gl = ndv * (ndl * ndl * smith_k + a2).sqrt();
+            let smith = sp(0.5) / (gv + gl).max_num(sp(1e-6));
+            let spec = f * (sp(PI) * ggx * smith);
+            let diffuse = diffuse_color.hadamard(ones - f);
+            let direct = (diffuse * dk + spec * sk) * ndl;
+            let add = direct.hadamard(V8::splat(t, lc)) * vis;
+            let on = ndl.not_le(zero) & vis.not_le(zero);
+            c = V8::select(on, c + add, c);
+        }
+        c = c.lerp(base, sp(emissive));
+        if let Some((start, end, color)) = self.fog {
+            // `Frame::fog`.
+            let p = g.p.load(t);
+            let d = (p - V8::splat(t, self.cam.eye)).dot(V8::splat(t, self.cam.forward));
+            let f = ((d - sp(start)) / sp((end - start).max(1e-6))).clamp(zero, one);
+            c = c.lerp(V8::splat(t, color), f);
+        }
+        A3::store(c)
+    }
+
+    /// [`Frame::trace_job`]'s shading when [`Frame::lanes_ok`]: the camera rays of `job`
+    /// in `rays` (at window positions `fx`, `fy`) hit the spheres `elem` (or nothing); each
+    /// colour is added to its pixel in `out`. `hits` is storage for the AO and shadow rays'
+    /// origins. Compiled for AVX2 + FMA, which the token `t` proves.
+    #[allow(clippy::too_many_arguments)]
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn shade_job_lanes(
+        &self,
+        t: Avx2,
+        s: &Spheres,
+        job: &[Sample],
+        (n, pass): (u32, u32),
+        elem: &[u32; RAYS],
+        (fx, fy): (&[f32; RAYS], &[f32; RAYS]),
+        rngs: &mut [Rng; RAYS],
+        rays: &mut Rays,
+        hits: &mut [Option<Hit>; RAYS],
+        out: &mut [[f32; 4]],
+    ) {
+        let m = job.len();
+        let groups = m.div_ceil(LANES);
+        let tr = self.tracer;
+        let inst = &tr.instances[0];
+        let style = &tr.styles[inst.object as usize];
+        let mut geo = [Geo8::default(); GROUPS];
+        for (gi, g) in geo.iter_mut().enumerate().take(groups) {
+            let mut r = Rays8::default();
+            for k in 0..LANES {
+                let j = gi * LANES + k;
+                if j >= m || elem[j] == NO_ELEMENT {
+                    continue;
+                }
+                r.o.set(k, rays.origin(j));
+                r.d.set(k, rays.dir(j));
+                r.t[k] = rays.tmax[j];
+                let (c, rad) = s.data.get(elem[j] as usize);
+                r.c.set(k, c);
+                r.r[k] = rad;
+            }
+            *g = self.lane_geometry(t, &r);
+        }
+        // Per slot: the backdrop or the base colour (the last group's reused, as one hit at
+        // a time), and where AO or shadow rays leave from.
+        let ao_on = matches!(self.opts.mode, Mode::AmbientOcclusion { .. });
+        let need_hits = ao_on || self.opts.shadows == Shadows::Hard;
+        let mut l8 = [Light8::default(); GROUPS];
+        let mut alpha = [0.0f32; RAYS];
+        let mut bgs = [[0.0f32; 4]; RAYS];
+        let mut last: Option<(u32, [f32; 4])> = None;
+        for j in 0..m {
+            let (gi, k) = (j / LANES, j % LANES);
+            if elem[j] == NO_ELEMENT {
+                bgs[j] = self.backdrop.at(fx[j], fy[j], rays.dir(j));
+                hits[j] = None;
+                continue;
+            }
+            let e = elem[j];
+            let group = s.groups[e as usize];
+            let rgba = match last {
+                Some((g, c)) if g == group => c,
+                _ => {
+                    let c = style.color(inst.index, group);
+                    last = Some((group, c));
+                    c
+                }
+            };
+            l8[gi].base.set(k, v3(rgba[0], rgba[1], rgba[2]));
+            alpha[j] = rgba[3];
+            if need_hits {
+                let g = &geo[gi];
+                hits[j] = Some(Hit {
+                    t: rays.tmax[j],
+                    position: g.p.get(k),
+                    normal: g.normal.get(k),
+                    object: inst.object,
+                    instance: inst.index,
+                    group,
+                    element: e,
+                });
+            }
+            if n == 1 && ao_on {
+                let q = job[j];
+                let shift = Rng::pixel_shift(self.opts.seed, q.x, q.y, pass);
+                rngs[j] = Rng::in_pixel_with(self.opts.seed, q.x, q.y, pass, q.s, n, shift);
+            }
+        }
+        let mut lit: [Option<(&Hit, V3)>; RAYS] = [None; RAYS];
+        if need_hits {
+            for (j, l) in lit.iter_mut().enumerate().take(m) {
+                *l = hits[j]
+                    .as_ref()
+                    .map(|h| (h, geo[j / LANES].n.get(j % LANES)));
+            }
+        }
+        let ao = self.batch_ao(s, &lit[..m], rngs, rays);
+        let vis = self.batch_shadows(s, &lit[..m], rays);
+        for gi in 0..groups {
+            let l = &mut l8[gi];
+            for k in 0..LANES.min(m - gi * LANES) {
+                let j = gi * LANES + k;
+                l.ao[k] = ao[j];
+                for (i, v) in l.vis.iter_mut().enumerate() {
+                    v[k] = vis[j][i];
+                }
+            }
+            let c = self.lane_colors(t, &style.material, style.emissive, &geo[gi], l);
+            for k in 0..LANES.min(m - gi * LANES) {
+                let j = gi * LANES + k;
+                // As `Frame::pixel` with one opaque layer (its `0 + x · 1` is `x`).
+                let col = if elem[j] == NO_ELEMENT {
+                    let bg = bgs[j];
+                    finish(v3(bg[0], bg[1], bg[2]), bg[3])
+                } else {
+                    finish(c.get(k), alpha[j])
+                };
+                let acc = &mut out[job[j].at];
+                for q in 0..4 {
+                    acc[q] += col[q];
+                }
+            }
+        }
+    }
+}
