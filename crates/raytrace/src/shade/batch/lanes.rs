@@ -231,8 +231,16 @@ impl<'a> Frame<'a> {
         let tr = self.tracer;
         let inst = &tr.instances[0];
         let style = &tr.styles[inst.object as usize];
+        // Lane groups with a hit: about 60 % of a typical frame's blocks show only backdrop.
+        let mut live = [false; GROUPS];
+        for (j, &e) in elem.iter().enumerate().take(m) {
+            live[j / LANES] |= e != NO_ELEMENT;
+        }
         let mut geo = [Geo8::default(); GROUPS];
         for (gi, g) in geo.iter_mut().enumerate().take(groups) {
+            if !live[gi] {
+                continue;
+            }
             let mut r = Rays8::default();
             for k in 0..LANES {
                 let j = gi * LANES + k;
@@ -312,7 +320,11 @@ impl<'a> Frame<'a> {
                     v[k] = vis[j][i];
                 }
             }
-            let c = self.lane_colors(t, &style.material, style.emissive, &geo[gi], l);
+            let c = if live[gi] {
+                self.lane_colors(t, &style.material, style.emissive, &geo[gi], l)
+            } else {
+                A3::default()
+            };
             for k in 0..LANES.min(m - gi * LANES) {
                 let j = gi * LANES + k;
                 // As `Frame::pixel` with one opaque layer (its `0 + x · 1` is `x`).
@@ -325,6 +337,155 @@ impl<'a> Frame<'a> {
                 let acc = &mut out[job[j].at];
                 for q in 0..4 {
                     acc[q] += col[q];
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Geo8, Light8, Rays8, LANES};
+    use crate::brdf::Brdf;
+    use crate::lane8::Avx2;
+    use crate::options::RenderOptions;
+    use crate::shade::{Frame, Surf};
+    use crate::tracer::{Hit, Tracer};
+    use crate::vec3::{v3, V3};
+    use ferromol_data::scene::{
+        DirectionalLight, Fog, Material, Primitive, Projection, RenderObject, Scene, Style,
+    };
+
+    fn rng(seed: u64) -> impl FnMut() -> f32 {
+        let mut s = seed;
+        move || {
+            s = crate::sample::mix64(s.wrapping_add(0x9e37_79b9_7f4a_7c15));
+            (s >> 40) as f32 / (1u64 << 24) as f32
+        }
+    }
+
+    fn unit(rnd: &mut impl FnMut() -> f32) -> V3 {
+        loop {
+            let p = v3(2.0 * rnd() - 1.0, 2.0 * rnd() - 1.0, 2.0 * rnd() - 1.0);
+            if (0.01..=1.0).contains(&p.dot(p)) {
+                return p.normalize();
+            }
+        }
+    }
+
+    /// Scenes covering the lanes' branches: one to four lights, fog or none, both cameras.
+    fn scenes() -> Vec<Scene> {
+        let mut rnd = rng(5);
+        let centers: Vec<[f32; 3]> = (0..50)
+            .map(|_| [rnd() * 10.0, rnd() * 10.0, rnd() * 10.0])
+            .collect();
+        let obj = RenderObject::new(Primitive::Spheres {
+            radii: vec![0.7; centers.len()],
+            centers,
+            groups: None,
+        })
+        .with_style(Style::uniform([0.7, 0.5, 0.3, 1.0]));
+        let mut out = Vec::new();
+        for (k, lights) in [1usize, 2, 4].into_iter().enumerate() {
+            let mut sc = Scene {
+                objects: vec![obj.clone()],
+                ..Scene::default()
+            };
+            sc.fit_camera(1.3);
+            sc.lights.directional = (0..lights)
+                .map(|i| {
+                    DirectionalLight::from_spherical(
+                        40.0 * i as f32 + 150.0,
+                        77.0 * i as f32 + 320.0,
+                        0.3 + 0.2 * i as f32,
+                    )
+                })
+                .collect();
+            if k == 1 {
+                sc.fog = Some(Fog {
+                    start: 5.0,
+                    end: 25.0,
+                    color: Some([0.2, 0.3, 0.9]),
+                });
+            }
+            if k == 2 {
+                sc.camera.projection = Projection::Orthographic;
+            }
+            out.push(sc);
+        }
+        out
+    }
+
+    /// Eight-lane geometry and colours equal the scalar `local_hit` / `world_hit` /
+    /// `surface_prep_with` / `surface_finish` bit for bit, over random rays, spheres, base
+    /// colours, materials (roughness 1), AO values and light visibilities.
+    #[test]
+    fn lanes_equal_scalar_shading() {
+        let Some(t) = Avx2::get() else {
+            return; // no AVX2 (or `FERROMOL_RT_NO_SIMD`): the lanes never run
+        };
+        let mut rnd = rng(11);
+        for sc in scenes() {
+            let mut tracer = Tracer::new(&sc);
+            for round in 0..40 {
+                let m = Material {
+                    ambient: rnd() * 1.5,
+                    diffuse: rnd() * 1.5,
+                    specular: rnd() * 1.5,
+                    metalness: [0.0, 1.0, rnd()][round % 3],
+                    roughness: 1.0,
+                };
+                tracer.styles[0].material = m;
+                tracer.styles[0].emissive = [0.0, rnd()][round % 2];
+                let frame = Frame::new(&tracer, 64, 48, &RenderOptions::default());
+                assert!(frame.lanes_ok().is_some());
+                let mut r = Rays8::default();
+                let mut l8 = Light8::default();
+                for k in 0..LANES {
+                    let c = v3(rnd() * 10.0, rnd() * 10.0, rnd() * 10.0);
+                    let rad = 0.05 + 2.0 * rnd();
+                    let d = unit(&mut rnd);
+                    let tt = 0.5 + 30.0 * rnd();
+                    // A point near the sphere, reached from `o` along `d` after `tt`.
+                    let p = c + unit(&mut rnd) * (rad * (0.999 + 0.002 * rnd()));
+                    let o = p - d * tt;
+                    r.o.set(k, o);
+                    r.d.set(k, d);
+                    r.t[k] = tt;
+                    r.c.set(k, c);
+                    r.r[k] = rad;
+                    l8.base.set(k, v3(rnd(), rnd(), rnd()));
+                    l8.ao[k] = [1.0, 0.0, rnd()][k % 3];
+                    for v in &mut l8.vis {
+                        v[k] = if rnd() < 0.3 { 0.0 } else { 1.0 };
+                    }
+                }
+                let g: Geo8 = frame.lane_geometry(t, &r);
+                let col = frame.lane_colors(t, &m, tracer.styles[0].emissive, &g, &l8);
+                for k in 0..LANES {
+                    let (o, d) = (r.o.get(k), r.d.get(k));
+                    let p = o + d * r.t[k];
+                    let normal = ((p - r.c.get(k)) * (1.0 / r.r[k])).normalize();
+                    let h = Hit {
+                        t: r.t[k],
+                        position: o + d * r.t[k],
+                        normal,
+                        object: 0,
+                        instance: 0,
+                        group: 0,
+                        element: 0,
+                    };
+                    let base = l8.base.get(k);
+                    let rgba = [base.x, base.y, base.z, 1.0];
+                    let sf: Surf = frame.surface_prep_with(&h, rgba, Some(Brdf::new(base, &m)));
+                    let (_, n, v) = sf.lit.unwrap();
+                    let bits = |v: V3| v.arr().map(f32::to_bits);
+                    assert_eq!(bits(g.p.get(k)), bits(h.position));
+                    assert_eq!(bits(g.normal.get(k)), bits(h.normal));
+                    assert_eq!(bits(g.n.get(k)), bits(n));
+                    assert_eq!(bits(g.v.get(k)), bits(v));
+                    let (want, _) = frame.surface_finish(&h, &sf, l8.ao[k], |i, _| l8.vis[i][k]);
+                    assert_eq!(bits(col.get(k)), bits(want), "round {round} lane {k}");
                 }
             }
         }
