@@ -311,6 +311,10 @@ impl<'a> Frame<'a> {
         }
         let ao = self.batch_ao(s, &lit[..m], rngs, rays);
         let vis = self.batch_shadows(s, &lit[..m], rays);
+        // The pixel being summed, kept out of memory while consecutive slots share it (all of
+        // a several-sample job's do): the same additions in the same order, without a
+        // store-to-load round trip per sample.
+        let (mut at, mut acc) = (job[0].at, out[job[0].at]);
         for gi in 0..groups {
             let l = &mut l8[gi];
             for k in 0..LANES.min(m - gi * LANES) {
@@ -334,12 +338,17 @@ impl<'a> Frame<'a> {
                 } else {
                     finish(c.get(k), alpha[j])
                 };
-                let acc = &mut out[job[j].at];
+                if job[j].at != at {
+                    out[at] = acc;
+                    at = job[j].at;
+                    acc = out[at];
+                }
                 for q in 0..4 {
                     acc[q] += col[q];
                 }
             }
         }
+        out[at] = acc;
     }
 }
 
