@@ -290,9 +290,10 @@ impl<'a> Frame<'a> {
         }
         if ns < PACKET_MIN as u32 {
             for (j, l) in lit.iter().enumerate() {
-                if l.is_some() {
-                    ao[j] = open[j] as f32 / ns as f32;
-                }
+                // A select, not a conditional store: LLVM vectorises the latter into
+                // `vmaskmovps`, which Zen runs microcoded (a tenth of this function's time).
+                let v = open[j] as f32 / ns as f32;
+                ao[j] = if l.is_some() { v } else { ao[j] };
             }
         }
         ao
@@ -379,7 +380,9 @@ mod tests {
     use crate::render::Tile;
     use crate::shade::Frame;
     use crate::tracer::Tracer;
-    use ferromol_data::scene::{Primitive, Projection, RenderObject, Scene, Style};
+    use ferromol_data::scene::{
+        DirectionalLight, Fog, Primitive, Projection, RenderObject, Scene, Style,
+    };
 
     /// Packet-traced tiles equal the ray-by-ray pixels bit for bit: 1 and 13 samples,
     /// plain, hard shadows, small (pooled) and large (shared-origin) AO sets, both cameras.
@@ -411,6 +414,25 @@ mod tests {
         scene.fit_camera(w as f32 / h as f32);
         let mut ortho = scene.clone();
         ortho.camera.projection = Projection::Orthographic;
+        // Fog, three lights, a half-metal emissive material: every term of the lane shading.
+        let mut lit = scene.clone();
+        lit.fog = Some(Fog {
+            start: 10.0,
+            end: 40.0,
+            color: Some([0.1, 0.2, 0.6]),
+        });
+        lit.lights.directional = (0..3)
+            .map(|i| {
+                DirectionalLight::from_spherical(
+                    150.0 - 50.0 * i as f32,
+                    320.0 - 90.0 * i as f32,
+                    0.5,
+                )
+            })
+            .collect();
+        lit.objects[0].style.material.metalness = 0.5;
+        lit.objects[0].style.material.specular = 0.7;
+        lit.objects[0].style.emissive = 0.15;
         let cases = [
             (Mode::Shaded, Shadows::Off, 1),
             (Mode::Shaded, Shadows::Hard, 1),
@@ -419,7 +441,7 @@ mod tests {
             (ao(1), Shadows::Hard, 13),
             (ao(3), Shadows::Off, 5),
         ];
-        for sc in [&scene, &ortho] {
+        for sc in [&scene, &ortho, &lit] {
             let tracer = Tracer::new(sc);
             for &(mode, shadows, spp) in &cases {
                 let opts = RenderOptions {

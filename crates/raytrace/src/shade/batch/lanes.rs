@@ -101,6 +101,17 @@ pub(super) struct Light8 {
     pub(super) vis: [[f32; LANES]; LIGHTS],
 }
 
+/// `crate::brdf::fresnel_schlick` in eight lanes: LLVM expands `powi(5)` to `x · (x²)²`
+/// (so does compiler-rt's `__powisf2` in unoptimised builds).
+#[inline(always)]
+fn fresnel8(t: Avx2, f0: V8, c: F8) -> V8 {
+    let (zero, one) = (F8::splat(t, 0.0), F8::splat(t, 1.0));
+    let x = one - c.clamp(zero, one);
+    let x2 = x * x;
+    let k = x * (x2 * x2);
+    f0 + (V8::splat(t, v3(1.0, 1.0, 1.0)) - f0) * k
+}
+
 impl<'a> Frame<'a> {
     /// The AVX2 token when this frame's batched jobs shade eight hits at a time (see the
     /// module notes).
@@ -177,11 +188,7 @@ impl<'a> Frame<'a> {
             let l = V8::splat(t, l);
             let ndl = n.dot(l);
             let h = (l + v).normalize(t);
-            // `fresnel_schlick`: `powi(5)` is `x · (x²)²`.
-            let x = one - v.dot(h).clamp(zero, one);
-            let x2 = x * x;
-            let k = x * (x2 * x2);
-            let f = f0 + (ones - f0) * k;
+            let f = fresnel8(t, f0, v.dot(h));
             // `ggx_distribution`, `smith_visibility`.
             let ndh = n.dot(h).max_num(zero);
             let dd = ndh * ndh * ggx_k + one;
@@ -356,7 +363,7 @@ impl<'a> Frame<'a> {
 mod tests {
     use super::{Geo8, Light8, Rays8, LANES};
     use crate::brdf::Brdf;
-    use crate::lane8::Avx2;
+    use crate::lane8::{Avx2, F8};
     use crate::options::RenderOptions;
     use crate::shade::{Frame, Surf};
     use crate::tracer::{Hit, Tracer};
@@ -403,8 +410,10 @@ mod tests {
             sc.fit_camera(1.3);
             sc.lights.directional = (0..lights)
                 .map(|i| {
+                    // Grazing lights too: wide light-view angles exercise the Fresnel
+                    // term, which nearly vanishes for lights behind the viewer.
                     DirectionalLight::from_spherical(
-                        40.0 * i as f32 + 150.0,
+                        [150.0, 95.0, 60.0, 120.0][i],
                         77.0 * i as f32 + 320.0,
                         0.3 + 0.2 * i as f32,
                     )
@@ -423,6 +432,32 @@ mod tests {
             out.push(sc);
         }
         out
+    }
+
+    /// The eight-lane Schlick term equals `fresnel_schlick` bit for bit over cosines in
+    /// and beyond `[0, 1]` and varied `f0`.
+    #[test]
+    fn fresnel_lanes_equal_scalar() {
+        let Some(t) = Avx2::get() else {
+            return;
+        };
+        let mut rnd = rng(17);
+        for i in 0..20_000 {
+            let mut c = [0.0f32; LANES];
+            let mut f0 = super::A3::default();
+            for k in 0..LANES {
+                c[k] = if i % 7 == 0 { 1.2 * rnd() - 0.1 } else { rnd() };
+                f0.set(k, v3(rnd(), rnd(), 0.04));
+            }
+            let got = super::A3::store(super::fresnel8(t, f0.load(t), F8::load(t, &c)));
+            for k in 0..LANES {
+                let want = crate::brdf::fresnel_schlick(f0.get(k), c[k]);
+                assert_eq!(
+                    got.get(k).arr().map(f32::to_bits),
+                    want.arr().map(f32::to_bits)
+                );
+            }
+        }
     }
 
     /// Eight-lane geometry and colours equal the scalar `local_hit` / `world_hit` /
