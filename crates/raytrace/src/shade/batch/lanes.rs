@@ -445,13 +445,13 @@ mod tests {
         for i in 0..20_000 {
             let mut c = [0.0f32; LANES];
             let mut f0 = super::A3::default();
-            for k in 0..LANES {
-                c[k] = if i % 7 == 0 { 1.2 * rnd() - 0.1 } else { rnd() };
+            for (k, ck) in c.iter_mut().enumerate() {
+                *ck = if i % 7 == 0 { 1.2 * rnd() - 0.1 } else { rnd() };
                 f0.set(k, v3(rnd(), rnd(), 0.04));
             }
             let got = super::A3::store(super::fresnel8(t, f0.load(t), F8::load(t, &c)));
-            for k in 0..LANES {
-                let want = crate::brdf::fresnel_schlick(f0.get(k), c[k]);
+            for (k, &ck) in c.iter().enumerate() {
+                let want = crate::brdf::fresnel_schlick(f0.get(k), ck);
                 assert_eq!(
                     got.get(k).arr().map(f32::to_bits),
                     want.arr().map(f32::to_bits)
