@@ -93,7 +93,11 @@ impl Brdf {
 /// Schlick's Fresnel at cosine `c` between the half vector and the view.
 #[inline(always)]
 pub fn fresnel_schlick(f0: V3, c: f32) -> V3 {
-    let k = (1.0 - c.clamp(0.0, 1.0)).powi(5);
+    // Spelled out rather than `powi(5)`, whose expansion is LLVM's choice: the eight-lane
+    // shading (`shade::batch::lanes`) repeats exactly these products.
+    let x = 1.0 - c.clamp(0.0, 1.0);
+    let x2 = x * x;
+    let k = x * (x2 * x2);
     f0 + (v3(1.0, 1.0, 1.0) - f0) * k
 }
 

@@ -101,8 +101,7 @@ pub(super) struct Light8 {
     pub(super) vis: [[f32; LANES]; LIGHTS],
 }
 
-/// `crate::brdf::fresnel_schlick` in eight lanes: LLVM expands `powi(5)` to `x · (x²)²`
-/// (so does compiler-rt's `__powisf2` in unoptimised builds).
+/// `crate::brdf::fresnel_schlick` in eight lanes, with its products `x · (x²)²` in its order.
 #[inline(always)]
 fn fresnel8(t: Avx2, f0: V8, c: F8) -> V8 {
     let (zero, one) = (F8::splat(t, 0.0), F8::splat(t, 1.0));
