@@ -167,6 +167,13 @@ impl Occluders {
         }
     }
 
+    /// The columns `x`, `y`, `z` (the offsets `w`) and `t`, each at least [`BLOCK`] longer
+    /// than [`Occluders::len`].
+    #[inline(always)]
+    pub fn columns(&self) -> [&[f32]; 4] {
+        [&self.x, &self.y, &self.z, &self.t]
+    }
+
     /// Whether unit point `(x, y, z)` of the atom lies inside occluder `o`.
     #[inline(always)]
     pub fn covers(&self, o: usize, x: f32, y: f32, z: f32) -> bool {

@@ -164,27 +164,32 @@ fn crease_points(
         });
         scratch.bounds.extend(bounds);
         scratch.bounds.resize(occ.len() + BLOCK, f32::NEG_INFINITY);
+        let [ax, ay, az, h, rho] = &mut scratch.columns;
+        for col in [&mut *ax, &mut *ay, &mut *az, &mut *h, &mut *rho] {
+            col.clear();
+        }
+        for c in &scratch.circles {
+            ax.push(c.axis[0]);
+            ay.push(c.axis[1]);
+            az.push(c.axis[2]);
+            h.push(c.h);
+            rho.push(c.rho);
+        }
+        for col in [ax, ay, az, h, rho] {
+            col.resize(occ.len() + BLOCK, 0.0);
+        }
     }
-    let mut nearest = None;
-    let mut best = f32::INFINITY;
-    let CreaseScratch {
-        circles,
-        bounds,
-        found,
-        seen,
-    } = scratch;
     // First every nearby circle's projection and key (independent of one another, so their
     // square roots and divisions overlap), then the look-ups, whose outcome no branch
     // predictor can guess, in the same order.
-    found.clear();
-    occ.each_below(u, bounds, |j, m| {
-        if let Some((q, key)) = project(&circles[j], r, u, j, near) {
-            found.push((q, key, j as u32));
-        }
-        if m < best {
-            (best, nearest) = (m, Some(j));
-        }
-    });
+    scratch.found.clear();
+    let nearest = near_circles(occ, scratch, r, u, near);
+    let CreaseScratch {
+        circles,
+        found,
+        seen,
+        ..
+    } = scratch;
     for &(q, key, j) in found.iter() {
         crease_with(
             occ,
@@ -196,6 +201,141 @@ fn crease_points(
             seen,
             &mut out,
         );
+    }
+    nearest
+}
+
+/// The occluders `j` whose surfaces lie within `near` of `r · u` and whose circle has a
+/// radius, in order: each one's projection and key ([`project`]) appended to `s.found`; and the
+/// nearest of them.
+#[inline(always)]
+fn near_circles(
+    occ: &Occluders,
+    s: &mut CreaseScratch,
+    r: f32,
+    u: [f32; 3],
+    near: f32,
+) -> Option<usize> {
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::wide_vectors() {
+        // SAFETY: AVX2 was detected.
+        return unsafe { near_circles_avx2(occ, s, r, u, near) };
+    }
+    let mut nearest = None;
+    let mut best = f32::INFINITY;
+    let CreaseScratch {
+        circles,
+        bounds,
+        found,
+        ..
+    } = s;
+    occ.each_below(u, bounds, |j, m| {
+        if let Some((q, key)) = project(&circles[j], r, u, j, near) {
+            found.push((q, key, j as u32));
+        }
+        if m < best {
+            (best, nearest) = (m, Some(j));
+        }
+    });
+    nearest
+}
+
+/// [`near_circles`] eight occluders at a time: the bound test of
+/// [`Occluders::each_below`] and the projections of a block's circles in vector lanes, in the
+/// same arithmetic (so the same points and keys as the baseline build); only the hits are
+/// then visited one by one.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn near_circles_avx2(
+    occ: &Occluders,
+    s: &mut CreaseScratch,
+    r: f32,
+    u: [f32; 3],
+    near: f32,
+) -> Option<usize> {
+    use std::arch::x86_64::*;
+    let n = occ.len();
+    let [x, y, z, t] = occ.columns();
+    let [ax, ay, az, h, rho] = &s.columns;
+    let padded = n + BLOCK;
+    assert!(x.len() >= padded && y.len() >= padded && z.len() >= padded && t.len() >= padded);
+    assert!(s.bounds.len() >= padded && ax.len() >= padded && ay.len() >= padded);
+    assert!(az.len() >= padded && h.len() >= padded && rho.len() >= padded);
+    let set = _mm256_set1_ps;
+    let (ux, uy, uz) = (set(u[0]), set(u[1]), set(u[2]));
+    // `project`'s `p = r · u` and cell size.
+    let (px, py, pz) = (set(u[0] * r), set(u[1] * r), set(u[2] * r));
+    let inv = set(1.0 / (1.5 * near));
+    let mut nearest = None;
+    let mut best = f32::INFINITY;
+    // `floor(v) as i64 + 2048` clamped to 0..=4095, for |v| < 2³¹ (projections lie within
+    // the sphere's radius of its centre, a few cells).
+    let cell = |v: __m256| {
+        let i = _mm256_cvttps_epi32(v);
+        let above = _mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_cvtepi32_ps(i), v);
+        let f = _mm256_add_epi32(i, _mm256_castps_si256(above));
+        let c = _mm256_add_epi32(f, _mm256_set1_epi32(2048));
+        _mm256_min_epi32(
+            _mm256_max_epi32(c, _mm256_setzero_si256()),
+            _mm256_set1_epi32(4095),
+        )
+    };
+    let mut b = 0;
+    while b < n {
+        let load = |c: &[f32]| _mm256_loadu_ps(c.as_ptr().add(b));
+        // SAFETY (the loads): b < n, so b + 8 ≤ every column's length (asserted above).
+        let d = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(ux, load(x)), _mm256_mul_ps(uy, load(y))),
+            _mm256_mul_ps(uz, load(z)),
+        );
+        let m = _mm256_sub_ps(load(t), d);
+        let below = _mm256_cmp_ps::<_CMP_LT_OQ>(m, load(&s.bounds));
+        let mut hit = _mm256_movemask_ps(below) as u32 & ((1u64 << (n - b).min(BLOCK)) - 1) as u32;
+        if hit != 0 {
+            let (cx, cy, cz) = (load(ax), load(ay), load(az));
+            let along = _mm256_add_ps(
+                _mm256_add_ps(_mm256_mul_ps(px, cx), _mm256_mul_ps(py, cy)),
+                _mm256_mul_ps(pz, cz),
+            );
+            let ex = _mm256_sub_ps(px, _mm256_mul_ps(along, cx));
+            let ey = _mm256_sub_ps(py, _mm256_mul_ps(along, cy));
+            let ez = _mm256_sub_ps(pz, _mm256_mul_ps(along, cz));
+            let l = _mm256_sqrt_ps(_mm256_add_ps(
+                _mm256_add_ps(_mm256_mul_ps(ex, ex), _mm256_mul_ps(ey, ey)),
+                _mm256_mul_ps(ez, ez),
+            ));
+            let k = _mm256_div_ps(load(rho), l);
+            let hh = load(h);
+            let q = [(cx, ex), (cy, ey), (cz, ez)]
+                .map(|(c, e)| _mm256_add_ps(_mm256_mul_ps(hh, c), _mm256_mul_ps(k, e)));
+            let (mut qs, mut ls, mut ms) = ([[0.0f32; BLOCK]; 3], [0.0f32; BLOCK], [0.0f32; BLOCK]);
+            let mut cs = [[0u32; BLOCK]; 3];
+            for i in 0..3 {
+                _mm256_storeu_ps(qs[i].as_mut_ptr(), q[i]);
+                let c = cell(_mm256_mul_ps(q[i], inv));
+                _mm256_storeu_si256(cs[i].as_mut_ptr().cast(), c);
+            }
+            _mm256_storeu_ps(ls.as_mut_ptr(), l);
+            _mm256_storeu_ps(ms.as_mut_ptr(), m);
+            while hit != 0 {
+                let lane = hit.trailing_zeros() as usize;
+                hit &= hit - 1;
+                let j = b + lane;
+                // As `project`: none when the point lies on the axis.
+                if ls[lane] > 0.0 || ls[lane].is_nan() {
+                    let key = (j as u64) << 36
+                        | (cs[0][lane] as u64) << 24
+                        | (cs[1][lane] as u64) << 12
+                        | cs[2][lane] as u64;
+                    let q = [qs[0][lane], qs[1][lane], qs[2][lane]];
+                    s.found.push((q, key, j as u32));
+                }
+                if ms[lane] < best {
+                    (best, nearest) = (ms[lane], Some(j));
+                }
+            }
+        }
+        b += BLOCK;
     }
     nearest
 }
@@ -217,6 +357,8 @@ struct CreaseScratch {
     circles: Vec<Circle>,
     /// Each circle's `bound`, or -∞ for a circle of radius 0, padded by a block of -∞.
     bounds: Vec<f32>,
+    /// The circles' `axis` components, `h` and `rho` in columns (padded like `bounds`).
+    columns: [Vec<f32>; 5],
     /// The current test point's projections: point, key, occluder slot.
     found: Vec<([f32; 3], u64, u32)>,
     seen: KeySet,
