@@ -242,6 +242,8 @@ struct Splat<'a> {
     x_lo: i32,
     /// Windows per row.
     windows: usize,
+    /// `1 / grid.res`, once rather than a division per sample and slab.
+    inv_res: f32,
 }
 
 impl<'a> Splat<'a> {
@@ -276,6 +278,7 @@ impl<'a> Splat<'a> {
             spans,
             x_lo: -m,
             windows: width.div_ceil(LANES),
+            inv_res: 1.0 / grid.res,
         }
     }
 }
@@ -286,7 +289,7 @@ impl SlabOp<Sample> for Splat<'_> {
         let grid = self.grid;
         let [nx, ny, nz] = grid.dims;
         let p = s.p;
-        let inv = 1.0 / grid.res;
+        let inv = self.inv_res;
         let cell = |k: usize| super::density::floor((p[k] - grid.min[k]) * inv) as i32;
         let (ix, iy, iz) = (cell(0), cell(1), cell(2));
         // The stencil's planes within the slab.
