@@ -52,7 +52,8 @@ pub(super) fn surface_points(centres: &[[f32; 3]], radii: &[f32], spacing: f32) 
             let r = radii[a as usize];
             let k = sets.iter().position(|(q, _)| *q == r).unwrap_or_else(|| {
                 let n = (4.0 * std::f32::consts::PI * r * r / cell_area).ceil() as usize;
-                sets.push((r, Points::new(&golden_spiral(n.max(12)))));
+                let u = in_patches(golden_spiral(n.max(12)), PATCH_ROWS * spacing / r);
+                sets.push((r, Points::new(&u)));
                 sets.len() - 1
             });
             k as u32
@@ -115,6 +116,24 @@ pub(super) fn surface_points(centres: &[[f32; 3]], radii: &[f32], spacing: f32) 
         )
         .collect();
     chunks.into_iter().flatten().collect()
+}
+
+/// Rows of test points per band of [`in_patches`].
+const PATCH_ROWS: f32 = 3.0;
+
+/// Unit points `u` (a golden spiral, ordered by height) reordered in bands of height `band`
+/// along z, each band by longitude: eight consecutive points then form a compact patch rather
+/// than a ring around the sphere, so the exposure test (eight points against one occluder at a
+/// time, stopping once all are covered) usually stops at the first few occluders, and
+/// consecutive exposed points project onto the same crease cells (predictable look-ups).
+fn in_patches(u: Vec<[f32; 3]>, band: f32) -> Vec<[f32; 3]> {
+    let band = band.max(1e-3);
+    let mut keyed: Vec<(i32, f32, [f32; 3])> = u
+        .into_iter()
+        .map(|p| (((1.0 - p[2]) / band) as i32, p[1].atan2(p[0]), p))
+        .collect();
+    keyed.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    keyed.into_iter().map(|k| k.2).collect()
 }
 
 /// Dot product.
