@@ -118,6 +118,9 @@ pub(super) fn surface_points(centres: &[[f32; 3]], radii: &[f32], spacing: f32) 
     chunks.into_iter().flatten().collect()
 }
 
+/// [`CreaseScratch::cover`] of a circle none of whose projections was covered yet.
+const NO_COVER: u32 = u32::MAX;
+
 /// Rows of test points per band of [`in_patches`].
 const PATCH_ROWS: f32 = 3.0;
 
@@ -146,7 +149,7 @@ fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
 /// `occ`, offsets from the sphere's centre, passed to `out` with the other sphere's occluder
 /// slot. When the sphere `j` nearest to `r · u` has its surface within `near`: the point of
 /// the circle where the two spheres meet nearest to it, if no third sphere contains it; else,
-/// once per pair (`seen`), the exposed points where `j` and the first sphere `o` containing it
+/// once per pair (`seen`), the exposed points where `j` and a sphere `o` containing it
 /// meet the sphere (the corners of `∂F`, where three spheres meet).
 fn crease_points(
     occ: &Occluders,
@@ -197,6 +200,8 @@ fn crease_points(
         for col in [ax, ay, az, h, rho] {
             col.resize(occ.len() + BLOCK, 0.0);
         }
+        scratch.cover.clear();
+        scratch.cover.resize(occ.len(), NO_COVER);
     }
     // First every nearby circle's projection and key (independent of one another, so their
     // square roots and divisions overlap), then the look-ups, whose outcome no branch
@@ -207,6 +212,7 @@ fn crease_points(
         circles,
         found,
         seen,
+        cover,
         ..
     } = scratch;
     for &(q, key, j) in found.iter() {
@@ -218,6 +224,7 @@ fn crease_points(
             key,
             j as usize,
             seen,
+            cover,
             &mut out,
         );
     }
@@ -378,6 +385,9 @@ struct CreaseScratch {
     bounds: Vec<f32>,
     /// The circles' `axis` components, `h` and `rho` in columns (padded like `bounds`).
     columns: [Vec<f32>; 5],
+    /// Per circle, the occluder slot that last covered one of its projections (or
+    /// [`NO_COVER`]): tried first, as consecutive test points are neighbours.
+    cover: Vec<u32>,
     /// The current test point's projections: point, key, occluder slot.
     found: Vec<([f32; 3], u64, u32)>,
     seen: KeySet,
@@ -477,6 +487,7 @@ fn crease_with(
     key: u64,
     j: usize,
     seen: &mut KeySet,
+    cover: &mut [u32],
     out: &mut impl FnMut([f32; 3], usize, [f32; 3]),
 ) {
     if !seen.insert(key) {
@@ -486,9 +497,19 @@ fn crease_with(
     let d2 = dot(w, w);
     let axis = c.axis;
     let covering = |q: [f32; 3], skip: [usize; 2]| occ.first_cover(q.map(|v| v / r), skip);
-    let Some(o) = covering(q, [j, j]) else {
-        return out(q, j, axis);
+    // Any covering sphere rules `q` out; the one that covered this circle's last covered
+    // projection usually covers this one too, for one dot product instead of a scan.
+    let last = cover[j] as usize;
+    let uq = q.map(|v| v / r);
+    let o = if last < occ.len() && occ.covers(last, uq[0], uq[1], uq[2]) {
+        last
+    } else {
+        match occ.first_cover(uq, [j, j]) {
+            Some(o) => o,
+            None => return out(q, j, axis),
+        }
     };
+    cover[j] = o as u32;
     let key = 1 << 63 | (j as u64) << 31 | o as u64;
     if !seen.insert(key) {
         return;
