@@ -52,7 +52,8 @@ pub(super) fn surface_points(centres: &[[f32; 3]], radii: &[f32], spacing: f32) 
             let r = radii[a as usize];
             let k = sets.iter().position(|(q, _)| *q == r).unwrap_or_else(|| {
                 let n = (4.0 * std::f32::consts::PI * r * r / cell_area).ceil() as usize;
-                sets.push((r, Points::new(&golden_spiral(n.max(12)))));
+                let u = in_patches(golden_spiral(n.max(12)), PATCH_ROWS * spacing / r);
+                sets.push((r, Points::new(&u)));
                 sets.len() - 1
             });
             k as u32
@@ -117,6 +118,27 @@ pub(super) fn surface_points(centres: &[[f32; 3]], radii: &[f32], spacing: f32) 
     chunks.into_iter().flatten().collect()
 }
 
+/// [`CreaseScratch::cover`] of a circle none of whose projections was covered yet.
+const NO_COVER: u32 = u32::MAX;
+
+/// Rows of test points per band of [`in_patches`].
+const PATCH_ROWS: f32 = 3.0;
+
+/// Unit points `u` (a golden spiral, ordered by height) reordered in bands of height `band`
+/// along z, each band by longitude: eight consecutive points then form a compact patch rather
+/// than a ring around the sphere, so the exposure test (eight points against one occluder at a
+/// time, stopping once all are covered) usually stops at the first few occluders, and
+/// consecutive exposed points project onto the same crease cells (predictable look-ups).
+fn in_patches(u: Vec<[f32; 3]>, band: f32) -> Vec<[f32; 3]> {
+    let band = band.max(1e-3);
+    let mut keyed: Vec<(i32, f32, [f32; 3])> = u
+        .into_iter()
+        .map(|p| (((1.0 - p[2]) / band) as i32, p[1].atan2(p[0]), p))
+        .collect();
+    keyed.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    keyed.into_iter().map(|k| k.2).collect()
+}
+
 /// Dot product.
 #[inline(always)]
 fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
@@ -127,7 +149,7 @@ fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
 /// `occ`, offsets from the sphere's centre, passed to `out` with the other sphere's occluder
 /// slot. When the sphere `j` nearest to `r · u` has its surface within `near`: the point of
 /// the circle where the two spheres meet nearest to it, if no third sphere contains it; else,
-/// once per pair (`seen`), the exposed points where `j` and the first sphere `o` containing it
+/// once per pair (`seen`), the exposed points where `j` and a sphere `o` containing it
 /// meet the sphere (the corners of `∂F`, where three spheres meet).
 fn crease_points(
     occ: &Occluders,
@@ -164,27 +186,35 @@ fn crease_points(
         });
         scratch.bounds.extend(bounds);
         scratch.bounds.resize(occ.len() + BLOCK, f32::NEG_INFINITY);
+        let [ax, ay, az, h, rho] = &mut scratch.columns;
+        for col in [&mut *ax, &mut *ay, &mut *az, &mut *h, &mut *rho] {
+            col.clear();
+        }
+        for c in &scratch.circles {
+            ax.push(c.axis[0]);
+            ay.push(c.axis[1]);
+            az.push(c.axis[2]);
+            h.push(c.h);
+            rho.push(c.rho);
+        }
+        for col in [ax, ay, az, h, rho] {
+            col.resize(occ.len() + BLOCK, 0.0);
+        }
+        scratch.cover.clear();
+        scratch.cover.resize(occ.len(), NO_COVER);
     }
-    let mut nearest = None;
-    let mut best = f32::INFINITY;
-    let CreaseScratch {
-        circles,
-        bounds,
-        found,
-        seen,
-    } = scratch;
     // First every nearby circle's projection and key (independent of one another, so their
     // square roots and divisions overlap), then the look-ups, whose outcome no branch
     // predictor can guess, in the same order.
-    found.clear();
-    occ.each_below(u, bounds, |j, m| {
-        if let Some((q, key)) = project(&circles[j], r, u, j, near) {
-            found.push((q, key, j as u32));
-        }
-        if m < best {
-            (best, nearest) = (m, Some(j));
-        }
-    });
+    scratch.found.clear();
+    let nearest = near_circles(occ, scratch, r, u, near);
+    let CreaseScratch {
+        circles,
+        found,
+        seen,
+        cover,
+        ..
+    } = scratch;
     for &(q, key, j) in found.iter() {
         crease_with(
             occ,
@@ -194,8 +224,144 @@ fn crease_points(
             key,
             j as usize,
             seen,
+            cover,
             &mut out,
         );
+    }
+    nearest
+}
+
+/// The occluders `j` whose surfaces lie within `near` of `r · u` and whose circle has a
+/// radius, in order: each one's projection and key ([`project`]) appended to `s.found`; and the
+/// nearest of them.
+#[inline(always)]
+fn near_circles(
+    occ: &Occluders,
+    s: &mut CreaseScratch,
+    r: f32,
+    u: [f32; 3],
+    near: f32,
+) -> Option<usize> {
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::wide_vectors() {
+        // SAFETY: AVX2 was detected.
+        return unsafe { near_circles_avx2(occ, s, r, u, near) };
+    }
+    let mut nearest = None;
+    let mut best = f32::INFINITY;
+    let CreaseScratch {
+        circles,
+        bounds,
+        found,
+        ..
+    } = s;
+    occ.each_below(u, bounds, |j, m| {
+        if let Some((q, key)) = project(&circles[j], r, u, j, near) {
+            found.push((q, key, j as u32));
+        }
+        if m < best {
+            (best, nearest) = (m, Some(j));
+        }
+    });
+    nearest
+}
+
+/// [`near_circles`] eight occluders at a time: the bound test of
+/// [`Occluders::each_below`] and the projections of a block's circles in vector lanes, in the
+/// same arithmetic (so the same points and keys as the baseline build); only the hits are
+/// then visited one by one.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn near_circles_avx2(
+    occ: &Occluders,
+    s: &mut CreaseScratch,
+    r: f32,
+    u: [f32; 3],
+    near: f32,
+) -> Option<usize> {
+    use std::arch::x86_64::*;
+    let n = occ.len();
+    let [x, y, z, t] = occ.columns();
+    let [ax, ay, az, h, rho] = &s.columns;
+    let padded = n + BLOCK;
+    assert!(x.len() >= padded && y.len() >= padded && z.len() >= padded && t.len() >= padded);
+    assert!(s.bounds.len() >= padded && ax.len() >= padded && ay.len() >= padded);
+    assert!(az.len() >= padded && h.len() >= padded && rho.len() >= padded);
+    let set = _mm256_set1_ps;
+    let (ux, uy, uz) = (set(u[0]), set(u[1]), set(u[2]));
+    // `project`'s `p = r · u` and cell size.
+    let (px, py, pz) = (set(u[0] * r), set(u[1] * r), set(u[2] * r));
+    let inv = set(1.0 / (1.5 * near));
+    let mut nearest = None;
+    let mut best = f32::INFINITY;
+    // `floor(v) as i64 + 2048` clamped to 0..=4095, for |v| < 2³¹ (projections lie within
+    // the sphere's radius of its centre, a few cells).
+    let cell = |v: __m256| {
+        let i = _mm256_cvttps_epi32(v);
+        let above = _mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_cvtepi32_ps(i), v);
+        let f = _mm256_add_epi32(i, _mm256_castps_si256(above));
+        let c = _mm256_add_epi32(f, _mm256_set1_epi32(2048));
+        _mm256_min_epi32(
+            _mm256_max_epi32(c, _mm256_setzero_si256()),
+            _mm256_set1_epi32(4095),
+        )
+    };
+    let mut b = 0;
+    while b < n {
+        let load = |c: &[f32]| _mm256_loadu_ps(c.as_ptr().add(b));
+        // SAFETY (the loads): b < n, so b + 8 ≤ every column's length (asserted above).
+        let d = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(ux, load(x)), _mm256_mul_ps(uy, load(y))),
+            _mm256_mul_ps(uz, load(z)),
+        );
+        let m = _mm256_sub_ps(load(t), d);
+        let below = _mm256_cmp_ps::<_CMP_LT_OQ>(m, load(&s.bounds));
+        let mut hit = _mm256_movemask_ps(below) as u32 & ((1u64 << (n - b).min(BLOCK)) - 1) as u32;
+        if hit != 0 {
+            let (cx, cy, cz) = (load(ax), load(ay), load(az));
+            let along = _mm256_add_ps(
+                _mm256_add_ps(_mm256_mul_ps(px, cx), _mm256_mul_ps(py, cy)),
+                _mm256_mul_ps(pz, cz),
+            );
+            let ex = _mm256_sub_ps(px, _mm256_mul_ps(along, cx));
+            let ey = _mm256_sub_ps(py, _mm256_mul_ps(along, cy));
+            let ez = _mm256_sub_ps(pz, _mm256_mul_ps(along, cz));
+            let l = _mm256_sqrt_ps(_mm256_add_ps(
+                _mm256_add_ps(_mm256_mul_ps(ex, ex), _mm256_mul_ps(ey, ey)),
+                _mm256_mul_ps(ez, ez),
+            ));
+            let k = _mm256_div_ps(load(rho), l);
+            let hh = load(h);
+            let q = [(cx, ex), (cy, ey), (cz, ez)]
+                .map(|(c, e)| _mm256_add_ps(_mm256_mul_ps(hh, c), _mm256_mul_ps(k, e)));
+            let (mut qs, mut ls, mut ms) = ([[0.0f32; BLOCK]; 3], [0.0f32; BLOCK], [0.0f32; BLOCK]);
+            let mut cs = [[0u32; BLOCK]; 3];
+            for i in 0..3 {
+                _mm256_storeu_ps(qs[i].as_mut_ptr(), q[i]);
+                let c = cell(_mm256_mul_ps(q[i], inv));
+                _mm256_storeu_si256(cs[i].as_mut_ptr().cast(), c);
+            }
+            _mm256_storeu_ps(ls.as_mut_ptr(), l);
+            _mm256_storeu_ps(ms.as_mut_ptr(), m);
+            while hit != 0 {
+                let lane = hit.trailing_zeros() as usize;
+                hit &= hit - 1;
+                let j = b + lane;
+                // As `project`: none when the point lies on the axis.
+                if ls[lane] > 0.0 || ls[lane].is_nan() {
+                    let key = (j as u64) << 36
+                        | (cs[0][lane] as u64) << 24
+                        | (cs[1][lane] as u64) << 12
+                        | cs[2][lane] as u64;
+                    let q = [qs[0][lane], qs[1][lane], qs[2][lane]];
+                    s.found.push((q, key, j as u32));
+                }
+                if ms[lane] < best {
+                    (best, nearest) = (ms[lane], Some(j));
+                }
+            }
+        }
+        b += BLOCK;
     }
     nearest
 }
@@ -217,6 +383,11 @@ struct CreaseScratch {
     circles: Vec<Circle>,
     /// Each circle's `bound`, or -∞ for a circle of radius 0, padded by a block of -∞.
     bounds: Vec<f32>,
+    /// The circles' `axis` components, `h` and `rho` in columns (padded like `bounds`).
+    columns: [Vec<f32>; 5],
+    /// Per circle, the occluder slot that last covered one of its projections (or
+    /// [`NO_COVER`]): tried first, as consecutive test points are neighbours.
+    cover: Vec<u32>,
     /// The current test point's projections: point, key, occluder slot.
     found: Vec<([f32; 3], u64, u32)>,
     seen: KeySet,
@@ -316,6 +487,7 @@ fn crease_with(
     key: u64,
     j: usize,
     seen: &mut KeySet,
+    cover: &mut [u32],
     out: &mut impl FnMut([f32; 3], usize, [f32; 3]),
 ) {
     if !seen.insert(key) {
@@ -325,9 +497,19 @@ fn crease_with(
     let d2 = dot(w, w);
     let axis = c.axis;
     let covering = |q: [f32; 3], skip: [usize; 2]| occ.first_cover(q.map(|v| v / r), skip);
-    let Some(o) = covering(q, [j, j]) else {
-        return out(q, j, axis);
+    // Any covering sphere rules `q` out; the one that covered this circle's last covered
+    // projection usually covers this one too, for one dot product instead of a scan.
+    let last = cover[j] as usize;
+    let uq = q.map(|v| v / r);
+    let o = if last < occ.len() && occ.covers(last, uq[0], uq[1], uq[2]) {
+        last
+    } else {
+        match occ.first_cover(uq, [j, j]) {
+            Some(o) => o,
+            None => return out(q, j, axis),
+        }
     };
+    cover[j] = o as u32;
     let key = 1 << 63 | (j as u64) << 31 | o as u64;
     if !seen.insert(key) {
         return;
