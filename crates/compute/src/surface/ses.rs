@@ -462,23 +462,9 @@ impl Splat<'_> {
                     // (asserted; windows' bases grow with w), for both columns.
                     unsafe {
                         let at = row + base[w];
-                        let vp = vp0.add(at);
-                        let ip = ip0.add(at);
                         let d2 = _mm256_add_ps(dx2[w], dyz2);
-                        let cur = _mm256_loadu_ps(vp);
-                        let ids = _mm256_loadu_ps(ip);
-                        let take = _mm256_cmp_ps::<_CMP_LT_OQ>(d2, cur);
                         let side = _mm256_add_ps(dxa[w], dyz_axis);
-                        let near = _mm256_blendv_ps(
-                            atom,
-                            other,
-                            _mm256_cmp_ps::<_CMP_LT_OQ>(side, _mm256_setzero_ps()),
-                        );
-                        let mut id = _mm256_blendv_ps(ids, near, take);
-                        // See `rows_avx2`: keeps a whole store, not a masked one.
-                        std::arch::asm!("/* {0} */", inout(ymm_reg) id, options(pure, nomem, nostack));
-                        _mm256_storeu_ps(vp, _mm256_min_ps(d2, cur));
-                        _mm256_storeu_ps(ip, id);
+                        splat_window(vp0.add(at), ip0.add(at), d2, side, atom, other);
                     }
                 }
                 row += nx;
@@ -535,25 +521,48 @@ impl Splat<'_> {
                     let vp = slab.data.as_mut_ptr().add(at);
                     let ip = slab.ids.as_mut_ptr().add(at).cast::<f32>();
                     let d2 = _mm256_add_ps(dx2[w], dyz2);
-                    let cur = _mm256_loadu_ps(vp);
-                    let ids = _mm256_loadu_ps(ip);
-                    let take = _mm256_cmp_ps::<_CMP_LT_OQ>(d2, cur);
                     let side = _mm256_add_ps(dxa[w], dyz_axis);
-                    let near = _mm256_blendv_ps(
-                        atom,
-                        other,
-                        _mm256_cmp_ps::<_CMP_LT_OQ>(side, _mm256_setzero_ps()),
-                    );
-                    let mut id = _mm256_blendv_ps(ids, near, take);
-                    // Opaque to LLVM, so that it keeps a whole store: it would turn the blend
-                    // of a loaded vector into a masked store (`vmaskmovps`), many times slower
-                    // on AMD cores.
-                    std::arch::asm!("/* {0} */", inout(ymm_reg) id, options(pure, nomem, nostack));
-                    _mm256_storeu_ps(vp, _mm256_min_ps(d2, cur));
-                    _mm256_storeu_ps(ip, id);
+                    splat_window(vp, ip, d2, side, atom, other);
                 }
             }
         }
+    }
+}
+
+/// One window of the AVX2 splat: the eight squared distances `d2` lower the values at `vp`
+/// where smaller, and there the ids at `ip` take `atom`, or `other` past the crease plane
+/// (`side < 0`); [`splat_point`]'s operations, lane by lane.
+///
+/// # Safety
+/// AVX2 must be available, and `vp` and `ip` valid for reading and writing eight values.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn splat_window(
+    vp: *mut f32,
+    ip: *mut f32,
+    d2: std::arch::x86_64::__m256,
+    side: std::arch::x86_64::__m256,
+    atom: std::arch::x86_64::__m256,
+    other: std::arch::x86_64::__m256,
+) {
+    use std::arch::x86_64::*;
+    // SAFETY: the caller guarantees eight readable and writable values at both pointers.
+    unsafe {
+        let cur = _mm256_loadu_ps(vp);
+        let ids = _mm256_loadu_ps(ip);
+        let take = _mm256_cmp_ps::<_CMP_LT_OQ>(d2, cur);
+        let near = _mm256_blendv_ps(
+            atom,
+            other,
+            _mm256_cmp_ps::<_CMP_LT_OQ>(side, _mm256_setzero_ps()),
+        );
+        let mut id = _mm256_blendv_ps(ids, near, take);
+        // Opaque to LLVM, so that it keeps a whole store: it would turn the blend of a
+        // loaded vector into a masked store (`vmaskmovps`), many times slower on AMD cores.
+        std::arch::asm!("/* {0} */", inout(ymm_reg) id, options(pure, nomem, nostack));
+        _mm256_storeu_ps(vp, _mm256_min_ps(d2, cur));
+        _mm256_storeu_ps(ip, id);
     }
 }
 
