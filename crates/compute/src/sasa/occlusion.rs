@@ -109,61 +109,16 @@ impl Occluders {
     }
 
     /// Calls `f(o, m)` in order for each occluder `o` with `m = t_o - u·w_o` below
-    /// `bound[o]` (`bound` holds at least [`Occluders::len`] + [`BLOCK`] values).
+    /// `bound[o]` (`bound` holds at least [`Occluders::len`] + [`BLOCK`] values). Scalar:
+    /// the AVX2 build does this test inside `sampling`'s vectorised circle pass.
     #[inline(always)]
     pub fn each_below(&self, u: [f32; 3], bound: &[f32], mut f: impl FnMut(usize, f32)) {
         assert!(bound.len() >= self.n + BLOCK);
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::wide_vectors() {
-            // SAFETY: AVX2 was detected.
-            return unsafe { self.each_below_avx2(u, bound, f) };
-        }
         for (o, &below) in bound[..self.n].iter().enumerate() {
             let m = self.t[o] - (u[0] * self.x[o] + u[1] * self.y[o] + u[2] * self.z[o]);
             if m < below {
                 f(o, m);
             }
-        }
-    }
-
-    /// [`Occluders::each_below`] eight occluders at a time (no branch per occluder), in the
-    /// same arithmetic.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn each_below_avx2(&self, u: [f32; 3], bound: &[f32], mut f: impl FnMut(usize, f32)) {
-        use std::arch::x86_64::*;
-        let n = self.n;
-        assert!(self.x.len() >= n + BLOCK && self.y.len() == self.x.len());
-        assert!(self.z.len() == self.x.len() && self.t.len() == self.x.len());
-        assert!(bound.len() >= n + BLOCK);
-        let (ux, uy, uz) = (
-            _mm256_set1_ps(u[0]),
-            _mm256_set1_ps(u[1]),
-            _mm256_set1_ps(u[2]),
-        );
-        let mut b = 0;
-        while b < n {
-            let mut ms = [0.0f32; BLOCK];
-            // SAFETY: b < n, so b + 8 ≤ every column's and `bound`'s length (asserted).
-            let mut hit = unsafe {
-                let d = _mm256_add_ps(
-                    _mm256_add_ps(
-                        _mm256_mul_ps(ux, _mm256_loadu_ps(self.x.as_ptr().add(b))),
-                        _mm256_mul_ps(uy, _mm256_loadu_ps(self.y.as_ptr().add(b))),
-                    ),
-                    _mm256_mul_ps(uz, _mm256_loadu_ps(self.z.as_ptr().add(b))),
-                );
-                let m = _mm256_sub_ps(_mm256_loadu_ps(self.t.as_ptr().add(b)), d);
-                _mm256_storeu_ps(ms.as_mut_ptr(), m);
-                let below = _mm256_cmp_ps::<_CMP_LT_OQ>(m, _mm256_loadu_ps(bound.as_ptr().add(b)));
-                _mm256_movemask_ps(below) as u32 & ((1u64 << (n - b).min(BLOCK)) - 1) as u32
-            };
-            while hit != 0 {
-                let lane = hit.trailing_zeros() as usize;
-                f(b + lane, ms[lane]);
-                hit &= hit - 1;
-            }
-            b += BLOCK;
         }
     }
 
