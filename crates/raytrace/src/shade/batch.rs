@@ -208,9 +208,7 @@ impl<'a> Frame<'a> {
             surfs[j] = Some(self.surface_prep_with(&h, rgba, brdf));
             hits[j] = Some(h);
             if n == 1 && ao_on {
-                let q = job[j];
-                let shift = Rng::pixel_shift(seed, q.x, q.y, pass);
-                rngs[j] = Rng::in_pixel_with(seed, q.x, q.y, pass, q.s, n, shift);
+                rngs[j] = self.ao_rng(job[j], n, pass);
             }
         }
         // The camera packet is done with: its storage serves the AO and shadow packets.
@@ -238,6 +236,15 @@ impl<'a> Frame<'a> {
                 acc[k] += c[k];
             }
         }
+    }
+
+    /// The generator of camera sample `q` of a one-sample job whose hit draws AO rays,
+    /// seeded as `Frame::pixel` seeds it.
+    #[inline(always)]
+    fn ao_rng(&self, q: Sample, n: u32, pass: u32) -> Rng {
+        let seed = self.opts.seed;
+        let shift = Rng::pixel_shift(seed, q.x, q.y, pass);
+        Rng::in_pixel_with(seed, q.x, q.y, pass, q.s, n, shift)
     }
 
     /// Ambient occlusion of each lit hit (`lit`: the hit and its normal facing the viewer):

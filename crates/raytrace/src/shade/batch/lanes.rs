@@ -302,9 +302,7 @@ impl<'a> Frame<'a> {
                 });
             }
             if n == 1 && ao_on {
-                let q = job[j];
-                let shift = Rng::pixel_shift(self.opts.seed, q.x, q.y, pass);
-                rngs[j] = Rng::in_pixel_with(self.opts.seed, q.x, q.y, pass, q.s, n, shift);
+                rngs[j] = self.ao_rng(job[j], n, pass);
             }
         }
         let mut lit: [Option<(&Hit, V3)>; RAYS] = [None; RAYS];
